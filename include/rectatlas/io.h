@@ -1,0 +1,66 @@
+#pragma once
+//! \file io.h
+//! \brief Mesh readers (OBJ, PLY, OFF, STL) and writers (OBJ, PLY).
+//!
+//! Readers return the file's PolygonSoup unchanged (no repair); they throw InputError naming the
+//! file and the line (text formats) or element (binary formats) for anything they cannot read:
+//! unparsable tokens, NaN/Inf coordinates, face indices out of range, faces with fewer than three
+//! corners, truncated files, header counts larger than the file. They never allocate more than a
+//! small multiple of the input's size, whatever a header claims.
+
+#include <rectatlas/mesh.h>
+#include <rectatlas/soup.h>
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace rectatlas::io {
+
+enum class Format { kAuto, kObj, kPly, kOff, kStl };
+
+//! Format from a file name's extension (case-insensitive); kAuto when unknown.
+Format format_from_extension(std::string_view path);
+
+struct ReadOptions {
+  Format format = Format::kAuto;  //!< kAuto: by extension, then by content (magic bytes)
+};
+
+//! Reads a whole file into memory. \throws InputError when it cannot be opened or read.
+std::string read_file_bytes(const std::string& path);
+
+//! Reads any supported format. \throws InputError (see the file comment).
+PolygonSoup read_soup(const std::string& path, const ReadOptions& options = {});
+
+//! Parsers over bytes already in memory; `source` names them in messages (a path, or "<memory>").
+//! Polygons are kept as they are (triangulation happens in mesh::repair).
+PolygonSoup parse_obj(std::string_view bytes, const std::string& source);
+PolygonSoup parse_ply(std::string_view bytes, const std::string& source);
+PolygonSoup parse_off(std::string_view bytes, const std::string& source);
+PolygonSoup parse_stl(std::string_view bytes, const std::string& source);
+
+//! What write_obj puts besides positions and faces.
+struct ObjWriteOptions {
+  //! Per-corner texture coordinate: corner_uv[h] is the UV of to_vertex(h) in face(h).
+  //! Null: no `vt`. Equal UVs at a vertex are written once.
+  const HalfedgeAttribute<Eigen::Vector2d>* corner_uv = nullptr;
+  //! Face group: faces are written grouped by value, ascending, each group under
+  //! `g group_names[value]` (or `g group_<value>` when names are missing). Null: no groups.
+  const FaceAttribute<std::uint32_t>* face_group = nullptr;
+  std::vector<std::string> group_names;
+  std::string header_comment;  //!< written as `# ...` lines at the top; may be empty
+};
+
+//! Writes Wavefront OBJ with round-trip exact coordinates, through a temporary file renamed over
+//! `path`. \throws Error when the file cannot be written.
+void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions& options = {});
+
+struct PlyWriteOptions {
+  bool binary = true;  //!< binary little endian; false: ASCII
+};
+
+//! Writes PLY (double vertex coordinates, uint32 triangle lists) through a temporary file.
+void write_ply(const std::string& path, const Mesh& mesh, const PlyWriteOptions& options = {});
+
+}  // namespace rectatlas::io

@@ -1,0 +1,35 @@
+configure_file(${PROJECT_SOURCE_DIR}/include/rectatlas/version.h.in
+               ${PROJECT_BINARY_DIR}/include/rectatlas/version.h @ONLY)
+
+add_library(rectatlas STATIC
+  mesh/error.cpp
+  mesh/mesh.cpp
+  mesh/mesh_split.cpp
+  mesh/mesh_check.cpp
+  mesh/repair.cpp
+  mesh/repair_manifold.cpp
+  mesh/triangulate.cpp
+  mesh/topology.cpp
+  mesh/geometry.cpp
+  mesh/shapes.cpp
+  mesh/shapes_small.cpp
+  io/file.cpp
+  io/read.cpp
+  io/read_obj.cpp
+  io/read_ply.cpp
+  io/read_off.cpp
+  io/read_stl.cpp
+  io/write_obj.cpp
+  io/write_ply.cpp
+)
+add_library(rectatlas::rectatlas ALIAS rectatlas)
+target_include_directories(rectatlas
+  PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
+    $<INSTALL_INTERFACE:include>
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rectatlas
+  PUBLIC Eigen3::Eigen
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:rectatlas_build_flags>)
+target_compile_features(rectatlas PUBLIC cxx_std_20)
