@@ -3,6 +3,7 @@ configure_file(${PROJECT_SOURCE_DIR}/include/rectatlas/version.h.in
 
 add_library(rectatlas STATIC
   mesh/error.cpp
+  mesh/edge_table.cpp
   mesh/mesh.cpp
   mesh/mesh_split.cpp
   mesh/mesh_check.cpp
@@ -15,6 +16,7 @@ add_library(rectatlas STATIC
   mesh/shapes_small.cpp
   io/file.cpp
   io/read.cpp
+  io/read_mesh.cpp
   io/read_obj.cpp
   io/read_ply.cpp
   io/read_off.cpp

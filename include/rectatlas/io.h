@@ -64,3 +64,14 @@ struct PlyWriteOptions {
 void write_ply(const std::string& path, const Mesh& mesh, const PlyWriteOptions& options = {});
 
 }  // namespace rectatlas::io
+
+#include <rectatlas/repair.h>
+
+namespace rectatlas::io {
+
+//! read_soup() then mesh::repair() with repair.source set to the path, so every message names
+//! the file. \throws InputError
+mesh::RepairResult read_mesh(const std::string& path, const ReadOptions& read = {},
+                             mesh::RepairOptions repair = {});
+
+}  // namespace rectatlas::io

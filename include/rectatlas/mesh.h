@@ -31,7 +31,8 @@ class Mesh {
   Mesh& operator=(Mesh&&) noexcept = default;
   ~Mesh() = default;
 
-  //! Builds a mesh from consistently oriented triangles that form a manifold.
+  //! Builds a mesh from consistently oriented triangles that form a manifold. Face t is
+  //! triangles[t] and vertices(Face(t)) lists its vertices in the given order.
   //! \throws InputError naming the triangle, when an index is out of range, a triangle repeats a
   //! vertex, an edge has more than two triangles or two with the same direction, or a vertex has
   //! more than one fan. Use mesh::repair() for arbitrary input.
@@ -135,8 +136,9 @@ class Mesh {
   //! 0 < t < 1, and splits the one or two adjacent triangles. Vertex attributes are interpolated
   //! with weights (1-t, t); half-edge attributes are read as corner values (of to_vertex(h) in
   //! face(h)) and interpolated the same way at the new corners; face attributes of new faces are
-  //! copied from the face they split; the two halves of e keep e's edge attribute. The new
-  //! vertex's halfedge() runs towards to_vertex(halfedge(e, 0)) along the old edge's direction.
+  //! copied from the face they split; the two halves of e keep e's edge attribute, the edges
+  //! that cut the faces get the default. Afterwards halfedge(e, 0) runs from its old start to the
+  //! new vertex.
   //! \throws UsageError when t is not in (0, 1) or e is out of range.
   Vertex split_edge(Edge e, double t);
   //! Inserts a vertex inside face f at the barycentric point (b0, b1, b2) of vertices(f)
@@ -169,8 +171,6 @@ class Mesh {
   Halfedge new_edge(Vertex from, Vertex to);
   Face new_face();
   void link_triangle(Face f, Halfedge a, Halfedge b, Halfedge c);
-  void split_triangle_at_edge_vertex(Halfedge h_new_to_far, Halfedge h_far_prev, Vertex m,
-                                     std::span<const Index> corner_sources);
 
   std::vector<Eigen::Vector3d> positions_;
   std::vector<Index> vertex_halfedge_;

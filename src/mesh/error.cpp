@@ -10,11 +10,18 @@ std::string locate(const std::string& file, std::size_t line, const std::string&
   std::string out;
   if (!file.empty()) {
     out += file;
-    if (line > 0) out += ":" + std::to_string(line);
+    if (line > 0) {
+      out += ':';
+      out += std::to_string(line);
+    }
     out += ": ";
   }
-  if (!element.empty()) out += element + ": ";
-  return out + message;
+  if (!element.empty()) {
+    out += element;
+    out += ": ";
+  }
+  out += message;
+  return out;
 }
 
 }  // namespace

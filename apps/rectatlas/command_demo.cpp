@@ -1,0 +1,71 @@
+#include <rectatlas/error.h>
+#include <rectatlas/io.h>
+#include <rectatlas/shapes.h>
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "mesh_report.h"
+#include "progress.h"
+
+namespace rectatlas::cli {
+namespace {
+
+struct DemoOptions {
+  std::string shape = "creature";
+  std::size_t triangles = 50000;
+  std::string out_dir = "out/demo";
+};
+
+int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
+  const auto shape = shapes::shape_from_name(opt.shape);
+  if (!shape) {
+    std::string names;
+    for (shapes::Shape s : shapes::all_shapes())
+      names += (names.empty() ? "" : ", ") + std::string(shapes::shape_name(s));
+    throw UsageError(fmt::format("unknown shape '{}' (choose from {})", opt.shape, names));
+  }
+  Progress progress(global.quiet);
+  progress.stage("building " + opt.shape);
+  const Mesh mesh = shapes::make_shape(*shape, opt.triangles);
+  nlohmann::json seconds;
+  seconds["build"] = progress.stage("measuring");
+  nlohmann::json report = mesh_report(mesh, nullptr);
+  seconds["measure"] = progress.stage("writing");
+
+  std::error_code ec;
+  std::filesystem::create_directories(opt.out_dir, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create the folder: {}", opt.out_dir, ec.message()));
+  const std::string obj = (std::filesystem::path(opt.out_dir) / (opt.shape + ".obj")).string();
+  io::ObjWriteOptions write;
+  write.header_comment = fmt::format("rectatlas built-in shape '{}', {} triangles", opt.shape,
+                                     mesh.num_faces());
+  io::write_obj(obj, mesh, write);
+  seconds["write"] = progress.done();
+  report["file"] = obj;
+  report["shape"] = opt.shape;
+  report["seconds"] = seconds;
+  std::fputs(format_report(report).c_str(), stdout);
+  std::printf("wrote %s\n", obj.c_str());
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global) {
+  auto opt = std::make_shared<DemoOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "demo", "Run on a built-in procedural mesh and write the results to a folder");
+  cmd->add_option("--shape", opt->shape, "Built-in shape: creature, torus or terrain")
+      ->capture_default_str();
+  cmd->add_option("--triangles", opt->triangles, "About this many triangles (1000 to 2000000)")
+      ->check(CLI::Range(std::size_t{1000}, std::size_t{2000000}))
+      ->capture_default_str();
+  cmd->add_option("-o,--out", opt->out_dir, "Output folder")->capture_default_str();
+  return [opt, &global] { return run_demo(*opt, global); };
+}
+
+}  // namespace rectatlas::cli

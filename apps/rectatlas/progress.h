@@ -1,0 +1,26 @@
+#pragma once
+// Stage-by-stage progress on stderr, shown only when stderr is a terminal and not --quiet.
+
+#include <chrono>
+#include <string>
+
+namespace rectatlas::cli {
+
+class Progress {
+ public:
+  explicit Progress(bool quiet);
+  Progress(const Progress&) = delete;
+  Progress& operator=(const Progress&) = delete;
+  ~Progress();
+  //! Starts a stage; returns the seconds the previous stage took.
+  double stage(const std::string& name);
+  //! Ends the current stage, clears the line; returns its seconds.
+  double done();
+
+ private:
+  bool enabled_;
+  std::string name_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+}  // namespace rectatlas::cli

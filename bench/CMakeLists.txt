@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+find_package(tinyobjloader REQUIRED)
+add_executable(bench_io bench_io.cpp)
+target_link_libraries(bench_io PRIVATE rectatlas benchmark::benchmark
+                      tinyobjloader::tinyobjloader_double rectatlas_build_flags)
+target_compile_definitions(bench_io PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

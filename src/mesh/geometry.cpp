@@ -1,0 +1,151 @@
+#include <rectatlas/geometry.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace rectatlas::mesh {
+namespace {
+
+Eigen::Vector3d face_cross(const Mesh& mesh, Face f) {
+  const auto v = mesh.vertices(f);
+  const Eigen::Vector3d& p0 = mesh.position(v[0]);
+  return (mesh.position(v[1]) - p0).cross(mesh.position(v[2]) - p0);
+}
+
+// Angle at corner p between q and r, robust for small angles (atan2 of |cross| and dot).
+double corner_angle(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
+  const Eigen::Vector3d a = q - p;
+  const Eigen::Vector3d b = r - p;
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+std::vector<double> barycentric_areas(const Mesh& mesh) {
+  std::vector<double> area(mesh.num_vertices(), 0.0);
+  for (Face f : mesh.faces()) {
+    const double a = face_area(mesh, f) / 3.0;
+    for (Vertex v : mesh.vertices(f)) area[v.idx()] += a;
+  }
+  return area;
+}
+
+}  // namespace
+
+double face_area(const Mesh& mesh, Face f) { return 0.5 * face_cross(mesh, f).norm(); }
+
+Eigen::Vector3d face_normal(const Mesh& mesh, Face f) {
+  const Eigen::Vector3d n = face_cross(mesh, f);
+  const double len = n.norm();
+  return len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
+}
+
+double total_area(const Mesh& mesh) {
+  double sum = 0.0;
+  for (Face f : mesh.faces()) sum += face_area(mesh, f);
+  return sum;
+}
+
+double edge_length(const Mesh& mesh, Edge e) {
+  const Halfedge h = mesh.halfedge(e, 0);
+  return (mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h))).norm();
+}
+
+std::vector<Eigen::Vector3d> vertex_normals(const Mesh& mesh) {
+  std::vector<Eigen::Vector3d> normals(mesh.num_vertices(), Eigen::Vector3d::Zero());
+  for (Face f : mesh.faces()) {
+    const auto v = mesh.vertices(f);
+    // The cross product carries twice the area; weighting it by the corner angle too keeps the
+    // normal stable under re-triangulation (Max 1999 discusses the alternatives).
+    const Eigen::Vector3d n = face_cross(mesh, f);
+    for (int k = 0; k < 3; ++k) {
+      const double angle = corner_angle(mesh.position(v[k]), mesh.position(v[(k + 1) % 3]),
+                                        mesh.position(v[(k + 2) % 3]));
+      normals[v[k].idx()] += angle * n;
+    }
+  }
+  for (Eigen::Vector3d& n : normals) {
+    const double len = n.norm();
+    if (len > 0.0) n /= len;
+  }
+  return normals;
+}
+
+double dihedral_angle(const Mesh& mesh, Edge e) {
+  if (mesh.is_boundary(e)) return 0.0;
+  const Halfedge h = mesh.halfedge(e, 0);
+  const Eigen::Vector3d n0 = face_normal(mesh, mesh.face(h));
+  const Eigen::Vector3d n1 = face_normal(mesh, mesh.face(mesh.opposite(h)));
+  const Eigen::Vector3d axis =
+      (mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h))).normalized();
+  // Positive when the far vertex of the second face lies below the first face's plane (convex).
+  const double angle = std::atan2(n0.cross(n1).dot(axis), n0.dot(n1));
+  return angle;
+}
+
+std::vector<double> gaussian_curvature(const Mesh& mesh) {
+  std::vector<double> defect(mesh.num_vertices(), 0.0);
+  for (Vertex v : mesh.vertices())
+    defect[v.idx()] = mesh.is_boundary(v) ? std::numbers::pi : 2.0 * std::numbers::pi;
+  for (Face f : mesh.faces()) {
+    const auto v = mesh.vertices(f);
+    for (int k = 0; k < 3; ++k)
+      defect[v[k].idx()] -= corner_angle(mesh.position(v[k]), mesh.position(v[(k + 1) % 3]),
+                                         mesh.position(v[(k + 2) % 3]));
+  }
+  const std::vector<double> area = barycentric_areas(mesh);
+  for (Vertex v : mesh.vertices())
+    defect[v.idx()] = area[v.idx()] > 0.0 && !mesh.is_isolated(v) ? defect[v.idx()] / area[v.idx()]
+                                                                   : 0.0;
+  return defect;
+}
+
+std::vector<double> mean_curvature(const Mesh& mesh) {
+  std::vector<double> h(mesh.num_vertices(), 0.0);
+  for (Edge e : mesh.edges()) {
+    const double w = std::abs(dihedral_angle(mesh, e)) * edge_length(mesh, e) / 4.0;
+    const Halfedge he = mesh.halfedge(e, 0);
+    h[mesh.to_vertex(he).idx()] += w;
+    h[mesh.from_vertex(he).idx()] += w;
+  }
+  const std::vector<double> area = barycentric_areas(mesh);
+  for (Vertex v : mesh.vertices()) h[v.idx()] = area[v.idx()] > 0.0 ? h[v.idx()] / area[v.idx()] : 0.0;
+  return h;
+}
+
+BoundingBox bounding_box(const Mesh& mesh) {
+  BoundingBox box;
+  bool any = false;
+  for (Vertex v : mesh.vertices()) {
+    if (mesh.is_isolated(v) && mesh.num_faces() > 0) continue;
+    const Eigen::Vector3d& p = mesh.position(v);
+    if (!any) {
+      box.min = box.max = p;
+      any = true;
+    } else {
+      box.min = box.min.cwiseMin(p);
+      box.max = box.max.cwiseMax(p);
+    }
+  }
+  return box;
+}
+
+EdgeLengthStats edge_length_stats(const Mesh& mesh) {
+  EdgeLengthStats stats;
+  if (mesh.num_edges() == 0) return stats;
+  std::vector<double> lengths(mesh.num_edges());
+  for (Edge e : mesh.edges()) lengths[e.idx()] = edge_length(mesh, e);
+  double sum = 0.0;
+  for (double l : lengths) sum += l;
+  stats.mean = sum / static_cast<double>(lengths.size());
+  const auto [lo, hi] = std::minmax_element(lengths.begin(), lengths.end());
+  stats.min = *lo;
+  stats.max = *hi;
+  const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
+  std::nth_element(lengths.begin(), mid, lengths.end());
+  stats.median = *mid;
+  return stats;
+}
+
+}  // namespace rectatlas::mesh

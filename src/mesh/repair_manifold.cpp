@@ -1,0 +1,226 @@
+// Duplicate faces, non-manifold edges and vertices, and orientation (mesh::repair()).
+
+#include <rectatlas/error.h>
+
+#include <fmt/format.h>
+
+#include <numeric>
+#include <unordered_map>
+
+#include "mesh/edge_table.h"
+#include "mesh/repair_internal.h"
+
+namespace rectatlas::detail {
+namespace {
+
+Index other_vertex(const std::array<Index, 3>& t, Index a, Index b) {
+  for (Index v : t)
+    if (v != a && v != b) return v;
+  return kInvalidIndex;
+}
+
+Index position_of(const std::array<Index, 3>& t, Index v) {
+  return t[0] == v ? 0 : t[1] == v ? 1 : 2;
+}
+
+class UnionFind {
+ public:
+  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  Index find(Index x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
+    }
+    return x;
+  }
+  //! Joins the sets; true when they were different. The smaller root wins, for determinism.
+  bool unite(Index a, Index b) {
+    a = find(a);
+    b = find(b);
+    if (a == b) return false;
+    if (b < a) std::swap(a, b);
+    parent_[b] = a;
+    return true;
+  }
+
+ private:
+  std::vector<Index> parent_;
+};
+
+// Removes from `table` the incidences of removed triangles, in place.
+void drop_removed(EdgeTable& table, const std::vector<char>& removed) {
+  std::size_t out = 0;
+  std::vector<Index> start{0};
+  start.reserve(table.start.size());
+  for (std::size_t e = 0; e < table.num_edges(); ++e) {
+    for (Index c : table.edge(e))
+      if (removed[c / 3] == 0) table.incidences[out++] = c;
+    if (out > start.back()) start.push_back(static_cast<Index>(out));
+  }
+  table.incidences.resize(out);
+  table.start = std::move(start);
+}
+
+}  // namespace
+
+ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
+                             const mesh::RepairOptions& options, mesh::RepairReport& report) {
+  auto& tv = tris.vertices;
+  mesh::ValidationReport& found = report.input;
+  const std::string& src = options.source;
+  EdgeTable table = build_edge_table(tv, num_vertices, tris.removed);
+
+  // Same vertex set as an earlier triangle: both share all three edges, so compare the third
+  // vertex of every pair on an edge. Keep the earlier one.
+  for (std::size_t e = 0; e < table.num_edges(); ++e) {
+    const auto inc = table.edge(e);
+    if (inc.size() < 2) continue;
+    const Index a = edge_from(tv, inc[0]);
+    const Index b = edge_to(tv, inc[0]);
+    for (std::size_t i = 0; i < inc.size(); ++i)
+      for (std::size_t j = i + 1; j < inc.size(); ++j) {
+        const Index ti = inc[i] / 3, tj = inc[j] / 3;
+        if (tris.removed[ti] == 0 && tris.removed[tj] == 0 &&
+            other_vertex(tv[ti], a, b) == other_vertex(tv[tj], a, b)) {
+          tris.removed[tj] = 1;
+          ++found.duplicate_faces;
+        }
+      }
+  }
+  if (found.duplicate_faces > 0) drop_removed(table, tris.removed);
+
+  // partner[c]: the other corner-edge of c's edge when that edge is manifold.
+  const std::size_t nt = tv.size();
+  std::vector<Index> partner(3 * nt, kInvalidIndex);
+  for (std::size_t e = 0; e < table.num_edges(); ++e) {
+    const auto inc = table.edge(e);
+    if (inc.size() == 2) {
+      partner[inc[0]] = inc[1];
+      partner[inc[1]] = inc[0];
+      if (edge_from(tv, inc[0]) == edge_from(tv, inc[1])) ++found.inconsistent_edges;
+    } else if (inc.size() > 2) {
+      ++found.nonmanifold_edges;
+      if (options.strict)
+        throw InputError(src, 0, fmt::format("face {}", tris.source_face[inc[0] / 3]),
+                         fmt::format("edge ({}, {}) is shared by {} faces (non-manifold; "
+                                     "rejected by --strict)",
+                                     edge_from(tv, inc[0]), edge_to(tv, inc[0]), inc.size()));
+    }
+  }
+
+  // Orientation: breadth-first over manifold edges; a neighbour whose shared edge runs the same
+  // way must flip relative to its parent. A contradiction means the component is non-orientable.
+  std::vector<char> flip(nt, 0), visited(nt, 0);
+  std::vector<Index> component_faces;
+  for (std::size_t seed = 0; seed < nt; ++seed) {
+    if (tris.removed[seed] != 0 || visited[seed] != 0) continue;
+    component_faces.clear();
+    component_faces.push_back(static_cast<Index>(seed));
+    visited[seed] = 1;
+    std::size_t flipped = 0;
+    for (std::size_t q = 0; q < component_faces.size(); ++q) {
+      const Index t = component_faces[q];
+      for (Index k = 0; k < 3; ++k) {
+        const Index c = 3 * t + k;
+        const Index p = partner[c];
+        if (p == kInvalidIndex) continue;
+        const Index u = p / 3;
+        const char want = static_cast<char>(flip[t] ^ (edge_from(tv, c) == edge_from(tv, p)));
+        if (visited[u] == 0) {
+          visited[u] = 1;
+          flip[u] = want;
+          flipped += static_cast<std::size_t>(want);
+          component_faces.push_back(u);
+        } else if (flip[u] != want) {
+          throw InputError(src, 0, fmt::format("face {}", tris.source_face[u]),
+                           "the surface is non-orientable (a Moebius-like band); rectatlas "
+                           "needs an orientable surface");
+        }
+      }
+    }
+    // Keep the orientation most faces already have.
+    if (2 * flipped > component_faces.size()) {
+      for (Index t : component_faces) flip[t] = static_cast<char>(flip[t] ^ 1);
+      flipped = component_faces.size() - flipped;
+    }
+    if (flipped > 0) {
+      report.faces_flipped += flipped;
+      ++report.components_reoriented;
+    }
+  }
+  for (std::size_t t = 0; t < nt; ++t)
+    if (flip[t] != 0) {
+      std::swap(tv[t][1], tv[t][2]);
+      std::swap(tris.corners[t][1], tris.corners[t][2]);
+    }
+
+  // Fans: join the corners of a vertex across each manifold edge; a vertex whose corners form
+  // several sets is a bow-tie (or sits on a cut non-manifold edge) and gets a copy per extra set.
+  UnionFind fans(3 * nt);
+  std::vector<Index> corner_count(num_vertices, 0), merges(num_vertices, 0);
+  for (std::size_t t = 0; t < nt; ++t)
+    if (tris.removed[t] == 0)
+      for (Index v : tv[t]) ++corner_count[v];
+  for (std::size_t e = 0; e < table.num_edges(); ++e) {
+    const auto inc = table.edge(e);
+    if (inc.size() != 2) continue;
+    const Index t0 = inc[0] / 3, t1 = inc[1] / 3;
+    for (Index v : {edge_from(tv, inc[0]), edge_to(tv, inc[0])}) {
+      // edge_from/edge_to read the flipped triangles: the pair is the same set of two vertices.
+      if (fans.unite(3 * t0 + position_of(tv[t0], v), 3 * t1 + position_of(tv[t1], v))) ++merges[v];
+    }
+  }
+  std::vector<char> split(num_vertices, 0);
+  for (std::size_t v = 0; v < num_vertices; ++v)
+    if (corner_count[v] > 0 && corner_count[v] - merges[v] > 1) {
+      ++found.nonmanifold_vertices;
+      split[v] = 1;
+      if (options.strict)
+        throw InputError(src, 0, fmt::format("vertex {}", v),
+                         "several fans of faces meet only at this vertex (non-manifold; "
+                         "rejected by --strict)");
+    }
+
+  ManifoldResult out;
+  std::vector<Index> new_index(num_vertices, kInvalidIndex);
+  for (std::size_t t = 0; t < nt; ++t)
+    if (tris.removed[t] == 0)
+      for (Index v : tv[t]) new_index[v] = 0;
+  for (std::size_t v = 0; v < num_vertices; ++v) {
+    if (new_index[v] == kInvalidIndex) {
+      ++report.unreferenced_vertices_removed;
+      continue;
+    }
+    new_index[v] = static_cast<Index>(out.source_vertex.size());
+    out.source_vertex.push_back(static_cast<Index>(v));
+  }
+  std::vector<Index> first_fan(num_vertices, kInvalidIndex);
+  std::unordered_map<Index, Index> fan_copy;
+  out.triangles.reserve(nt);
+  out.corners.reserve(nt);
+  out.source_face.reserve(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (tris.removed[t] != 0) continue;
+    std::array<Index, 3> tri{};
+    for (Index k = 0; k < 3; ++k) {
+      const Index v = tv[t][k];
+      tri[k] = new_index[v];
+      if (split[v] == 0) continue;
+      const Index root = fans.find(static_cast<Index>(3 * t) + k);
+      if (first_fan[v] == kInvalidIndex) first_fan[v] = root;
+      if (root == first_fan[v]) continue;
+      const auto [it, added] = fan_copy.emplace(root, static_cast<Index>(out.source_vertex.size()));
+      if (added) {
+        out.source_vertex.push_back(v);
+        ++report.vertices_added_by_split;
+      }
+      tri[k] = it->second;
+    }
+    out.triangles.push_back(tri);
+    out.corners.push_back(tris.corners[t]);
+    out.source_face.push_back(tris.source_face[t]);
+  }
+  return out;
+}
+
+}  // namespace rectatlas::detail

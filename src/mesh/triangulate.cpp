@@ -1,0 +1,77 @@
+#include "mesh/triangulate.h"
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <numeric>
+
+namespace rectatlas::detail {
+namespace {
+
+double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+}
+
+bool inside_triangle(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                     const Eigen::Vector2d& c) {
+  return cross2(a, b, p) >= 0.0 && cross2(b, c, p) >= 0.0 && cross2(c, a, p) >= 0.0;
+}
+
+}  // namespace
+
+void triangulate_polygon(std::span<const Eigen::Vector3d> points,
+                         std::vector<std::array<Index, 3>>& out) {
+  const auto n = static_cast<Index>(points.size());
+  if (n < 3) return;
+  if (n == 3) {
+    out.push_back({0, 1, 2});
+    return;
+  }
+  // Newell's normal is robust for non-planar and non-convex polygons.
+  Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+  for (Index i = 0; i < n; ++i) normal += points[i].cross(points[(i + 1) % n]);
+  const auto fan = [&] {
+    for (Index i = 1; i + 1 < n; ++i) out.push_back({0, i, i + 1});
+  };
+  if (!(normal.squaredNorm() > 0.0)) {
+    fan();
+    return;
+  }
+  normal.normalize();
+  const Eigen::Vector3d u = normal.unitOrthogonal();
+  const Eigen::Vector3d v = normal.cross(u);
+  std::vector<Eigen::Vector2d> p(n);
+  for (Index i = 0; i < n; ++i) p[i] = {points[i].dot(u), points[i].dot(v)};
+
+  std::vector<Index> ring(n);
+  std::iota(ring.begin(), ring.end(), Index{0});
+  const std::size_t first_out = out.size();
+  std::size_t guard = 0;
+  std::size_t i = 0;
+  while (ring.size() > 3 && guard < 2 * ring.size()) {
+    const std::size_t m = ring.size();
+    const Index a = ring[(i + m - 1) % m], b = ring[i % m], c = ring[(i + 1) % m];
+    bool ear = cross2(p[a], p[b], p[c]) > 0.0;
+    for (std::size_t k = 0; ear && k < m; ++k) {
+      const Index q = ring[k];
+      if (q != a && q != b && q != c && inside_triangle(p[q], p[a], p[b], p[c])) ear = false;
+    }
+    if (ear) {
+      out.push_back({a, b, c});
+      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(i % m));
+      guard = 0;
+    } else {
+      ++i;
+      ++guard;
+    }
+    i %= ring.size();
+  }
+  if (ring.size() == 3) {
+    out.push_back({ring[0], ring[1], ring[2]});
+    return;
+  }
+  out.resize(first_out);
+  fan();
+}
+
+}  // namespace rectatlas::detail

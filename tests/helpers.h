@@ -1,0 +1,60 @@
+#pragma once
+// Tiny meshes and soups built in code for the tests.
+
+#include <rectatlas/mesh.h>
+#include <rectatlas/soup.h>
+
+#include <array>
+#include <initializer_list>
+#include <vector>
+
+namespace rectatlas::test {
+
+inline PolygonSoup make_soup(std::vector<Eigen::Vector3d> positions,
+                             std::initializer_list<std::initializer_list<std::uint32_t>> faces) {
+  PolygonSoup soup;
+  soup.positions = std::move(positions);
+  for (const auto& f : faces) {
+    const std::vector<std::uint32_t> v(f);
+    soup.add_face(v.data(), v.size());
+  }
+  return soup;
+}
+
+//! Unit square in z = 0 as two triangles: (0,0) (1,0) (1,1) (0,1).
+inline Mesh unit_square() {
+  const std::array<Index, 3> tris[] = {{0, 1, 2}, {0, 2, 3}};
+  return Mesh::from_triangles({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}}, tris);
+}
+
+//! Closed tetrahedron, outward oriented.
+inline Mesh tetra() {
+  const std::array<Index, 3> tris[] = {{0, 2, 1}, {0, 1, 3}, {1, 2, 3}, {2, 0, 3}};
+  return Mesh::from_triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}}, tris);
+}
+
+//! A Moebius band of n quads (as 2n triangles): non-orientable.
+inline PolygonSoup moebius(int n = 8) {
+  PolygonSoup soup;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * 3.141592653589793 * i / n;
+    const double twist = a / 2.0;
+    for (int s : {-1, 1}) {
+      const double r = 1.0 + 0.3 * s * std::cos(twist);
+      soup.positions.emplace_back(r * std::cos(a), r * std::sin(a), 0.3 * s * std::sin(twist));
+    }
+  }
+  for (int i = 0; i < n; ++i) {
+    const auto a0 = static_cast<std::uint32_t>(2 * i), a1 = a0 + 1;
+    // The last quad joins the first with the sides swapped: that is the twist.
+    const bool last = i == n - 1;
+    const std::uint32_t b0 = last ? 1 : a0 + 2, b1 = last ? 0 : a0 + 3;
+    const std::uint32_t t0[3] = {a0, b0, b1};
+    const std::uint32_t t1[3] = {a0, b1, a1};
+    soup.add_face(t0, 3);
+    soup.add_face(t1, 3);
+  }
+  return soup;
+}
+
+}  // namespace rectatlas::test

@@ -1,0 +1,129 @@
+#include <rectatlas/error.h>
+#include <rectatlas/geometry.h>
+#include <rectatlas/mesh.h>
+#include <rectatlas/topology.h>
+
+#include <gtest/gtest.h>
+
+#include "helpers.h"
+
+namespace rectatlas {
+namespace {
+
+// Every face's normal is unchanged (the surface is the same) and areas add up.
+void expect_same_surface(const Mesh& m, double area, const Eigen::Vector3d& normal) {
+  EXPECT_NEAR(mesh::total_area(m), area, 1e-12);
+  for (Face f : m.faces()) {
+    EXPECT_GT(mesh::face_area(m, f), 0.0);
+    EXPECT_NEAR((mesh::face_normal(m, f) - normal).norm(), 0.0, 1e-12);
+  }
+}
+
+TEST(MeshSplit, InteriorEdgeKeepsSurfaceAndAttributes) {
+  Mesh m = test::unit_square();
+  auto vtemp = m.add_vertex_attribute<double>(0.0);
+  auto vid = m.add_vertex_attribute<int>(-1);
+  auto fid = m.add_face_attribute<int>(-1);
+  auto eid = m.add_edge_attribute<int>(-1);
+  auto uv = m.add_halfedge_attribute<Eigen::Vector2d>(Eigen::Vector2d::Zero());
+  for (Vertex v : m.vertices()) {
+    vtemp[v] = 10.0 * v.idx();
+    vid[v] = static_cast<int>(v.idx());
+  }
+  for (Face f : m.faces()) fid[f] = 100 + static_cast<int>(f.idx());
+  // Corner UV = the xy position, so interpolated corners must equal the new vertex's position.
+  for (Halfedge h : m.halfedges())
+    if (!m.is_boundary(h)) uv[h] = m.position(m.to_vertex(h)).head<2>();
+  const Halfedge diag = m.find_halfedge(Vertex(0), Vertex(2));
+  const Edge e = m.edge(diag);
+  eid[e] = 7;
+  const Halfedge h0 = m.halfedge(e, 0);
+  const Vertex a = m.from_vertex(h0), b = m.to_vertex(h0);
+
+  const Vertex mid = m.split_edge(e, 0.25);
+  EXPECT_EQ(m.check_invariants(), "");
+  EXPECT_EQ(m.num_vertices(), 5U);
+  EXPECT_EQ(m.num_edges(), 8U);
+  EXPECT_EQ(m.num_faces(), 4U);
+  const Eigen::Vector3d expected = 0.75 * m.position(a) + 0.25 * m.position(b);
+  EXPECT_NEAR((m.position(mid) - expected).norm(), 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(vtemp[mid], 0.75 * vtemp[a] + 0.25 * vtemp[b]);
+  EXPECT_EQ(vid[mid], static_cast<int>(a.idx())) << "integers are copied, not blended";
+  EXPECT_EQ(m.from_vertex(m.halfedge(e, 0)), a);
+  EXPECT_EQ(m.to_vertex(m.halfedge(e, 0)), mid);
+  EXPECT_EQ(m.valence(mid), 4U);
+  int kept_edge_ids = 0;
+  for (Edge x : m.edges()) kept_edge_ids += eid[x] == 7 ? 1 : 0;
+  EXPECT_EQ(kept_edge_ids, 2) << "both halves keep the edge attribute";
+  for (Face f : m.faces()) EXPECT_TRUE(fid[f] == 100 || fid[f] == 101);
+  for (Halfedge h : m.halfedges()) {
+    if (m.is_boundary(h)) continue;
+    EXPECT_NEAR((uv[h] - m.position(m.to_vertex(h)).head<2>()).norm(), 0.0, 1e-15)
+        << "corner attribute at halfedge " << h.idx();
+  }
+  expect_same_surface(m, 1.0, Eigen::Vector3d::UnitZ());
+}
+
+TEST(MeshSplit, BoundaryEdgeKeepsBoundaryConvention) {
+  Mesh m = test::unit_square();
+  const Halfedge h = m.find_halfedge(Vertex(0), Vertex(1));
+  ASSERT_TRUE(h.is_valid());
+  const Vertex mid = m.split_edge(m.edge(h), 0.5);
+  EXPECT_EQ(m.check_invariants(), "");
+  EXPECT_TRUE(m.is_boundary(mid));
+  EXPECT_TRUE(m.is_boundary(m.halfedge(mid)));
+  EXPECT_EQ(m.num_faces(), 3U);
+  const auto loops = mesh::boundary_loops(m);
+  ASSERT_EQ(loops.size(), 1U);
+  EXPECT_EQ(loops[0].size(), 5U);
+  expect_same_surface(m, 1.0, Eigen::Vector3d::UnitZ());
+}
+
+TEST(MeshSplit, RepeatedSplitsOnClosedMeshKeepTopology) {
+  Mesh m = test::tetra();
+  const double area = mesh::total_area(m);
+  for (int i = 0; i < 20; ++i) {
+    m.split_edge(Edge(static_cast<Index>(i % m.num_edges())), 0.3);
+    m.split_face(Face(static_cast<Index>((7 * i) % m.num_faces())), {0.2, 0.3, 0.5});
+  }
+  EXPECT_EQ(m.check_invariants(), "");
+  const mesh::Topology t = mesh::topology(m);
+  ASSERT_EQ(t.components.size(), 1U);
+  EXPECT_EQ(t.components[0].euler_characteristic, 2);
+  EXPECT_EQ(t.boundary_loops, 0U);
+  EXPECT_NEAR(mesh::total_area(m), area, 1e-12);
+}
+
+TEST(MeshSplit, FaceSplitInterpolatesCorners) {
+  Mesh m = test::unit_square();
+  auto uv = m.add_halfedge_attribute<Eigen::Vector2d>(Eigen::Vector2d::Zero());
+  auto fid = m.add_face_attribute<int>(0);
+  for (Halfedge h : m.halfedges())
+    if (!m.is_boundary(h)) uv[h] = m.position(m.to_vertex(h)).head<2>();
+  fid[Face(0)] = 5;
+  const Vertex c = m.split_face(Face(0), {0.2, 0.3, 0.5});
+  EXPECT_EQ(m.check_invariants(), "");
+  EXPECT_EQ(m.num_faces(), 4U);
+  EXPECT_EQ(m.valence(c), 3U);
+  int fives = 0;
+  for (Face f : m.faces()) fives += fid[f] == 5 ? 1 : 0;
+  EXPECT_EQ(fives, 3);
+  for (Halfedge h : m.halfedges()) {
+    if (m.is_boundary(h)) continue;
+    EXPECT_NEAR((uv[h] - m.position(m.to_vertex(h)).head<2>()).norm(), 0.0, 1e-15);
+  }
+  expect_same_surface(m, 1.0, Eigen::Vector3d::UnitZ());
+}
+
+TEST(MeshSplit, InvalidArgumentsAreRejected) {
+  Mesh m = test::unit_square();
+  EXPECT_THROW(m.split_edge(Edge(0), 0.0), UsageError);
+  EXPECT_THROW(m.split_edge(Edge(0), 1.0), UsageError);
+  EXPECT_THROW(m.split_edge(Edge(99), 0.5), UsageError);
+  EXPECT_THROW(m.split_face(Face(0), {0.5, 0.5, 0.0}), UsageError);
+  EXPECT_THROW(m.split_face(Face(9), {0.2, 0.3, 0.5}), UsageError);
+  EXPECT_EQ(m.num_vertices(), 4U) << "a rejected split changes nothing";
+}
+
+}  // namespace
+}  // namespace rectatlas

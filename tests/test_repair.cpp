@@ -1,0 +1,208 @@
+#include <rectatlas/error.h>
+#include <rectatlas/geometry.h>
+#include <rectatlas/repair.h>
+#include <rectatlas/topology.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "helpers.h"
+
+namespace rectatlas {
+namespace {
+
+using test::make_soup;
+
+std::string repair_error(const PolygonSoup& soup, mesh::RepairOptions options = {}) {
+  try {
+    (void)mesh::repair(soup, options);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+const std::vector<Eigen::Vector3d> kSquare = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+
+TEST(Repair, CleanInputIsUnchanged) {
+  const auto soup = make_soup(kSquare, {{0, 1, 2}, {0, 2, 3}});
+  const auto r = mesh::repair(soup);
+  EXPECT_TRUE(r.report.input.is_clean());
+  EXPECT_TRUE(r.report.warnings.empty());
+  EXPECT_EQ(r.mesh.num_faces(), 2U);
+  EXPECT_EQ(r.mesh.positions(), kSquare);
+  EXPECT_EQ(r.source_face, (std::vector<Index>{0, 1}));
+  EXPECT_EQ(r.mesh.check_invariants(), "");
+}
+
+TEST(Repair, PolygonsAreTriangulatedKeepingAreaAndOrientation) {
+  // An L-shaped hexagon: non-convex, a fan from vertex 0 would fold.
+  const auto soup = make_soup({{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {1, 1, 0}, {1, 2, 0}, {0, 2, 0}},
+                              {{0, 1, 2, 3, 4, 5}});
+  const auto r = mesh::repair(soup);
+  EXPECT_EQ(r.report.input.polygons, 1U);
+  EXPECT_EQ(r.report.triangles_from_polygons, 4U);
+  EXPECT_EQ(r.mesh.num_faces(), 4U);
+  EXPECT_NEAR(mesh::total_area(r.mesh), 3.0, 1e-12);
+  for (Face f : r.mesh.faces()) EXPECT_GT(mesh::face_normal(r.mesh, f).z(), 0.99);
+}
+
+TEST(Repair, DegenerateRepeatedAndDuplicateFacesAreRemovedAndCounted) {
+  auto p = kSquare;
+  p.push_back({0.5, 0, 0});  // on edge 0-1: triangle (0, 4, 1) has zero area
+  const auto soup = make_soup(p, {{0, 1, 2}, {0, 2, 3}, {0, 4, 1}, {0, 0, 2}, {2, 0, 1}, {3, 2, 0}});
+  const auto r = mesh::repair(soup);
+  EXPECT_EQ(r.report.input.zero_area_faces, 1U);
+  EXPECT_EQ(r.report.input.repeated_index_faces, 1U);
+  EXPECT_EQ(r.report.input.duplicate_faces, 2U);
+  EXPECT_EQ(r.report.faces_removed, 4U);
+  EXPECT_EQ(r.report.unreferenced_vertices_removed, 1U) << "vertex 4 only had a removed face";
+  EXPECT_EQ(r.mesh.num_faces(), 2U);
+  EXPECT_EQ(r.mesh.num_vertices(), 4U);
+  EXPECT_EQ(r.report.warnings.size(), 4U);
+}
+
+TEST(Repair, UnreferencedVerticesAreDroppedInOrder) {
+  auto p = kSquare;
+  p.insert(p.begin(), Eigen::Vector3d(5, 5, 5));
+  const auto soup = make_soup(p, {{1, 2, 3}, {1, 3, 4}});
+  const auto r = mesh::repair(soup);
+  EXPECT_EQ(r.report.input.vertices, 5U);
+  EXPECT_EQ(r.report.input.referenced_vertices, 4U);
+  EXPECT_EQ(r.report.unreferenced_vertices_removed, 1U);
+  EXPECT_EQ(r.source_vertex, (std::vector<Index>{1, 2, 3, 4}));
+  EXPECT_EQ(r.mesh.positions(), kSquare);
+}
+
+TEST(Repair, InconsistentOrientationIsFixedByTheMajority) {
+  // Three triangles around the square's centre agree, one disagrees.
+  const auto soup = make_soup({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {0.5, 0.5, 0}},
+                              {{0, 1, 4}, {1, 2, 4}, {2, 3, 4}, {0, 3, 4}});
+  const auto r = mesh::repair(soup);
+  EXPECT_EQ(r.report.input.inconsistent_edges, 2U);
+  EXPECT_EQ(r.report.faces_flipped, 1U);
+  EXPECT_EQ(r.report.components_reoriented, 1U);
+  for (Face f : r.mesh.faces()) EXPECT_GT(mesh::face_normal(r.mesh, f).z(), 0.99);
+  EXPECT_EQ(r.mesh.check_invariants(), "");
+}
+
+TEST(Repair, NonManifoldEdgeIsSplitApart) {
+  // Three triangles on edge (0, 1): a "book" with three pages.
+  const auto soup = make_soup({{0, 0, 0}, {1, 0, 0}, {0.5, 1, 0}, {0.5, -1, 0}, {0.5, 0, 1}},
+                              {{0, 1, 2}, {1, 0, 3}, {0, 1, 4}});
+  const auto r = mesh::repair(soup);
+  EXPECT_EQ(r.report.input.nonmanifold_edges, 1U);
+  EXPECT_EQ(r.mesh.check_invariants(), "");
+  EXPECT_EQ(r.mesh.num_faces(), 3U) << "no face is lost";
+  EXPECT_NEAR(mesh::total_area(r.mesh), 1.5, 1e-12);
+  EXPECT_EQ(r.mesh.num_vertices(), 5U + r.report.vertices_added_by_split);
+  EXPECT_GE(r.report.vertices_added_by_split, 2U);
+  for (Index s : r.source_vertex) EXPECT_LT(s, 5U);
+  mesh::RepairOptions strict;
+  strict.strict = true;
+  strict.source = "book.obj";
+  EXPECT_EQ(repair_error(soup, strict),
+            "book.obj: face 0: edge (0, 1) is shared by 3 faces (non-manifold; rejected by "
+            "--strict)");
+}
+
+TEST(Repair, BowTieVertexIsSplit) {
+  const auto soup = make_soup({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}},
+                              {{0, 1, 2}, {0, 3, 4}});
+  const auto r = mesh::repair(soup);
+  EXPECT_EQ(r.report.input.nonmanifold_vertices, 1U);
+  EXPECT_EQ(r.report.vertices_added_by_split, 1U);
+  EXPECT_EQ(r.mesh.num_vertices(), 6U);
+  EXPECT_EQ(r.source_vertex.back(), 0U);
+  EXPECT_EQ(r.mesh.check_invariants(), "");
+  EXPECT_EQ(mesh::topology(r.mesh).components.size(), 2U);
+  mesh::RepairOptions strict;
+  strict.strict = true;
+  EXPECT_EQ(repair_error(soup, strict),
+            "vertex 0: several fans of faces meet only at this vertex (non-manifold; rejected by "
+            "--strict)");
+}
+
+TEST(Repair, NonOrientableSurfaceIsRejected) {
+  mesh::RepairOptions options;
+  options.source = "band.obj";
+  const std::string message = repair_error(test::moebius(), options);
+  EXPECT_NE(message.find("band.obj: face "), std::string::npos) << message;
+  EXPECT_NE(message.find("non-orientable"), std::string::npos) << message;
+}
+
+TEST(Repair, FatalDefectsNameTheElement) {
+  auto p = kSquare;
+  p[2].y() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(repair_error(make_soup(p, {{0, 1, 2}})), "vertex 2: coordinate is NaN");
+  p[2].y() = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(repair_error(make_soup(p, {{0, 1, 3}})), "vertex 2: coordinate is infinite");
+  EXPECT_EQ(repair_error(make_soup(kSquare, {{0, 1, 2}, {0, 2, 9}})),
+            "face 1: vertex index 9 out of range (the mesh has 4 vertices)");
+  EXPECT_EQ(repair_error(make_soup(kSquare, {{0, 1}})), "face 0: has 2 vertices, at least 3 are needed");
+  EXPECT_EQ(repair_error(make_soup(kSquare, {})), "the mesh has no faces");
+  EXPECT_EQ(repair_error(make_soup({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, {{0, 1, 2}})),
+            "no valid faces remain (1 removed as degenerate or duplicate)");
+}
+
+TEST(Repair, WeldingMergesDuplicateVertices) {
+  // Two triangles of a square with their own copies of the diagonal's ends.
+  const auto soup = make_soup({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0}},
+                              {{0, 1, 2}, {3, 4, 5}});
+  EXPECT_EQ(mesh::topology(mesh::repair(soup).mesh).components.size(), 2U);
+  mesh::RepairOptions weld;
+  weld.weld_vertices = true;
+  const auto r = mesh::repair(soup, weld);
+  EXPECT_EQ(r.report.vertices_welded, 2U);
+  EXPECT_EQ(r.mesh.num_vertices(), 4U);
+  EXPECT_EQ(mesh::topology(r.mesh).components.size(), 1U);
+
+  auto near = soup;
+  near.positions[3].x() += 1e-7;
+  weld.weld_tolerance = 0.0;
+  EXPECT_EQ(mesh::repair(near, weld).report.vertices_welded, 1U) << "exact welding only";
+  weld.weld_tolerance = 1e-6;
+  EXPECT_EQ(mesh::repair(near, weld).report.vertices_welded, 2U);
+}
+
+TEST(Repair, TexcoordsAndGroupsAreCarried) {
+  auto soup = make_soup(kSquare, {{0, 1, 2}, {0, 2, 3}});
+  soup.texcoords = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  soup.face_texcoords = {0, 1, 2, 0, 2, 3};
+  soup.group_names = {"left", "right"};
+  soup.face_groups = {1, 0};
+  const auto r = mesh::repair(soup);
+  ASSERT_FALSE(r.corner_texcoords.empty());
+  for (Halfedge h : r.mesh.halfedges()) {
+    if (r.mesh.is_boundary(h)) continue;
+    EXPECT_EQ(r.corner_texcoords[h], r.mesh.position(r.mesh.to_vertex(h)).head<2>());
+  }
+  ASSERT_FALSE(r.face_groups.empty());
+  EXPECT_EQ(r.face_groups[Face(0)], 1U);
+  EXPECT_EQ(r.face_groups[Face(1)], 0U);
+  EXPECT_EQ(r.group_names, soup.group_names);
+}
+
+TEST(Repair, ToleranceIsRelativeToScale) {
+  for (double scale : {1e-4, 1.0, 1e4}) {
+    auto p = kSquare;
+    p.push_back({0.5, 1e-15, 0});  // a sliver whose relative area is below the threshold
+    for (auto& x : p) x *= scale;
+    const auto r = mesh::repair(make_soup(p, {{0, 1, 2}, {0, 2, 3}, {0, 4, 1}}));
+    EXPECT_EQ(r.report.input.zero_area_faces, 1U) << "scale " << scale;
+    EXPECT_EQ(r.mesh.num_faces(), 2U);
+  }
+}
+
+TEST(Repair, ValidateFindsWithoutChanging) {
+  const auto soup = make_soup(kSquare, {{0, 1, 2}, {0, 2, 3}, {0, 2, 3}});
+  const auto found = mesh::validate(soup);
+  EXPECT_EQ(found.duplicate_faces, 1U);
+  EXPECT_FALSE(found.is_clean());
+  EXPECT_EQ(soup.num_faces(), 3U);
+}
+
+}  // namespace
+}  // namespace rectatlas
