@@ -29,7 +29,7 @@ TEST(Attribute, DroppedAttributesAreForgotten) {
   m.split_edge(Edge(0), 0.5);
   EXPECT_EQ(kept.size(), m.num_vertices());
   EXPECT_EQ(kept[Vertex(4)], 4.0);
-  EXPECT_TRUE(Attribute<Vertex, int>().empty());
+  EXPECT_TRUE((Attribute<Vertex, int>().empty()));
 }
 
 }  // namespace

@@ -29,7 +29,9 @@ std::vector<Shape> all_shapes();
 //! \throws UsageError when target_triangles is outside [1000, 2000000].
 Mesh make_shape(Shape shape, std::size_t target_triangles);
 
-// Small shapes for tests and examples (exact counts as documented).
+// Small shapes for tests and examples (exact counts as documented, outward orientation).
+// Each throws UsageError for counts below its minimum (grid and cube 1, cylinder n_around 3,
+// sphere n_along 2, torus 3) and for non-positive sizes.
 //! Regular tetrahedron, 4 triangles, edge length 1.
 Mesh tetrahedron();
 //! A single triangle (0,0,0), (1,0,0), (0,1,0).
@@ -38,13 +40,15 @@ Mesh single_triangle();
 Mesh grid(std::size_t nx, std::size_t ny, double width = 1.0, double height = 1.0);
 //! Axis-aligned cube [-1, 1]³, n × n quads per side (12 n² triangles), closed.
 Mesh cube(std::size_t n = 1);
-//! Open cylinder of the given radius and length along z, n_around × n_along quads, two
-//! boundary loops.
+//! Open cylinder of the given radius around the z axis, z in [0, length], n_around × n_along
+//! quads, two boundary loops.
 Mesh cylinder(std::size_t n_around, std::size_t n_along, double radius = 1.0,
               double length = 1.0);
-//! UV sphere (closed, genus 0), n_around × n_along, poles as single vertices.
+//! UV sphere (closed, genus 0) with n_along latitude bands, poles as single vertices:
+//! V = n_around (n_along − 1) + 2, F = 2 n_around (n_along − 1).
 Mesh sphere(std::size_t n_around, std::size_t n_along, double radius = 1.0);
-//! Torus with major radius R and minor radius r, n_around × n_tube quads, closed, genus 1.
+//! Torus around the z axis with major radius R > minor radius r, n_around × n_tube quads,
+//! closed, genus 1.
 Mesh torus(std::size_t n_around, std::size_t n_tube, double major_radius = 1.0,
            double minor_radius = 0.3);
 
