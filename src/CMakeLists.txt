@@ -14,6 +14,11 @@ add_library(rectatlas STATIC
   mesh/geometry.cpp
   mesh/shapes.cpp
   mesh/shapes_small.cpp
+  cluster/cluster.cpp
+  cluster/growth.cpp
+  cluster/realign.cpp
+  cluster/seeds.cpp
+  cluster/check.cpp
   io/file.cpp
   io/read.cpp
   io/read_mesh.cpp
@@ -23,6 +28,8 @@ add_library(rectatlas STATIC
   io/read_stl.cpp
   io/write_obj.cpp
   io/write_ply.cpp
+  render/rasterizer.cpp
+  render/image.cpp
 )
 add_library(rectatlas::rectatlas ALIAS rectatlas)
 target_include_directories(rectatlas
@@ -33,5 +40,5 @@ target_include_directories(rectatlas
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rectatlas
   PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt $<BUILD_INTERFACE:rectatlas_build_flags>)
+  PRIVATE fmt::fmt $<BUILD_INTERFACE:PkgConfig::stb> $<BUILD_INTERFACE:rectatlas_build_flags>)
 target_compile_features(rectatlas PUBLIC cxx_std_20)

@@ -14,6 +14,7 @@ add_executable(rectatlas_tests
   test_round_trip.cpp
   test_shared_meshes.cpp
   test_bad_inputs.cpp
+  test_render.cpp
 )
 target_link_libraries(rectatlas_tests PRIVATE rectatlas GTest::gtest_main rectatlas_build_flags)
 target_include_directories(rectatlas_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <ostream>
 
 namespace rectatlas {
 namespace {
@@ -35,6 +36,8 @@ const Expected kMeshes[] = {
     {"fandisk.obj", 6475, 6475, 12946, 19419, 0, 0, 0, 0.108, 7.616},
     {"spot.obj", 2930, 2930, 5856, 8784, 0, 0, 0, 0.0477, 2.588},
 };
+
+void PrintTo(const Expected& e, std::ostream* os) { *os << e.file; }
 
 class SharedMesh : public testing::TestWithParam<Expected> {};
 

@@ -1,0 +1,110 @@
+#pragma once
+//! \file cluster.h
+//! \brief Phase I: rectangular cluster formation (Carr et al. 2006, §4).
+//!
+//! Shape-constrained k-means over faces: each cluster grows from its centre face while its
+//! frontier faces are flattened into its parameter domain (§4.2) and admitted only when they pass
+//! the candidacy criteria (§4.3: chessboard distance, distortion, fold-over, boundary smoothness);
+//! after every growth the cluster is re-centred and re-oriented by principal components (§4.4);
+//! seeds are added by an advancing front in the largest gaps (§4.5) until the unassigned area is
+//! small (§4.6, automated), and a final growth assigns what is left.
+//!
+//! Every cluster is a topological disk once it is cut along its seams: edges between two of its
+//! own faces where its flattening is discontinuous (the self-bordering charts of §5.1).
+
+#include <rectatlas/mesh.h>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace rectatlas::cluster {
+
+struct ClusterOptions {
+  //! Distortion bound of Sorkine et al. 2002: max(Γ, 1/γ) of a face's flattening (1 = isometric).
+  double stretch_bound = 2.0;
+  //! Boundary smoothness angle α of §4.3, degrees: a frontier face whose centroid lies within α
+  //! of the outward quantized normal of a nearby final-boundary edge is not admitted.
+  double smoothness_angle = 80.0;
+  //! Edges whose dihedral angle exceeds this (degrees) are features: growth never crosses them,
+  //! and seeds keep away from them. 180 disables.
+  double feature_angle = 60.0;
+  //! Chart-size hint: the largest chessboard radius of a cluster, as a fraction of
+  //! sqrt(surface area). Smaller gives more charts. 0: no limit (distortion alone bounds charts).
+  double max_chart_radius = 0.0;
+  //! Seeding stops when the unassigned area is below this fraction of the surface...
+  double max_unassigned_fraction = 0.02;
+  //! ... and no unassigned region is larger than this fraction of the median cluster area.
+  double max_gap_fraction = 0.25;
+  //! k-means iterations after the last seed was added, to let the clusters settle.
+  int settle_iterations = 3;
+  //! Hard cap on growth iterations (each regrows every cluster).
+  int max_iterations = 60;
+  //! Called after each iteration with (iteration, clusters, unassigned fraction); return false
+  //! to stop early (the final growth still runs). May be empty.
+  std::function<bool(int, std::size_t, double)> progress;
+};
+
+//! A cluster's frame (§4.1, §4.4): its parameter domain has the centre of mass at the origin and
+//! the principal axes along u and v.
+struct ClusterFrame {
+  Face centre_face;
+  double theta = 0.0;  //!< rotation of the last re-orientation, radians
+  //! Aspect (a_u, a_v) of eq. (1), a_u·a_v = 1, a_u/a_v = sqrt(λ_u/λ_v) of the covariance (eq. 2).
+  Eigen::Vector2d aspect{1.0, 1.0};
+};
+
+struct Cluster {
+  std::vector<Face> faces;
+  ClusterFrame frame;
+  double area = 0.0;           //!< surface area
+  double max_distortion = 1.0; //!< max over faces of max(Γ, 1/γ) of the flattening
+  //! Area of the flattening / area of its bounding rectangle in the frame.
+  double rectangularity = 0.0;
+  Eigen::Vector2d extent = Eigen::Vector2d::Zero();  //!< bounding-rectangle size in the frame
+};
+
+struct ClusterStats {
+  int iterations = 0;
+  std::size_t seeds_added = 0;
+  //! Unassigned area / surface area just before the final growth.
+  double unassigned_fraction_before_final = 0.0;
+  std::size_t faces_in_final_growth = 0;
+  double seconds_seeding = 0.0;
+  double seconds_growth = 0.0;
+  double seconds_realign = 0.0;
+  double seconds_final = 0.0;
+  double seconds_total = 0.0;
+};
+
+struct Clustering {
+  std::vector<Index> face_cluster;  //!< per face, its cluster
+  //! Per face, the flattening of vertices(f)[k] in its cluster's frame, in surface length units.
+  std::vector<std::array<Eigen::Vector2d, 3>> corner_uv;
+  //! Per edge: 1 when both faces are in the same cluster but its flattening is cut there.
+  std::vector<std::uint8_t> edge_seam;
+  //! Per face: 1 when it was admitted under all candidacy criteria (0: by the final growth).
+  std::vector<std::uint8_t> by_criteria;
+  std::vector<Cluster> clusters;
+  ClusterStats stats;
+};
+
+//! Clusters the faces of a mesh. Deterministic. Works on any Mesh (several components, open
+//! boundaries, any genus, a single triangle).
+//! \throws UsageError for invalid options.
+Clustering cluster(const Mesh& mesh, const ClusterOptions& options = {});
+
+//! Distortion max(Γ, 1/γ) of the map from a 3D triangle to its flattening; +infinity when the
+//! flattening is degenerate or flipped.
+double distortion(const std::array<Eigen::Vector3d, 3>& p, const std::array<Eigen::Vector2d, 3>& u);
+
+//! Checks what cluster() guarantees: every face in one cluster, each cluster a disk once cut along
+//! its seams, flattenings glued continuously across non-seam edges, no flipped flattened face.
+//! Empty when all hold, else the first violation.
+std::string check_clustering(const Mesh& mesh, const Clustering& clustering);
+
+}  // namespace rectatlas::cluster

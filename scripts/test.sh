@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Quick start, part 2: install what is missing, then build and run the whole test suite twice
+# (Release, then clang ASan+UBSan) and run each fuzz target for a short bounded time.
+#   FUZZ_SECONDS=N   seconds per fuzz target (default 15; 0 skips fuzzing)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+jobs=$(nproc 2>/dev/null || echo 2)
+scripts/setup.sh
+
+echo "== release build and tests"
+scripts/build.sh release
+ctest --test-dir build/release --output-on-failure -j"$jobs"
+
+echo "== ASan+UBSan build and tests"
+scripts/build.sh asan
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/asan --output-on-failure -j"$jobs"
+
+fuzz_seconds=${FUZZ_SECONDS:-15}
+if [ "$fuzz_seconds" -gt 0 ]; then
+  echo "== fuzzing, ${fuzz_seconds}s per reader"
+  scripts/fuzz.sh "$fuzz_seconds" build/asan
+fi
+echo "all tests passed"

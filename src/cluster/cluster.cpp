@@ -1,0 +1,233 @@
+#include <rectatlas/cluster.h>
+#include <rectatlas/error.h>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "cluster/growth.h"
+#include "cluster/realign.h"
+#include "cluster/seeds.h"
+
+namespace rectatlas::cluster {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+void check_options(const ClusterOptions& o) {
+  const auto fail = [](const std::string& what) { throw UsageError("cluster options: " + what); };
+  if (!(o.stretch_bound >= 1.0)) fail(fmt::format("stretch_bound {} must be >= 1", o.stretch_bound));
+  if (!(o.smoothness_angle >= 0.0 && o.smoothness_angle <= 180.0))
+    fail(fmt::format("smoothness_angle {} must be in [0, 180] degrees", o.smoothness_angle));
+  if (!(o.feature_angle > 0.0 && o.feature_angle <= 180.0))
+    fail(fmt::format("feature_angle {} must be in (0, 180] degrees", o.feature_angle));
+  if (!(o.max_chart_radius >= 0.0)) fail("max_chart_radius must be >= 0");
+  if (!(o.max_unassigned_fraction >= 0.0 && o.max_unassigned_fraction < 1.0))
+    fail("max_unassigned_fraction must be in [0, 1)");
+  if (!(o.max_gap_fraction >= 0.0)) fail("max_gap_fraction must be >= 0");
+  if (o.settle_iterations < 0 || o.max_iterations < 1)
+    fail("settle_iterations must be >= 0 and max_iterations >= 1");
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  const auto mid = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), mid, v.end());
+  return *mid;
+}
+
+class Driver {
+ public:
+  Driver(const Mesh& mesh, const ClusterOptions& options)
+      : options_(options), cache_(mesh, options.feature_angle), growth_(cache_, growth_options()) {}
+
+  Clustering run();
+
+ private:
+  detail::GrowthOptions growth_options() const {
+    detail::GrowthOptions g;
+    g.stretch_bound = options_.stretch_bound;
+    g.cos_smoothness = std::cos(options_.smoothness_angle * 3.141592653589793 / 180.0);
+    g.max_radius = options_.max_chart_radius * std::sqrt(cache_.total_area);
+    return g;
+  }
+  //! Plants new clusters at the seeds and grows them alone, the others staying in place (§4.5).
+  std::size_t add_seeds(double min_region_area, double spacing_area, bool ignore_criteria);
+  void realign(std::size_t first);
+  double median_cluster_area() const;
+
+  ClusterOptions options_;
+  detail::MeshCache cache_;
+  detail::Growth growth_;
+  std::vector<ClusterFrame> frames_;
+  ClusterStats stats_;
+};
+
+double Driver::median_cluster_area() const {
+  std::vector<double> area(frames_.size(), 0.0);
+  for (std::size_t f = 0; f < growth_.face_cluster.size(); ++f)
+    if (growth_.face_cluster[f] != kInvalidIndex) area[growth_.face_cluster[f]] += cache_.area[f];
+  return median(area);
+}
+
+void Driver::realign(std::size_t first) {
+  const auto t = Clock::now();
+  const auto groups = detail::members(growth_.face_cluster, frames_.size());
+  for (std::size_t c = first; c < frames_.size(); ++c)
+    detail::realign(cache_, groups[c], growth_.uv, frames_[c]);
+  stats_.seconds_realign += since(t);
+}
+
+std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool ignore_criteria) {
+  auto t = Clock::now();
+  const std::vector<Face> seeds =
+      detail::find_seeds(cache_, growth_.face_cluster, min_region_area, spacing_area);
+  stats_.seconds_seeding += since(t);
+  t = Clock::now();
+  const std::size_t first = frames_.size();
+  for (Face s : seeds) {
+    ClusterFrame frame;
+    frame.centre_face = s;
+    const auto c = static_cast<Index>(frames_.size());
+    frames_.push_back(frame);
+    // A new cluster starts square, a = (1, 1), until its first re-alignment (§4.5).
+    growth_.plant(c, s, detail::flatten_alone(cache_.points(s)), Eigen::Vector2d::Ones());
+  }
+  growth_.grow(ignore_criteria);
+  stats_.seconds_growth += since(t);
+  realign(first);
+  stats_.seeds_added += seeds.size();
+  return seeds.size();
+}
+
+Clustering Driver::run() {
+  const auto start = Clock::now();
+  const double total = cache_.total_area;
+  int settled = 0;
+  for (int it = 0;; ++it) {
+    const detail::Gaps gaps = detail::measure_gaps(cache_, growth_.face_cluster);
+    const double median_area = median_cluster_area();
+    const double gap_limit = options_.max_gap_fraction * median_area;
+    const bool gappy = frames_.empty() || gaps.unassigned_area > options_.max_unassigned_fraction * total ||
+                       gaps.largest_region_area > gap_limit;
+    std::size_t added = 0;
+    if (gappy && it < options_.max_iterations) {
+      added = add_seeds(frames_.empty() ? 0.0 : gap_limit, median_area, false);
+      // Too much left unassigned, all in small gaps: seed the largest of them.
+      if (added == 0 && gaps.unassigned_area > options_.max_unassigned_fraction * total)
+        added = add_seeds(gaps.largest_region_area, 0.0, false);
+    }
+    if (added > 0) {
+      settled = 0;
+    } else {
+      ++settled;
+    }
+    if (settled > options_.settle_iterations || it >= options_.max_iterations) break;
+    if (options_.progress &&
+        !options_.progress(it, frames_.size(),
+                           total > 0.0 ? gaps.unassigned_area / total : 0.0))
+      break;
+
+    // One k-means step: every cluster regrows from its centre face in its current frame.
+    const auto t = Clock::now();
+    std::vector<detail::Uv3> centre_uv(frames_.size());
+    for (std::size_t c = 0; c < frames_.size(); ++c)
+      centre_uv[c] = growth_.uv[frames_[c].centre_face.idx()];
+    growth_.reset();
+    for (std::size_t c = 0; c < frames_.size(); ++c)
+      growth_.plant(static_cast<Index>(c), frames_[c].centre_face, centre_uv[c], frames_[c].aspect);
+    growth_.grow(false);
+    stats_.seconds_growth += since(t);
+    realign(0);
+    stats_.iterations = it + 1;
+  }
+
+  const detail::Gaps before = detail::measure_gaps(cache_, growth_.face_cluster);
+  stats_.unassigned_fraction_before_final = total > 0.0 ? before.unassigned_area / total : 0.0;
+  const auto t = Clock::now();
+  std::size_t unassigned_faces = 0;
+  for (Index c : growth_.face_cluster) unassigned_faces += c == kInvalidIndex ? 1 : 0;
+  stats_.faces_in_final_growth = unassigned_faces;
+  growth_.grow(true);
+  // Pieces no cluster touches (small components, or regions fenced off by creases) get their own.
+  while (std::find(growth_.face_cluster.begin(), growth_.face_cluster.end(), kInvalidIndex) !=
+         growth_.face_cluster.end()) {
+    add_seeds(0.0, 0.0, false);
+    growth_.grow(true);
+  }
+  stats_.seconds_final = since(t);
+  realign(0);
+
+  Clustering out;
+  out.face_cluster = growth_.face_cluster;
+  out.corner_uv = growth_.uv;
+  out.edge_seam = growth_.seam;
+  out.by_criteria = growth_.by_criteria;
+  const auto groups = detail::members(out.face_cluster, frames_.size());
+  out.clusters.resize(frames_.size());
+  for (std::size_t c = 0; c < frames_.size(); ++c) {
+    Cluster& k = out.clusters[c];
+    k.faces = groups[c];
+    k.frame = frames_[c];
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    double uv_area = 0.0;
+    for (Face f : k.faces) {
+      const auto& u = out.corner_uv[f.idx()];
+      k.area += cache_.area[f.idx()];
+      k.max_distortion = std::max(k.max_distortion, distortion(cache_.points(f), u));
+      for (const auto& x : u) {
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+      }
+      uv_area += 0.5 * ((u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x());
+    }
+    k.extent = hi - lo;
+    const double box = k.extent.x() * k.extent.y();
+    k.rectangularity = box > 0.0 ? std::min(1.0, uv_area / box) : 0.0;
+  }
+  stats_.seconds_total = since(start);
+  out.stats = stats_;
+  return out;
+}
+
+}  // namespace
+
+double distortion(const std::array<Eigen::Vector3d, 3>& p, const std::array<Eigen::Vector2d, 3>& u) {
+  // The face in its own plane: x along p1 - p0.
+  const Eigen::Vector3d e1 = p[1] - p[0];
+  const Eigen::Vector3d e2 = p[2] - p[0];
+  const double l1 = e1.norm();
+  const double cross = e1.cross(e2).norm();
+  const double uv_area = (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
+  if (!(l1 > 0.0) || !(cross > 0.0) || !(uv_area > 0.0))
+    return std::numeric_limits<double>::infinity();
+  Eigen::Matrix2d local;
+  local << l1, e1.dot(e2) / l1, 0.0, cross / l1;
+  Eigen::Matrix2d param;
+  param << (u[1] - u[0]).x(), (u[2] - u[0]).x(), (u[1] - u[0]).y(), (u[2] - u[0]).y();
+  // Jacobian of surface → parameter domain; its singular values Γ ≥ γ.
+  const Eigen::Matrix2d j = param * local.inverse();
+  const double a = j.col(0).squaredNorm(), b = j.col(0).dot(j.col(1)), c = j.col(1).squaredNorm();
+  const double root = std::sqrt((a - c) * (a - c) + 4.0 * b * b);
+  const double big = std::sqrt(0.5 * (a + c + root));
+  const double small = std::sqrt(std::max(0.0, 0.5 * (a + c - root)));
+  if (!(small > 0.0)) return std::numeric_limits<double>::infinity();
+  return std::max(big, 1.0 / small);
+}
+
+Clustering cluster(const Mesh& mesh, const ClusterOptions& options) {
+  check_options(options);
+  if (mesh.num_faces() == 0) return {};
+  Driver driver(mesh, options);
+  return driver.run();
+}
+
+}  // namespace rectatlas::cluster

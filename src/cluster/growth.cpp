@@ -1,0 +1,406 @@
+#include "cluster/growth.h"
+
+#include <rectatlas/geometry.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rectatlas::cluster::detail {
+namespace {
+
+double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+  return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
+}
+
+bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                    const Eigen::Vector2d& d) {
+  const double d1 = orient(a, b, c), d2 = orient(a, b, d);
+  const double d3 = orient(c, d, a), d4 = orient(c, d, b);
+  return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
+}
+
+// Rigid unfolding about the hinge a-b (§4.2 case 1): c lands left of a→b, so the face keeps its
+// counter-clockwise orientation and lies across the hinge from the cluster.
+Eigen::Vector2d unfold(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector3d& pa,
+                       const Eigen::Vector3d& pb, const Eigen::Vector3d& pc) {
+  const Eigen::Vector3d e = pb - pa;
+  const double len = e.norm();
+  const Eigen::Vector2d e2 = b - a;
+  const double len2 = e2.norm();
+  if (len <= 0.0 || len2 <= 0.0) return a;
+  const double x = (pc - pa).dot(e) / len;
+  const double y = (pc - pa).cross(e).norm() / len;
+  const Eigen::Vector2d t = e2 / len2;
+  const Eigen::Vector2d n(-t.y(), t.x());
+  return a + x * t + y * n;
+}
+
+Eigen::Vector2d centroid(const Uv3& u) { return (u[0] + u[1] + u[2]) / 3.0; }
+
+}  // namespace
+
+MeshCache::MeshCache(const Mesh& m, double feature_angle_degrees) : mesh(m) {
+  centroid.resize(m.num_faces());
+  area.resize(m.num_faces());
+  for (Face f : m.faces()) {
+    const auto p = points(f);
+    centroid[f.idx()] = (p[0] + p[1] + p[2]) / 3.0;
+    area[f.idx()] = mesh::face_area(m, f);
+    total_area += area[f.idx()];
+  }
+  feature.assign(m.num_edges(), 0);
+  const double limit = feature_angle_degrees * 3.141592653589793 / 180.0;
+  double length = 0.0;
+  for (Edge e : m.edges()) {
+    length += mesh::edge_length(m, e);
+    if (std::abs(mesh::dihedral_angle(m, e)) > limit) feature[e.idx()] = 1;
+  }
+  mean_edge = m.num_edges() > 0 ? length / static_cast<double>(m.num_edges()) : 1.0;
+}
+
+std::array<Eigen::Vector3d, 3> MeshCache::points(Face f) const {
+  const auto v = mesh.vertices(f);
+  return {mesh.position(v[0]), mesh.position(v[1]), mesh.position(v[2])};
+}
+
+Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p) {
+  Uv3 u;
+  u[0] = Eigen::Vector2d::Zero();
+  u[1] = Eigen::Vector2d((p[1] - p[0]).norm(), 0.0);
+  u[2] = unfold(u[0], u[1], p[0], p[1], p[2]);
+  const Eigen::Vector2d c = centroid(u);
+  for (auto& x : u) x -= c;
+  return u;
+}
+
+Growth::Growth(const MeshCache& cache, const GrowthOptions& options)
+    : cache_(cache), mesh_(cache.mesh), options_(options), grid_(2.0 * cache.mean_edge) {
+  reset();
+}
+
+void Growth::reset() {
+  face_cluster.assign(mesh_.num_faces(), kInvalidIndex);
+  uv.assign(mesh_.num_faces(), Uv3{});
+  seam.assign(mesh_.num_edges(), 0);
+  by_criteria.assign(mesh_.num_faces(), 0);
+  added_at_.assign(mesh_.num_faces(), 0);
+  clock_ = 0;
+  grid_.clear();
+  failed_.clear();
+  heap_ = {};
+  immediate_.clear();
+}
+
+void Growth::plant(Index c, Face f, const Uv3& flattening, const Eigen::Vector2d& aspect) {
+  if (aspect_.size() <= c) aspect_.resize(c + 1, Eigen::Vector2d::Ones());
+  aspect_[c] = aspect;
+  Candidate cand;
+  cand.uv = flattening;
+  add(c, f, cand, false);
+}
+
+Face Growth::glue_neighbour(Index c, Face f, int k) const {
+  const Halfedge h = mesh_.halfedges(f)[k];
+  if (cache_.feature[mesh_.edge(h).idx()] != 0) return {};
+  const Face g = mesh_.face(mesh_.opposite(h));
+  if (!g.is_valid() || face_cluster[g.idx()] != c) return {};
+  return g;
+}
+
+int Growth::glued_edges(Index c, Face f, int out[3]) const {
+  int n = 0;
+  std::uint64_t when[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k) {
+    const Face g = glue_neighbour(c, f, k);
+    if (!g.is_valid()) continue;
+    // Insertion by recency: most recently added neighbour first (§4.2 cases 2 and 3).
+    int i = n++;
+    for (; i > 0 && when[i - 1] < added_at_[g.idx()]; --i) {
+      out[i] = out[i - 1];
+      when[i] = when[i - 1];
+    }
+    out[i] = k;
+    when[i] = added_at_[g.idx()];
+  }
+  return n;
+}
+
+Eigen::Vector2d Growth::uv_of(Face g, Vertex v) const {
+  const auto vs = mesh_.vertices(g);
+  const int k = vs[0] == v ? 0 : vs[1] == v ? 1 : 2;
+  return uv[g.idx()][k];
+}
+
+double Growth::chessboard(Index c, const Eigen::Vector2d& p) const {
+  // Eq. (1) with the frame's rotation already applied to the coordinates.
+  return std::max(std::abs(p.x()) / aspect_[c].x(), std::abs(p.y()) / aspect_[c].y());
+}
+
+bool Growth::flatten_case1(Index c, Face f, int k, Candidate& out) const {
+  const Face g = glue_neighbour(c, f, k);
+  if (!g.is_valid()) return false;
+  const auto v = mesh_.vertices(f);
+  const auto p = cache_.points(f);
+  const int k1 = (k + 1) % 3, k2 = (k + 2) % 3;
+  out.uv[k] = uv_of(g, v[k]);
+  out.uv[k1] = uv_of(g, v[k1]);
+  const Eigen::Vector2d rigid = unfold(out.uv[k], out.uv[k1], p[k], p[k1], p[k2]);
+  // Look-ahead of Sorkine et al. 2002: average the unfoldings of the free vertex from every
+  // frontier face that shares it; only those on the same sheet (nearby), so a seam elsewhere in
+  // the cluster does not pull the vertex across the domain.
+  Eigen::Vector2d sum = rigid;
+  int count = 1;
+  const Vertex free = v[k2];
+  const double reach = 2.0 * cache_.mean_edge;
+  mesh_.for_each_outgoing(free, [&](Halfedge out_h) {
+    const Face other = mesh_.face(out_h);
+    if (!other.is_valid() || other == f || face_cluster[other.idx()] != kInvalidIndex) return;
+    const auto ov = mesh_.vertices(other);
+    int glued = 0, hinge = -1;
+    for (int j = 0; j < 3; ++j)
+      if (glue_neighbour(c, other, j).is_valid()) {
+        ++glued;
+        hinge = j;
+      }
+    if (glued != 1 || ov[(hinge + 2) % 3] != free) return;
+    const Face og = glue_neighbour(c, other, hinge);
+    const auto op = cache_.points(other);
+    const Eigen::Vector2d q = unfold(uv_of(og, ov[hinge]), uv_of(og, ov[(hinge + 1) % 3]),
+                                     op[hinge], op[(hinge + 1) % 3], op[(hinge + 2) % 3]);
+    if ((q - rigid).norm() < reach) {
+      sum += q;
+      ++count;
+    }
+  });
+  out.uv[k2] = sum / count;
+  out.glued = static_cast<std::uint8_t>(1U << k);
+  out.inherits_all = false;
+  out.distance = chessboard(c, centroid(out.uv));
+  // The average can flip the face where the rigid unfolding never does; keep the rigid one then.
+  if (orient(out.uv[0], out.uv[1], out.uv[2]) <= 0.0) {
+    out.uv[k2] = rigid;
+    out.distance = chessboard(c, centroid(out.uv));
+  }
+  return true;
+}
+
+bool Growth::fan_closes(Index c, Face f, int k1, int k2) const {
+  // The common vertex b of edges k1 and k2; walk counter-clockwise around b from f through glued
+  // edges of c. Gluing both edges keeps the cut cluster a disk only if the walk comes back to f.
+  const int b = (k1 + 1) % 3 == k2 ? k2 : k1;
+  const Halfedge start = mesh_.halfedges(f)[b];  // b → next corner
+  Halfedge h = mesh_.ccw_rotated(start);
+  for (std::size_t guard = 0; guard < 4096; ++guard) {
+    const Face g = mesh_.face(h);
+    if (!g.is_valid() || face_cluster[g.idx()] != c) return false;
+    const Halfedge next = mesh_.ccw_rotated(h);
+    if (next == start) return true;
+    const Edge crossed = mesh_.edge(mesh_.prev(h));
+    if (seam[crossed.idx()] != 0 || cache_.feature[crossed.idx()] != 0) return false;
+    h = next;
+  }
+  return false;
+}
+
+bool Growth::flatten_inherit(Index c, Face f, int k1, int k2, Candidate& out) const {
+  const Face g1 = glue_neighbour(c, f, k1);
+  const Face g2 = glue_neighbour(c, f, k2);
+  if (!g1.is_valid() || !g2.is_valid() || !fan_closes(c, f, k1, k2)) return false;
+  const auto v = mesh_.vertices(f);
+  for (int j = 0; j < 3; ++j) {
+    const bool on_k1 = j == k1 || j == (k1 + 1) % 3;
+    out.uv[j] = uv_of(on_k1 ? g1 : g2, v[j]);
+  }
+  out.glued = static_cast<std::uint8_t>((1U << k1) | (1U << k2));
+  out.inherits_all = true;
+  out.distance = chessboard(c, centroid(out.uv));
+  return true;
+}
+
+bool Growth::evaluate(Index c, Face f, bool ignore_criteria, Candidate& out) const {
+  last_smooth_ = false;
+  int glued[3];
+  const int n = glued_edges(c, f, glued);
+  if (n == 0) return false;
+  if (n >= 2 && flatten_inherit(c, f, glued[0], glued[1], out) &&
+      passes(c, f, out, ignore_criteria))
+    return true;
+  // The final growth takes the rigid unfolding whatever it costs: every face must be assigned.
+  return flatten_case1(c, f, glued[0], out) &&
+         (ignore_criteria || passes(c, f, out, ignore_criteria));
+}
+
+bool Growth::passes(Index c, Face f, const Candidate& cand, bool ignore_criteria) const {
+  const double d = distortion(cache_.points(f), cand.uv);
+  if (ignore_criteria) return std::isfinite(d);
+  if (!(d <= options_.stretch_bound)) return false;
+  if (!cand.inherits_all && options_.max_radius > 0.0 && cand.distance > options_.max_radius)
+    return false;
+  if (folds_over(c, f, cand)) return false;
+  // A case-2 face fills a notch: it can only make the border smoother.
+  if (!cand.inherits_all && breaks_smoothness(c, cand)) {
+    last_smooth_ = true;
+    return false;
+  }
+  return true;
+}
+
+bool Growth::folds_over(Index c, Face f, const Candidate& cand) const {
+  const auto v = mesh_.vertices(f);
+  for (int k = 0; k < 3; ++k) {
+    if ((cand.glued >> k) & 1U) continue;
+    const Eigen::Vector2d& a = cand.uv[k];
+    const Eigen::Vector2d& b = cand.uv[(k + 1) % 3];
+    bool crossed = false;
+    grid_.query(c, GridKind::kBoundary, a.cwiseMin(b), a.cwiseMax(b), [&](Index hi) {
+      if (crossed) return;
+      const Halfedge h(hi);
+      const Face g = mesh_.face(h);
+      const Face across = mesh_.face(mesh_.opposite(h));
+      if (across.is_valid() && face_cluster[across.idx()] == c && seam[mesh_.edge(h).idx()] == 0)
+        return;  // no longer on the boundary
+      const Vertex p = mesh_.from_vertex(h), q = mesh_.to_vertex(h);
+      if (p == v[k] || p == v[(k + 1) % 3] || q == v[k] || q == v[(k + 1) % 3]) {
+        // Sharing a vertex: touching there is fine, unless the cut made it another point.
+        if ((p == v[k] && uv_of(g, p) == a) || (q == v[k] && uv_of(g, q) == a) ||
+            (p == v[(k + 1) % 3] && uv_of(g, p) == b) || (q == v[(k + 1) % 3] && uv_of(g, q) == b))
+          return;
+      }
+      crossed = segments_cross(a, b, uv_of(g, p), uv_of(g, q));
+    });
+    if (crossed) return true;
+  }
+  return false;
+}
+
+bool Growth::breaks_smoothness(Index c, const Candidate& cand) const {
+  const Eigen::Vector2d p = centroid(cand.uv);
+  const double r = 2.0 * cache_.mean_edge;
+  const Eigen::Vector2d reach(r, r);
+  bool breaks = false;
+  grid_.query(c, GridKind::kFinal, p - reach, p + reach, [&](Index hi) {
+    if (breaks) return;
+    const Halfedge h(hi);
+    const Face g = mesh_.face(h);
+    const Face across = mesh_.face(mesh_.opposite(h));
+    if (across.is_valid() && face_cluster[across.idx()] == c && seam[mesh_.edge(h).idx()] == 0)
+      return;
+    const Eigen::Vector2d m =
+        0.5 * (uv_of(g, mesh_.from_vertex(h)) + uv_of(g, mesh_.to_vertex(h)));
+    const Eigen::Vector2d d = p - m;
+    const double len = d.norm();
+    if (len > r || len == 0.0) return;
+    // The outward normal quantized to the frame's axes: the axis whose term of eq. (1) wins.
+    const double qu = m.x() / aspect_[c].x(), qv = m.y() / aspect_[c].y();
+    const Eigen::Vector2d n = std::abs(qu) >= std::abs(qv) ? Eigen::Vector2d(qu >= 0 ? 1 : -1, 0)
+                                                           : Eigen::Vector2d(0, qv >= 0 ? 1 : -1);
+    breaks = d.dot(n) > options_.cos_smoothness * len;
+  });
+  return breaks;
+}
+
+void Growth::mark_final(Index c, Halfedge h) {
+  const Face g = mesh_.face(h);
+  const Eigen::Vector2d m =
+      0.5 * (uv_of(g, mesh_.from_vertex(h)) + uv_of(g, mesh_.to_vertex(h)));
+  grid_.insert(c, GridKind::kFinal, m, m, h.idx());
+}
+
+void Growth::add(Index c, Face f, const Candidate& cand, bool ignore_criteria) {
+  face_cluster[f.idx()] = c;
+  uv[f.idx()] = cand.uv;
+  by_criteria[f.idx()] = ignore_criteria ? 0 : 1;
+  added_at_[f.idx()] = ++clock_;
+  const auto hs = mesh_.halfedges(f);
+  for (int k = 0; k < 3; ++k) {
+    const Halfedge h = hs[k];
+    const Face nb = mesh_.face(mesh_.opposite(h));
+    const bool glued = ((cand.glued >> k) & 1U) != 0;
+    if (!glued) {
+      if (nb.is_valid() && face_cluster[nb.idx()] == c) seam[mesh_.edge(h).idx()] = 1;
+      grid_.insert(c, GridKind::kBoundary, cand.uv[k], cand.uv[(k + 1) % 3], h.idx());
+    }
+    // Creases fence clusters already; only borders the criteria drew are final (§4.3).
+    if (!nb.is_valid() || cache_.feature[mesh_.edge(h).idx()] != 0) continue;
+    const Index other = face_cluster[nb.idx()];
+    if (other != kInvalidIndex && other != c) {
+      mark_final(c, h);
+      mark_final(other, mesh_.opposite(h));
+    } else if (other == kInvalidIndex &&
+               failed_.count(static_cast<std::uint64_t>(c) << 32 | nb.idx()) != 0) {
+      mark_final(c, h);
+    }
+  }
+  schedule_neighbours(c, f, ignore_criteria);
+}
+
+void Growth::reject(Index c, Face f, bool final_border) {
+  failed_.insert(static_cast<std::uint64_t>(c) << 32 | f.idx());
+  if (!final_border) return;
+  const auto hs = mesh_.halfedges(f);
+  for (int k = 0; k < 3; ++k)
+    if (glue_neighbour(c, f, k).is_valid()) mark_final(c, mesh_.opposite(hs[k]));
+}
+
+void Growth::schedule_neighbours(Index c, Face f, bool ignore_criteria) {
+  (void)ignore_criteria;
+  const auto hs = mesh_.halfedges(f);
+  for (int k = 0; k < 3; ++k) {
+    if (cache_.feature[mesh_.edge(hs[k]).idx()] != 0) continue;
+    const Halfedge o = mesh_.opposite(hs[k]);
+    const Face nb = mesh_.face(o);
+    if (!nb.is_valid() || face_cluster[nb.idx()] != kInvalidIndex) continue;
+    int glued = 0;
+    for (int j = 0; j < 3; ++j) glued += glue_neighbour(c, nb, j).is_valid() ? 1 : 0;
+    if (glued >= 2) {
+      immediate_.emplace_back(c, nb.idx());
+      continue;
+    }
+    const auto nhs = mesh_.halfedges(nb);
+    const int j = nhs[0] == o ? 0 : nhs[1] == o ? 1 : 2;
+    Candidate cand;
+    if (flatten_case1(c, nb, j, cand)) heap_.push({cand.distance, c, nb.idx()});
+  }
+}
+
+void Growth::grow(bool ignore_criteria) {
+  if (ignore_criteria) {
+    // The final growth of §4.6 starts from every cluster's current frontier.
+    for (Face f : mesh_.faces())
+      if (face_cluster[f.idx()] != kInvalidIndex) schedule_neighbours(face_cluster[f.idx()], f, true);
+  }
+  Candidate cand;
+  while (!immediate_.empty() || !heap_.empty()) {
+    if (!immediate_.empty()) {
+      const auto [c, fi] = immediate_.back();
+      immediate_.pop_back();
+      const Face f(fi);
+      if (face_cluster[fi] != kInvalidIndex) continue;
+      // A case-2 face that passes joins at once, ahead of the queue (§4.2); one that fails is
+      // queued again as case 1 about the edge it shares with the most recent face.
+      int glued[3];
+      if (glued_edges(c, f, glued) < 2) continue;
+      if (flatten_inherit(c, f, glued[0], glued[1], cand) &&
+          passes(c, f, cand, ignore_criteria)) {
+        add(c, f, cand, ignore_criteria);
+      } else if (flatten_case1(c, f, glued[0], cand)) {
+        heap_.push({cand.distance, c, fi});
+      }
+      continue;
+    }
+    const Entry e = heap_.top();
+    heap_.pop();
+    const Face f(e.face);
+    if (face_cluster[e.face] != kInvalidIndex) continue;
+    if (evaluate(e.cluster, f, ignore_criteria, cand)) {
+      add(e.cluster, f, cand, ignore_criteria);
+    } else if (!ignore_criteria) {
+      reject(e.cluster, f, !last_smooth_);
+    }
+  }
+}
+
+}  // namespace rectatlas::cluster::detail

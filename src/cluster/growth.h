@@ -1,0 +1,113 @@
+#pragma once
+// The competitive growth of §4.2–§4.3: frontier faces are flattened into a cluster's parameter
+// domain (cases 1–3) and admitted under the candidacy criteria, nearest cluster first.
+
+#include <rectatlas/cluster.h>
+
+#include <queue>
+#include <unordered_set>
+
+#include "cluster/edge_grid.h"
+
+namespace rectatlas::cluster::detail {
+
+//! What every growth reads of the mesh, computed once.
+struct MeshCache {
+  explicit MeshCache(const Mesh& mesh, double feature_angle_degrees);
+  const Mesh& mesh;
+  std::vector<Eigen::Vector3d> centroid;  //!< per face
+  std::vector<double> area;               //!< per face
+  std::vector<std::uint8_t> feature;      //!< per edge: a crease growth never crosses
+  double mean_edge = 0.0;
+  double total_area = 0.0;
+
+  std::array<Eigen::Vector3d, 3> points(Face f) const;
+};
+
+using Uv3 = std::array<Eigen::Vector2d, 3>;
+
+//! Rigid flattening of a face: centroid at the origin, its first edge along +u.
+Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p);
+
+struct GrowthOptions {
+  double stretch_bound = 2.0;
+  double cos_smoothness = std::cos(80.0 * 3.141592653589793 / 180.0);
+  double max_radius = 0.0;  //!< chessboard radius cap in surface units; 0: none
+};
+
+class Growth {
+ public:
+  Growth(const MeshCache& cache, const GrowthOptions& options);
+
+  // The state of the current growth, per face and per edge.
+  std::vector<Index> face_cluster;    //!< kInvalidIndex: unassigned
+  std::vector<Uv3> uv;                //!< corner UVs in the face's cluster frame
+  std::vector<std::uint8_t> seam;     //!< per edge
+  std::vector<std::uint8_t> by_criteria;
+
+  //! Forgets every assignment (frames are kept by the caller).
+  void reset();
+  //! Assigns face f to cluster c with the given flattening, as its first face.
+  void plant(Index c, Face f, const Uv3& flattening, const Eigen::Vector2d& aspect);
+  //! Grows the planted clusters until no frontier face is admissible. With ignore_criteria
+  //! (the final growth of §4.6) only the disk topology and orientation are enforced.
+  void grow(bool ignore_criteria);
+  std::size_t faces_added() const { return clock_; }
+
+ private:
+  struct Candidate {
+    Uv3 uv;
+    std::uint8_t glued = 0;  // bit k: edge k of the face is glued to the cluster
+    bool inherits_all = false;  // case 2/3: no distance test (§4.3)
+    double distance = 0.0;
+  };
+  struct Entry {
+    double distance;
+    Index cluster;
+    Index face;
+    bool operator>(const Entry& o) const {
+      if (distance != o.distance) return distance > o.distance;
+      if (cluster != o.cluster) return cluster > o.cluster;
+      return face > o.face;
+    }
+  };
+
+  // Neighbour of f across its edge k when it is in cluster c and the edge can be glued.
+  Face glue_neighbour(Index c, Face f, int k) const;
+  Eigen::Vector2d uv_of(Face g, Vertex v) const;
+  //! The edges of f glued to c, most recently added neighbour first; returns their count.
+  int glued_edges(Index c, Face f, int out[3]) const;
+  // Case 1: the free vertex opposite edge k, unfolded about the hinge, with the look-ahead.
+  bool flatten_case1(Index c, Face f, int k, Candidate& out) const;
+  // Case 2/3: inherit all three coordinates across edges k1, k2 (sharing one vertex).
+  bool flatten_inherit(Index c, Face f, int k1, int k2, Candidate& out) const;
+  bool fan_closes(Index c, Face f, int k1, int k2) const;
+  //! Flattens f for c and tests the criteria; true when admissible (out is then filled).
+  bool evaluate(Index c, Face f, bool ignore_criteria, Candidate& out) const;
+  bool passes(Index c, Face f, const Candidate& cand, bool ignore_criteria) const;
+  bool folds_over(Index c, Face f, const Candidate& cand) const;
+  bool breaks_smoothness(Index c, const Candidate& cand) const;
+  double chessboard(Index c, const Eigen::Vector2d& p) const;
+
+  void add(Index c, Face f, const Candidate& cand, bool ignore_criteria);
+  //! Records that f failed for c; its shared edges become final boundary of c when final_border
+  //! (a face kept out only by the smoothness test does not, or every rejection would fence in
+  //! the next face and the border would freeze).
+  void reject(Index c, Face f, bool final_border);
+  void schedule_neighbours(Index c, Face f, bool ignore_criteria);
+  void mark_final(Index c, Halfedge h);
+
+  const MeshCache& cache_;
+  const Mesh& mesh_;
+  GrowthOptions options_;
+  std::vector<Eigen::Vector2d> aspect_;   // per cluster
+  std::vector<std::uint64_t> added_at_;   // per face: the clock when it was added
+  std::uint64_t clock_ = 0;
+  mutable bool last_smooth_ = false;  // the last evaluate() failed the smoothness test only
+  EdgeGrid grid_;
+  std::unordered_set<std::uint64_t> failed_;  // (cluster << 32 | face)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap_;
+  std::vector<std::pair<Index, Index>> immediate_;  // case-2 faces admitted ahead of the heap
+};
+
+}  // namespace rectatlas::cluster::detail

@@ -1,0 +1,322 @@
+// Orthographic z-buffer rasterizer with deferred shading.
+//
+// Pass 1 scan-converts every face into a supersampled buffer of (depth, face) with integer edge
+// functions on 8-bit sub-sample fixed-point coordinates and a top-left fill rule, so faces sharing
+// an edge cover each sample exactly once (no cracks, no double hits) and the result does not
+// depend on rounding. Pass 2 walks the output pixels, shades each of their covered samples once
+// (barycentrics recomputed from the same fixed-point coordinates; under an orthographic camera
+// they equal the 3D barycentrics), and averages the s × s samples in linear RGB before the sRGB
+// encoding.
+
+#include <rectatlas/error.h>
+#include <rectatlas/geometry.h>
+#include <rectatlas/render.h>
+
+#include <fmt/format.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+namespace rectatlas::render {
+namespace {
+
+constexpr int kSubBits = 8;  // fixed-point bits per sample
+constexpr std::int64_t kSubOne = std::int64_t{1} << kSubBits;
+constexpr std::int64_t kSubHalf = kSubOne / 2;
+
+void check_options(const RenderOptions& o) {
+  auto in = [](double x, double lo, double hi) { return std::isfinite(x) && x >= lo && x <= hi; };
+  if (o.width < 1 || o.width > 16384 || o.height < 1 || o.height > 16384)
+    throw UsageError(fmt::format("render: image size {}x{} outside 1..16384", o.width, o.height));
+  if (o.supersample < 1 || o.supersample > 8)
+    throw UsageError(fmt::format("render: supersample {} outside 1..8", o.supersample));
+  if (!in(o.margin, 0.0, 100.0))
+    throw UsageError(fmt::format("render: margin {} outside 0..100", o.margin));
+  if (!in(o.ambient, 0.0, 1.0))
+    throw UsageError(fmt::format("render: ambient {} outside 0..1", o.ambient));
+  if (o.outline_faces && (!in(o.outline_width, 0.0, 1000.0) || !in(o.outline_darkness, 0.0, 1.0)))
+    throw UsageError(fmt::format("render: outline width {} or darkness {} out of range",
+                                 o.outline_width, o.outline_darkness));
+}
+
+// Camera frame: right, up, forward (= view direction), all unit and orthogonal.
+struct Frame {
+  Eigen::Vector3d right, up, forward;
+};
+
+Frame make_frame(const View& view) {
+  const double len = view.direction.norm();
+  if (!std::isfinite(len) || len <= 0.0)
+    throw UsageError("render: the view direction is zero or not finite");
+  Frame fr;
+  fr.forward = view.direction / len;
+  Eigen::Vector3d up = view.up.allFinite() ? view.up : Eigen::Vector3d::Zero();
+  Eigen::Vector3d right = fr.forward.cross(up);
+  if (right.norm() <= 1e-9 * std::max(1.0, up.norm())) {
+    // up is zero or parallel to the direction: take the world axis least aligned with it.
+    Eigen::Index axis = 0;
+    fr.forward.cwiseAbs().minCoeff(&axis);
+    right = fr.forward.cross(Eigen::Vector3d::Unit(axis));
+  }
+  fr.right = right.normalized();
+  fr.up = fr.right.cross(fr.forward);
+  return fr;
+}
+
+// Edge function of the directed edge a→b at p (twice the signed area of a, b, p); for a triangle
+// abc, area2 = edge(a, b, c) and inside points have all three edge values of area2's sign.
+inline std::int64_t edge(std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by,
+                         std::int64_t px, std::int64_t py) {
+  return (bx - ax) * (py - ay) - (by - ay) * (px - ax);
+}
+
+// Fill rule for samples exactly on an edge: of the two triangles that share an edge (same screen
+// orientation, so they run along it in opposite directions) exactly one owns such samples.
+inline bool owns_boundary(std::int64_t dx, std::int64_t dy) {
+  return dy > 0 || (dy == 0 && dx < 0);
+}
+
+struct Buffers {
+  int w = 0, h = 0;          // in samples
+  std::vector<float> depth;  // larger = farther
+  std::vector<Index> face;   // kInvalidIndex where nothing was drawn
+};
+
+void rasterize_face(Buffers& buf, Index f, std::array<std::int64_t, 3> x,
+                    std::array<std::int64_t, 3> y, std::array<float, 3> z) {
+  std::int64_t area2 = edge(x[0], y[0], x[1], y[1], x[2], y[2]);
+  if (area2 == 0) return;  // edge-on or degenerate: covers no sample
+  if (area2 < 0) {         // two-sided: bring every face to the same screen orientation
+    std::swap(x[1], x[2]);
+    std::swap(y[1], y[2]);
+    std::swap(z[1], z[2]);
+    area2 = -area2;
+  }
+  // Sample (i, j) sits at fixed-point (i * kSubOne + kSubHalf, j * kSubOne + kSubHalf).
+  const std::int64_t min_x = std::min({x[0], x[1], x[2]}), max_x = std::max({x[0], x[1], x[2]});
+  const std::int64_t min_y = std::min({y[0], y[1], y[2]}), max_y = std::max({y[0], y[1], y[2]});
+  auto first_sample = [](std::int64_t v) { return (v - kSubHalf + kSubOne - 1) >> kSubBits; };
+  auto last_sample = [](std::int64_t v) { return (v - kSubHalf) >> kSubBits; };
+  const std::int64_t i0 = std::max<std::int64_t>(0, first_sample(min_x));
+  const std::int64_t i1 = std::min<std::int64_t>(buf.w - 1, last_sample(max_x));
+  const std::int64_t j0 = std::max<std::int64_t>(0, first_sample(min_y));
+  const std::int64_t j1 = std::min<std::int64_t>(buf.h - 1, last_sample(max_y));
+  if (i0 > i1 || j0 > j1) return;
+
+  // Edge k is opposite vertex k: e0 = (1→2), e1 = (2→0), e2 = (0→1). e_k / area2 is the weight of
+  // vertex k. A sample is inside when every e_k > 0, or e_k == 0 on an owned edge (bias -1 turns
+  // "> 0" into ">= 0").
+  const std::array<int, 3> from = {1, 2, 0}, to = {2, 0, 1};
+  std::array<std::int64_t, 3> row{}, step_x{}, step_y{}, bias{};
+  const std::int64_t px = i0 * kSubOne + kSubHalf, py = j0 * kSubOne + kSubHalf;
+  for (int k = 0; k < 3; ++k) {
+    const int a = from[static_cast<std::size_t>(k)], b = to[static_cast<std::size_t>(k)];
+    const std::int64_t ax = x[static_cast<std::size_t>(a)], ay = y[static_cast<std::size_t>(a)];
+    const std::int64_t bx = x[static_cast<std::size_t>(b)], by = y[static_cast<std::size_t>(b)];
+    row[static_cast<std::size_t>(k)] = edge(ax, ay, bx, by, px, py);
+    step_x[static_cast<std::size_t>(k)] = -(by - ay) * kSubOne;
+    step_y[static_cast<std::size_t>(k)] = (bx - ax) * kSubOne;
+    bias[static_cast<std::size_t>(k)] = owns_boundary(bx - ax, by - ay) ? 0 : -1;
+  }
+  // Depth as a plane in the edge values: z = z0 + (e1 (z1 - z0) + e2 (z2 - z0)) / area2.
+  const double inv_area = 1.0 / static_cast<double>(area2);
+  const double dz1 = (z[1] - z[0]) * inv_area, dz2 = (z[2] - z[0]) * inv_area;
+
+  for (std::int64_t j = j0; j <= j1; ++j) {
+    std::int64_t e0 = row[0] + bias[0], e1 = row[1] + bias[1], e2 = row[2] + bias[2];
+    const std::size_t base = static_cast<std::size_t>(j) * static_cast<std::size_t>(buf.w);
+    for (std::int64_t i = i0; i <= i1; ++i) {
+      if ((e0 | e1 | e2) >= 0) {
+        const double w1 = static_cast<double>(e1 - bias[1]), w2 = static_cast<double>(e2 - bias[2]);
+        const float depth = static_cast<float>(z[0] + w1 * dz1 + w2 * dz2);
+        const std::size_t s = base + static_cast<std::size_t>(i);
+        if (depth < buf.depth[s]) {
+          buf.depth[s] = depth;
+          buf.face[s] = f;
+        }
+      }
+      e0 += step_x[0];
+      e1 += step_x[1];
+      e2 += step_x[2];
+    }
+    for (int k = 0; k < 3; ++k)
+      row[static_cast<std::size_t>(k)] += step_y[static_cast<std::size_t>(k)];
+  }
+}
+
+}  // namespace
+
+Image render(const Mesh& mesh, const Shader& shader, const View& view,
+             const RenderOptions& options) {
+  check_options(options);
+  if (!shader) throw UsageError("render: empty shader");
+  const Frame frame = make_frame(view);
+  const int ss = options.supersample;
+  const auto& bg8 = options.background;
+  Image image(options.width, options.height, {bg8[0], bg8[1], bg8[2], 255});
+  if (mesh.empty()) return image;
+
+  // Bounding sphere of the face vertices: box centre, farthest vertex.
+  std::vector<char> used(mesh.num_vertices(), 0);
+  for (Face f : mesh.faces())
+    for (Vertex v : mesh.vertices(f)) used[v.idx()] = 1;
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (Vertex v : mesh.vertices())
+    if (used[v.idx()]) {
+      lo = lo.cwiseMin(mesh.position(v));
+      hi = hi.cwiseMax(mesh.position(v));
+    }
+  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  double radius = 0.0;
+  for (Vertex v : mesh.vertices())
+    if (used[v.idx()]) radius = std::max(radius, (mesh.position(v) - centre).norm());
+  if (!std::isfinite(radius)) throw UsageError("render: the mesh has non-finite positions");
+  if (radius <= 0.0) radius = 1.0;
+
+  // Project the vertices to fixed-point sample coordinates (y down) and normalized depth.
+  Buffers buf;
+  buf.w = options.width * ss;
+  buf.h = options.height * ss;
+  const double scale = 0.5 * std::min(buf.w, buf.h) / (radius * (1.0 + options.margin));
+  const std::size_t n_samples = static_cast<std::size_t>(buf.w) * static_cast<std::size_t>(buf.h);
+  buf.depth.assign(n_samples, std::numeric_limits<float>::infinity());
+  buf.face.assign(n_samples, kInvalidIndex);
+  const std::size_t nv = mesh.num_vertices();
+  std::vector<std::int64_t> sx(nv), sy(nv);
+  std::vector<float> sz(nv);
+  for (Vertex v : mesh.vertices()) {
+    if (!used[v.idx()]) continue;
+    const Eigen::Vector3d d = mesh.position(v) - centre;
+    const double x = 0.5 * buf.w + scale * d.dot(frame.right);
+    const double y = 0.5 * buf.h - scale * d.dot(frame.up);
+    sx[v.idx()] = static_cast<std::int64_t>(std::llround(x * static_cast<double>(kSubOne)));
+    sy[v.idx()] = static_cast<std::int64_t>(std::llround(y * static_cast<double>(kSubOne)));
+    sz[v.idx()] = static_cast<float>(d.dot(frame.forward) / radius);
+  }
+
+  for (Face f : mesh.faces()) {
+    const auto v = mesh.vertices(f);
+    rasterize_face(buf, f.idx(), {sx[v[0].idx()], sx[v[1].idx()], sx[v[2].idx()]},
+                   {sy[v[0].idx()], sy[v[1].idx()], sy[v[2].idx()]},
+                   {sz[v[0].idx()], sz[v[1].idx()], sz[v[2].idx()]});
+  }
+
+  // Lighting: headlight along the view direction, two-sided (the normal is turned to face the
+  // camera using the face normal's side).
+  const std::size_t nf = mesh.num_faces();
+  std::vector<Eigen::Vector3f> face_normals(nf);
+  std::vector<float> face_side(nf, 1.0F);  // -1 where the face's own normal points away
+  for (Face f : mesh.faces()) {
+    Eigen::Vector3d n = mesh::face_normal(mesh, f);
+    if (n.dot(frame.forward) > 0.0) {
+      n = -n;
+      face_side[f.idx()] = -1.0F;
+    }
+    face_normals[f.idx()] = n.cast<float>();
+  }
+  std::vector<Eigen::Vector3f> vertex_normals;
+  if (options.smooth_shading) {
+    const std::vector<Eigen::Vector3d> vn = mesh::vertex_normals(mesh);
+    vertex_normals.resize(nv);
+    for (std::size_t i = 0; i < nv; ++i) vertex_normals[i] = vn[i].cast<float>();
+  }
+  const Eigen::Vector3f to_light = (-frame.forward).cast<float>();
+  const float ambient = static_cast<float>(options.ambient);
+  const float outline_half = static_cast<float>(0.5 * options.outline_width * ss);
+  const float outline_keep = static_cast<float>(1.0 - options.outline_darkness);
+  const Eigen::Vector3f bg(srgb8_to_linear(bg8[0]), srgb8_to_linear(bg8[1]),
+                           srgb8_to_linear(bg8[2]));
+
+  auto shade = [&](std::size_t s, int si, int sj) -> Eigen::Vector3f {
+    const Face f(buf.face[s]);
+    const auto v = mesh.vertices(f);
+    const std::int64_t px = si * kSubOne + kSubHalf, py = sj * kSubOne + kSubHalf;
+    const std::int64_t x0 = sx[v[0].idx()], y0 = sy[v[0].idx()];
+    const std::int64_t x1 = sx[v[1].idx()], y1 = sy[v[1].idx()];
+    const std::int64_t x2 = sx[v[2].idx()], y2 = sy[v[2].idx()];
+    const double area2 = static_cast<double>(edge(x0, y0, x1, y1, x2, y2));
+    Eigen::Vector3d bary(static_cast<double>(edge(x1, y1, x2, y2, px, py)) / area2,
+                         static_cast<double>(edge(x2, y2, x0, y0, px, py)) / area2, 0.0);
+    bary = bary.cwiseMax(0.0).cwiseMin(1.0);  // exact ints: only guards against rounding
+    bary.z() = std::max(0.0, 1.0 - bary.x() - bary.y());
+
+    const Eigen::Vector3f& nf_dir = face_normals[f.idx()];
+    float lambert = 0.0F;
+    if (options.smooth_shading) {
+      // Interpolated, and turned to the camera as its face's normal was.
+      const Eigen::Vector3f n =
+          face_side[f.idx()] * (static_cast<float>(bary.x()) * vertex_normals[v[0].idx()] +
+                                static_cast<float>(bary.y()) * vertex_normals[v[1].idx()] +
+                                static_cast<float>(bary.z()) * vertex_normals[v[2].idx()]);
+      const float len = n.norm();
+      lambert = len > 0.0F ? std::max(0.0F, n.dot(to_light) / len) : nf_dir.dot(to_light);
+    } else {
+      lambert = std::max(0.0F, nf_dir.dot(to_light));
+    }
+    float light = ambient + (1.0F - ambient) * lambert;
+    if (options.outline_faces) {
+      // Screen distance (in samples) to the nearest edge: weight × height over that edge.
+      const double ex[3] = {static_cast<double>(x2 - x1), static_cast<double>(x0 - x2),
+                            static_cast<double>(x1 - x0)};
+      const double ey[3] = {static_cast<double>(y2 - y1), static_cast<double>(y0 - y2),
+                            static_cast<double>(y1 - y0)};
+      double dist = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < 3; ++k) {
+        const double len = std::hypot(ex[k], ey[k]);
+        if (len > 0.0) dist = std::min(dist, bary[k] * std::abs(area2) / len);
+      }
+      if (dist / static_cast<double>(kSubOne) < outline_half) light *= outline_keep;
+    }
+    const Eigen::Vector3f albedo = shader(f, bary);
+    Eigen::Vector3f c = albedo * light;
+    for (int k = 0; k < 3; ++k)
+      if (!(c[k] >= 0.0F)) c[k] = 0.0F;  // also maps NaN to 0
+    return c.cwiseMin(1.0F);
+  };
+
+  const float inv_count = 1.0F / static_cast<float>(ss * ss);
+  for (int y = 0; y < options.height; ++y) {
+    for (int x = 0; x < options.width; ++x) {
+      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+      bool any = false;
+      for (int dj = 0; dj < ss; ++dj) {
+        const int sj = y * ss + dj;
+        for (int di = 0; di < ss; ++di) {
+          const int si = x * ss + di;
+          const std::size_t s = static_cast<std::size_t>(sj) * static_cast<std::size_t>(buf.w) +
+                                static_cast<std::size_t>(si);
+          if (buf.face[s] == kInvalidIndex) {
+            sum += bg;
+          } else {
+            sum += shade(s, si, sj);
+            any = true;
+          }
+        }
+      }
+      if (!any) continue;  // already the background
+      sum *= inv_count;
+      std::uint8_t* p = image.pixel(x, y);
+      for (int c = 0; c < 3; ++c) p[c] = linear_to_srgb8(sum[c]);
+    }
+  }
+  return image;
+}
+
+Image render_face_colors(const Mesh& mesh, std::span<const Eigen::Vector3f> face_colors,
+                         const View& view, const RenderOptions& options) {
+  if (face_colors.size() != mesh.num_faces())
+    throw UsageError(fmt::format("render_face_colors: {} colours for {} faces", face_colors.size(),
+                                 mesh.num_faces()));
+  const Shader shader = [face_colors](Face f, const Eigen::Vector3d&) {
+    return face_colors[f.idx()];
+  };
+  return render(mesh, shader, view, options);
+}
+
+}  // namespace rectatlas::render

@@ -1,0 +1,7 @@
+// libFuzzer target for io::parse_obj (+ mesh::repair).
+
+#include "fuzz_reader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  return rectatlas::fuzz::run_reader(rectatlas::io::parse_obj, data, size, "fuzz.obj");
+}

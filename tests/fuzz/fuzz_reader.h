@@ -1,0 +1,31 @@
+#pragma once
+// Shared body of the reader fuzz targets: parse, then repair what parsed. Only rectatlas::Error
+// may escape the library; anything else (a crash, a sanitizer report, another exception, a
+// timeout, memory beyond -rss_limit_mb) is a finding.
+
+#include <rectatlas/error.h>
+#include <rectatlas/io.h>
+#include <rectatlas/repair.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <string_view>
+
+namespace rectatlas::fuzz {
+
+template <class Parse>
+int run_reader(Parse parse, const std::uint8_t* data, std::size_t size, const std::string& name) {
+  const std::string_view bytes(reinterpret_cast<const char*>(data), size);
+  try {
+    const PolygonSoup soup = parse(bytes, name);
+    mesh::RepairOptions options;
+    options.source = name;
+    mesh::repair(soup, options);
+  } catch (const Error&) {
+    // Rejecting bad input with a message is the expected outcome.
+  }
+  return 0;
+}
+
+}  // namespace rectatlas::fuzz

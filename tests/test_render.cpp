@@ -1,0 +1,317 @@
+#include <rectatlas/error.h>
+#include <rectatlas/render.h>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <vector>
+
+namespace rectatlas::render {
+namespace {
+
+using Tri = std::array<Index, 3>;
+
+//! Axis-aligned square [x0, x0 + size]² at height z, counter-clockwise seen from +z.
+void add_square(std::vector<Eigen::Vector3d>& p, std::vector<Tri>& t, double x0, double size,
+                double z) {
+  const auto b = static_cast<Index>(p.size());
+  p.emplace_back(x0, x0, z);
+  p.emplace_back(x0 + size, x0, z);
+  p.emplace_back(x0 + size, x0 + size, z);
+  p.emplace_back(x0, x0 + size, z);
+  t.push_back({b, b + 1, b + 2});
+  t.push_back({b, b + 2, b + 3});
+}
+
+Mesh unit_square() {
+  std::vector<Eigen::Vector3d> p;
+  std::vector<Tri> t;
+  add_square(p, t, 0.0, 1.0, 0.0);
+  return Mesh::from_triangles(std::move(p), t);
+}
+
+//! Closed cube [-1, 1]³, two outward triangles per side.
+Mesh cube() {
+  std::vector<Eigen::Vector3d> p;
+  p.reserve(8);
+  for (int i = 0; i < 8; ++i) p.emplace_back(i & 1 ? 1 : -1, i & 2 ? 1 : -1, i & 4 ? 1 : -1);
+  const std::vector<Tri> t = {{0, 2, 3}, {0, 3, 1}, {4, 5, 7}, {4, 7, 6}, {0, 1, 5}, {0, 5, 4},
+                              {2, 6, 7}, {2, 7, 3}, {0, 4, 6}, {0, 6, 2}, {1, 3, 7}, {1, 7, 5}};
+  return Mesh::from_triangles(std::move(p), t);
+}
+
+Shader constant(const Eigen::Vector3f& c) {
+  return [c](Face, const Eigen::Vector3d&) { return c; };
+}
+
+bool is_background(const Image& im, int x, int y, const RenderOptions& o) {
+  const auto p = im.at(x, y);
+  return p[0] == o.background[0] && p[1] == o.background[1] && p[2] == o.background[2];
+}
+
+std::size_t count_foreground(const Image& im, const RenderOptions& o) {
+  std::size_t n = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) n += is_background(im, x, y, o) ? 0 : 1;
+  return n;
+}
+
+const View kFront{{0.0, 0.0, -1.0}, {0.0, 1.0, 0.0}};
+const View kBack{{0.0, 0.0, 1.0}, {0.0, 1.0, 0.0}};
+
+TEST(Render, HeadOnSquareCoversItsArea) {
+  RenderOptions o;
+  o.width = o.height = 200;
+  o.supersample = 1;
+  const Image im = render(unit_square(), constant({0.5F, 0.5F, 0.5F}), kFront, o);
+  ASSERT_EQ(im.width, 200);
+  ASSERT_EQ(im.height, 200);
+  ASSERT_EQ(im.rgba.size(), 200U * 200U * 4U);
+  // Bounding sphere radius √½; the sphere plus margin spans the image width.
+  const double side = 200.0 / (2.0 * std::sqrt(0.5) * (1.0 + o.margin));
+  const double expected = side * side;
+  EXPECT_NEAR(static_cast<double>(count_foreground(im, o)), expected, 0.02 * expected);
+  // Facing the headlight: full brightness, so the pixel is the shader colour's sRGB encoding.
+  EXPECT_EQ(im.at(100, 100)[0], linear_to_srgb8(0.5F));
+  EXPECT_EQ(im.at(100, 100)[3], 255);
+  // Corners of the image lie outside the square.
+  EXPECT_TRUE(is_background(im, 2, 2, o));
+  EXPECT_TRUE(is_background(im, 197, 197, o));
+}
+
+TEST(Render, BackOfOpenSurfaceIsLit) {
+  RenderOptions o;
+  o.width = o.height = 64;
+  for (bool smooth : {true, false}) {
+    o.smooth_shading = smooth;
+    const Image front = render(unit_square(), constant({0.5F, 0.5F, 0.5F}), kFront, o);
+    const Image back = render(unit_square(), constant({0.5F, 0.5F, 0.5F}), kBack, o);
+    EXPECT_EQ(back.at(32, 32), front.at(32, 32)) << "smooth " << smooth;
+  }
+}
+
+TEST(Render, NotMirrored) {
+  // The triangle (0,0) (1,0) (1,1) lies below the diagonal y = x: seen along -z with +y up it
+  // covers the lower right of the picture; seen from behind (along +z) the lower left.
+  const std::array<Tri, 1> tri = {Tri{0, 1, 2}};
+  const Mesh m = Mesh::from_triangles({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}}, tri);
+  RenderOptions o;
+  o.width = o.height = 100;
+  const Image front = render(m, constant({1.0F, 0.0F, 0.0F}), kFront, o);
+  EXPECT_FALSE(is_background(front, 75, 75, o));  // lower right (row 0 is the top)
+  EXPECT_TRUE(is_background(front, 25, 25, o));   // upper left
+  const Image back = render(m, constant({1.0F, 0.0F, 0.0F}), kBack, o);
+  EXPECT_FALSE(is_background(back, 25, 75, o));
+  EXPECT_TRUE(is_background(back, 75, 25, o));
+}
+
+TEST(Render, DepthBufferShowsNearerFace) {
+  // Square A at z = 0, square B (smaller, centred) at z = 0.5, in both face orders.
+  for (bool b_first : {false, true}) {
+    std::vector<Eigen::Vector3d> p;
+    std::vector<Tri> t;
+    if (b_first) add_square(p, t, 0.25, 0.5, 0.5);
+    add_square(p, t, 0.0, 1.0, 0.0);
+    if (!b_first) add_square(p, t, 0.25, 0.5, 0.5);
+    const Mesh m = Mesh::from_triangles(std::move(p), t);
+    const Index first_b = b_first ? 0 : 2;
+    const Shader shader = [first_b](Face f, const Eigen::Vector3d&) {
+      const bool is_b = f.idx() == first_b || f.idx() == first_b + 1;
+      return is_b ? Eigen::Vector3f(0.0F, 1.0F, 0.0F) : Eigen::Vector3f(1.0F, 0.0F, 0.0F);
+    };
+    RenderOptions o;
+    o.width = o.height = 100;
+    const Image front = render(m, shader, kFront, o);  // camera on +z: B is nearer
+    EXPECT_GT(front.at(50, 50)[1], 200) << "b_first " << b_first;
+    EXPECT_EQ(front.at(50, 50)[0], 0);
+    EXPECT_GT(front.at(50, 15)[0], 200);             // only A there
+    const Image back = render(m, shader, kBack, o);  // camera on -z: A hides B
+    EXPECT_GT(back.at(50, 50)[0], 200) << "b_first " << b_first;
+    EXPECT_EQ(back.at(50, 50)[1], 0);
+  }
+}
+
+TEST(Render, CubeFillsTheCentreFromDefaultViews) {
+  const Mesh c = cube();
+  RenderOptions o;
+  o.width = 120;
+  o.height = 90;
+  const std::vector<View> views = default_views(2);
+  ASSERT_EQ(views.size(), 2U);
+  for (const View& v : views) {
+    const Image im = render(c, constant({0.8F, 0.8F, 0.8F}), v, o);
+    EXPECT_FALSE(is_background(im, 60, 45, o));
+    EXPECT_TRUE(is_background(im, 1, 1, o));
+    // No cracks along the cube's edges: the foreground has no background hole inside it.
+    for (int y = 40; y <= 50; ++y)
+      for (int x = 50; x <= 70; ++x) EXPECT_FALSE(is_background(im, x, y, o)) << x << "," << y;
+  }
+  EXPECT_EQ(default_views(5).size(), 5U);
+  EXPECT_TRUE(default_views(0).empty());
+  EXPECT_THROW(default_views(-1), UsageError);
+}
+
+TEST(Render, FanHasNoCracks) {
+  // A fan of thin triangles around the centre: a sample missed along a shared edge would show
+  // the background inside the disk.
+  std::vector<Eigen::Vector3d> p = {{0, 0, 0}};
+  std::vector<Tri> t;
+  const int n = 97;
+  t.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * 3.141592653589793 * i / n;
+    p.emplace_back(std::cos(a), std::sin(a), 0.0);
+  }
+  for (int i = 0; i < n; ++i)
+    t.push_back({0, static_cast<Index>(1 + i), static_cast<Index>(1 + (i + 1) % n)});
+  const Mesh m = Mesh::from_triangles(std::move(p), t);
+  RenderOptions o;
+  o.width = o.height = 151;
+  o.supersample = 1;
+  const Image im = render(m, constant({0.2F, 0.4F, 0.6F}), kFront, o);
+  const double r = 0.5 * 151 / 1.05;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const double dx = x + 0.5 - 75.5, dy = y + 0.5 - 75.5;
+      if (std::hypot(dx, dy) < 0.9 * r) {
+        ASSERT_FALSE(is_background(im, x, y, o)) << x << "," << y;
+      }
+    }
+}
+
+TEST(Render, Deterministic) {
+  const Mesh c = cube();
+  const std::vector<Eigen::Vector3f> colors = distinct_colors(c.num_faces());
+  RenderOptions o;
+  o.width = 160;
+  o.height = 120;
+  o.outline_faces = true;
+  const View v = default_views(2)[0];
+  const Image a = render_face_colors(c, colors, v, o);
+  const Image b = render_face_colors(c, colors, v, o);
+  EXPECT_EQ(a.rgba, b.rgba);
+  const Image d = render_face_colors(c, colors, v, o);
+  EXPECT_EQ(a.rgba, d.rgba);
+}
+
+TEST(Render, FaceColorsAreShown) {
+  const std::vector<Eigen::Vector3f> colors = {{1.0F, 0.0F, 0.0F}, {0.0F, 0.0F, 1.0F}};
+  RenderOptions o;
+  o.width = o.height = 100;
+  o.ambient = 1.0;  // unshaded: exact colours
+  const Image im = render_face_colors(unit_square(), colors, kFront, o);
+  // Face 0 = (0,0) (1,0) (1,1): lower right; face 1: upper left.
+  EXPECT_EQ(im.at(75, 75), (std::array<std::uint8_t, 4>{255, 0, 0, 255}));
+  EXPECT_EQ(im.at(25, 25), (std::array<std::uint8_t, 4>{0, 0, 255, 255}));
+  EXPECT_THROW(render_face_colors(unit_square(), std::span(colors).first(1), kFront, o),
+               UsageError);
+}
+
+TEST(Render, OutlinesDarkenEdgesOnly) {
+  RenderOptions o;
+  o.width = o.height = 100;
+  o.ambient = 1.0;
+  o.outline_faces = true;
+  o.outline_width = 3.0;
+  const Image im = render(unit_square(), constant({1.0F, 1.0F, 1.0F}), kFront, o);
+  EXPECT_EQ(im.at(30, 60)[0], 255);  // inside a face
+  EXPECT_LT(im.at(50, 50)[0], 230);  // on the diagonal edge between the two faces
+}
+
+TEST(Render, RejectsBadOptions) {
+  RenderOptions o;
+  o.supersample = 0;
+  EXPECT_THROW(render(unit_square(), constant({1, 1, 1}), kFront, o), UsageError);
+  o = {};
+  o.width = 0;
+  EXPECT_THROW(render(unit_square(), constant({1, 1, 1}), kFront, o), UsageError);
+  EXPECT_THROW(render(unit_square(), constant({1, 1, 1}), View{{0, 0, 0}, {0, 1, 0}}), UsageError);
+  EXPECT_THROW(render(unit_square(), Shader(), kFront), UsageError);
+}
+
+TEST(Render, DegenerateUpAndEmptyMesh) {
+  RenderOptions o;
+  o.width = o.height = 50;
+  // up parallel to the direction: still a picture.
+  const Image im = render(cube(), constant({0.2F, 0.2F, 1.0F}), View{{0, 1, 0}, {0, 1, 0}}, o);
+  EXPECT_FALSE(is_background(im, 25, 25, o));
+  const Image empty = render(Mesh(), constant({1, 1, 1}), kFront, o);
+  EXPECT_EQ(count_foreground(empty, o), 0U);
+}
+
+TEST(Render, DistinctColorsAreSeparated) {
+  const std::vector<Eigen::Vector3f> c = distinct_colors(50);
+  ASSERT_EQ(c.size(), 50U);
+  double min_dist = 1e9;
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_GE(c[i][k], 0.0F);
+      EXPECT_LE(c[i][k], 1.0F);
+    }
+    for (std::size_t j = i + 1; j < c.size(); ++j) {
+      // Distance between the displayed (sRGB, 0..255) colours.
+      double d2 = 0.0;
+      for (int k = 0; k < 3; ++k) {
+        const double d = linear_to_srgb8(c[i][k]) - linear_to_srgb8(c[j][k]);
+        d2 += d * d;
+      }
+      min_dist = std::min(min_dist, std::sqrt(d2));
+    }
+  }
+  EXPECT_GT(min_dist, 40.0);
+  EXPECT_EQ(distinct_colors(10)[7], c[7]);  // colour i does not depend on n
+}
+
+TEST(Render, HconcatPadsAndPlaces) {
+  const Image a(3, 4, {10, 20, 30, 255});
+  const Image b(2, 2, {40, 50, 60, 255});
+  const std::array<Image, 2> both = {a, b};
+  const Image ab = hconcat(both, {0, 0, 0, 0});
+  ASSERT_EQ(ab.width, 5);
+  ASSERT_EQ(ab.height, 4);
+  EXPECT_EQ(ab.at(2, 3), a.at(0, 0));
+  EXPECT_EQ(ab.at(3, 0), (std::array<std::uint8_t, 4>{0, 0, 0, 0}));  // padding above b
+  EXPECT_EQ(ab.at(4, 1), b.at(0, 0));
+  EXPECT_EQ(ab.at(3, 2), b.at(0, 0));
+  EXPECT_EQ(ab.at(3, 3), (std::array<std::uint8_t, 4>{0, 0, 0, 0}));  // padding below b
+  EXPECT_TRUE(hconcat({}).empty());
+}
+
+TEST(Render, SrgbRoundTrip) {
+  for (int i = 0; i < 256; ++i)
+    EXPECT_EQ(linear_to_srgb8(srgb8_to_linear(static_cast<std::uint8_t>(i))), i);
+  EXPECT_EQ(linear_to_srgb8(-1.0F), 0);
+  EXPECT_EQ(linear_to_srgb8(2.0F), 255);
+  EXPECT_EQ(linear_to_srgb8(std::nanf("")), 0);
+}
+
+TEST(Render, WritePngHeader) {
+  const Image im(37, 21, {1, 2, 3, 255});
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "rectatlas_test_render.png").string();
+  write_png(path, im);
+  std::ifstream in(path, std::ios::binary);
+  std::array<unsigned char, 24> head{};
+  in.read(reinterpret_cast<char*>(head.data()), head.size());
+  ASSERT_TRUE(in);
+  const std::array<unsigned char, 8> signature = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  for (std::size_t i = 0; i < 8; ++i) EXPECT_EQ(head[i], signature[i]) << i;
+  EXPECT_EQ(std::string(reinterpret_cast<const char*>(head.data()) + 12, 4), "IHDR");
+  auto be32 = [&](std::size_t at) {
+    return (std::uint32_t{head[at]} << 24) | (std::uint32_t{head[at + 1]} << 16) |
+           (std::uint32_t{head[at + 2]} << 8) | std::uint32_t{head[at + 3]};
+  };
+  EXPECT_EQ(be32(16), 37U);
+  EXPECT_EQ(be32(20), 21U);
+  in.close();
+  std::filesystem::remove(path);
+  EXPECT_THROW(write_png(path, Image()), UsageError);
+  EXPECT_THROW(write_png("/nonexistent-dir/x.png", im), Error);
+}
+
+}  // namespace
+}  // namespace rectatlas::render
