@@ -2,9 +2,12 @@ add_executable(rectatlas_cli
   main.cpp
   command_info.cpp
   command_demo.cpp
+  command_cluster.cpp
+  output_dir.cpp
   mesh_report.cpp
   progress.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)
+target_include_directories(rectatlas_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rectatlas_cli PRIVATE rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json
                       fmt::fmt rectatlas_build_flags)

@@ -15,6 +15,8 @@ struct GlobalOptions {
 
 //! Adds `info` to the app; the returned function runs it once parsing succeeded.
 std::function<int()> add_info_command(CLI::App& app, const GlobalOptions& global);
+//! Adds `cluster` (Phase I).
+std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 

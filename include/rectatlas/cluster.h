@@ -41,9 +41,9 @@ struct ClusterOptions {
   //! ... and no unassigned region is larger than this fraction of the median cluster area.
   double max_gap_fraction = 0.25;
   //! k-means iterations after the last seed was added, to let the clusters settle.
-  int settle_iterations = 3;
+  int settle_iterations = 2;
   //! Hard cap on growth iterations (each regrows every cluster).
-  int max_iterations = 60;
+  int max_iterations = 20;
   //! Called after each iteration with (iteration, clusters, unassigned fraction); return false
   //! to stop early (the final growth still runs). May be empty.
   std::function<bool(int, std::size_t, double)> progress;

@@ -110,31 +110,13 @@ std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool 
 Clustering Driver::run() {
   const auto start = Clock::now();
   const double total = cache_.total_area;
+  // With a size cap the charts' area is known in advance: seed them all at once by farthest-point
+  // sampling (about one per square of side 2R, less what borders and creases take); otherwise one
+  // seed per component first, and its grown area sets the spacing of the next seeds (§4.5).
+  const double radius = growth_options().max_radius;
+  add_seeds(0.0, radius > 0.0 ? 0.6 * 4.0 * radius * radius : 0.0, false);
   int settled = 0;
-  for (int it = 0;; ++it) {
-    const detail::Gaps gaps = detail::measure_gaps(cache_, growth_.face_cluster);
-    const double median_area = median_cluster_area();
-    const double gap_limit = options_.max_gap_fraction * median_area;
-    const bool gappy = frames_.empty() || gaps.unassigned_area > options_.max_unassigned_fraction * total ||
-                       gaps.largest_region_area > gap_limit;
-    std::size_t added = 0;
-    if (gappy && it < options_.max_iterations) {
-      added = add_seeds(frames_.empty() ? 0.0 : gap_limit, median_area, false);
-      // Too much left unassigned, all in small gaps: seed the largest of them.
-      if (added == 0 && gaps.unassigned_area > options_.max_unassigned_fraction * total)
-        added = add_seeds(gaps.largest_region_area, 0.0, false);
-    }
-    if (added > 0) {
-      settled = 0;
-    } else {
-      ++settled;
-    }
-    if (settled > options_.settle_iterations || it >= options_.max_iterations) break;
-    if (options_.progress &&
-        !options_.progress(it, frames_.size(),
-                           total > 0.0 ? gaps.unassigned_area / total : 0.0))
-      break;
-
+  for (int it = 0; it < options_.max_iterations; ++it) {
     // One k-means step: every cluster regrows from its centre face in its current frame.
     const auto t = Clock::now();
     std::vector<detail::Uv3> centre_uv(frames_.size());
@@ -147,6 +129,22 @@ Clustering Driver::run() {
     stats_.seconds_growth += since(t);
     realign(0);
     stats_.iterations = it + 1;
+
+    // §4.6, automated: seed every gap larger than a fraction of the median cluster, spacing the
+    // seeds by the median cluster area, until no such gap is left; then let the clusters settle.
+    const detail::Gaps gaps = detail::measure_gaps(cache_, growth_.face_cluster);
+    const double median_area = median_cluster_area();
+    const double unassigned = total > 0.0 ? gaps.unassigned_area / total : 0.0;
+    if (options_.progress && !options_.progress(it, frames_.size(), unassigned)) break;
+    const bool gappy = unassigned > options_.max_unassigned_fraction ||
+                       gaps.largest_region_area > options_.max_gap_fraction * median_area;
+    const std::size_t added =
+        gappy ? add_seeds(options_.max_gap_fraction * median_area, median_area, false) : 0;
+    if (added > 0) {
+      settled = 0;
+    } else if (++settled > options_.settle_iterations) {
+      break;
+    }
   }
 
   const detail::Gaps before = detail::measure_gaps(cache_, growth_.face_cluster);

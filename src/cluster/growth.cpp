@@ -225,10 +225,14 @@ bool Growth::evaluate(Index c, Face f, bool ignore_criteria, Candidate& out) con
   int glued[3];
   const int n = glued_edges(c, f, glued);
   if (n == 0) return false;
-  if (n >= 2 && flatten_inherit(c, f, glued[0], glued[1], out) &&
-      passes(c, f, out, ignore_criteria))
-    return true;
-  // The final growth takes the rigid unfolding whatever it costs: every face must be assigned.
+  if (n >= 2) {
+    if (flatten_inherit(c, f, glued[0], glued[1], out) && passes(c, f, out, ignore_criteria))
+      return true;
+    // The paper's fallback to case 1 cuts a seam into the cluster; under the criteria that slit
+    // and its flap cost more rectangularity than the face is worth, so only the final growth,
+    // which must place every face, takes it.
+    if (!ignore_criteria && !options_.seam_fallback) return false;
+  }
   return flatten_case1(c, f, glued[0], out) &&
          (ignore_criteria || passes(c, f, out, ignore_criteria));
 }
@@ -241,7 +245,7 @@ bool Growth::passes(Index c, Face f, const Candidate& cand, bool ignore_criteria
     return false;
   if (folds_over(c, f, cand)) return false;
   // A case-2 face fills a notch: it can only make the border smoother.
-  if (!cand.inherits_all && breaks_smoothness(c, cand)) {
+  if (!cand.inherits_all && breaks_smoothness(c, f, cand)) {
     last_smooth_ = true;
     return false;
   }
@@ -276,7 +280,7 @@ bool Growth::folds_over(Index c, Face f, const Candidate& cand) const {
   return false;
 }
 
-bool Growth::breaks_smoothness(Index c, const Candidate& cand) const {
+bool Growth::breaks_smoothness(Index c, Face f, const Candidate& cand) const {
   const Eigen::Vector2d p = centroid(cand.uv);
   const double r = 2.0 * cache_.mean_edge;
   const Eigen::Vector2d reach(r, r);
@@ -288,6 +292,9 @@ bool Growth::breaks_smoothness(Index c, const Candidate& cand) const {
     const Face across = mesh_.face(mesh_.opposite(h));
     if (across.is_valid() && face_cluster[across.idx()] == c && seam[mesh_.edge(h).idx()] == 0)
       return;
+    // The candidate's own shared edges were made final when it failed before; they must not
+    // keep it out for good once it passes the other tests.
+    if (across == f) return;
     const Eigen::Vector2d m =
         0.5 * (uv_of(g, mesh_.from_vertex(h)) + uv_of(g, mesh_.to_vertex(h)));
     const Eigen::Vector2d d = p - m;
@@ -386,8 +393,11 @@ void Growth::grow(bool ignore_criteria) {
       if (flatten_inherit(c, f, glued[0], glued[1], cand) &&
           passes(c, f, cand, ignore_criteria)) {
         add(c, f, cand, ignore_criteria);
-      } else if (flatten_case1(c, f, glued[0], cand)) {
+      } else if ((ignore_criteria || options_.seam_fallback) &&
+                 flatten_case1(c, f, glued[0], cand)) {
         heap_.push({cand.distance, c, fi});
+      } else {
+        reject(c, f, true);
       }
       continue;
     }

@@ -33,6 +33,7 @@ struct GrowthOptions {
   double stretch_bound = 2.0;
   double cos_smoothness = std::cos(80.0 * 3.141592653589793 / 180.0);
   double max_radius = 0.0;  //!< chessboard radius cap in surface units; 0: none
+  bool seam_fallback = false;  //!< case 2/3 faces that fail may join as case 1 (cutting a seam)
 };
 
 class Growth {
@@ -86,7 +87,7 @@ class Growth {
   bool evaluate(Index c, Face f, bool ignore_criteria, Candidate& out) const;
   bool passes(Index c, Face f, const Candidate& cand, bool ignore_criteria) const;
   bool folds_over(Index c, Face f, const Candidate& cand) const;
-  bool breaks_smoothness(Index c, const Candidate& cand) const;
+  bool breaks_smoothness(Index c, Face f, const Candidate& cand) const;
   double chessboard(Index c, const Eigen::Vector2d& p) const;
 
   void add(Index c, Face f, const Candidate& cand, bool ignore_criteria);

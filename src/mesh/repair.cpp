@@ -67,7 +67,10 @@ std::vector<Index> weld_map(const std::vector<Eigen::Vector3d>& positions, doubl
   };
   struct KeyHash {
     std::size_t operator()(const Key& k) const {
-      return static_cast<std::size_t>(k.x * 73856093LL ^ k.y * 19349663LL ^ k.z * 83492791LL);
+      // Unsigned arithmetic: the products wrap instead of overflowing.
+      const auto u = [](std::int64_t v) { return static_cast<std::uint64_t>(v); };
+      return static_cast<std::size_t>(u(k.x) * 73856093ULL ^ u(k.y) * 19349663ULL ^
+                                      u(k.z) * 83492791ULL);
     }
   };
   if (distance <= 0.0) {

@@ -1,0 +1,169 @@
+#include <rectatlas/cluster.h>
+#include <rectatlas/error.h>
+#include <rectatlas/io.h>
+#include <rectatlas/render.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+
+#include "commands.h"
+#include "mesh_report.h"
+#include "output_dir.h"
+#include "progress.h"
+
+namespace rectatlas::cli {
+namespace {
+
+struct ClusterCommandOptions {
+  std::string file;
+  std::string out_dir;
+  cluster::ClusterOptions cluster;
+  mesh::RepairOptions repair;
+};
+
+nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::ClusterOptions& o) {
+  nlohmann::json j;
+  j["format"] = "rectatlas-clusters";
+  j["version"] = 1;
+  nlohmann::json list = nlohmann::json::array();
+  std::vector<double> rect;
+  for (std::size_t k = 0; k < c.clusters.size(); ++k) {
+    const cluster::Cluster& cl = c.clusters[k];
+    rect.push_back(cl.rectangularity);
+    list.push_back({{"id", k},
+                    {"faces", cl.faces.size()},
+                    {"area", cl.area},
+                    {"centre_face", cl.frame.centre_face.idx()},
+                    {"theta", cl.frame.theta},
+                    {"aspect", {cl.frame.aspect.x(), cl.frame.aspect.y()}},
+                    {"extent", {cl.extent.x(), cl.extent.y()}},
+                    {"max_stretch", cl.max_distortion},
+                    {"rectangularity", cl.rectangularity}});
+  }
+  std::sort(rect.begin(), rect.end());
+  std::size_t seams = 0;
+  for (auto s : c.edge_seam) seams += s;
+  j["clusters"] = list;
+  const cluster::ClusterStats& s = c.stats;
+  j["totals"] = {{"clusters", c.clusters.size()},
+                 {"faces", c.face_cluster.size()},
+                 {"iterations", s.iterations},
+                 {"seeds", s.seeds_added},
+                 {"seam_edges", seams},
+                 {"unassigned_fraction_before_final", s.unassigned_fraction_before_final},
+                 {"faces_in_final_growth", s.faces_in_final_growth},
+                 {"median_rectangularity", rect.empty() ? 0.0 : rect[rect.size() / 2]}};
+  j["seconds"] = {{"seeding", s.seconds_seeding},
+                  {"growth", s.seconds_growth},
+                  {"realign", s.seconds_realign},
+                  {"final_growth", s.seconds_final},
+                  {"total", s.seconds_total}};
+  j["options"] = {{"stretch_bound", o.stretch_bound},
+                  {"smoothness_angle", o.smoothness_angle},
+                  {"feature_angle", o.feature_angle},
+                  {"max_chart_radius", o.max_chart_radius},
+                  {"max_unassigned_fraction", o.max_unassigned_fraction},
+                  {"max_gap_fraction", o.max_gap_fraction},
+                  {"settle_iterations", o.settle_iterations},
+                  {"max_iterations", o.max_iterations}};
+  return j;
+}
+
+int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
+  Progress progress(global.quiet);
+  progress.stage("reading " + opt.file);
+  const mesh::RepairResult input = io::read_mesh(opt.file, {}, opt.repair);
+  const Mesh& mesh = input.mesh;
+  const std::filesystem::path dir = prepare_output_dir(opt.out_dir, opt.file);
+
+  progress.stage("clustering");
+  opt.cluster.progress = [&](int it, std::size_t clusters, double unassigned) {
+    progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
+                               clusters, 100.0 * unassigned));
+    return true;
+  };
+  const cluster::Clustering result = cluster::cluster(mesh, opt.cluster);
+  if (const std::string problem = cluster::check_clustering(mesh, result); !problem.empty())
+    throw MethodError("clustering is invalid: " + problem);
+
+  progress.stage("writing");
+  Mesh out = mesh;
+  auto uv = out.add_halfedge_attribute<Eigen::Vector2d>(Eigen::Vector2d::Zero());
+  auto group = out.add_face_attribute<std::uint32_t>(0);
+  std::vector<std::string> names(result.clusters.size());
+  for (std::size_t k = 0; k < names.size(); ++k) names[k] = fmt::format("chart_{}", k);
+  for (Face f : out.faces()) {
+    group[f] = result.face_cluster[f.idx()];
+    const auto hs = out.halfedges(f);  // towards corners 1, 2, 0
+    for (int k = 0; k < 3; ++k) uv[hs[(k + 2) % 3]] = result.corner_uv[f.idx()][k];
+  }
+  io::ObjWriteOptions write;
+  write.corner_uv = &uv;
+  write.face_group = &group;
+  write.group_names = names;
+  write.header_comment = fmt::format(
+      "rectatlas clusters of {}: {} charts; vt = each chart's flattening in its frame (surface "
+      "units)", opt.file, result.clusters.size());
+  io::write_obj((dir / "clusters.obj").string(), out, write);
+
+  nlohmann::json report = cluster_json(result, opt.cluster);
+  report["input"] = mesh_report(mesh, &input.report);
+  report["input"]["file"] = opt.file;
+  write_text_file((dir / "clusters.json").string(), report.dump(2) + "\n");
+
+  std::vector<Eigen::Vector3f> palette = render::distinct_colors(result.clusters.size());
+  std::vector<Eigen::Vector3f> colors(mesh.num_faces());
+  for (Face f : mesh.faces()) colors[f.idx()] = palette[result.face_cluster[f.idx()]];
+  std::vector<render::Image> views;
+  for (const render::View& v : render::default_views(2))
+    views.push_back(render::render_face_colors(mesh, colors, v));
+  render::write_png((dir / "charts.png").string(), render::hconcat(views));
+  progress.done();
+
+  const auto& t = report["totals"];
+  std::printf("%zu clusters (%d iterations, %.2f%% unassigned before the final growth, median "
+              "rectangularity %.3f) in %.2f s\nwrote %s/clusters.obj, clusters.json, charts.png\n",
+              result.clusters.size(), result.stats.iterations,
+              100.0 * result.stats.unassigned_fraction_before_final,
+              t["median_rectangularity"].get<double>(), result.stats.seconds_total,
+              dir.string().c_str());
+  return 0;
+}
+
+}  // namespace
+
+std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global) {
+  auto opt = std::make_shared<ClusterCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "cluster", "Phase I (paper §4): cut the mesh into quasi-rectangular clusters");
+  cmd->add_option("file", opt->file, "Mesh file (OBJ, PLY, OFF, STL)")->required();
+  cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
+  auto& c = opt->cluster;
+  cmd->add_option("--stretch-bound", c.stretch_bound,
+                  "Largest distortion max(Γ, 1/γ) a face may have when it joins a cluster")
+      ->check(CLI::Range(1.0, 1e6))
+      ->capture_default_str();
+  cmd->add_option("--smoothness-angle", c.smoothness_angle,
+                  "Boundary smoothness angle α of §4.3, degrees")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
+  cmd->add_option("--feature-angle", c.feature_angle,
+                  "Dihedral angle (degrees) above which an edge is a crease clusters never cross")
+      ->check(CLI::Range(1.0, 180.0))
+      ->capture_default_str();
+  cmd->add_option("--chart-size", c.max_chart_radius,
+                  "Chart-size hint: largest cluster radius as a fraction of sqrt(area); smaller "
+                  "gives more charts, 0 lets distortion alone decide")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd->add_option("--max-iterations", c.max_iterations, "Cap on growth iterations")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
+  return [opt, &global] { return run_cluster(*opt, global); };
+}
+
+}  // namespace rectatlas::cli
