@@ -5,3 +5,8 @@ target_link_libraries(bench_io PRIVATE rectatlas benchmark::benchmark
                       tinyobjloader::tinyobjloader_double rectatlas_build_flags)
 target_compile_definitions(bench_io PRIVATE
   RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+add_executable(bench_cluster bench_cluster.cpp)
+target_link_libraries(bench_cluster PRIVATE rectatlas rectatlas_build_flags)
+target_compile_definitions(bench_cluster PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

@@ -32,10 +32,11 @@ struct ClusterOptions {
   double smoothness_angle = 80.0;
   //! Edges whose dihedral angle exceeds this (degrees) are features: growth never crosses them,
   //! and seeds keep away from them. 180 disables.
-  double feature_angle = 60.0;
+  double feature_angle = 80.0;
   //! Chart-size hint: the largest chessboard radius of a cluster, as a fraction of
-  //! sqrt(surface area). Smaller gives more charts. 0: no limit (distortion alone bounds charts).
-  double max_chart_radius = 0.0;
+  //! sqrt(surface area). Smaller gives more charts; the default gives about the paper's counts
+  //! (bunny 66 vs 64). 0: no limit, distortion alone bounds the charts (few, large, irregular).
+  double max_chart_radius = 0.09;
   //! Seeding stops when the unassigned area is below this fraction of the surface...
   double max_unassigned_fraction = 0.02;
   //! ... and no unassigned region is larger than this fraction of the median cluster area.

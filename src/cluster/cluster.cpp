@@ -147,6 +147,16 @@ Clustering Driver::run() {
     }
   }
 
+  {
+    const auto t = Clock::now();
+    // Each retry admits faces the last one made reachable; a few rounds take nearly all.
+    for (int round = 0; round < 4; ++round) {
+      const std::size_t before = growth_.faces_added();
+      growth_.retry_frontier();
+      if (growth_.faces_added() == before) break;
+    }
+    stats_.seconds_growth += since(t);
+  }
   const detail::Gaps before = detail::measure_gaps(cache_, growth_.face_cluster);
   stats_.unassigned_fraction_before_final = total > 0.0 ? before.unassigned_area / total : 0.0;
   const auto t = Clock::now();

@@ -45,10 +45,12 @@ Eigen::Vector2d centroid(const Uv3& u) { return (u[0] + u[1] + u[2]) / 3.0; }
 MeshCache::MeshCache(const Mesh& m, double feature_angle_degrees) : mesh(m) {
   centroid.resize(m.num_faces());
   area.resize(m.num_faces());
+  edge_scale.resize(m.num_faces());
   for (Face f : m.faces()) {
     const auto p = points(f);
     centroid[f.idx()] = (p[0] + p[1] + p[2]) / 3.0;
     area[f.idx()] = mesh::face_area(m, f);
+    edge_scale[f.idx()] = ((p[1] - p[0]).norm() + (p[2] - p[1]).norm() + (p[0] - p[2]).norm()) / 3.0;
     total_area += area[f.idx()];
   }
   feature.assign(m.num_edges(), 0);
@@ -282,7 +284,9 @@ bool Growth::folds_over(Index c, Face f, const Candidate& cand) const {
 
 bool Growth::breaks_smoothness(Index c, Face f, const Candidate& cand) const {
   const Eigen::Vector2d p = centroid(cand.uv);
-  const double r = 2.0 * cache_.mean_edge;
+  // Only final edges next to the candidate count; the reach follows the local triangle size so
+  // that adaptive meshes are treated alike everywhere.
+  const double r = 1.0 * cache_.edge_scale[f.idx()];
   const Eigen::Vector2d reach(r, r);
   bool breaks = false;
   grid_.query(c, GridKind::kFinal, p - reach, p + reach, [&](Index hi) {
@@ -371,6 +375,14 @@ void Growth::schedule_neighbours(Index c, Face f, bool ignore_criteria) {
     Candidate cand;
     if (flatten_case1(c, nb, j, cand)) heap_.push({cand.distance, c, nb.idx()});
   }
+}
+
+void Growth::retry_frontier() {
+  // A face turned down early, when its cluster looked different, may pass now.
+  failed_.clear();
+  for (Face f : mesh_.faces())
+    if (face_cluster[f.idx()] != kInvalidIndex) schedule_neighbours(face_cluster[f.idx()], f, false);
+  grow(false);
 }
 
 void Growth::grow(bool ignore_criteria) {

@@ -17,6 +17,7 @@ struct MeshCache {
   const Mesh& mesh;
   std::vector<Eigen::Vector3d> centroid;  //!< per face
   std::vector<double> area;               //!< per face
+  std::vector<double> edge_scale;         //!< per face, its mean edge length
   std::vector<std::uint8_t> feature;      //!< per edge: a crease growth never crosses
   double mean_edge = 0.0;
   double total_area = 0.0;
@@ -53,6 +54,8 @@ class Growth {
   //! Grows the planted clusters until no frontier face is admissible. With ignore_criteria
   //! (the final growth of §4.6) only the disk topology and orientation are enforced.
   void grow(bool ignore_criteria);
+  //! Offers every frontier face to its clusters once more, under the criteria.
+  void retry_frontier();
   std::size_t faces_added() const { return clock_; }
 
  private:
