@@ -76,16 +76,25 @@ int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
   Progress progress(global.quiet);
   progress.stage("reading " + opt.file);
   const mesh::RepairResult input = io::read_mesh(opt.file, {}, opt.repair);
-  const Mesh& mesh = input.mesh;
   const std::filesystem::path dir = prepare_output_dir(opt.out_dir, opt.file);
+  nlohmann::json input_report = mesh_report(input.mesh, &input.report);
+  input_report["file"] = opt.file;
+  cluster_and_write(input.mesh, opt.cluster, input_report, opt.file, dir, progress);
+  return 0;
+}
 
+}  // namespace
+
+cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
+                                      const nlohmann::json& input_report, const std::string& name,
+                                      const std::filesystem::path& dir, Progress& progress) {
   progress.stage("clustering");
-  opt.cluster.progress = [&](int it, std::size_t clusters, double unassigned) {
+  options.progress = [&](int it, std::size_t clusters, double unassigned) {
     progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
                                clusters, 100.0 * unassigned));
     return true;
   };
-  const cluster::Clustering result = cluster::cluster(mesh, opt.cluster);
+  cluster::Clustering result = cluster::cluster(mesh, options);
   if (const std::string problem = cluster::check_clustering(mesh, result); !problem.empty())
     throw MethodError("clustering is invalid: " + problem);
 
@@ -106,12 +115,11 @@ int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
   write.group_names = names;
   write.header_comment = fmt::format(
       "rectatlas clusters of {}: {} charts; vt = each chart's flattening in its frame (surface "
-      "units)", opt.file, result.clusters.size());
+      "units)", name, result.clusters.size());
   io::write_obj((dir / "clusters.obj").string(), out, write);
 
-  nlohmann::json report = cluster_json(result, opt.cluster);
-  report["input"] = mesh_report(mesh, &input.report);
-  report["input"]["file"] = opt.file;
+  nlohmann::json report = cluster_json(result, options);
+  report["input"] = input_report;
   write_text_file((dir / "clusters.json").string(), report.dump(2) + "\n");
 
   std::vector<Eigen::Vector3f> palette = render::distinct_colors(result.clusters.size());
@@ -123,17 +131,14 @@ int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
   render::write_png((dir / "charts.png").string(), render::hconcat(views));
   progress.done();
 
-  const auto& t = report["totals"];
   std::printf("%zu clusters (%d iterations, %.2f%% unassigned before the final growth, median "
               "rectangularity %.3f) in %.2f s\nwrote %s/clusters.obj, clusters.json, charts.png\n",
               result.clusters.size(), result.stats.iterations,
               100.0 * result.stats.unassigned_fraction_before_final,
-              t["median_rectangularity"].get<double>(), result.stats.seconds_total,
+              report["totals"]["median_rectangularity"].get<double>(), result.stats.seconds_total,
               dir.string().c_str());
-  return 0;
+  return result;
 }
-
-}  // namespace
 
 std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<ClusterCommandOptions>();

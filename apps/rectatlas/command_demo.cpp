@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "mesh_report.h"
+#include "output_dir.h"
 #include "progress.h"
 
 namespace rectatlas::cli {
@@ -36,10 +37,8 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   nlohmann::json report = mesh_report(mesh, nullptr);
   seconds["measure"] = progress.stage("writing");
 
-  std::error_code ec;
-  std::filesystem::create_directories(opt.out_dir, ec);
-  if (ec) throw Error(fmt::format("{}: cannot create the folder: {}", opt.out_dir, ec.message()));
-  const std::string obj = (std::filesystem::path(opt.out_dir) / (opt.shape + ".obj")).string();
+  const std::filesystem::path dir = prepare_output_dir(opt.out_dir, "");
+  const std::string obj = (dir / (opt.shape + ".obj")).string();
   io::ObjWriteOptions write;
   write.header_comment = fmt::format("rectatlas built-in shape '{}', {} triangles", opt.shape,
                                      mesh.num_faces());
@@ -50,6 +49,7 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   report["seconds"] = seconds;
   std::fputs(format_report(report).c_str(), stdout);
   std::printf("wrote %s\n", obj.c_str());
+  cluster_and_write(mesh, cluster::ClusterOptions{}, report, obj, dir, progress);
   return 0;
 }
 

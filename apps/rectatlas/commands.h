@@ -2,12 +2,19 @@
 // The subcommands of the rectatlas tool. Each returns the process exit code (DESIGN.md) and may
 // throw rectatlas exceptions, which main() turns into one line on stderr and an exit code.
 
+#include <rectatlas/cluster.h>
+
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
 
 #include <functional>
 #include <string>
 
 namespace rectatlas::cli {
+
+class Progress;
 
 struct GlobalOptions {
   bool quiet = false;
@@ -17,6 +24,11 @@ struct GlobalOptions {
 std::function<int()> add_info_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `cluster` (Phase I).
 std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global);
+//! Runs Phase I on a mesh and writes DIR/clusters.obj, clusters.json (with `input_report` under
+//! "input") and charts.png; prints a summary line. \throws MethodError if the result is invalid.
+cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
+                                      const nlohmann::json& input_report, const std::string& name,
+                                      const std::filesystem::path& dir, Progress& progress);
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 
