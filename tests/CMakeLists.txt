@@ -15,8 +15,11 @@ add_executable(rectatlas_tests
   test_shared_meshes.cpp
   test_bad_inputs.cpp
   test_render.cpp
+  test_cluster.cpp
+  test_cli_cluster.cpp
 )
-target_link_libraries(rectatlas_tests PRIVATE rectatlas GTest::gtest_main rectatlas_build_flags)
+target_link_libraries(rectatlas_tests PRIVATE rectatlas GTest::gtest_main nlohmann_json::nlohmann_json
+                      rectatlas_build_flags)
 target_include_directories(rectatlas_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 # Tests read shared meshes from ../shared/meshes beside the checkout and run the CLI binary.
 target_compile_definitions(rectatlas_tests PRIVATE

@@ -41,11 +41,22 @@ double min_box_angle(std::vector<Eigen::Vector2d> points) {
     hull[k++] = points[i];
   }
   hull.resize(k > 1 ? k - 1 : k);
-  double best_angle = 0.0, best = std::numeric_limits<double>::infinity();
+  // Trying every hull edge costs O(h²); the hull of a ragged cluster has thousands of vertices,
+  // so edges are grouped by direction (modulo 90°) into bins of 0.25° and each bin tried once.
+  constexpr int kBins = 360;
+  const double half_pi = 0.5 * 3.141592653589793;
+  std::vector<double> bin_angle(kBins, std::numeric_limits<double>::quiet_NaN());
   for (std::size_t i = 0; i < hull.size(); ++i) {
     const Eigen::Vector2d e = hull[(i + 1) % hull.size()] - hull[i];
     if (e.squaredNorm() == 0.0) continue;
     const double angle = std::atan2(e.y(), e.x());
+    const double folded = angle - half_pi * std::floor(angle / half_pi);
+    const int bin = std::min(kBins - 1, static_cast<int>(folded / half_pi * kBins));
+    if (std::isnan(bin_angle[bin])) bin_angle[bin] = angle;
+  }
+  double best_angle = 0.0, best = std::numeric_limits<double>::infinity();
+  for (double angle : bin_angle) {
+    if (std::isnan(angle)) continue;
     const double area = box_area(hull, angle);
     if (area < best) {
       best = area;

@@ -1,0 +1,136 @@
+// The CLI's `cluster` command: its three output files and their agreement, and its exit codes
+// (0 success, 2 usage error, 3 bad input).
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace rectatlas {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr together
+};
+
+CliRun run_cli(const std::string& args) {
+  const std::string command = std::string("'") + RECTATLAS_CLI + "' " + args + " 2>&1";
+  CliRun result;
+  std::FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return result;
+  char buffer[4096];
+  std::size_t n = 0;
+  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.output.append(buffer, n);
+  const int status = pclose(pipe);
+  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return result;
+}
+
+std::string shell_quote(const fs::path& p) { return "'" + p.string() + "'"; }
+
+std::string read_all(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+//! A fresh empty folder under the system temp folder, removed with the fixture.
+class CliCluster : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("rectatlas-cli-cluster-" + std::to_string(::getpid()) + "-" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(dir_, ec);
+  }
+  fs::path dir_;
+};
+
+const std::string kSpot = std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj";
+
+TEST_F(CliCluster, WritesConsistentOutputs) {
+  ASSERT_TRUE(fs::exists(kSpot)) << kSpot;
+  const fs::path out = dir_ / "out";  // does not exist yet: the command creates it
+  const CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(out));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  for (const char* name : {"clusters.obj", "clusters.json", "charts.png"})
+    ASSERT_TRUE(fs::is_regular_file(out / name)) << name;
+
+  // clusters.json: one entry per cluster, totals agreeing.
+  nlohmann::json j;
+  ASSERT_NO_THROW(j = nlohmann::json::parse(read_all(out / "clusters.json")));
+  EXPECT_EQ(j.at("format"), "rectatlas-clusters");
+  const std::size_t clusters = j.at("totals").at("clusters").get<std::size_t>();
+  ASSERT_TRUE(j.at("clusters").is_array());
+  EXPECT_EQ(j.at("clusters").size(), clusters);
+  EXPECT_GT(clusters, 0U);
+  EXPECT_EQ(j.at("totals").at("faces").get<std::size_t>(), 5856U);  // spot: 5856 triangles
+  std::size_t listed_faces = 0;
+  for (const auto& c : j.at("clusters")) {
+    listed_faces += c.at("faces").get<std::size_t>();
+    EXPECT_GT(c.at("rectangularity").get<double>(), 0.0);
+    EXPECT_LE(c.at("rectangularity").get<double>(), 1.0);
+  }
+  EXPECT_EQ(listed_faces, 5856U);
+  EXPECT_LT(j.at("totals").at("unassigned_fraction_before_final").get<double>(), 0.05);
+
+  // clusters.obj: one `g chart_<k>` group per cluster, every face in a group.
+  std::ifstream obj(out / "clusters.obj");
+  std::string line;
+  std::size_t groups = 0, faces = 0, faces_before_group = 0;
+  while (std::getline(obj, line)) {
+    if (line.rfind("g chart_", 0) == 0) ++groups;
+    if (line.rfind("f ", 0) == 0) {
+      ++faces;
+      if (groups == 0) ++faces_before_group;
+    }
+  }
+  EXPECT_EQ(groups, clusters);
+  EXPECT_EQ(faces, 5856U);
+  EXPECT_EQ(faces_before_group, 0U);
+
+  // charts.png: a PNG.
+  const std::string png = read_all(out / "charts.png");
+  ASSERT_GE(png.size(), 8U);
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+}
+
+TEST_F(CliCluster, BadInputExitsThree) {
+  const std::string bad = RECTATLAS_TEST_DATA "/bad/nan_coordinate.obj";
+  ASSERT_TRUE(fs::exists(bad)) << bad;
+  const CliRun run = run_cli("-q cluster " + shell_quote(bad) + " -o " + shell_quote(dir_ / "out"));
+  EXPECT_EQ(run.exit_code, 3) << run.output;
+  EXPECT_NE(run.output.find("rectatlas: error: "), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out" / "clusters.json"));
+}
+
+TEST_F(CliCluster, MissingOutputFolderExitsTwo) {
+  const CliRun run = run_cli("-q cluster " + shell_quote(kSpot));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+}
+
+TEST_F(CliCluster, OutputFolderIsAFileExitsTwo) {
+  const fs::path file = dir_ / "a-file";
+  std::ofstream(file) << "not a folder\n";
+  const CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(file));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_EQ(read_all(file), "not a folder\n");  // left alone
+}
+
+}  // namespace
+}  // namespace rectatlas
