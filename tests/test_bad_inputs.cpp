@@ -3,11 +3,10 @@
 // `info` command must exit with that code and print exactly that line on stderr; for exit code 3
 // the library itself (read_soup + repair) must throw an InputError with the same message.
 
-#include <gtest/gtest.h>
 #include <rectatlas/error.h>
 #include <rectatlas/io.h>
 #include <rectatlas/repair.h>
-#include <sys/wait.h>
+#include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +14,8 @@
 #include <set>
 #include <string>
 #include <vector>
+
+#include "cli_runner.h"
 
 namespace rectatlas {
 namespace {
@@ -54,24 +55,8 @@ std::vector<Row> read_rows() {
   return rows;
 }
 
-struct RunResult {
-  int exit_code = -1;
-  std::string stderr_text;
-};
-
-// Runs the CLI with stdout discarded and stderr captured.
-RunResult run_cli(const std::string& args) {
-  const std::string command = std::string("'") + RECTATLAS_CLI + "' " + args + " 2>&1 1>/dev/null";
-  RunResult result;
-  std::FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return result;
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.stderr_text.append(buffer, n);
-  const int status = pclose(pipe);
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  return result;
-}
+// The CLI with stdout discarded and stderr captured.
+test::CliRun run_cli(const std::string& args) { return test::run_cli(args, test::Capture::kStderr); }
 
 TEST(BadInputs, EveryFileHasARowAndEveryRowAFile) {
   const std::vector<Row> rows = read_rows();
@@ -92,9 +77,9 @@ TEST(BadInputs, EveryFileHasARowAndEveryRowAFile) {
 TEST(BadInputs, CliExitCodeAndMessage) {
   for (const Row& row : read_rows()) {
     SCOPED_TRACE(row.file);
-    const RunResult r = run_cli("-q info '" + kBadDir + "/" + row.file + "'");
+    const test::CliRun r = run_cli("-q info '" + kBadDir + "/" + row.file + "'");
     EXPECT_EQ(r.exit_code, row.exit_code);
-    EXPECT_EQ(r.stderr_text, row.stderr_line + "\n");
+    EXPECT_EQ(r.output, row.stderr_line + "\n");
   }
 }
 
@@ -117,14 +102,14 @@ TEST(BadInputs, LibraryThrowsTheSameInputError) {
 }
 
 TEST(BadInputs, DirectoriesAndMissingFiles) {
-  const RunResult dir = run_cli("-q info '" + kBadDir + "'");
+  const test::CliRun dir = run_cli("-q info '" + kBadDir + "'");
   EXPECT_EQ(dir.exit_code, 3);
-  EXPECT_EQ(dir.stderr_text,
+  EXPECT_EQ(dir.output,
             std::string(kPrefix) + kBadDir + ": is a directory, not a mesh file\n");
   const std::string missing = kBadDir + "/does_not_exist.obj";
-  const RunResult none = run_cli("-q info '" + missing + "'");
+  const test::CliRun none = run_cli("-q info '" + missing + "'");
   EXPECT_EQ(none.exit_code, 3);
-  EXPECT_EQ(none.stderr_text,
+  EXPECT_EQ(none.output,
             std::string(kPrefix) + missing + ": cannot open: No such file or directory\n");
   EXPECT_THROW(io::read_soup(kBadDir), InputError);
 }

@@ -13,6 +13,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <type_traits>
 #include <string_view>
 #include <vector>
 
@@ -101,48 +102,31 @@ T load(const char* p, bool swap) {
   return std::bit_cast<T>(u);
 }
 
-double load_double(const char* p, Type t, bool swap) {
+// Reads a scalar of the file's type as R. Integer reads of float types cannot happen: the header
+// check only lets integer types count or index lists.
+template <class R>
+R load_as(const char* p, Type t, bool swap) {
   switch (t) {
     case Type::kInt8:
-      return load<std::int8_t>(p, swap);
+      return static_cast<R>(load<std::int8_t>(p, swap));
     case Type::kUint8:
-      return load<std::uint8_t>(p, swap);
+      return static_cast<R>(load<std::uint8_t>(p, swap));
     case Type::kInt16:
-      return load<std::int16_t>(p, swap);
+      return static_cast<R>(load<std::int16_t>(p, swap));
     case Type::kUint16:
-      return load<std::uint16_t>(p, swap);
+      return static_cast<R>(load<std::uint16_t>(p, swap));
     case Type::kInt32:
-      return load<std::int32_t>(p, swap);
+      return static_cast<R>(load<std::int32_t>(p, swap));
     case Type::kUint32:
-      return load<std::uint32_t>(p, swap);
+      return static_cast<R>(load<std::uint32_t>(p, swap));
     case Type::kFloat:
-      return load<float>(p, swap);
+      if constexpr (std::is_floating_point_v<R>) return static_cast<R>(load<float>(p, swap));
+      break;
     case Type::kDouble:
-      return load<double>(p, swap);
-  }
-  return 0.0;
-}
-
-// Integer types only (the header check guarantees it).
-std::int64_t load_int(const char* p, Type t, bool swap) {
-  switch (t) {
-    case Type::kInt8:
-      return load<std::int8_t>(p, swap);
-    case Type::kUint8:
-      return load<std::uint8_t>(p, swap);
-    case Type::kInt16:
-      return load<std::int16_t>(p, swap);
-    case Type::kUint16:
-      return load<std::uint16_t>(p, swap);
-    case Type::kInt32:
-      return load<std::int32_t>(p, swap);
-    case Type::kUint32:
-      return load<std::uint32_t>(p, swap);
-    case Type::kFloat:
-    case Type::kDouble:
+      if constexpr (std::is_floating_point_v<R>) return static_cast<R>(load<double>(p, swap));
       break;
   }
-  return 0;
+  return R{};
 }
 
 constexpr std::int64_t kMaxVertices = std::numeric_limits<std::uint32_t>::max() - 1;
@@ -341,14 +325,14 @@ class PlyParser {
             if (static_cast<std::size_t>(end - p) < size) truncated(el, i);
             if (e == vertex_) {
               for (int axis = 0; axis < 3; ++axis)
-                if (k == xyz_[axis]) position[axis] = load_double(p, prop.type, swap);
+                if (k == xyz_[axis]) position[axis] = load_as<double>(p, prop.type, swap);
             }
             p += size;
             continue;
           }
           const std::size_t count_size = type_size(prop.count_type);
           if (static_cast<std::size_t>(end - p) < count_size) truncated(el, i);
-          const std::int64_t count = load_int(p, prop.count_type, swap);
+          const std::int64_t count = load_as<std::int64_t>(p, prop.count_type, swap);
           p += count_size;
           if (count < 0) binary_fail(el, i, "list has a negative count " + std::to_string(count));
           const std::size_t item = type_size(prop.type);
@@ -374,7 +358,7 @@ class PlyParser {
     const std::size_t item = type_size(type);
     const std::size_t first = soup_.face_vertices.size();
     for (std::int64_t c = 0; c < count; ++c, p += item) {
-      const std::int64_t v = load_int(p, type, swap);
+      const std::int64_t v = load_as<std::int64_t>(p, type, swap);
       if (v < 0 || static_cast<std::uint64_t>(v) >= num_vertices_) {
         soup_.face_vertices.resize(first);
         binary_fail(el, i, index_message(v));

@@ -19,6 +19,8 @@
 #include <utility>
 #include <vector>
 
+#include "mesh/quad_grid.h"
+
 namespace rectatlas::shapes {
 namespace {
 
@@ -26,9 +28,9 @@ constexpr std::size_t kMinTriangles = 1000;
 constexpr std::size_t kMaxTriangles = 2000000;
 
 using Vec3 = Eigen::Vector3d;
-using Triangles = std::vector<std::array<Index, 3>>;
-
-Index idx(std::size_t i) { return static_cast<Index>(i); }
+using detail::add_quad;
+using detail::idx;
+using detail::Triangles;
 
 // -- deterministic value noise ----------------------------------------------------------------
 
@@ -103,18 +105,6 @@ double fbm(Vec3 p, int octaves) {
 double smoothstep(double e0, double e1, double x) {
   const double t = std::clamp((x - e0) / (e1 - e0), 0.0, 1.0);
   return t * t * (3.0 - 2.0 * t);
-}
-
-//! Splits the quad a-b-c-d (counter-clockwise) along its shorter diagonal, the split with the
-//! larger minimum angle on the displaced surface.
-void add_quad(const std::vector<Vec3>& p, Triangles& t, Index a, Index b, Index c, Index d) {
-  if ((p[a] - p[c]).squaredNorm() <= (p[b] - p[d]).squaredNorm()) {
-    t.push_back({a, b, c});
-    t.push_back({a, c, d});
-  } else {
-    t.push_back({a, b, d});
-    t.push_back({b, c, d});
-  }
 }
 
 // -- creature ---------------------------------------------------------------------------------
@@ -335,16 +325,7 @@ Mesh bumpy_torus(std::size_t target) {
       p.push_back(kMajor * radial + rho * tube);
     }
   }
-  const auto at = [n_around, n_tube](std::size_t i, std::size_t j) {
-    return idx((i % n_around) * n_tube + j % n_tube);
-  };
-  Triangles t;
-  t.reserve(2 * n_around * n_tube);
-  for (std::size_t i = 0; i < n_around; ++i) {
-    for (std::size_t j = 0; j < n_tube; ++j) {
-      add_quad(p, t, at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-    }
-  }
+  const Triangles t = detail::torus_grid(p, n_around, n_tube);
   return Mesh::from_triangles(std::move(p), t);
 }
 

@@ -13,28 +13,17 @@
 #include <unordered_map>
 #include <vector>
 
+#include "mesh/quad_grid.h"
+
 namespace rectatlas::shapes {
 namespace {
 
-using Triangles = std::vector<std::array<Index, 3>>;
+using detail::add_quad;
+using detail::idx;
+using detail::Triangles;
 
 void require(bool ok, const char* what) {
   if (!ok) throw UsageError(what);
-}
-
-Index idx(std::size_t i) { return static_cast<Index>(i); }
-
-//! Splits the quad a-b-c-d (counter-clockwise) along its shorter diagonal: the shorter diagonal
-//! cuts the larger angles, which keeps the minimum triangle angle as large as it can be.
-void add_quad(const std::vector<Eigen::Vector3d>& p, Triangles& t, Index a, Index b, Index c,
-              Index d) {
-  if ((p[a] - p[c]).squaredNorm() <= (p[b] - p[d]).squaredNorm()) {
-    t.push_back({a, b, c});
-    t.push_back({a, c, d});
-  } else {
-    t.push_back({a, b, d});
-    t.push_back({b, c, d});
-  }
 }
 
 }  // namespace
@@ -223,17 +212,8 @@ Mesh torus(std::size_t n_around, std::size_t n_tube, double major_radius, double
       p.emplace_back(rho * std::cos(theta), rho * std::sin(theta), minor_radius * std::sin(phi));
     }
   }
-  const auto at = [n_around, n_tube](std::size_t i, std::size_t j) {
-    return idx((i % n_around) * n_tube + j % n_tube);
-  };
-  Triangles t;
-  t.reserve(2 * n_around * n_tube);
-  for (std::size_t i = 0; i < n_around; ++i) {
-    for (std::size_t j = 0; j < n_tube; ++j) {
-      // d/dtheta × d/dphi points outwards on the outer equator (phi = 0): e_theta × e_z = e_rho.
-      add_quad(p, t, at(i, j), at(i + 1, j), at(i + 1, j + 1), at(i, j + 1));
-    }
-  }
+  // d/dtheta × d/dphi points outwards on the outer equator (phi = 0): e_theta × e_z = e_rho.
+  const Triangles t = detail::torus_grid(p, n_around, n_tube);
   return Mesh::from_triangles(std::move(p), t);
 }
 
