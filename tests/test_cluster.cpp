@@ -598,11 +598,14 @@ TEST(ClusterShape, LongCylinderHasConsistentAspect) {
 
 // -- the shared meshes -------------------------------------------------------------------------
 
-const char* const kSharedAll[] = {"stanford-bunny.obj", "horse.obj",  "gargoyle.obj",
-                                  "dragon.obj",         "feline.obj", "demosthenes-low-res.obj",
-                                  "fandisk.obj",        "spot.obj"};
+#if RECTATLAS_TEST_ASAN
 // Under AddressSanitizer the large ones take minutes each: the three smallest only.
-const char* const kSharedAsan[] = {"spot.obj", "fandisk.obj", "demosthenes-low-res.obj"};
+const char* const kShared[] = {"spot.obj", "fandisk.obj", "demosthenes-low-res.obj"};
+#else
+const char* const kShared[] = {"stanford-bunny.obj", "horse.obj",  "gargoyle.obj",
+                               "dragon.obj",         "feline.obj", "demosthenes-low-res.obj",
+                               "fandisk.obj",        "spot.obj"};
+#endif
 
 class ClusterShared : public ::testing::TestWithParam<const char*> {};
 
@@ -627,11 +630,8 @@ std::string shared_name(const ::testing::TestParamInfo<const char*>& info) {
   return s;
 }
 
-#if RECTATLAS_TEST_ASAN
-INSTANTIATE_TEST_SUITE_P(ClusterSharedMeshes, ClusterShared, ::testing::ValuesIn(kSharedAsan), shared_name);
-#else
-INSTANTIATE_TEST_SUITE_P(ClusterSharedMeshes, ClusterShared, ::testing::ValuesIn(kSharedAll), shared_name);
-#endif
+INSTANTIATE_TEST_SUITE_P(ClusterSharedMeshes, ClusterShared, ::testing::ValuesIn(kShared),
+                         shared_name);
 
 }  // namespace
 }  // namespace rectatlas
