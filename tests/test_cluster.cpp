@@ -425,6 +425,24 @@ TEST(ClusterShapes, StretchBoundIsHonoured) {
   EXPECT_GE(tight.clusters.size(), loose.clusters.size());
 }
 
+TEST(ClusterShapes, PaperSeamFallbackKeepsDisks) {
+  // With the paper's case-1 fallback clusters may cut seams into themselves; each must still be
+  // a disk once cut, and it must cut more seams than without it on a shape where fronts meet.
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kTorus, 5000);
+  ClusterOptions o;
+  o.seam_fallback = true;
+  o.max_chart_radius = 0.3;
+  const Clustering with = cluster_and_check("torus 5K, seam fallback", mesh, o);
+  o.seam_fallback = false;
+  const Clustering without = cluster_and_check("torus 5K, no seam fallback", mesh, o);
+  const auto seams = [](const Clustering& c) {
+    std::size_t n = 0;
+    for (std::uint8_t s : c.edge_seam) n += s;
+    return n;
+  };
+  EXPECT_GT(seams(with), seams(without));
+}
+
 TEST(ClusterShapes, Deterministic) {
   const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 20000);
   const Clustering a = cluster::cluster(mesh);

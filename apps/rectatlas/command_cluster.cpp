@@ -65,6 +65,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                   {"smoothness_angle", o.smoothness_angle},
                   {"feature_angle", o.feature_angle},
                   {"max_chart_radius", o.max_chart_radius},
+                  {"seam_fallback", o.seam_fallback},
                   {"max_unassigned_fraction", o.max_unassigned_fraction},
                   {"max_gap_fraction", o.max_gap_fraction},
                   {"settle_iterations", o.settle_iterations},
@@ -167,6 +168,8 @@ std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& glo
   cmd->add_option("--max-iterations", c.max_iterations, "Cap on growth iterations")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  cmd->add_flag("--seam-fallback", c.seam_fallback,
+                "Let a face that fails as case 2 join as case 1, cutting a seam (the paper's rule)");
   cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
   return [opt, &global] { return run_cluster(*opt, global); };
 }

@@ -41,6 +41,10 @@ struct ClusterOptions {
   double max_unassigned_fraction = 0.02;
   //! ... and no unassigned region is larger than this fraction of the median cluster area.
   double max_gap_fraction = 0.25;
+  //! The paper's fallback (§4.2): a case-2/3 face that fails joins as case 1 about the edge it
+  //! shares with the most recent face, cutting a seam into the cluster. Off by default: the slit
+  //! and its flap cost more rectangularity than the face is worth (the final growth always may).
+  bool seam_fallback = false;
   //! k-means iterations after the last seed was added, to let the clusters settle.
   int settle_iterations = 2;
   //! Hard cap on growth iterations (each regrows every cluster).

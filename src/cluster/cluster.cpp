@@ -56,6 +56,7 @@ class Driver {
     g.stretch_bound = options_.stretch_bound;
     g.cos_smoothness = std::cos(options_.smoothness_angle * 3.141592653589793 / 180.0);
     g.max_radius = options_.max_chart_radius * std::sqrt(cache_.total_area);
+    g.seam_fallback = options_.seam_fallback;
     return g;
   }
   //! Plants new clusters at the seeds and grows them alone, the others staying in place (§4.5).
