@@ -11,6 +11,13 @@ echo "== release build and tests"
 scripts/build.sh release
 ctest --test-dir build/release --output-on-failure -j"$jobs"
 
+echo "== install, then find_package(rectatlas) from another project"
+rm -rf build/install-check
+cmake --install build/release --prefix build/install-check/prefix >/dev/null
+cmake -S tests/install -B build/install-check/consumer -DCMAKE_PREFIX_PATH="$PWD/build/install-check/prefix" >/dev/null
+cmake --build build/install-check/consumer >/dev/null
+build/install-check/consumer/consumer
+
 echo "== ASan+UBSan build and tests"
 scripts/build.sh asan
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
