@@ -69,19 +69,26 @@ int main(int argc, char** argv) {
     const char* file;
     const char* paper;  // the paper's chart count (Table 2), where it reports the mesh
   };
-  const Shared meshes[] = {{"stanford-bunny.obj", "64"}, {"horse.obj", "68"},
-                           {"gargoyle.obj", "128 (200K tris)"}, {"dragon.obj", "164 (150K)"},
-                           {"feline.obj", "120 (100K)"}, {"demosthenes-low-res.obj", "—"},
-                           {"fandisk.obj", "—"}, {"spot.obj", "—"}};
-  std::printf("| mesh | triangles | charts | paper charts | iterations | seconds | triangles/s | "
-              "unassigned before final | median rectangularity |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  const Shared meshes[] = {{"stanford-bunny.obj", "64"},
+                           {"horse.obj", "68"},
+                           {"gargoyle.obj", "128 (200K tris)"},
+                           {"dragon.obj", "164 (150K)"},
+                           {"feline.obj", "120 (100K)"},
+                           {"demosthenes-low-res.obj", "—"},
+                           {"fandisk.obj", "—"},
+                           {"spot.obj", "—"}};
+  std::printf(
+      "| mesh | triangles | charts | paper charts | iterations | seconds | triangles/s | "
+      "unassigned before final | median rectangularity "
+      "|\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const Shared& s : meshes) {
     const std::string path = std::string(RECTATLAS_SHARED_MESHES) + "/" + s.file;
     print(s.file, s.paper, measure(io::read_mesh(path).mesh));
   }
   if (!scaling) return 0;
-  std::printf("\n| creature | triangles | charts | | iterations | seconds | triangles/s | unassigned "
-              "before final | median rectangularity |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "\n| creature | triangles | charts | | iterations | seconds | triangles/s | unassigned "
+      "before final | median rectangularity |\n|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (std::size_t n : {10000, 50000, 200000, 1000000, 2000000}) {
     if (n > max_triangles) break;
     const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, n);

@@ -38,8 +38,10 @@ const std::string& input_file(const std::string& key) {
   } else {
     const Mesh m = shapes::make_shape(shapes::Shape::kCreature, 2000000);
     path = temp_path(key);
-    if (key == "creature2m.ply") io::write_ply(path, m);
-    else io::write_obj(path, m);
+    if (key == "creature2m.ply")
+      io::write_ply(path, m);
+    else
+      io::write_obj(path, m);
   }
   return files[key] = path;
 }
@@ -94,7 +96,8 @@ void BM_TinyObjLoader(benchmark::State& state, const std::string& key) {
 
 void BM_MakeCreature(benchmark::State& state) {
   for (auto _ : state) {
-    const Mesh m = shapes::make_shape(shapes::Shape::kCreature, static_cast<std::size_t>(state.range(0)));
+    const Mesh m =
+        shapes::make_shape(shapes::Shape::kCreature, static_cast<std::size_t>(state.range(0)));
     benchmark::DoNotOptimize(m.num_faces());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
@@ -102,14 +105,21 @@ void BM_MakeCreature(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_ReadRepairBuild, horse_obj, std::string("horse.obj"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadRepairBuild, horse_ply_binary, std::string("horse.ply"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadRepairBuild, creature2m_obj, std::string("creature2m.obj"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadRepairBuild, creature2m_ply_binary, std::string("creature2m.ply"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadRepairBuild, horse_obj, std::string("horse.obj"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadRepairBuild, horse_ply_binary, std::string("horse.ply"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadRepairBuild, creature2m_obj, std::string("creature2m.obj"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadRepairBuild, creature2m_ply_binary, std::string("creature2m.ply"))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_ReadOnly, horse_obj, std::string("horse.obj"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_ReadOnly, creature2m_ply_binary, std::string("creature2m.ply"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_TinyObjLoader, horse_obj, std::string("horse.obj"))->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_TinyObjLoader, creature2m_obj, std::string("creature2m.obj"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ReadOnly, creature2m_ply_binary, std::string("creature2m.ply"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TinyObjLoader, horse_obj, std::string("horse.obj"))
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TinyObjLoader, creature2m_obj, std::string("creature2m.obj"))
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MakeCreature)->Arg(20000)->Arg(2000000)->Unit(benchmark::kMillisecond);
 
 BENCHMARK_MAIN();

@@ -3,10 +3,10 @@
 // `info` command must exit with that code and print exactly that line on stderr; for exit code 3
 // the library itself (read_soup + repair) must throw an InputError with the same message.
 
+#include <gtest/gtest.h>
 #include <rectatlas/error.h>
 #include <rectatlas/io.h>
 #include <rectatlas/repair.h>
-#include <gtest/gtest.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -56,7 +56,9 @@ std::vector<Row> read_rows() {
 }
 
 // The CLI with stdout discarded and stderr captured.
-test::CliRun run_cli(const std::string& args) { return test::run_cli(args, test::Capture::kStderr); }
+test::CliRun run_cli(const std::string& args) {
+  return test::run_cli(args, test::Capture::kStderr);
+}
 
 TEST(BadInputs, EveryFileHasARowAndEveryRowAFile) {
   const std::vector<Row> rows = read_rows();
@@ -104,8 +106,7 @@ TEST(BadInputs, LibraryThrowsTheSameInputError) {
 TEST(BadInputs, DirectoriesAndMissingFiles) {
   const test::CliRun dir = run_cli("-q info '" + kBadDir + "'");
   EXPECT_EQ(dir.exit_code, 3);
-  EXPECT_EQ(dir.output,
-            std::string(kPrefix) + kBadDir + ": is a directory, not a mesh file\n");
+  EXPECT_EQ(dir.output, std::string(kPrefix) + kBadDir + ": is a directory, not a mesh file\n");
   const std::string missing = kBadDir + "/does_not_exist.obj";
   const test::CliRun none = run_cli("-q info '" + missing + "'");
   EXPECT_EQ(none.exit_code, 3);

@@ -2,8 +2,8 @@
 // (0 success, 2 usage error, 3 bad input).
 
 #include <gtest/gtest.h>
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>

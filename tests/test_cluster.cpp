@@ -42,8 +42,8 @@
 namespace rectatlas {
 namespace {
 
-using cluster::ClusterOptions;
 using cluster::Clustering;
+using cluster::ClusterOptions;
 
 bool verbose() {
   const char* v = std::getenv("RECTATLAS_TEST_VERBOSE");
@@ -137,14 +137,16 @@ double median_rectangularity(const Clustering& c) {
 void note_result(const char* name, const Mesh& mesh, const Clustering& c) {
   std::size_t criteria = 0;
   for (auto b : c.by_criteria) criteria += b;
-  note("%s: %zu faces, %zu clusters, %d iterations, unassigned before final %.4f, %zu final-growth "
-       "faces, %zu by criteria, median rectangularity %.3f, %.2f s",
-       name, mesh.num_faces(), c.clusters.size(), c.stats.iterations,
-       c.stats.unassigned_fraction_before_final, c.stats.faces_in_final_growth, criteria,
-       median_rectangularity(c), c.stats.seconds_total);
+  note(
+      "%s: %zu faces, %zu clusters, %d iterations, unassigned before final %.4f, %zu final-growth "
+      "faces, %zu by criteria, median rectangularity %.3f, %.2f s",
+      name, mesh.num_faces(), c.clusters.size(), c.stats.iterations,
+      c.stats.unassigned_fraction_before_final, c.stats.faces_in_final_growth, criteria,
+      median_rectangularity(c), c.stats.seconds_total);
 }
 
-Clustering cluster_and_check(const char* name, const Mesh& mesh, const ClusterOptions& options = {}) {
+Clustering cluster_and_check(const char* name, const Mesh& mesh,
+                             const ClusterOptions& options = {}) {
   Clustering c = cluster::cluster(mesh, options);
   note_result(name, mesh, c);
   expect_valid(mesh, c, options);
@@ -167,11 +169,12 @@ TEST(ClusterDistortion, IdentityIsOne) {
 TEST(ClusterDistortion, RigidMotionIsOne) {
   // The same triangle tilted in 3D and rotated and translated in the plane.
   const Eigen::Vector3d a(1, 2, 3), x = Eigen::Vector3d(1, 1, 0).normalized(),
-                        y = Eigen::Vector3d(0, 0, 1);
+                                    y = Eigen::Vector3d(0, 0, 1);
   const std::array<Eigen::Vector3d, 3> p = {a, a + x, a + y};
   const double c = std::cos(0.7), s = std::sin(0.7);
   const Eigen::Vector2d t(-4, 5);
-  const std::array<Eigen::Vector2d, 3> u = {t, t + Eigen::Vector2d(c, s), t + Eigen::Vector2d(-s, c)};
+  const std::array<Eigen::Vector2d, 3> u = {t, t + Eigen::Vector2d(c, s),
+                                            t + Eigen::Vector2d(-s, c)};
   EXPECT_NEAR(cluster::distortion(p, u), 1.0, 1e-12);
 }
 
@@ -194,7 +197,8 @@ TEST(ClusterDistortion, FlippedOrDegenerateIsInfinite) {
   EXPECT_EQ(cluster::distortion(kRightTriangle, flipped), std::numeric_limits<double>::infinity());
   const std::array<Eigen::Vector2d, 3> collapsed = {Eigen::Vector2d(0, 0), Eigen::Vector2d(1, 0),
                                                     Eigen::Vector2d(2, 0)};
-  EXPECT_EQ(cluster::distortion(kRightTriangle, collapsed), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(cluster::distortion(kRightTriangle, collapsed),
+            std::numeric_limits<double>::infinity());
 }
 
 // -- options validation ------------------------------------------------------------------------
@@ -284,7 +288,8 @@ void expect_clusters_on_one_side(const Mesh& mesh, const Clustering& c) {
   for (std::size_t k = 0; k < c.clusters.size(); ++k) {
     const Eigen::Vector3d n0 = mesh::face_normal(mesh, c.clusters[k].faces.front());
     for (Face f : c.clusters[k].faces)
-      EXPECT_GT(mesh::face_normal(mesh, f).dot(n0), 1.0 - 1e-9) << "cluster " << k << " face " << f.idx();
+      EXPECT_GT(mesh::face_normal(mesh, f).dot(n0), 1.0 - 1e-9)
+          << "cluster " << k << " face " << f.idx();
   }
 }
 
@@ -454,7 +459,8 @@ TEST(ClusterShapes, Deterministic) {
   for (std::size_t f = 0; f < a.corner_uv.size(); ++f)
     for (int k = 0; k < 3; ++k) {
       // Bit-exact: compare the representations, not within a tolerance.
-      ASSERT_EQ(std::memcmp(a.corner_uv[f][k].data(), b.corner_uv[f][k].data(), 2 * sizeof(double)), 0)
+      ASSERT_EQ(std::memcmp(a.corner_uv[f][k].data(), b.corner_uv[f][k].data(), 2 * sizeof(double)),
+                0)
           << "face " << f << " corner " << k;
     }
   ASSERT_EQ(a.clusters.size(), b.clusters.size());
@@ -518,7 +524,8 @@ TEST(ClusterShape, IsolatedClusterIsSquare) {
           hi = hi.cwiseMax(x);
         }
         area += mesh::face_area(mesh, f);
-        uv_area += 0.5 * ((u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x());
+        uv_area +=
+            0.5 * ((u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x());
         worst = std::max(worst, cluster::distortion(points(mesh, f), u));
       }
       const Eigen::Vector2d e = hi - lo;
@@ -561,10 +568,11 @@ TEST(ClusterShape, ChessboardDriverGivesSquarishClusters) {
   for (std::size_t k = 0; k < c.clusters.size(); ++k) {
     const auto& cl = c.clusters[k];
     const Eigen::Vector2d e = criteria_extent(c, k);
-    note("chessboard: cluster %zu: %zu faces, area %.4f, extent %.4f x %.4f, ratio %.3f, "
-         "rectangularity %.3f, theta %.3f, criteria extent %.4f x %.4f",
-         k, cl.faces.size(), cl.area, cl.extent.x(), cl.extent.y(), extent_ratio(cl),
-         cl.rectangularity, cl.frame.theta, e.x(), e.y());
+    note(
+        "chessboard: cluster %zu: %zu faces, area %.4f, extent %.4f x %.4f, ratio %.3f, "
+        "rectangularity %.3f, theta %.3f, criteria extent %.4f x %.4f",
+        k, cl.faces.size(), cl.area, cl.extent.x(), cl.extent.y(), extent_ratio(cl),
+        cl.rectangularity, cl.frame.theta, e.x(), e.y());
     if (cl.area > c.clusters[largest].area) largest = k;
     // The cap is a chessboard radius: a box of side 2R (+ a cell: it bounds centroids), in
     // whatever frame; the final re-orientation can turn it, to at most its diagonal.
@@ -586,9 +594,10 @@ TEST(ClusterShape, LongCylinderHasConsistentAspect) {
   for (std::size_t k = 0; k < c.clusters.size(); ++k) {
     const auto& cl = c.clusters[k];
     ratio.push_back(extent_ratio(cl));
-    note("long cylinder: cluster %zu: %zu faces, extent %.4f x %.4f, ratio %.3f, rectangularity "
-         "%.3f",
-         k, cl.faces.size(), cl.extent.x(), cl.extent.y(), ratio.back(), cl.rectangularity);
+    note(
+        "long cylinder: cluster %zu: %zu faces, extent %.4f x %.4f, ratio %.3f, rectangularity "
+        "%.3f",
+        k, cl.faces.size(), cl.extent.x(), cl.extent.y(), ratio.back(), cl.rectangularity);
   }
   double mean = 0.0;
   for (double r : ratio) mean += r / static_cast<double>(ratio.size());
@@ -599,9 +608,10 @@ TEST(ClusterShape, LongCylinderHasConsistentAspect) {
   std::sort(sorted.begin(), sorted.end());
   const double median = sorted[sorted.size() / 2];
   const double p90 = sorted[sorted.size() * 9 / 10];
-  note("long cylinder: %zu clusters, extent ratio mean %.3f, cv %.4f, median %.3f, p90 %.3f, max "
-       "%.3f",
-       ratio.size(), mean, cv, median, p90, sorted.back());
+  note(
+      "long cylinder: %zu clusters, extent ratio mean %.3f, cv %.4f, median %.3f, p90 %.3f, max "
+      "%.3f",
+      ratio.size(), mean, cv, median, p90, sorted.back());
   // Measured (two builds of the clusterer): 53-54 clusters, mean ratio 1.42-1.44, median 1.27,
   // p90 1.77, cv 0.41-0.52. The bulk lies in [1.0, 1.9]; the cv is dominated by two or three late
   // gap seeds by the open ends (ratios 3.5-5.6). A cv of 0.65 still fails when a tenth of the

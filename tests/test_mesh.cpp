@@ -48,8 +48,8 @@ TEST(Mesh, ClosedTetrahedronHasNoBoundary) {
 TEST(Mesh, CirculationVisitsOneRingCounterClockwise) {
   // A fan of 4 triangles around vertex 0 (interior).
   const std::array<Index, 3> tris[] = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {0, 4, 1}};
-  const Mesh m = Mesh::from_triangles(
-      {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}}, tris);
+  const Mesh m =
+      Mesh::from_triangles({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {-1, 0, 0}, {0, -1, 0}}, tris);
   std::vector<Index> ring;
   m.for_each_outgoing(Vertex(0), [&](Halfedge h) { ring.push_back(m.to_vertex(h).idx()); });
   ASSERT_EQ(ring.size(), 4U);
@@ -78,7 +78,8 @@ void expect_rejected(std::vector<Eigen::Vector3d> p, std::vector<std::array<Inde
 
 TEST(Mesh, FromTrianglesRejectsWhatIsNotAManifold) {
   const std::vector<Eigen::Vector3d> p = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1}};
-  expect_rejected(p, {{0, 1, 7}}, "triangle 0: vertex index 7 out of range (the mesh has 5 vertices)");
+  expect_rejected(p, {{0, 1, 7}},
+                  "triangle 0: vertex index 7 out of range (the mesh has 5 vertices)");
   expect_rejected(p, {{0, 1, 1}}, "triangle 0: repeats a vertex");
   expect_rejected(p, {{0, 1, 2}, {0, 1, 3}},
                   "triangle 1: edge (0, 1) is non-manifold or inconsistently oriented (2 triangles "

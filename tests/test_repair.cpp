@@ -52,7 +52,8 @@ TEST(Repair, PolygonsAreTriangulatedKeepingAreaAndOrientation) {
 TEST(Repair, DegenerateRepeatedAndDuplicateFacesAreRemovedAndCounted) {
   auto p = kSquare;
   p.push_back({0.5, 0, 0});  // on edge 0-1: triangle (0, 4, 1) has zero area
-  const auto soup = make_soup(p, {{0, 1, 2}, {0, 2, 3}, {0, 4, 1}, {0, 0, 2}, {2, 0, 1}, {3, 2, 0}});
+  const auto soup =
+      make_soup(p, {{0, 1, 2}, {0, 2, 3}, {0, 4, 1}, {0, 0, 2}, {2, 0, 1}, {3, 2, 0}});
   const auto r = mesh::repair(soup);
   EXPECT_EQ(r.report.input.zero_area_faces, 1U);
   EXPECT_EQ(r.report.input.repeated_index_faces, 1U);
@@ -109,8 +110,8 @@ TEST(Repair, NonManifoldEdgeIsSplitApart) {
 }
 
 TEST(Repair, BowTieVertexIsSplit) {
-  const auto soup = make_soup({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}},
-                              {{0, 1, 2}, {0, 3, 4}});
+  const auto soup =
+      make_soup({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {-1, 0, 0}, {-1, -1, 0}}, {{0, 1, 2}, {0, 3, 4}});
   const auto r = mesh::repair(soup);
   EXPECT_EQ(r.report.input.nonmanifold_vertices, 1U);
   EXPECT_EQ(r.report.vertices_added_by_split, 1U);
@@ -141,7 +142,8 @@ TEST(Repair, FatalDefectsNameTheElement) {
   EXPECT_EQ(repair_error(make_soup(p, {{0, 1, 3}})), "vertex 2: coordinate is infinite");
   EXPECT_EQ(repair_error(make_soup(kSquare, {{0, 1, 2}, {0, 2, 9}})),
             "face 1: vertex index 9 out of range (the mesh has 4 vertices)");
-  EXPECT_EQ(repair_error(make_soup(kSquare, {{0, 1}})), "face 0: has 2 vertices, at least 3 are needed");
+  EXPECT_EQ(repair_error(make_soup(kSquare, {{0, 1}})),
+            "face 0: has 2 vertices, at least 3 are needed");
   EXPECT_EQ(repair_error(make_soup(kSquare, {})), "the mesh has no faces");
   EXPECT_EQ(repair_error(make_soup({{0, 0, 0}, {0, 0, 0}, {0, 0, 0}}, {{0, 1, 2}})),
             "no valid faces remain (1 removed as degenerate or duplicate)");

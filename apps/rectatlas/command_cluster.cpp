@@ -116,7 +116,8 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
   write.group_names = names;
   write.header_comment = fmt::format(
       "rectatlas clusters of {}: {} charts; vt = each chart's flattening in its frame (surface "
-      "units)", name, result.clusters.size());
+      "units)",
+      name, result.clusters.size());
   io::write_obj((dir / "clusters.obj").string(), out, write);
 
   nlohmann::json report = cluster_json(result, options);
@@ -132,12 +133,13 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
   render::write_png((dir / "charts.png").string(), render::hconcat(views));
   progress.done();
 
-  std::printf("%zu clusters (%d iterations, %.2f%% unassigned before the final growth, median "
-              "rectangularity %.3f) in %.2f s\nwrote %s/clusters.obj, clusters.json, charts.png\n",
-              result.clusters.size(), result.stats.iterations,
-              100.0 * result.stats.unassigned_fraction_before_final,
-              report["totals"]["median_rectangularity"].get<double>(), result.stats.seconds_total,
-              dir.string().c_str());
+  std::printf(
+      "%zu clusters (%d iterations, %.2f%% unassigned before the final growth, median "
+      "rectangularity %.3f) in %.2f s\nwrote %s/clusters.obj, clusters.json, charts.png\n",
+      result.clusters.size(), result.stats.iterations,
+      100.0 * result.stats.unassigned_fraction_before_final,
+      report["totals"]["median_rectangularity"].get<double>(), result.stats.seconds_total,
+      dir.string().c_str());
   return result;
 }
 
@@ -168,8 +170,9 @@ std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& glo
   cmd->add_option("--max-iterations", c.max_iterations, "Cap on growth iterations")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
-  cmd->add_flag("--seam-fallback", c.seam_fallback,
-                "Let a face that fails as case 2 join as case 1, cutting a seam (the paper's rule)");
+  cmd->add_flag(
+      "--seam-fallback", c.seam_fallback,
+      "Let a face that fails as case 2 join as case 1, cutting a seam (the paper's rule)");
   cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
   return [opt, &global] { return run_cluster(*opt, global); };
 }

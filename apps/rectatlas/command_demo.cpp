@@ -40,8 +40,8 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   const std::filesystem::path dir = prepare_output_dir(opt.out_dir, "");
   const std::string obj = (dir / (opt.shape + ".obj")).string();
   io::ObjWriteOptions write;
-  write.header_comment = fmt::format("rectatlas built-in shape '{}', {} triangles", opt.shape,
-                                     mesh.num_faces());
+  write.header_comment =
+      fmt::format("rectatlas built-in shape '{}', {} triangles", opt.shape, mesh.num_faces());
   io::write_obj(obj, mesh, write);
   seconds["write"] = progress.done();
   report["file"] = obj;

@@ -21,11 +21,16 @@ struct InfoOptions {
 
 const char* format_name(io::Format f) {
   switch (f) {
-    case io::Format::kObj: return "obj";
-    case io::Format::kPly: return "ply";
-    case io::Format::kOff: return "off";
-    case io::Format::kStl: return "stl";
-    case io::Format::kAuto: return "auto";
+    case io::Format::kObj:
+      return "obj";
+    case io::Format::kPly:
+      return "ply";
+    case io::Format::kOff:
+      return "off";
+    case io::Format::kStl:
+      return "stl";
+    case io::Format::kAuto:
+      return "auto";
   }
   return "auto";
 }

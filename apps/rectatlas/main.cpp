@@ -27,15 +27,17 @@ int fail(int code, const char* what) {
 
 int main(int argc, char** argv) {
   using namespace rectatlas;
-  CLI::App app("rectatlas: cut a triangle mesh into rectangular charts with texel-exact borders "
-               "and pack them into one atlas (Carr et al., SGP 2006).",
-               "rectatlas");
+  CLI::App app(
+      "rectatlas: cut a triangle mesh into rectangular charts with texel-exact borders "
+      "and pack them into one atlas (Carr et al., SGP 2006).",
+      "rectatlas");
   app.set_version_flag("--version", kVersion);
   app.require_subcommand(1);
   cli::GlobalOptions global;
   app.add_flag("-q,--quiet", global.quiet, "No progress on stderr")->group("Global");
-  app.footer("Exit codes: 0 success, 1 internal failure, 2 usage error, 3 unreadable or invalid "
-             "input, 4 the method failed on a valid input.");
+  app.footer(
+      "Exit codes: 0 success, 1 internal failure, 2 usage error, 3 unreadable or invalid "
+      "input, 4 the method failed on a valid input.");
 
   const std::vector<std::pair<std::string, std::function<int()>>> commands = {
       {"info", cli::add_info_command(app, global)},

@@ -37,7 +37,8 @@ nlohmann::json mesh_report(const Mesh& mesh, const mesh::RepairReport* repair) {
                      {"euler_characteristic", c.euler_characteristic},
                      {"genus", c.genus}});
   j["per_component"] = comps;
-  j["bounding_box"] = {{"min", vec3(box.min)}, {"max", vec3(box.max)}, {"diagonal", box.diagonal()}};
+  j["bounding_box"] = {
+      {"min", vec3(box.min)}, {"max", vec3(box.max)}, {"diagonal", box.diagonal()}};
   j["area"] = mesh::total_area(mesh);
   j["edge_length"] = {{"min", lengths.min},
                       {"mean", lengths.mean},
@@ -79,9 +80,9 @@ std::string format_report(const nlohmann::json& j) {
                               in["vertices"].get<std::size_t>(),
                               in["referenced_vertices"].get<std::size_t>(),
                               in["faces"].get<std::size_t>(), in["polygons"].get<std::size_t>()));
-    line("non-manifold", fmt::format("{} edges, {} vertices",
-                                     in["nonmanifold_edges"].get<std::size_t>(),
-                                     in["nonmanifold_vertices"].get<std::size_t>()));
+    line("non-manifold",
+         fmt::format("{} edges, {} vertices", in["nonmanifold_edges"].get<std::size_t>(),
+                     in["nonmanifold_vertices"].get<std::size_t>()));
     line("inconsistent edges", std::to_string(in["inconsistent_edges"].get<std::size_t>()));
   }
   line("vertices", std::to_string(j["vertices"].get<std::size_t>()));
@@ -100,9 +101,9 @@ std::string format_report(const nlohmann::json& j) {
   line("diagonal", fmt::format("{:.6g}", box["diagonal"].get<double>()));
   line("area", fmt::format("{:.6g}", j["area"].get<double>()));
   const auto& el = j["edge_length"];
-  line("edge length", fmt::format("min {:.4g}  mean {:.4g}  median {:.4g}  max {:.4g}",
-                                  el["min"].get<double>(), el["mean"].get<double>(),
-                                  el["median"].get<double>(), el["max"].get<double>()));
+  line("edge length",
+       fmt::format("min {:.4g}  mean {:.4g}  median {:.4g}  max {:.4g}", el["min"].get<double>(),
+                   el["mean"].get<double>(), el["median"].get<double>(), el["max"].get<double>()));
   if (j.contains("warnings")) {
     const auto& w = j["warnings"];
     if (w.empty()) {

@@ -66,8 +66,8 @@ struct ClusterFrame {
 struct Cluster {
   std::vector<Face> faces;
   ClusterFrame frame;
-  double area = 0.0;           //!< surface area
-  double max_distortion = 1.0; //!< max over faces of max(Γ, 1/γ) of the flattening
+  double area = 0.0;            //!< surface area
+  double max_distortion = 1.0;  //!< max over faces of max(Γ, 1/γ) of the flattening
   //! Area of the flattening / area of its bounding rectangle in the frame.
   double rectangularity = 0.0;
   Eigen::Vector2d extent = Eigen::Vector2d::Zero();  //!< bounding-rectangle size in the frame

@@ -53,14 +53,14 @@ struct ValidationReport {
 
 //! What repair() changed.
 struct RepairReport {
-  ValidationReport input;                       //!< the defects found
-  std::size_t triangles_from_polygons = 0;      //!< triangles created by triangulating polygons
-  std::size_t faces_removed = 0;                //!< repeated-index + zero-area + duplicate
-  std::size_t vertices_welded = 0;              //!< vertices merged into another
+  ValidationReport input;                   //!< the defects found
+  std::size_t triangles_from_polygons = 0;  //!< triangles created by triangulating polygons
+  std::size_t faces_removed = 0;            //!< repeated-index + zero-area + duplicate
+  std::size_t vertices_welded = 0;          //!< vertices merged into another
   std::size_t unreferenced_vertices_removed = 0;
-  std::size_t vertices_added_by_split = 0;      //!< copies made to separate non-manifold parts
-  std::size_t faces_flipped = 0;                //!< triangles re-oriented
-  std::size_t components_reoriented = 0;        //!< components in which some triangle flipped
+  std::size_t vertices_added_by_split = 0;  //!< copies made to separate non-manifold parts
+  std::size_t faces_flipped = 0;            //!< triangles re-oriented
+  std::size_t components_reoriented = 0;    //!< components in which some triangle flipped
   //! One line per kind of change, for people ("removed 3 zero-area faces").
   std::vector<std::string> warnings;
 };

@@ -42,8 +42,7 @@ Mesh grid(std::size_t nx, std::size_t ny, double width = 1.0, double height = 1.
 Mesh cube(std::size_t n = 1);
 //! Open cylinder of the given radius around the z axis, z in [0, length], n_around × n_along
 //! quads, two boundary loops.
-Mesh cylinder(std::size_t n_around, std::size_t n_along, double radius = 1.0,
-              double length = 1.0);
+Mesh cylinder(std::size_t n_around, std::size_t n_along, double radius = 1.0, double length = 1.0);
 //! UV sphere (closed, genus 0) with n_along latitude bands, poles as single vertices:
 //! V = n_around (n_along − 1) + 2, F = 2 n_around (n_along − 1).
 Mesh sphere(std::size_t n_around, std::size_t n_along, double radius = 1.0);

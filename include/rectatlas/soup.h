@@ -23,8 +23,8 @@ struct PolygonSoup {
   std::vector<Eigen::Vector2d> texcoords;  //!< OBJ `vt`; may be empty
   std::vector<Eigen::Vector3d> normals;    //!< OBJ `vn`; may be empty
 
-  std::vector<std::uint32_t> face_start{0};   //!< #faces+1 offsets into the corner arrays
-  std::vector<std::uint32_t> face_vertices;   //!< position index of each corner
+  std::vector<std::uint32_t> face_start{0};  //!< #faces+1 offsets into the corner arrays
+  std::vector<std::uint32_t> face_vertices;  //!< position index of each corner
   //! texcoord index of each corner, or kNoIndex; empty when no face has texcoords
   std::vector<std::uint32_t> face_texcoords;
   //! normal index of each corner, or kNoIndex; empty when no face has normals

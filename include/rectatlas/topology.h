@@ -33,9 +33,9 @@ struct ComponentTopology {
 struct Topology {
   std::vector<ComponentTopology> components;  //!< ordered by the component's lowest face index
   std::size_t isolated_vertices = 0;
-  std::size_t boundary_loops = 0;   //!< over all components
+  std::size_t boundary_loops = 0;  //!< over all components
   std::size_t boundary_edges = 0;
-  long genus = 0;                   //!< sum over components
+  long genus = 0;  //!< sum over components
 };
 Topology topology(const Mesh& mesh);
 

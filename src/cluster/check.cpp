@@ -33,7 +33,8 @@ int corner_of(const Mesh& mesh, Face f, Vertex v) {
 
 std::string check_clustering(const Mesh& mesh, const Clustering& c) {
   const std::size_t nf = mesh.num_faces();
-  if (c.face_cluster.size() != nf || c.corner_uv.size() != nf || c.edge_seam.size() != mesh.num_edges())
+  if (c.face_cluster.size() != nf || c.corner_uv.size() != nf ||
+      c.edge_seam.size() != mesh.num_edges())
     return "array sizes do not match the mesh";
   std::vector<std::size_t> counted(c.clusters.size(), 0);
   for (Face f : mesh.faces()) {
@@ -41,9 +42,11 @@ std::string check_clustering(const Mesh& mesh, const Clustering& c) {
     if (k >= c.clusters.size()) return fmt::format("face {} is in no cluster", f.idx());
     ++counted[k];
     const auto& u = c.corner_uv[f.idx()];
-    const double area2 = (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
+    const double area2 =
+        (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
     if (!(area2 > 0.0))
-      return fmt::format("face {} is flipped or degenerate in the flattening of cluster {}", f.idx(), k);
+      return fmt::format("face {} is flipped or degenerate in the flattening of cluster {}",
+                         f.idx(), k);
   }
   for (std::size_t k = 0; k < c.clusters.size(); ++k) {
     if (c.clusters[k].faces.size() != counted[k])
@@ -94,8 +97,8 @@ std::string check_clustering(const Mesh& mesh, const Clustering& c) {
     const auto f = static_cast<long>(c.clusters[k].faces.size());
     const long chi = vertex_classes[k] - (3 * f - glued[k]) + f;
     if (chi != 1)
-      return fmt::format("cluster {} is not a disk once cut along its seams (Euler characteristic {})",
-                         k, chi);
+      return fmt::format(
+          "cluster {} is not a disk once cut along its seams (Euler characteristic {})", k, chi);
   }
   return {};
 }

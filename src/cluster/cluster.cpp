@@ -1,8 +1,8 @@
 #include <rectatlas/cluster.h>
 #include <rectatlas/error.h>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <chrono>
@@ -23,7 +23,8 @@ double since(Clock::time_point t) {
 
 void check_options(const ClusterOptions& o) {
   const auto fail = [](const std::string& what) { throw UsageError("cluster options: " + what); };
-  if (!(o.stretch_bound >= 1.0)) fail(fmt::format("stretch_bound {} must be >= 1", o.stretch_bound));
+  if (!(o.stretch_bound >= 1.0))
+    fail(fmt::format("stretch_bound {} must be >= 1", o.stretch_bound));
   if (!(o.smoothness_angle >= 0.0 && o.smoothness_angle <= 180.0))
     fail(fmt::format("smoothness_angle {} must be in [0, 180] degrees", o.smoothness_angle));
   if (!(o.feature_angle > 0.0 && o.feature_angle <= 180.0))
@@ -196,7 +197,8 @@ Clustering Driver::run() {
         lo = lo.cwiseMin(x);
         hi = hi.cwiseMax(x);
       }
-      uv_area += 0.5 * ((u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x());
+      uv_area +=
+          0.5 * ((u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x());
     }
     k.extent = hi - lo;
     const double box = k.extent.x() * k.extent.y();
@@ -209,13 +211,15 @@ Clustering Driver::run() {
 
 }  // namespace
 
-double distortion(const std::array<Eigen::Vector3d, 3>& p, const std::array<Eigen::Vector2d, 3>& u) {
+double distortion(const std::array<Eigen::Vector3d, 3>& p,
+                  const std::array<Eigen::Vector2d, 3>& u) {
   // The face in its own plane: x along p1 - p0.
   const Eigen::Vector3d e1 = p[1] - p[0];
   const Eigen::Vector3d e2 = p[2] - p[0];
   const double l1 = e1.norm();
   const double cross = e1.cross(e2).norm();
-  const double uv_area = (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
+  const double uv_area =
+      (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
   if (!(l1 > 0.0) || !(cross > 0.0) || !(uv_area > 0.0))
     return std::numeric_limits<double>::infinity();
   Eigen::Matrix2d local;

@@ -24,8 +24,9 @@ bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
 
 // Rigid unfolding about the hinge a-b (§4.2 case 1): c lands left of a→b, so the face keeps its
 // counter-clockwise orientation and lies across the hinge from the cluster.
-Eigen::Vector2d unfold(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector3d& pa,
-                       const Eigen::Vector3d& pb, const Eigen::Vector3d& pc) {
+Eigen::Vector2d unfold(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                       const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
+                       const Eigen::Vector3d& pc) {
   const Eigen::Vector3d e = pb - pa;
   const double len = e.norm();
   const Eigen::Vector2d e2 = b - a;
@@ -50,7 +51,8 @@ MeshCache::MeshCache(const Mesh& m, double feature_angle_degrees) : mesh(m) {
     const auto p = points(f);
     centroid[f.idx()] = (p[0] + p[1] + p[2]) / 3.0;
     area[f.idx()] = mesh::face_area(m, f);
-    edge_scale[f.idx()] = ((p[1] - p[0]).norm() + (p[2] - p[1]).norm() + (p[0] - p[2]).norm()) / 3.0;
+    edge_scale[f.idx()] =
+        ((p[1] - p[0]).norm() + (p[2] - p[1]).norm() + (p[0] - p[2]).norm()) / 3.0;
     total_area += area[f.idx()];
   }
   feature.assign(m.num_edges(), 0);
@@ -299,8 +301,7 @@ bool Growth::breaks_smoothness(Index c, Face f, const Candidate& cand) const {
     // The candidate's own shared edges were made final when it failed before; they must not
     // keep it out for good once it passes the other tests.
     if (across == f) return;
-    const Eigen::Vector2d m =
-        0.5 * (uv_of(g, mesh_.from_vertex(h)) + uv_of(g, mesh_.to_vertex(h)));
+    const Eigen::Vector2d m = 0.5 * (uv_of(g, mesh_.from_vertex(h)) + uv_of(g, mesh_.to_vertex(h)));
     const Eigen::Vector2d d = p - m;
     const double len = d.norm();
     if (len > r || len == 0.0) return;
@@ -315,8 +316,7 @@ bool Growth::breaks_smoothness(Index c, Face f, const Candidate& cand) const {
 
 void Growth::mark_final(Index c, Halfedge h) {
   const Face g = mesh_.face(h);
-  const Eigen::Vector2d m =
-      0.5 * (uv_of(g, mesh_.from_vertex(h)) + uv_of(g, mesh_.to_vertex(h)));
+  const Eigen::Vector2d m = 0.5 * (uv_of(g, mesh_.from_vertex(h)) + uv_of(g, mesh_.to_vertex(h)));
   grid_.insert(c, GridKind::kFinal, m, m, h.idx());
 }
 
@@ -345,7 +345,7 @@ void Growth::add(Index c, Face f, const Candidate& cand, bool ignore_criteria) {
       mark_final(c, h);
     }
   }
-  schedule_neighbours(c, f, ignore_criteria);
+  schedule_neighbours(c, f);
 }
 
 void Growth::reject(Index c, Face f, bool final_border) {
@@ -356,8 +356,7 @@ void Growth::reject(Index c, Face f, bool final_border) {
     if (glue_neighbour(c, f, k).is_valid()) mark_final(c, mesh_.opposite(hs[k]));
 }
 
-void Growth::schedule_neighbours(Index c, Face f, bool ignore_criteria) {
-  (void)ignore_criteria;
+void Growth::schedule_neighbours(Index c, Face f) {
   const auto hs = mesh_.halfedges(f);
   for (int k = 0; k < 3; ++k) {
     if (cache_.feature[mesh_.edge(hs[k]).idx()] != 0) continue;
@@ -381,7 +380,7 @@ void Growth::retry_frontier() {
   // A face turned down early, when its cluster looked different, may pass now.
   failed_.clear();
   for (Face f : mesh_.faces())
-    if (face_cluster[f.idx()] != kInvalidIndex) schedule_neighbours(face_cluster[f.idx()], f, false);
+    if (face_cluster[f.idx()] != kInvalidIndex) schedule_neighbours(face_cluster[f.idx()], f);
   grow(false);
 }
 
@@ -389,7 +388,7 @@ void Growth::grow(bool ignore_criteria) {
   if (ignore_criteria) {
     // The final growth of §4.6 starts from every cluster's current frontier.
     for (Face f : mesh_.faces())
-      if (face_cluster[f.idx()] != kInvalidIndex) schedule_neighbours(face_cluster[f.idx()], f, true);
+      if (face_cluster[f.idx()] != kInvalidIndex) schedule_neighbours(face_cluster[f.idx()], f);
   }
   Candidate cand;
   while (!immediate_.empty() || !heap_.empty()) {
@@ -402,8 +401,7 @@ void Growth::grow(bool ignore_criteria) {
       // queued again as case 1 about the edge it shares with the most recent face.
       int glued[3];
       if (glued_edges(c, f, glued) < 2) continue;
-      if (flatten_inherit(c, f, glued[0], glued[1], cand) &&
-          passes(c, f, cand, ignore_criteria)) {
+      if (flatten_inherit(c, f, glued[0], glued[1], cand) && passes(c, f, cand, ignore_criteria)) {
         add(c, f, cand, ignore_criteria);
       } else if ((ignore_criteria || options_.seam_fallback) &&
                  flatten_case1(c, f, glued[0], cand)) {

@@ -33,7 +33,7 @@ Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p);
 struct GrowthOptions {
   double stretch_bound = 2.0;
   double cos_smoothness = std::cos(80.0 * 3.141592653589793 / 180.0);
-  double max_radius = 0.0;  //!< chessboard radius cap in surface units; 0: none
+  double max_radius = 0.0;     //!< chessboard radius cap in surface units; 0: none
   bool seam_fallback = false;  //!< case 2/3 faces that fail may join as case 1 (cutting a seam)
 };
 
@@ -42,9 +42,9 @@ class Growth {
   Growth(const MeshCache& cache, const GrowthOptions& options);
 
   // The state of the current growth, per face and per edge.
-  std::vector<Index> face_cluster;    //!< kInvalidIndex: unassigned
-  std::vector<Uv3> uv;                //!< corner UVs in the face's cluster frame
-  std::vector<std::uint8_t> seam;     //!< per edge
+  std::vector<Index> face_cluster;  //!< kInvalidIndex: unassigned
+  std::vector<Uv3> uv;              //!< corner UVs in the face's cluster frame
+  std::vector<std::uint8_t> seam;   //!< per edge
   std::vector<std::uint8_t> by_criteria;
 
   //! Forgets every assignment (frames are kept by the caller).
@@ -61,7 +61,7 @@ class Growth {
  private:
   struct Candidate {
     Uv3 uv;
-    std::uint8_t glued = 0;  // bit k: edge k of the face is glued to the cluster
+    std::uint8_t glued = 0;     // bit k: edge k of the face is glued to the cluster
     bool inherits_all = false;  // case 2/3: no distance test (§4.3)
     double distance = 0.0;
   };
@@ -98,14 +98,14 @@ class Growth {
   //! (a face kept out only by the smoothness test does not, or every rejection would fence in
   //! the next face and the border would freeze).
   void reject(Index c, Face f, bool final_border);
-  void schedule_neighbours(Index c, Face f, bool ignore_criteria);
+  void schedule_neighbours(Index c, Face f);
   void mark_final(Index c, Halfedge h);
 
   const MeshCache& cache_;
   const Mesh& mesh_;
   GrowthOptions options_;
-  std::vector<Eigen::Vector2d> aspect_;   // per cluster
-  std::vector<std::uint64_t> added_at_;   // per face: the clock when it was added
+  std::vector<Eigen::Vector2d> aspect_;  // per cluster
+  std::vector<std::uint64_t> added_at_;  // per face: the clock when it was added
   std::uint64_t clock_ = 0;
   mutable bool last_smooth_ = false;  // the last evaluate() failed the smoothness test only
   EdgeGrid grid_;

@@ -13,8 +13,8 @@
 #include <cstring>
 #include <limits>
 #include <string>
-#include <type_traits>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "io/text_scanner.h"

@@ -31,8 +31,8 @@ void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions&
   if (!options.header_comment.empty()) {
     std::size_t begin = 0;
     while (begin <= options.header_comment.size()) {
-      const std::size_t end = std::min(options.header_comment.find('\n', begin),
-                                       options.header_comment.size());
+      const std::size_t end =
+          std::min(options.header_comment.find('\n', begin), options.header_comment.size());
       fmt::format_to(std::back_inserter(buf), "# {}\n",
                      std::string_view(options.header_comment).substr(begin, end - begin));
       begin = end + 1;
@@ -53,8 +53,8 @@ void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions&
     for (Face f : mesh.faces()) {
       for (Halfedge h : mesh.halfedges(f)) {
         auto& list = vertex_vts[mesh.to_vertex(h).idx()];
-        const auto same = std::find_if(list.begin(), list.end(),
-                                       [&](Index i) { return *vt_values[i] == uv[h]; });
+        const auto same =
+            std::find_if(list.begin(), list.end(), [&](Index i) { return *vt_values[i] == uv[h]; });
         if (same != list.end()) {
           corner_vt[h.idx()] = *same;
           continue;

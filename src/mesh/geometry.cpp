@@ -96,8 +96,8 @@ std::vector<double> gaussian_curvature(const Mesh& mesh) {
   }
   const std::vector<double> area = barycentric_areas(mesh);
   for (Vertex v : mesh.vertices())
-    defect[v.idx()] = area[v.idx()] > 0.0 && !mesh.is_isolated(v) ? defect[v.idx()] / area[v.idx()]
-                                                                   : 0.0;
+    defect[v.idx()] =
+        area[v.idx()] > 0.0 && !mesh.is_isolated(v) ? defect[v.idx()] / area[v.idx()] : 0.0;
   return defect;
 }
 
@@ -110,7 +110,8 @@ std::vector<double> mean_curvature(const Mesh& mesh) {
     h[mesh.from_vertex(he).idx()] += w;
   }
   const std::vector<double> area = barycentric_areas(mesh);
-  for (Vertex v : mesh.vertices()) h[v.idx()] = area[v.idx()] > 0.0 ? h[v.idx()] / area[v.idx()] : 0.0;
+  for (Vertex v : mesh.vertices())
+    h[v.idx()] = area[v.idx()] > 0.0 ? h[v.idx()] / area[v.idx()] : 0.0;
   return h;
 }
 

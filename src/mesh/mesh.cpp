@@ -28,8 +28,9 @@ Mesh Mesh::from_triangles(std::vector<Eigen::Vector3d> positions,
     const auto& tri = triangles[t];
     for (Index v : tri)
       if (v >= nv)
-        throw InputError("", 0, fmt::format("triangle {}", t),
-                         fmt::format("vertex index {} out of range (the mesh has {} vertices)", v, nv));
+        throw InputError(
+            "", 0, fmt::format("triangle {}", t),
+            fmt::format("vertex index {} out of range (the mesh has {} vertices)", v, nv));
     if (tri[0] == tri[1] || tri[1] == tri[2] || tri[0] == tri[2])
       throw InputError("", 0, fmt::format("triangle {}", t), "repeats a vertex");
   }
@@ -51,8 +52,8 @@ Mesh Mesh::from_triangles(std::vector<Eigen::Vector3d> positions,
     const auto inc = table.edge(e);
     const Index c0 = inc[0];
     const Index h0 = static_cast<Index>(2 * e);
-    if (inc.size() > 2 ||
-        (inc.size() == 2 && detail::edge_from(triangles, inc[1]) == detail::edge_from(triangles, c0)))
+    if (inc.size() > 2 || (inc.size() == 2 && detail::edge_from(triangles, inc[1]) ==
+                                                  detail::edge_from(triangles, c0)))
       throw InputError("", 0, fmt::format("triangle {}", inc[1] / 3),
                        fmt::format("edge ({}, {}) is non-manifold or inconsistently oriented "
                                    "({} triangles use it)",

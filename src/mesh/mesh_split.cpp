@@ -52,8 +52,10 @@ void Mesh::link_triangle(Face f, Halfedge a, Halfedge b, Halfedge c) {
 
 Vertex Mesh::split_edge(Edge e, double t) {
   if (!(t > 0.0 && t < 1.0) || e.idx() >= num_edges())
-    throw UsageError(fmt::format("split_edge: edge {} and t = {} are not a valid split (need an "
-                                 "existing edge and 0 < t < 1)", e.idx(), t));
+    throw UsageError(
+        fmt::format("split_edge: edge {} and t = {} are not a valid split (need an "
+                    "existing edge and 0 < t < 1)",
+                    e.idx(), t));
   const Halfedge h = halfedge(e, 0);  // a → b, becomes a → m
   const Halfedge o = opposite(h);     // b → a, becomes m → a
   const Vertex a = from_vertex(h);
@@ -118,7 +120,7 @@ Vertex Mesh::split_edge(Edge e, double t) {
     const Halfedge yo = opposite(y);    // d → m
     lerp_corner(yo, o, o_prev);         // corner m, from the corners of a and b
     copy_corner(o2, yo);
-    copy_corner(y, o_next);             // corner d
+    copy_corner(y, o_next);  // corner d
     link_triangle(g, o, o_next, yo);
     const Face g2 = new_face();
     const Index src[1] = {g.idx()};
@@ -140,9 +142,10 @@ Vertex Mesh::split_edge(Edge e, double t) {
 Vertex Mesh::split_face(Face f, const Eigen::Vector3d& barycentric) {
   if (f.idx() >= num_faces() || !(barycentric.minCoeff() > 0.0) ||
       std::abs(barycentric.sum() - 1.0) > 1e-9)
-    throw UsageError(fmt::format("split_face: face {} and barycentric ({}, {}, {}) are not a valid "
-                                 "split (need an existing face, weights > 0 summing to 1)",
-                                 f.idx(), barycentric[0], barycentric[1], barycentric[2]));
+    throw UsageError(
+        fmt::format("split_face: face {} and barycentric ({}, {}, {}) are not a valid "
+                    "split (need an existing face, weights > 0 summing to 1)",
+                    f.idx(), barycentric[0], barycentric[1], barycentric[2]));
   const auto [h0, h1, h2] = halfedges(f);  // u0 → u1, u1 → u2, u2 → u0
   const auto u = vertices(f);
   const Vertex m = new_vertex(barycentric[0] * position(u[0]) + barycentric[1] * position(u[1]) +
@@ -156,7 +159,8 @@ Vertex Mesh::split_face(Face f, const Eigen::Vector3d& barycentric) {
   const Halfedge s2 = new_edge(m, u[2]);  // m → u2
   // Corner values: h2 holds u0's, h0 holds u1's, h1 holds u2's.
   const Index corners[3] = {h2.idx(), h0.idx(), h1.idx()};
-  const auto set_corner = [&](Halfedge dst, std::span<const Index> src, std::span<const double> wt) {
+  const auto set_corner = [&](Halfedge dst, std::span<const Index> src,
+                              std::span<const double> wt) {
     for_each_live(halfedge_attributes_, [&](auto& attr) { attr.interpolate(dst.idx(), src, wt); });
   };
   const double one[1] = {1.0};

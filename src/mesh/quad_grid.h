@@ -17,8 +17,8 @@ inline Index idx(std::size_t i) { return static_cast<Index>(i); }
 
 //! Splits the quad a-b-c-d (counter-clockwise) along its shorter diagonal: the shorter diagonal
 //! cuts the larger angles, which keeps the minimum triangle angle as large as it can be.
-inline void add_quad(const std::vector<Eigen::Vector3d>& p, Triangles& t, Index a, Index b,
-                     Index c, Index d) {
+inline void add_quad(const std::vector<Eigen::Vector3d>& p, Triangles& t, Index a, Index b, Index c,
+                     Index d) {
   if ((p[a] - p[c]).squaredNorm() <= (p[b] - p[d]).squaredNorm()) {
     t.push_back({a, b, c});
     t.push_back({a, c, d});

@@ -1,8 +1,8 @@
 #include <rectatlas/error.h>
 #include <rectatlas/repair.h>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstring>
@@ -144,7 +144,8 @@ RepairTriangles triangulate(const PolygonSoup& soup, const std::vector<Index>& v
     } else {
       ++found.polygons;
       points.clear();
-      for (std::size_t k = 0; k < n; ++k) points.push_back(soup.positions[soup.face_vertices[begin + k]]);
+      for (std::size_t k = 0; k < n; ++k)
+        points.push_back(soup.positions[soup.face_vertices[begin + k]]);
       detail::triangulate_polygon(points, local);
       created += local.size();
     }
@@ -173,8 +174,7 @@ void remove_degenerate(const PolygonSoup& soup, RepairTriangles& tris, double mi
       continue;
     }
     const Eigen::Vector3d& p = soup.positions[v[0]];
-    const double doubled =
-        (soup.positions[v[1]] - p).cross(soup.positions[v[2]] - p).norm();
+    const double doubled = (soup.positions[v[1]] - p).cross(soup.positions[v[2]] - p).norm();
     if (!(doubled > min_double_area)) {
       ++found.zero_area_faces;
       tris.removed[t] = 1;
@@ -232,8 +232,8 @@ RepairResult repair(const PolygonSoup& soup, const RepairOptions& options) {
   result.source_face = std::move(manifold.source_face);
 
   if (!soup.face_texcoords.empty()) {
-    result.corner_texcoords = result.mesh.add_halfedge_attribute<Eigen::Vector2d>(
-        Eigen::Vector2d::Zero());
+    result.corner_texcoords =
+        result.mesh.add_halfedge_attribute<Eigen::Vector2d>(Eigen::Vector2d::Zero());
     for (Face f : result.mesh.faces()) {
       const auto hs = result.mesh.halfedges(f);  // towards corners 1, 2, 0
       for (int k = 0; k < 3; ++k) {
