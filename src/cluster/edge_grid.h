@@ -29,6 +29,22 @@ class EdgeGrid {
     });
   }
 
+  //! Removes h from the cells of the segment a-b it was inserted with.
+  void erase(Index cluster, GridKind kind, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+             Index h) {
+    for_cells(a.cwiseMin(b), a.cwiseMax(b), [&](std::int64_t x, std::int64_t y) {
+      const auto it = cells_.find(key(cluster, kind, x, y));
+      if (it == cells_.end()) return;
+      auto& list = it->second;
+      for (std::size_t i = 0; i < list.size(); ++i)
+        if (list[i] == h) {
+          list[i] = list.back();
+          list.pop_back();
+          break;
+        }
+    });
+  }
+
   //! Calls fn(h) for the half-edges registered in the cells overlapping [lo, hi]; a half-edge in
   //! several of those cells is visited once per cell.
   template <class Fn>

@@ -143,7 +143,7 @@ double Growth::chessboard(Index c, const Eigen::Vector2d& p) const {
   return std::max(std::abs(p.x()) / aspect_[c].x(), std::abs(p.y()) / aspect_[c].y());
 }
 
-bool Growth::flatten_case1(Index c, Face f, int k, Candidate& out) const {
+bool Growth::flatten_case1(Index c, Face f, int k, Candidate& out, bool lookahead) const {
   const Face g = glue_neighbour(c, f, k);
   if (!g.is_valid()) return false;
   const auto v = mesh_.vertices(f);
@@ -152,13 +152,20 @@ bool Growth::flatten_case1(Index c, Face f, int k, Candidate& out) const {
   out.uv[k] = uv_of(g, v[k]);
   out.uv[k1] = uv_of(g, v[k1]);
   const Eigen::Vector2d rigid = unfold(out.uv[k], out.uv[k1], p[k], p[k1], p[k2]);
+  out.glued = static_cast<std::uint8_t>(1U << k);
+  out.inherits_all = false;
+  if (!lookahead) {
+    out.uv[k2] = rigid;
+    out.distance = chessboard(c, centroid(out.uv));
+    return true;
+  }
   // Look-ahead of Sorkine et al. 2002: average the unfoldings of the free vertex from every
   // frontier face that shares it; only those on the same sheet (nearby), so a seam elsewhere in
   // the cluster does not pull the vertex across the domain.
   Eigen::Vector2d sum = rigid;
   int count = 1;
   const Vertex free = v[k2];
-  const double reach = 2.0 * cache_.mean_edge;
+  const double reach = 2.0 * cache_.edge_scale[f.idx()];
   mesh_.for_each_outgoing(free, [&](Halfedge out_h) {
     const Face other = mesh_.face(out_h);
     if (!other.is_valid() || other == f || face_cluster[other.idx()] != kInvalidIndex) return;
@@ -180,8 +187,6 @@ bool Growth::flatten_case1(Index c, Face f, int k, Candidate& out) const {
     }
   });
   out.uv[k2] = sum / count;
-  out.glued = static_cast<std::uint8_t>(1U << k);
-  out.inherits_all = false;
   out.distance = chessboard(c, centroid(out.uv));
   // The average can flip the face where the rigid unfolding never does; keep the rigid one then.
   if (orient(out.uv[0], out.uv[1], out.uv[2]) <= 0.0) {
@@ -333,6 +338,10 @@ void Growth::add(Index c, Face f, const Candidate& cand, bool ignore_criteria) {
     if (!glued) {
       if (nb.is_valid() && face_cluster[nb.idx()] == c) seam[mesh_.edge(h).idx()] = 1;
       grid_.insert(c, GridKind::kBoundary, cand.uv[k], cand.uv[(k + 1) % 3], h.idx());
+    } else {
+      // The neighbour's edge is interior now; dropping it keeps the fold-over queries short.
+      grid_.erase(c, GridKind::kBoundary, cand.uv[k], cand.uv[(k + 1) % 3],
+                  mesh_.opposite(h).idx());
     }
     // Creases fence clusters already; only borders the criteria drew are final (§4.3).
     if (!nb.is_valid() || cache_.feature[mesh_.edge(h).idx()] != 0) continue;
@@ -371,8 +380,10 @@ void Growth::schedule_neighbours(Index c, Face f) {
     }
     const auto nhs = mesh_.halfedges(nb);
     const int j = nhs[0] == o ? 0 : nhs[1] == o ? 1 : 2;
+    // The queue only needs the distance: the rigid unfolding gives it without the look-ahead,
+    // which evaluate() adds when the face comes up.
     Candidate cand;
-    if (flatten_case1(c, nb, j, cand)) heap_.push({cand.distance, c, nb.idx()});
+    if (flatten_case1(c, nb, j, cand, false)) heap_.push({cand.distance, c, nb.idx()});
   }
 }
 
@@ -404,7 +415,7 @@ void Growth::grow(bool ignore_criteria) {
       if (flatten_inherit(c, f, glued[0], glued[1], cand) && passes(c, f, cand, ignore_criteria)) {
         add(c, f, cand, ignore_criteria);
       } else if ((ignore_criteria || options_.seam_fallback) &&
-                 flatten_case1(c, f, glued[0], cand)) {
+                 flatten_case1(c, f, glued[0], cand, false)) {
         heap_.push({cand.distance, c, fi});
       } else {
         reject(c, f, true);

@@ -82,7 +82,7 @@ class Growth {
   //! The edges of f glued to c, most recently added neighbour first; returns their count.
   int glued_edges(Index c, Face f, int out[3]) const;
   // Case 1: the free vertex opposite edge k, unfolded about the hinge, with the look-ahead.
-  bool flatten_case1(Index c, Face f, int k, Candidate& out) const;
+  bool flatten_case1(Index c, Face f, int k, Candidate& out, bool lookahead = true) const;
   // Case 2/3: inherit all three coordinates across edges k1, k2 (sharing one vertex).
   bool flatten_inherit(Index c, Face f, int k1, int k2, Candidate& out) const;
   bool fan_closes(Index c, Face f, int k1, int k2) const;
