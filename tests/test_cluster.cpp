@@ -643,7 +643,7 @@ TEST_P(ClusterShared, ClustersWithinBounds) {
   const Mesh mesh = io::read_mesh(path).mesh;
   const ClusterOptions o;
   const Clustering c = cluster_and_check(GetParam(), mesh, o);
-  // The target is 2%, which dragon (6.0%) and gargoyle (4.3%) do not meet yet; 7.5%
+  // The target is 2%, which dragon (5.8%) and gargoyle (4.4%) do not meet yet; 7.5%
   // guards the measured state against regressions.
   EXPECT_LT(c.stats.unassigned_fraction_before_final, 0.075);
   EXPECT_GE(c.clusters.size(), 10U);
