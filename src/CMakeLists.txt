@@ -19,6 +19,7 @@ add_library(rectatlas STATIC
   cluster/realign.cpp
   cluster/seeds.cpp
   cluster/check.cpp
+  chart/borders.cpp
   io/file.cpp
   io/read.cpp
   io/read_mesh.cpp

@@ -17,6 +17,7 @@ add_executable(rectatlas_tests
   test_render.cpp
   test_cluster.cpp
   test_cli_cluster.cpp
+  test_chart_borders.cpp
 )
 target_link_libraries(rectatlas_tests PRIVATE rectatlas GTest::gtest_main nlohmann_json::nlohmann_json
                       rectatlas_build_flags)
