@@ -20,6 +20,8 @@ add_library(rectatlas STATIC
   cluster/seeds.cpp
   cluster/check.cpp
   chart/borders.cpp
+  chart/embedding.cpp
+  chart/stretch.cpp
   io/file.cpp
   io/read.cpp
   io/read_mesh.cpp

@@ -18,6 +18,8 @@ add_executable(rectatlas_tests
   test_cluster.cpp
   test_cli_cluster.cpp
   test_chart_borders.cpp
+  test_embedding.cpp
+  test_stretch.cpp
 )
 target_link_libraries(rectatlas_tests PRIVATE rectatlas GTest::gtest_main nlohmann_json::nlohmann_json
                       rectatlas_build_flags)
