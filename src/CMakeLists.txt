@@ -20,6 +20,7 @@ add_library(rectatlas STATIC
   cluster/seeds.cpp
   cluster/check.cpp
   chart/borders.cpp
+  chart/corners.cpp
   chart/embedding.cpp
   chart/stretch.cpp
   io/file.cpp

@@ -109,12 +109,12 @@ TEST(ChartBorders, SelfBorderingChartsWalkTheirSeamTwice) {
 
 TEST(ChartBorders, OpenMeshesAndSeveralComponents) {
   // Two disjoint unit squares: a soup the repair splits into two components.
-  const auto two = test::make_soup({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {3, 0, 0},
-                                    {4, 0, 0}, {4, 1, 0}, {3, 1, 0}},
-                                   {{0, 1, 2, 3}, {4, 5, 6, 7}});
-  for (const Mesh& mesh : {shapes::make_shape(shapes::Shape::kTerrain, 3000),
-                           shapes::cylinder(24, 12, 1.0, 3.0), shapes::single_triangle(),
-                           shapes::tetrahedron(), mesh::repair(two).mesh}) {
+  const auto two = test::make_soup(
+      {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}, {3, 0, 0}, {4, 0, 0}, {4, 1, 0}, {3, 1, 0}},
+      {{0, 1, 2, 3}, {4, 5, 6, 7}});
+  for (const Mesh& mesh :
+       {shapes::make_shape(shapes::Shape::kTerrain, 3000), shapes::cylinder(24, 12, 1.0, 3.0),
+        shapes::single_triangle(), shapes::tetrahedron(), mesh::repair(two).mesh}) {
     const Result r = borders_of(mesh);
     expect_two_sides(r.borders);
   }

@@ -29,10 +29,10 @@ struct Segment {
   //! The chart on the other side (walking the opposite half-edges in reverse), `chart` itself for
   //! a seam, kInvalidIndex on the mesh boundary.
   Index other_chart = kInvalidIndex;
-  Vertex start;  //!< fixed vertex where `halfedges` begins
-  Vertex end;    //!< fixed vertex where it ends
-  double length = 0.0;        //!< 3D arc length
-  std::int64_t texels = 0;    //!< texel length (§5.2), 0 until assigned
+  Vertex start;             //!< fixed vertex where `halfedges` begins
+  Vertex end;               //!< fixed vertex where it ends
+  double length = 0.0;      //!< 3D arc length
+  std::int64_t texels = 0;  //!< texel length (§5.2), 0 until assigned
 };
 
 //! One step of a chart's loop: a segment, walked forwards (as stored) or backwards.

@@ -36,8 +36,8 @@ class BorderWalker {
       if (is_border(x)) return x;
       x = mesh_.next(mesh_.opposite(x));
     }
-    throw MethodError(fmt::format("chart {}: its boundary does not close at vertex {}",
-                                  chart_of(h), mesh_.to_vertex(h).idx()));
+    throw MethodError(fmt::format("chart {}: its boundary does not close at vertex {}", chart_of(h),
+                                  mesh_.to_vertex(h).idx()));
   }
 
  private:
@@ -123,7 +123,8 @@ Borders find_borders(const Mesh& mesh, const cluster::Clustering& clustering) {
         s.start = mesh.from_vertex(run.front());
         s.end = mesh.to_vertex(run.back());
         for (Halfedge x : run)
-          s.length += (mesh.position(mesh.to_vertex(x)) - mesh.position(mesh.from_vertex(x))).norm();
+          s.length +=
+              (mesh.position(mesh.to_vertex(x)) - mesh.position(mesh.from_vertex(x))).norm();
         s.halfedges = run;
         const auto id = static_cast<Index>(out.segments.size());
         segment_starting_at.emplace(run.front().idx(), id);
@@ -138,10 +139,9 @@ Borders find_borders(const Mesh& mesh, const cluster::Clustering& clustering) {
       const Segment& s = out.segments[st.segment];
       return (st.reversed ? s.end : s.start).idx();
     };
-    const auto lowest = std::min_element(steps.begin(), steps.end(),
-                                         [&](const LoopStep& a, const LoopStep& b) {
-                                           return start_of(a) < start_of(b);
-                                         });
+    const auto lowest = std::min_element(
+        steps.begin(), steps.end(),
+        [&](const LoopStep& a, const LoopStep& b) { return start_of(a) < start_of(b); });
     std::rotate(steps.begin(), lowest, steps.end());
     out.loops[k] = std::move(steps);
   }
@@ -187,14 +187,15 @@ std::string check_borders(const Mesh& mesh, const cluster::Clustering& clusterin
         return fmt::format("chart {}: step {} ends at vertex {} but the next starts at {}", k, i,
                            end.idx(), next_start.idx());
       if (borders.fixed[end.idx()] == 0)
-        return fmt::format("chart {}: segments meet at vertex {}, which is not fixed", k, end.idx());
+        return fmt::format("chart {}: segments meet at vertex {}, which is not fixed", k,
+                           end.idx());
       const Index side_chart = st.reversed ? s.other_chart : s.chart;
       if (side_chart != k)
         return fmt::format("chart {}: step {} walks segment {} of chart {}", k, i, st.segment,
                            side_chart);
       for (std::size_t j = 0; j < s.halfedges.size(); ++j) {
-        const Halfedge h = st.reversed ? mesh.opposite(s.halfedges[s.halfedges.size() - 1 - j])
-                                       : s.halfedges[j];
+        const Halfedge h =
+            st.reversed ? mesh.opposite(s.halfedges[s.halfedges.size() - 1 - j]) : s.halfedges[j];
         if (!walk.is_border(h) || walk.chart_of(h) != k)
           return fmt::format("chart {}: segment {} holds half-edge {}, not on its border", k,
                              st.segment, h.idx());
@@ -212,8 +213,10 @@ std::string check_borders(const Mesh& mesh, const cluster::Clustering& clusterin
     if (s.other_chart == kInvalidIndex) {
       for (Halfedge h : s.halfedges)
         if (walk.partner(h).is_valid())
-          return fmt::format("segment {} claims the mesh boundary but half-edge {} has a face "
-                             "across", i, h.idx());
+          return fmt::format(
+              "segment {} claims the mesh boundary but half-edge {} has a face "
+              "across",
+              i, h.idx());
     }
   }
   return {};

@@ -2,9 +2,9 @@
 #include <rectatlas/error.h>
 
 #include <Eigen/Geometry>
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
-#include <Eigen/OrderingMethods>
 #include <Eigen/SparseLU>
 
 #include <algorithm>
@@ -415,7 +415,8 @@ EmbeddingResult embed_disk(const Mesh& disk, std::span<const Vertex> boundary,
     double worst = 0.0;
     for (std::size_t k = 0; k < m; ++k) {
       Eigen::Vector2d combo = Eigen::Vector2d::Zero();
-      for (std::size_t e = offset[k]; e < offset[k + 1]; ++e) combo += lambda[e] * result.uv[nbr[e]];
+      for (std::size_t e = offset[k]; e < offset[k + 1]; ++e)
+        combo += lambda[e] * result.uv[nbr[e]];
       const double r = (result.uv[interior[k].idx()] - combo).lpNorm<Eigen::Infinity>();
       worst = std::isfinite(r) ? std::max(worst, r) : std::numeric_limits<double>::infinity();
     }
@@ -437,8 +438,7 @@ EmbeddingResult embed_disk(const Mesh& disk, std::span<const Vertex> boundary,
       if (area < -min_area) ++result.flipped;
     }
   }
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }
 

@@ -1,0 +1,314 @@
+#include <rectatlas/chart_corners.h>
+#include <rectatlas/error.h>
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace rectatlas::chart {
+namespace {
+
+// The half-edges of a step in the order its chart's loop walks them.
+std::vector<Halfedge> walk(const Mesh& mesh, const Segment& s, bool reversed) {
+  if (!reversed) return s.halfedges;
+  std::vector<Halfedge> out;
+  out.reserve(s.halfedges.size());
+  for (auto it = s.halfedges.rbegin(); it != s.halfedges.rend(); ++it)
+    out.push_back(mesh.opposite(*it));
+  return out;
+}
+
+Vertex step_start(const Borders& b, const LoopStep& st) {
+  const Segment& s = b.segments[st.segment];
+  return st.reversed ? s.end : s.start;
+}
+
+double edge_length(const Mesh& mesh, Halfedge h) {
+  return (mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h))).norm();
+}
+
+// Splits the segment of step `i` of chart k's loop after `j` of its walked half-edges
+// (0 < j < count), giving the walked first part `first_texels`; patches every loop using it.
+void split_step(const Mesh& mesh, Borders& b, Index k, std::size_t i, std::size_t j,
+                std::int64_t first_texels) {
+  const LoopStep st = b.loops[k][i];
+  const Index id = st.segment;
+  Segment tail;
+  {
+    Segment& s = b.segments[id];
+    const std::size_t n = s.halfedges.size();
+    const std::size_t q = st.reversed ? n - j : j;  // split index in stored order
+    tail.chart = s.chart;
+    tail.other_chart = s.other_chart;
+    tail.halfedges.assign(s.halfedges.begin() + static_cast<std::ptrdiff_t>(q), s.halfedges.end());
+    s.halfedges.resize(q);
+    const std::int64_t stored_first = st.reversed ? s.texels - first_texels : first_texels;
+    tail.texels = s.texels - stored_first;
+    s.texels = stored_first;
+    tail.start = mesh.from_vertex(tail.halfedges.front());
+    tail.end = s.end;
+    s.end = tail.start;
+    s.length = 0.0;
+    for (Halfedge h : s.halfedges) s.length += edge_length(mesh, h);
+    for (Halfedge h : tail.halfedges) tail.length += edge_length(mesh, h);
+    b.fixed[tail.start.idx()] = 1;
+  }
+  const auto tail_id = static_cast<Index>(b.segments.size());
+  const Index charts[2] = {tail.chart, tail.other_chart};
+  b.segments.push_back(std::move(tail));
+  for (int side = 0; side < 2; ++side) {
+    const Index c = charts[side];
+    if (c == kInvalidIndex || (side == 1 && c == charts[0])) continue;
+    auto& loop = b.loops[c];
+    for (std::size_t x = 0; x < loop.size(); ++x) {
+      if (loop[x].segment != id) continue;
+      const bool rev = loop[x].reversed;
+      // Walked forwards the old segment comes first; walked backwards the new tail does.
+      const LoopStep first = rev ? LoopStep{tail_id, true} : LoopStep{id, false};
+      const LoopStep second = rev ? LoopStep{id, true} : LoopStep{tail_id, false};
+      loop[x] = first;
+      loop.insert(loop.begin() + static_cast<std::ptrdiff_t>(x) + 1, second);
+      ++x;
+    }
+  }
+}
+
+std::int64_t perimeter(const Borders& b, Index k) {
+  std::int64_t p = 0;
+  for (const LoopStep& st : b.loops[k]) p += b.segments[st.segment].texels;
+  return p;
+}
+
+// Where along chart k's loop (step, walked half-edges before the vertex, texel offset from the
+// loop start) each boundary vertex sits; offsets inside a segment follow arc length.
+struct Position {
+  std::size_t step;
+  std::size_t j;
+  double offset;
+  Vertex vertex;
+  Halfedge out;  // walked half-edge leaving the vertex
+};
+
+std::vector<Position> positions(const Mesh& mesh, const Borders& b, Index k) {
+  std::vector<Position> out;
+  double start = 0.0;
+  for (std::size_t i = 0; i < b.loops[k].size(); ++i) {
+    const LoopStep& st = b.loops[k][i];
+    const Segment& s = b.segments[st.segment];
+    const std::vector<Halfedge> hs = walk(mesh, s, st.reversed);
+    double arc = 0.0;
+    for (std::size_t j = 0; j < hs.size(); ++j) {
+      const double f = s.length > 0.0 ? arc / s.length : 0.0;
+      out.push_back(
+          {i, j, start + f * static_cast<double>(s.texels), mesh.from_vertex(hs[j]), hs[j]});
+      arc += edge_length(mesh, hs[j]);
+    }
+    start += static_cast<double>(s.texels);
+  }
+  return out;
+}
+
+Eigen::Vector2d uv_at(const Mesh& mesh, const cluster::Clustering& c, Halfedge out) {
+  const Face f = mesh.face(out);
+  const Vertex v = mesh.from_vertex(out);
+  const auto vs = mesh.vertices(f);
+  const int k = vs[0] == v ? 0 : vs[1] == v ? 1 : 2;
+  return c.corner_uv[f.idx()][k];
+}
+
+}  // namespace
+
+CornerResult place_corners(const Mesh& mesh, const cluster::Clustering& clustering,
+                           Borders& borders) {
+  CornerResult result;
+  const std::size_t charts = borders.loops.size();
+  result.charts.resize(charts);
+  const auto fail = [&](Index k, std::string why) {
+    result.ok = false;
+    result.failed_chart = k;
+    result.reason = std::move(why);
+    return result;
+  };
+  for (Index k = 0; k < charts; ++k) {
+    const std::int64_t p = perimeter(borders, k);
+    // Bounding box of the Phase I flattening, in its frame.
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    for (Face f : clustering.clusters[k].faces)
+      for (const auto& x : clustering.corner_uv[f.idx()]) {
+        lo = lo.cwiseMin(x);
+        hi = hi.cwiseMax(x);
+      }
+    const Eigen::Vector2d size = hi - lo;
+    std::vector<Position> pos = positions(mesh, borders, k);
+    const auto wrap = [p](std::int64_t t) { return ((t % p) + p) % p; };
+    // A corner target is placeable at a step start, or inside a segment that has a vertex.
+    const auto placeable = [&](std::int64_t target) {
+      std::size_t step_pos = 0;
+      for (std::size_t i = 0; i < pos.size(); ++i)
+        if (pos[i].j == 0 && pos[i].offset <= static_cast<double>(target) + 1e-9) step_pos = i;
+      return std::llround(pos[step_pos].offset) == target ||
+             (step_pos + 1 < pos.size() && pos[step_pos + 1].j != 0);
+    };
+
+    // Lower-left candidates: boundary vertices by distance to the nearest corner of the box. The
+    // side leaving a corner counter-clockwise is the box's bottom from its lower-left, its right
+    // side from the lower-right, and so on, which sets the aspect α of w = ⌊p / (2 + 2α)⌋.
+    const Eigen::Vector2d box[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+    struct Candidate {
+      double distance;
+      std::size_t index;
+      int corner;
+    };
+    std::vector<Candidate> candidates;
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      Candidate c{std::numeric_limits<double>::infinity(), i, 0};
+      for (int b = 0; b < 4; ++b) {
+        const double d = (uv_at(mesh, clustering, pos[i].out) - box[b]).squaredNorm();
+        if (d < c.distance) c = {d, i, b};
+      }
+      candidates.push_back(c);
+    }
+    std::stable_sort(
+        candidates.begin(), candidates.end(),
+        [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
+    // The upper-right corner sits at p/2 past the lower-left, the lower-right at w and the
+    // upper-left at p/2 + w: try the nearest candidates, and w within three texels of the
+    // formula, until all three land where a vertex can take them.
+    std::size_t ll = kInvalidIndex;
+    std::int64_t w = 0;
+    for (std::size_t n = 0; n < std::min<std::size_t>(candidates.size(), 32) && ll == kInvalidIndex;
+         ++n) {
+      const Candidate& c = candidates[n];
+      const double side = c.corner % 2 == 0 ? size.x() : size.y();
+      const double other = c.corner % 2 == 0 ? size.y() : size.x();
+      const double aspect = side > 0.0 ? other / side : 1.0;
+      const std::int64_t w0 = static_cast<std::int64_t>(
+          std::floor(static_cast<double>(p) / (2.0 + 2.0 * aspect) + 1e-9));
+      const std::int64_t base = wrap(std::llround(pos[c.index].offset));
+      if (!placeable(wrap(base + p / 2))) continue;
+      for (std::int64_t d = 0; d <= 3 && ll == kInvalidIndex; ++d)
+        for (std::int64_t cand : {w0 - d, w0 + d}) {
+          if (ll != kInvalidIndex || cand < 1 || p / 2 - cand < 1) continue;
+          if (placeable(wrap(base + cand)) && placeable(wrap(base + p / 2 + cand))) {
+            ll = c.index;
+            w = cand;
+          }
+        }
+    }
+    if (p / 2 < 2) return fail(k, fmt::format("a side would get no texel (perimeter {})", p));
+    if (ll == kInvalidIndex)
+      return fail(k, "no vertex where a corner must go (a vertex must be inserted)");
+
+    if (pos[ll].j > 0) {
+      // Inside a segment: split there at the nearest whole texel, strictly inside the segment.
+      const Position at = pos[ll];
+      double seg_start = 0.0;
+      for (std::size_t i = 0; i < at.step; ++i)
+        seg_start += static_cast<double>(borders.segments[borders.loops[k][i].segment].texels);
+      const std::int64_t texels = borders.segments[borders.loops[k][at.step].segment].texels;
+      const std::int64_t first = std::llround(at.offset - seg_start);
+      if (first >= 1 && first <= texels - 1) split_step(mesh, borders, k, at.step, at.j, first);
+      // After the split (or when it rounded to an end) the lower-left is the nearest step start.
+      pos = positions(mesh, borders, k);
+      double gap = std::numeric_limits<double>::infinity();
+      for (std::size_t i = 0; i < pos.size(); ++i)
+        if (pos[i].j == 0 && std::abs(pos[i].offset - at.offset) < gap) {
+          gap = std::abs(pos[i].offset - at.offset);
+          ll = i;
+        }
+    }
+    // From here on ℓ starts at the lower-left corner; later splits only insert steps after it.
+    auto& loop = borders.loops[k];
+    std::rotate(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(pos[ll].step), loop.end());
+    const std::int64_t h = p / 2 - w;
+
+    for (std::int64_t target : {w, w + h, 2 * w + h}) {
+      pos = positions(mesh, borders, k);
+      // The step containing the target: the last step start at or before it.
+      std::size_t step_pos = 0;
+      for (std::size_t i = 0; i < pos.size(); ++i)
+        if (pos[i].j == 0 && pos[i].offset <= static_cast<double>(target) + 1e-9) step_pos = i;
+      const std::int64_t start = std::llround(pos[step_pos].offset);
+      if (start == target) continue;  // a fixed vertex is there already
+      std::size_t pick = kInvalidIndex;
+      double err = std::numeric_limits<double>::infinity();
+      for (std::size_t i = step_pos + 1; i < pos.size() && pos[i].j != 0; ++i) {
+        const double e = std::abs(pos[i].offset - static_cast<double>(target));
+        if (e < err) {
+          err = e;
+          pick = i;
+        }
+      }
+      if (pick == kInvalidIndex)
+        return fail(k, fmt::format("no vertex on segment {} to place a corner on",
+                                   borders.loops[k][pos[step_pos].step].segment));
+      split_step(mesh, borders, k, pos[step_pos].step, pos[pick].j, target - start);
+    }
+
+    result.charts[k].width = w;
+    result.charts[k].height = h;
+  }
+  // Corner steps are found only now: a later chart's split can insert steps into the loop of a
+  // chart visited before it (never ahead of its lower-left step, and never moving an offset).
+  for (Index k = 0; k < charts; ++k) {
+    ChartRectangle& r = result.charts[k];
+    const auto& loop = borders.loops[k];
+    const std::int64_t want[4] = {0, r.width, r.width + r.height, 2 * r.width + r.height};
+    std::int64_t offset = 0;
+    int found = 0;
+    for (std::size_t i = 0; i < loop.size() && found < 4; ++i) {
+      if (offset == want[found]) {
+        r.corner_step[found] = i;
+        r.corners[found] = step_start(borders, loop[i]);
+        ++found;
+      }
+      offset += borders.segments[loop[i].segment].texels;
+    }
+    if (found != 4) return fail(k, "the corners could not be placed at whole texels");
+  }
+  result.ok = true;
+  return result;
+}
+
+std::vector<std::int64_t> step_offsets(const Borders& borders, Index chart,
+                                       const ChartRectangle& rectangle) {
+  const auto& loop = borders.loops[chart];
+  std::vector<std::int64_t> out(loop.size(), 0);
+  std::int64_t offset = 0;
+  for (std::size_t m = 0; m < loop.size(); ++m) {
+    const std::size_t i = (rectangle.corner_step[0] + m) % loop.size();
+    out[i] = offset;
+    offset += borders.segments[loop[i].segment].texels;
+  }
+  return out;
+}
+
+std::string check_corners(const Borders& borders, const CornerResult& corners) {
+  if (!corners.ok) return "corners were not placed: " + corners.reason;
+  for (Index k = 0; k < corners.charts.size(); ++k) {
+    const ChartRectangle& r = corners.charts[k];
+    if (r.width < 1 || r.height < 1) return fmt::format("chart {} has an empty side", k);
+    const std::vector<std::int64_t> off = step_offsets(borders, k, r);
+    const std::int64_t want[4] = {0, r.width, r.width + r.height, 2 * r.width + r.height};
+    for (int c = 0; c < 4; ++c) {
+      if (off[r.corner_step[c]] != want[c])
+        return fmt::format("chart {}: corner {} sits at offset {}, not {}", k, c,
+                           off[r.corner_step[c]], want[c]);
+      if (borders.fixed[r.corners[c].idx()] == 0)
+        return fmt::format("chart {}: corner vertex {} is not fixed", k, r.corners[c].idx());
+      if (step_start(borders, borders.loops[k][r.corner_step[c]]) != r.corners[c])
+        return fmt::format("chart {}: corner {} is not where its step starts", k, c);
+    }
+    std::int64_t p = 0;
+    for (const LoopStep& st : borders.loops[k]) p += borders.segments[st.segment].texels;
+    if (p != 2 * (r.width + r.height))
+      return fmt::format("chart {}: perimeter {} is not 2(w + h) = {}", k, p,
+                         2 * (r.width + r.height));
+  }
+  return {};
+}
+
+}  // namespace rectatlas::chart

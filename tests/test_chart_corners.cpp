@@ -1,0 +1,107 @@
+#include <rectatlas/chart_corners.h>
+#include <rectatlas/cluster.h>
+#include <rectatlas/geometry.h>
+#include <rectatlas/io.h>
+#include <rectatlas/shapes.h>
+
+#include <gtest/gtest.h>
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+namespace rectatlas {
+namespace {
+
+struct Placed {
+  cluster::Clustering clustering;
+  chart::Borders borders;
+  chart::CornerResult corners;
+};
+
+Placed place(const Mesh& mesh, double gamma, const cluster::ClusterOptions& options = {}) {
+  Placed p{cluster::cluster(mesh, options), {}, {}};
+  p.borders = chart::find_borders(mesh, p.clustering);
+  chart::assign_texel_lengths(p.borders, gamma);
+  p.corners = chart::place_corners(mesh, p.clustering, p.borders);
+  return p;
+}
+
+cluster::ClusterOptions no_cap() {
+  cluster::ClusterOptions o;
+  o.max_chart_radius = 0.0;
+  return o;
+}
+
+TEST(ChartCorners, CubeSidesBecomeSquaresCorneredAtTheCubeCorners) {
+  const Mesh mesh = shapes::cube(8);
+  const Placed p = place(mesh, 4.0, no_cap());
+  ASSERT_EQ(p.clustering.clusters.size(), 6U);
+  ASSERT_TRUE(p.corners.ok) << p.corners.reason;
+  EXPECT_EQ(chart::check_corners(p.borders, p.corners), "");
+  EXPECT_EQ(chart::check_borders(mesh, p.clustering, p.borders), "");
+  EXPECT_EQ(p.borders.segments.size(), 12U) << "the cube corners are fixed already: no split";
+  for (const auto& r : p.corners.charts) {
+    EXPECT_EQ(r.width, 8);
+    EXPECT_EQ(r.height, 8);
+    for (Vertex v : r.corners) EXPECT_EQ(mesh.position(v).cwiseAbs().minCoeff(), 1.0);
+  }
+}
+
+TEST(ChartCorners, GridGetsItsOwnRectangleAndCorners) {
+  const Mesh mesh = shapes::grid(12, 8, 3.0, 2.0);
+  const Placed p = place(mesh, 4.0, no_cap());
+  ASSERT_TRUE(p.corners.ok) << p.corners.reason;
+  EXPECT_EQ(chart::check_corners(p.borders, p.corners), "");
+  EXPECT_EQ(chart::check_borders(mesh, p.clustering, p.borders), "");
+  const auto& r = p.corners.charts[0];
+  EXPECT_EQ(r.width + r.height, 20);
+  EXPECT_EQ(std::max(r.width, r.height), 12);
+  // The four corners are the grid's corners, counter-clockwise.
+  for (Vertex v : r.corners) {
+    const Eigen::Vector3d x = mesh.position(v);
+    EXPECT_TRUE((x.x() == 0.0 || x.x() == 3.0) && (x.y() == 0.0 || x.y() == 2.0)) << x.transpose();
+  }
+  for (int c = 0; c < 4; ++c) {
+    const Eigen::Vector3d a = mesh.position(r.corners[c]);
+    const Eigen::Vector3d b = mesh.position(r.corners[(c + 1) % 4]);
+    const Eigen::Vector3d m = mesh.position(r.corners[(c + 2) % 4]);
+    EXPECT_GT((b - a).cross(m - b).z(), 0.0) << "corners run counter-clockwise";
+  }
+}
+
+TEST(ChartCorners, OrganicShapeSplitsSegmentsConsistently) {
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 5000);
+  const double gamma = 200.0 / std::sqrt(mesh::total_area(mesh));
+  const Placed p = place(mesh, gamma);
+  ASSERT_TRUE(p.corners.ok) << "chart " << p.corners.failed_chart << ": " << p.corners.reason;
+  EXPECT_EQ(chart::check_corners(p.borders, p.corners), "");
+  EXPECT_EQ(chart::check_borders(mesh, p.clustering, p.borders), "");
+  for (const auto& s : p.borders.segments) EXPECT_GE(s.texels, 1);
+  for (std::size_t k = 0; k < p.corners.charts.size(); ++k)
+    EXPECT_EQ(p.corners.charts[k].corner_step[0], 0U) << "loops start at the lower-left corner";
+}
+
+TEST(ChartCorners, TooFewTexelsIsReportedForTheCallerToRaiseGamma) {
+  // One chart, one boundary segment of the minimum 2 texels: no rectangle fits.
+  const Mesh mesh = shapes::grid(6, 4, 3.0, 2.0);
+  const Placed p = place(mesh, 1e-3, no_cap());
+  EXPECT_FALSE(p.corners.ok);
+  EXPECT_EQ(p.corners.failed_chart, 0U);
+  EXPECT_NE(p.corners.reason.find("no texel"), std::string::npos) << p.corners.reason;
+  EXPECT_NE(chart::check_corners(p.borders, p.corners), "");
+}
+
+TEST(ChartCorners, SharedMeshesAtAModerateResolution) {
+  for (const char* name : {"spot.obj", "fandisk.obj"}) {
+    const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/" + name).mesh;
+    const double gamma = 400.0 / std::sqrt(mesh::total_area(mesh));
+    const Placed p = place(mesh, gamma);
+    ASSERT_TRUE(p.corners.ok) << name << " chart " << p.corners.failed_chart << ": "
+                              << p.corners.reason;
+    EXPECT_EQ(chart::check_corners(p.borders, p.corners), "") << name;
+    EXPECT_EQ(chart::check_borders(mesh, p.clustering, p.borders), "") << name;
+  }
+}
+
+}  // namespace
+}  // namespace rectatlas
