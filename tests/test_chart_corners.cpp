@@ -13,17 +13,28 @@ namespace rectatlas {
 namespace {
 
 struct Placed {
+  Mesh mesh;  // corner placement may insert vertices
   cluster::Clustering clustering;
   chart::Borders borders;
   chart::CornerResult corners;
 };
 
-Placed place(const Mesh& mesh, double gamma, const cluster::ClusterOptions& options = {}) {
-  Placed p{cluster::cluster(mesh, options), {}, {}};
-  p.borders = chart::find_borders(mesh, p.clustering);
+Placed place(const Mesh& input, double gamma, const cluster::ClusterOptions& options = {}) {
+  Placed p{input, cluster::cluster(input, options), {}, {}};
+  p.borders = chart::find_borders(p.mesh, p.clustering);
   chart::assign_texel_lengths(p.borders, gamma);
-  p.corners = chart::place_corners(mesh, p.clustering, p.borders);
+  p.corners = chart::place_corners(p.mesh, p.clustering, p.borders);
   return p;
+}
+
+// What must hold after corner placement, vertices inserted or not.
+void expect_valid(const Placed& p, const Mesh& input) {
+  EXPECT_EQ(chart::check_corners(p.borders, p.corners), "");
+  EXPECT_EQ(chart::check_borders(p.mesh, p.clustering, p.borders), "");
+  EXPECT_EQ(cluster::check_clustering(p.mesh, p.clustering), "");
+  EXPECT_EQ(p.mesh.check_invariants(), "");
+  EXPECT_NEAR(mesh::total_area(p.mesh), mesh::total_area(input), 1e-9 * mesh::total_area(input))
+      << "inserting vertices on edges leaves the surface as it was";
 }
 
 cluster::ClusterOptions no_cap() {
@@ -37,13 +48,13 @@ TEST(ChartCorners, CubeSidesBecomeSquaresCorneredAtTheCubeCorners) {
   const Placed p = place(mesh, 4.0, no_cap());
   ASSERT_EQ(p.clustering.clusters.size(), 6U);
   ASSERT_TRUE(p.corners.ok) << p.corners.reason;
-  EXPECT_EQ(chart::check_corners(p.borders, p.corners), "");
-  EXPECT_EQ(chart::check_borders(mesh, p.clustering, p.borders), "");
+  expect_valid(p, mesh);
   EXPECT_EQ(p.borders.segments.size(), 12U) << "the cube corners are fixed already: no split";
+  EXPECT_EQ(p.mesh.num_vertices(), mesh.num_vertices());
   for (const auto& r : p.corners.charts) {
     EXPECT_EQ(r.width, 8);
     EXPECT_EQ(r.height, 8);
-    for (Vertex v : r.corners) EXPECT_EQ(mesh.position(v).cwiseAbs().minCoeff(), 1.0);
+    for (Vertex v : r.corners) EXPECT_EQ(p.mesh.position(v).cwiseAbs().minCoeff(), 1.0);
   }
 }
 
@@ -51,20 +62,19 @@ TEST(ChartCorners, GridGetsItsOwnRectangleAndCorners) {
   const Mesh mesh = shapes::grid(12, 8, 3.0, 2.0);
   const Placed p = place(mesh, 4.0, no_cap());
   ASSERT_TRUE(p.corners.ok) << p.corners.reason;
-  EXPECT_EQ(chart::check_corners(p.borders, p.corners), "");
-  EXPECT_EQ(chart::check_borders(mesh, p.clustering, p.borders), "");
+  expect_valid(p, mesh);
   const auto& r = p.corners.charts[0];
   EXPECT_EQ(r.width + r.height, 20);
   EXPECT_EQ(std::max(r.width, r.height), 12);
   // The four corners are the grid's corners, counter-clockwise.
   for (Vertex v : r.corners) {
-    const Eigen::Vector3d x = mesh.position(v);
+    const Eigen::Vector3d x = p.mesh.position(v);
     EXPECT_TRUE((x.x() == 0.0 || x.x() == 3.0) && (x.y() == 0.0 || x.y() == 2.0)) << x.transpose();
   }
   for (int c = 0; c < 4; ++c) {
-    const Eigen::Vector3d a = mesh.position(r.corners[c]);
-    const Eigen::Vector3d b = mesh.position(r.corners[(c + 1) % 4]);
-    const Eigen::Vector3d m = mesh.position(r.corners[(c + 2) % 4]);
+    const Eigen::Vector3d a = p.mesh.position(r.corners[c]);
+    const Eigen::Vector3d b = p.mesh.position(r.corners[(c + 1) % 4]);
+    const Eigen::Vector3d m = p.mesh.position(r.corners[(c + 2) % 4]);
     EXPECT_GT((b - a).cross(m - b).z(), 0.0) << "corners run counter-clockwise";
   }
 }
@@ -74,8 +84,7 @@ TEST(ChartCorners, OrganicShapeSplitsSegmentsConsistently) {
   const double gamma = 200.0 / std::sqrt(mesh::total_area(mesh));
   const Placed p = place(mesh, gamma);
   ASSERT_TRUE(p.corners.ok) << "chart " << p.corners.failed_chart << ": " << p.corners.reason;
-  EXPECT_EQ(chart::check_corners(p.borders, p.corners), "");
-  EXPECT_EQ(chart::check_borders(mesh, p.clustering, p.borders), "");
+  expect_valid(p, mesh);
   for (const auto& s : p.borders.segments) EXPECT_GE(s.texels, 1);
   for (std::size_t k = 0; k < p.corners.charts.size(); ++k)
     EXPECT_EQ(p.corners.charts[k].corner_step[0], 0U) << "loops start at the lower-left corner";
@@ -91,15 +100,16 @@ TEST(ChartCorners, TooFewTexelsIsReportedForTheCallerToRaiseGamma) {
   EXPECT_NE(chart::check_corners(p.borders, p.corners), "");
 }
 
-TEST(ChartCorners, SharedMeshesAtAModerateResolution) {
+TEST(ChartCorners, SharedMeshesWithTheGammaRaisedUntilEveryChartFits) {
+  // spot needs vertices inserted for some corners; fandisk has long straight creases.
   for (const char* name : {"spot.obj", "fandisk.obj"}) {
+    SCOPED_TRACE(name);
     const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/" + name).mesh;
-    const double gamma = 400.0 / std::sqrt(mesh::total_area(mesh));
-    const Placed p = place(mesh, gamma);
-    ASSERT_TRUE(p.corners.ok) << name << " chart " << p.corners.failed_chart << ": "
-                              << p.corners.reason;
-    EXPECT_EQ(chart::check_corners(p.borders, p.corners), "") << name;
-    EXPECT_EQ(chart::check_borders(mesh, p.clustering, p.borders), "") << name;
+    double gamma = 400.0 / std::sqrt(mesh::total_area(mesh));
+    Placed p = place(mesh, gamma);
+    for (int tries = 0; !p.corners.ok && tries < 5; ++tries) p = place(mesh, gamma *= 2.0);
+    ASSERT_TRUE(p.corners.ok) << "chart " << p.corners.failed_chart << ": " << p.corners.reason;
+    expect_valid(p, mesh);
   }
 }
 

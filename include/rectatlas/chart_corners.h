@@ -32,17 +32,19 @@ struct ChartRectangle {
 struct CornerResult {
   std::vector<ChartRectangle> charts;  //!< per chart, when ok
   bool ok = false;
-  //! When not ok: the chart and why, e.g. "a side would get no texel (perimeter 4)"; the caller
-  //! raises γ and tries again (or inserts a vertex, for "no vertex on segment").
+  //! When not ok: the chart and why, e.g. "a side would get no texel (perimeter 2)"; the caller
+  //! raises γ and tries again.
   Index failed_chart = kInvalidIndex;
   std::string reason;
 };
 
 //! Places the corners of every chart, splitting segments of `borders` (texel lengths assigned)
-//! in place; afterwards each loop starts at its lower-left corner (corner_step[0] == 0).
-//! `borders` is left partly split when the result is not ok; rebuild it to retry.
-CornerResult place_corners(const Mesh& mesh, const cluster::Clustering& clustering,
-                           Borders& borders);
+//! in place; afterwards each loop starts at its lower-left corner (corner_step[0] == 0). Where no
+//! vertex lies within a texel of a corner's target, a vertex is inserted on the border edge there
+//! (Mesh::split_edge: the surface is unchanged), and `mesh` and `clustering` grow together: new
+//! faces keep their chart, corner coordinates are interpolated along the edge. `borders` is left
+//! partly split when the result is not ok; rebuild it to retry.
+CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders& borders);
 
 //! The texel offset, counter-clockwise from the lower-left corner, of each step's start in a
 //! chart's loop; the loop's perimeter is offsets.back() + texels of the last step.

@@ -118,10 +118,64 @@ Eigen::Vector2d uv_at(const Mesh& mesh, const cluster::Clustering& c, Halfedge o
   return c.corner_uv[f.idx()][k];
 }
 
+// Splits the border edge of walked half-edge `hw` at fraction t (0 < t < 1) along it, keeping
+// the clustering in step with the mesh through mesh attributes (a corner's UV is interpolated
+// along the edge, new faces keep their chart), and puts the new half-edge into its segment.
+// Returns the new vertex. The surface is unchanged: the vertex lies on the edge.
+Vertex insert_on_border(Mesh& mesh, cluster::Clustering& c, Borders& b, Halfedge hw, double t) {
+  auto chart = mesh.add_face_attribute<Index>(kInvalidIndex);
+  auto criteria = mesh.add_face_attribute<std::uint8_t>(0);
+  auto corner_uv = mesh.add_halfedge_attribute<Eigen::Vector2d>(Eigen::Vector2d::Zero());
+  auto seam = mesh.add_edge_attribute<std::uint8_t>(0);
+  for (Face f : mesh.faces()) {
+    chart[f] = c.face_cluster[f.idx()];
+    criteria[f] = c.by_criteria[f.idx()];
+    const auto hs = mesh.halfedges(f);  // towards corners 1, 2, 0
+    for (int k = 0; k < 3; ++k) corner_uv[hs[(k + 2) % 3]] = c.corner_uv[f.idx()][k];
+  }
+  for (Edge e : mesh.edges()) seam[e] = c.edge_seam[e.idx()];
+
+  const Edge e = mesh.edge(hw);
+  const Halfedge h0 = mesh.halfedge(e, 0), h1 = mesh.opposite(h0);
+  const std::size_t old_faces = mesh.num_faces();
+  const auto old_edges = static_cast<Index>(mesh.num_edges());
+  const Vertex m = mesh.split_edge(e, hw == h0 ? t : 1.0 - t);
+  // split_edge: h0 now runs a → m and the first new edge m → b; h1 runs m → a, after b → m.
+  const Halfedge h2 = mesh.halfedge(Edge(old_edges), 0), h3 = mesh.opposite(h2);
+
+  c.face_cluster.resize(mesh.num_faces());
+  c.by_criteria.resize(mesh.num_faces());
+  c.corner_uv.resize(mesh.num_faces());
+  c.edge_seam.resize(mesh.num_edges());
+  for (Face f : mesh.faces()) {
+    c.face_cluster[f.idx()] = chart[f];
+    c.by_criteria[f.idx()] = criteria[f];
+    const auto hs = mesh.halfedges(f);
+    for (int k = 0; k < 3; ++k) c.corner_uv[f.idx()][k] = corner_uv[hs[(k + 2) % 3]];
+  }
+  for (Edge x : mesh.edges()) c.edge_seam[x.idx()] = seam[x];
+  for (std::size_t f = old_faces; f < mesh.num_faces(); ++f)
+    c.clusters[c.face_cluster[f]].faces.push_back(Face(static_cast<Index>(f)));
+  b.fixed.resize(mesh.num_vertices(), 0);
+
+  // The segment holding the edge gains the new half-edge next to the old one.
+  for (Segment& s : b.segments)
+    for (std::size_t i = 0; i < s.halfedges.size(); ++i) {
+      if (s.halfedges[i] == h0) {
+        s.halfedges.insert(s.halfedges.begin() + static_cast<std::ptrdiff_t>(i) + 1, h2);
+        return m;
+      }
+      if (s.halfedges[i] == h1) {
+        s.halfedges.insert(s.halfedges.begin() + static_cast<std::ptrdiff_t>(i), h3);
+        return m;
+      }
+    }
+  return m;
+}
+
 }  // namespace
 
-CornerResult place_corners(const Mesh& mesh, const cluster::Clustering& clustering,
-                           Borders& borders) {
+CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders& borders) {
   CornerResult result;
   const std::size_t charts = borders.loops.size();
   result.charts.resize(charts);
@@ -199,8 +253,17 @@ CornerResult place_corners(const Mesh& mesh, const cluster::Clustering& clusteri
         }
     }
     if (p / 2 < 2) return fail(k, fmt::format("a side would get no texel (perimeter {})", p));
-    if (ll == kInvalidIndex)
-      return fail(k, "no vertex where a corner must go (a vertex must be inserted)");
+    if (ll == kInvalidIndex) {
+      // Nowhere without inserting a vertex: take the nearest candidate and insert (below).
+      const Candidate& c = candidates.front();
+      const double side = c.corner % 2 == 0 ? size.x() : size.y();
+      const double other = c.corner % 2 == 0 ? size.y() : size.x();
+      const double aspect = side > 0.0 ? other / side : 1.0;
+      ll = c.index;
+      w = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(
+                                       static_cast<double>(p) / (2.0 + 2.0 * aspect) + 1e-9)),
+                                   1, p / 2 - 1);
+    }
 
     if (pos[ll].j > 0) {
       // Inside a segment: split there at the nearest whole texel, strictly inside the segment.
@@ -242,10 +305,30 @@ CornerResult place_corners(const Mesh& mesh, const cluster::Clustering& clusteri
           pick = i;
         }
       }
-      if (pick == kInvalidIndex)
-        return fail(k, fmt::format("no vertex on segment {} to place a corner on",
-                                   borders.loops[k][pos[step_pos].step].segment));
-      split_step(mesh, borders, k, pos[step_pos].step, pos[pick].j, target - start);
+      if (pick == kInvalidIndex || err > 1.0) {
+        // No vertex within a texel of the target (§5.2's rare case): insert one on the border
+        // edge that holds the target, at its arc-length fraction.
+        std::size_t edge_pos = step_pos;
+        for (std::size_t i = step_pos + 1; i < pos.size() && pos[i].j != 0; ++i)
+          if (pos[i].offset <= static_cast<double>(target)) edge_pos = i;
+        const double a = pos[edge_pos].offset;
+        const double z =
+            edge_pos + 1 < pos.size() && pos[edge_pos + 1].j != 0
+                ? pos[edge_pos + 1].offset
+                : static_cast<double>(start +
+                                      borders.segments[loop[pos[step_pos].step].segment].texels);
+        const double t = std::clamp((static_cast<double>(target) - a) / (z - a), 0.05, 0.95);
+        const std::size_t target_step = pos[step_pos].step;
+        const Vertex m = insert_on_border(mesh, clustering, borders, pos[edge_pos].out, t);
+        pos = positions(mesh, borders, k);
+        // On a seam the chart walks the split edge twice; the corner is the copy in this step.
+        pick = kInvalidIndex;
+        for (std::size_t i = 0; i < pos.size(); ++i)
+          if (pos[i].vertex == m && pos[i].step == target_step && pos[i].j != 0) pick = i;
+        if (pick == kInvalidIndex)
+          return fail(k, "an inserted corner vertex is not on the border it was inserted on");
+      }
+      split_step(mesh, borders, k, pos[pick].step, pos[pick].j, target - start);
     }
 
     result.charts[k].width = w;
