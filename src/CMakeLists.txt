@@ -21,6 +21,7 @@ add_library(rectatlas STATIC
   cluster/check.cpp
   chart/borders.cpp
   chart/corners.cpp
+  chart/clustering_editor.cpp
   chart/embedding.cpp
   chart/stretch.cpp
   io/file.cpp

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 
+#include "chart/clustering_editor.h"
+
 namespace rectatlas::chart {
 namespace {
 
@@ -123,39 +125,13 @@ Eigen::Vector2d uv_at(const Mesh& mesh, const cluster::Clustering& c, Halfedge o
 // along the edge, new faces keep their chart), and puts the new half-edge into its segment.
 // Returns the new vertex. The surface is unchanged: the vertex lies on the edge.
 Vertex insert_on_border(Mesh& mesh, cluster::Clustering& c, Borders& b, Halfedge hw, double t) {
-  auto chart = mesh.add_face_attribute<Index>(kInvalidIndex);
-  auto criteria = mesh.add_face_attribute<std::uint8_t>(0);
-  auto corner_uv = mesh.add_halfedge_attribute<Eigen::Vector2d>(Eigen::Vector2d::Zero());
-  auto seam = mesh.add_edge_attribute<std::uint8_t>(0);
-  for (Face f : mesh.faces()) {
-    chart[f] = c.face_cluster[f.idx()];
-    criteria[f] = c.by_criteria[f.idx()];
-    const auto hs = mesh.halfedges(f);  // towards corners 1, 2, 0
-    for (int k = 0; k < 3; ++k) corner_uv[hs[(k + 2) % 3]] = c.corner_uv[f.idx()][k];
-  }
-  for (Edge e : mesh.edges()) seam[e] = c.edge_seam[e.idx()];
-
   const Edge e = mesh.edge(hw);
   const Halfedge h0 = mesh.halfedge(e, 0), h1 = mesh.opposite(h0);
-  const std::size_t old_faces = mesh.num_faces();
-  const auto old_edges = static_cast<Index>(mesh.num_edges());
-  const Vertex m = mesh.split_edge(e, hw == h0 ? t : 1.0 - t);
-  // split_edge: h0 now runs a → m and the first new edge m → b; h1 runs m → a, after b → m.
-  const Halfedge h2 = mesh.halfedge(Edge(old_edges), 0), h3 = mesh.opposite(h2);
-
-  c.face_cluster.resize(mesh.num_faces());
-  c.by_criteria.resize(mesh.num_faces());
-  c.corner_uv.resize(mesh.num_faces());
-  c.edge_seam.resize(mesh.num_edges());
-  for (Face f : mesh.faces()) {
-    c.face_cluster[f.idx()] = chart[f];
-    c.by_criteria[f.idx()] = criteria[f];
-    const auto hs = mesh.halfedges(f);
-    for (int k = 0; k < 3; ++k) c.corner_uv[f.idx()][k] = corner_uv[hs[(k + 2) % 3]];
-  }
-  for (Edge x : mesh.edges()) c.edge_seam[x.idx()] = seam[x];
-  for (std::size_t f = old_faces; f < mesh.num_faces(); ++f)
-    c.clusters[c.face_cluster[f]].faces.push_back(Face(static_cast<Index>(f)));
+  detail::ClusteringEditor editor(mesh, c);
+  // After the split h0 runs a → m, then the tail m → b; h1 runs m → a, after b → m.
+  const auto [m, h2] = editor.split_edge(e, hw == h0 ? t : 1.0 - t);
+  const Halfedge h3 = mesh.opposite(h2);
+  editor.commit();
   b.fixed.resize(mesh.num_vertices(), 0);
 
   // The segment holding the edge gains the new half-edge next to the old one.
