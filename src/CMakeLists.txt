@@ -22,6 +22,7 @@ add_library(rectatlas STATIC
   chart/borders.cpp
   chart/corners.cpp
   chart/clustering_editor.cpp
+  chart/rectangle_embedding.cpp
   chart/embedding.cpp
   chart/stretch.cpp
   io/file.cpp

@@ -19,6 +19,7 @@ add_executable(rectatlas_tests
   test_cli_cluster.cpp
   test_chart_borders.cpp
   test_chart_corners.cpp
+  test_chart_embed.cpp
   test_embedding.cpp
   test_stretch.cpp
 )

@@ -8,27 +8,19 @@
 #include <limits>
 
 #include "chart/clustering_editor.h"
+#include "chart/loop_walk.h"
 
 namespace rectatlas::chart {
 namespace {
 
-// The half-edges of a step in the order its chart's loop walks them.
-std::vector<Halfedge> walk(const Mesh& mesh, const Segment& s, bool reversed) {
-  if (!reversed) return s.halfedges;
-  std::vector<Halfedge> out;
-  out.reserve(s.halfedges.size());
-  for (auto it = s.halfedges.rbegin(); it != s.halfedges.rend(); ++it)
-    out.push_back(mesh.opposite(*it));
-  return out;
-}
+using detail::edge_length;
+using detail::Position;
+using detail::positions;
+using detail::walk;
 
 Vertex step_start(const Borders& b, const LoopStep& st) {
   const Segment& s = b.segments[st.segment];
   return st.reversed ? s.end : s.start;
-}
-
-double edge_length(const Mesh& mesh, Halfedge h) {
-  return (mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h))).norm();
 }
 
 // Splits the segment of step `i` of chart k's loop after `j` of its walked half-edges
@@ -81,35 +73,6 @@ std::int64_t perimeter(const Borders& b, Index k) {
   std::int64_t p = 0;
   for (const LoopStep& st : b.loops[k]) p += b.segments[st.segment].texels;
   return p;
-}
-
-// Where along chart k's loop (step, walked half-edges before the vertex, texel offset from the
-// loop start) each boundary vertex sits; offsets inside a segment follow arc length.
-struct Position {
-  std::size_t step;
-  std::size_t j;
-  double offset;
-  Vertex vertex;
-  Halfedge out;  // walked half-edge leaving the vertex
-};
-
-std::vector<Position> positions(const Mesh& mesh, const Borders& b, Index k) {
-  std::vector<Position> out;
-  double start = 0.0;
-  for (std::size_t i = 0; i < b.loops[k].size(); ++i) {
-    const LoopStep& st = b.loops[k][i];
-    const Segment& s = b.segments[st.segment];
-    const std::vector<Halfedge> hs = walk(mesh, s, st.reversed);
-    double arc = 0.0;
-    for (std::size_t j = 0; j < hs.size(); ++j) {
-      const double f = s.length > 0.0 ? arc / s.length : 0.0;
-      out.push_back(
-          {i, j, start + f * static_cast<double>(s.texels), mesh.from_vertex(hs[j]), hs[j]});
-      arc += edge_length(mesh, hs[j]);
-    }
-    start += static_cast<double>(s.texels);
-  }
-  return out;
 }
 
 Eigen::Vector2d uv_at(const Mesh& mesh, const cluster::Clustering& c, Halfedge out) {
