@@ -89,6 +89,11 @@ class Mesh {
     const Halfedge h = halfedge(f);
     return {to_vertex(prev(h)), to_vertex(h), to_vertex(next(h))};
   }
+  //! The index of v in vertices(f) (0, 1 or 2), or -1 when v is not a vertex of f.
+  int corner_index(Face f, Vertex v) const {
+    const auto vs = vertices(f);
+    return vs[0] == v ? 0 : vs[1] == v ? 1 : vs[2] == v ? 2 : -1;
+  }
   //! Outgoing half-edges of v, counter-clockwise, starting at halfedge(v). Calls fn(Halfedge).
   template <class Fn>
   void for_each_outgoing(Vertex v, Fn&& fn) const {

@@ -77,10 +77,7 @@ std::int64_t perimeter(const Borders& b, Index k) {
 
 Eigen::Vector2d uv_at(const Mesh& mesh, const cluster::Clustering& c, Halfedge out) {
   const Face f = mesh.face(out);
-  const Vertex v = mesh.from_vertex(out);
-  const auto vs = mesh.vertices(f);
-  const int k = vs[0] == v ? 0 : vs[1] == v ? 1 : 2;
-  return c.corner_uv[f.idx()][k];
+  return c.corner_uv[f.idx()][mesh.corner_index(f, mesh.from_vertex(out))];
 }
 
 // Splits the border edge of walked half-edge `hw` at fraction t (0 < t < 1) along it, keeping

@@ -8,31 +8,12 @@
 
 #include "chart/clustering_editor.h"
 #include "chart/loop_walk.h"
+#include "mesh/union_find.h"
 
 namespace rectatlas::chart {
 namespace {
 
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  Index find(Index x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<Index> parent_;
-};
-
-int corner_of(const Mesh& mesh, Face f, Vertex v) {
-  const auto vs = mesh.vertices(f);
-  return vs[0] == v ? 0 : vs[1] == v ? 1 : 2;
-}
+using rectatlas::detail::UnionFind;
 
 bool glued(const Mesh& mesh, const cluster::Clustering& c, Edge e) {
   const Halfedge h = mesh.halfedge(e, 0);
@@ -49,8 +30,8 @@ UnionFind cut_surface_corners(const Mesh& mesh, const cluster::Clustering& c) {
     const Halfedge h = mesh.halfedge(e, 0);
     const Face f = mesh.face(h), g = mesh.face(mesh.opposite(h));
     for (Vertex v : {mesh.from_vertex(h), mesh.to_vertex(h)})
-      uf.unite(3 * f.idx() + static_cast<Index>(corner_of(mesh, f, v)),
-               3 * g.idx() + static_cast<Index>(corner_of(mesh, g, v)));
+      uf.unite(3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v)),
+               3 * g.idx() + static_cast<Index>(mesh.corner_index(g, v)));
   }
   return uf;
 }
@@ -94,7 +75,7 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
       for (const detail::Position& x : detail::positions(mesh, borders, k)) {
         const Face f = mesh.face(x.out);
         const Index root =
-            classes.find(3 * f.idx() + static_cast<Index>(corner_of(mesh, f, x.vertex)));
+            classes.find(3 * f.idx() + static_cast<Index>(mesh.corner_index(f, x.vertex)));
         offset[root] = x.offset;
       }
     return offset;
@@ -111,9 +92,9 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
       const Face f = mesh.face(h);
       const Index k = clustering.face_cluster[f.idx()];
       const double oa = offset[classes.find(
-          3 * f.idx() + static_cast<Index>(corner_of(mesh, f, mesh.from_vertex(h))))];
+          3 * f.idx() + static_cast<Index>(mesh.corner_index(f, mesh.from_vertex(h))))];
       const double ob = offset[classes.find(
-          3 * f.idx() + static_cast<Index>(corner_of(mesh, f, mesh.to_vertex(h))))];
+          3 * f.idx() + static_cast<Index>(mesh.corner_index(f, mesh.to_vertex(h))))];
       if (oa < 0.0 || ob < 0.0) continue;
       const ChartRectangle& r = corners.charts[k];
       if ((sides_of(oa, r.width, r.height) & sides_of(ob, r.width, r.height)) != 0)
@@ -162,7 +143,7 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
     for (const detail::Position& x : detail::positions(mesh, borders, k)) {
       const Face f = mesh.face(x.out);
       const Index root =
-          classes.find(3 * f.idx() + static_cast<Index>(corner_of(mesh, f, x.vertex)));
+          classes.find(3 * f.idx() + static_cast<Index>(mesh.corner_index(f, x.vertex)));
       boundary.push_back(Vertex(local[root]));
       boundary_uv.push_back(rectangle_point(offset[root], r.width, r.height));
     }

@@ -4,30 +4,12 @@
 
 #include <numeric>
 
+#include "mesh/union_find.h"
+
 namespace rectatlas::cluster {
 namespace {
 
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  Index find(Index x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
-    return x;
-  }
-  void unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
-  }
-
- private:
-  std::vector<Index> parent_;
-};
-
-int corner_of(const Mesh& mesh, Face f, Vertex v) {
-  const auto vs = mesh.vertices(f);
-  return vs[0] == v ? 0 : vs[1] == v ? 1 : 2;
-}
+using rectatlas::detail::UnionFind;
 
 }  // namespace
 
@@ -70,7 +52,7 @@ std::string check_clustering(const Mesh& mesh, const Clustering& c) {
     ++glued[k];
     faces.unite(f.idx(), g.idx());
     for (Vertex v : {mesh.from_vertex(h), mesh.to_vertex(h)}) {
-      const int cf = corner_of(mesh, f, v), cg = corner_of(mesh, g, v);
+      const int cf = mesh.corner_index(f, v), cg = mesh.corner_index(g, v);
       if (c.corner_uv[f.idx()][cf] != c.corner_uv[g.idx()][cg])
         return fmt::format("edge {} is glued but vertex {} has two coordinates in cluster {}",
                            e.idx(), v.idx(), k);

@@ -133,9 +133,7 @@ int Growth::glued_edges(Index c, Face f, int out[3]) const {
 }
 
 Eigen::Vector2d Growth::uv_of(Face g, Vertex v) const {
-  const auto vs = mesh_.vertices(g);
-  const int k = vs[0] == v ? 0 : vs[1] == v ? 1 : 2;
-  return uv[g.idx()][k];
+  return uv[g.idx()][mesh_.corner_index(g, v)];
 }
 
 double Growth::chessboard(Index c, const Eigen::Vector2d& p) const {

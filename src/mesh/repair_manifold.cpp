@@ -9,6 +9,7 @@
 
 #include "mesh/edge_table.h"
 #include "mesh/repair_internal.h"
+#include "mesh/union_find.h"
 
 namespace rectatlas::detail {
 namespace {
@@ -22,30 +23,6 @@ Index other_vertex(const std::array<Index, 3>& t, Index a, Index b) {
 Index position_of(const std::array<Index, 3>& t, Index v) {
   return t[0] == v ? 0 : t[1] == v ? 1 : 2;
 }
-
-class UnionFind {
- public:
-  explicit UnionFind(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-  Index find(Index x) {
-    while (parent_[x] != x) {
-      parent_[x] = parent_[parent_[x]];
-      x = parent_[x];
-    }
-    return x;
-  }
-  //! Joins the sets; true when they were different. The smaller root wins, for determinism.
-  bool unite(Index a, Index b) {
-    a = find(a);
-    b = find(b);
-    if (a == b) return false;
-    if (b < a) std::swap(a, b);
-    parent_[b] = a;
-    return true;
-  }
-
- private:
-  std::vector<Index> parent_;
-};
 
 // Removes from `table` the incidences of removed triangles, in place.
 void drop_removed(EdgeTable& table, const std::vector<char>& removed) {
