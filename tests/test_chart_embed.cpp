@@ -77,6 +77,8 @@ TEST(ChartEmbed, CubeSidesAreSquaresWithStretchEfficiencyOne) {
   ASSERT_TRUE(c.corners.ok);
   ASSERT_EQ(c.clustering.clusters.size(), 6U);
   expect_inside_rectangles(c);
+  EXPECT_EQ(c.embedding.crossing_edges_split, 0U);
+  EXPECT_EQ(c.embedding.slivers, 0U);
   for (const auto& r : c.corners.charts) {
     EXPECT_EQ(r.width, 8);
     EXPECT_EQ(r.height, 8);
@@ -91,6 +93,7 @@ TEST(ChartEmbed, OrganicShapeHasNoFlipAndStaysInItsRectangles) {
   const Charted c = chart_all(mesh, 200.0 / std::sqrt(mesh::total_area(mesh)));
   ASSERT_TRUE(c.corners.ok);
   expect_inside_rectangles(c);
+  EXPECT_EQ(c.embedding.slivers, 0U);
   const auto s = chart::stretch_summary(face_points(c.mesh), c.embedding.corner_uv);
   EXPECT_EQ(s.flipped, 0U);
   // Before the stretch optimization of §5.4 coarse charts hold slivers along their sides, so SE

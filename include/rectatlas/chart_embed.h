@@ -23,6 +23,9 @@ struct RectangleEmbedding {
   std::vector<std::array<Eigen::Vector2d, 3>> corner_uv;
   std::size_t crossing_edges_split = 0;  //!< vertices inserted at crossing-edge midpoints
   std::size_t flipped = 0;               //!< faces with non-positive texel area (0 expected)
+  //! Faces thinner than 1/1000 of a texel in area: slivers the stretch optimization must remove
+  //! (they ruin SE); counted, not repaired, for now.
+  std::size_t slivers = 0;
   double seconds = 0.0;
 };
 

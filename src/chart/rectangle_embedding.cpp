@@ -161,7 +161,11 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
   for (Face f : mesh.faces()) {
     const auto& u = out.corner_uv[f.idx()];
     const double a2 = (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
-    if (!(a2 > 0.0)) ++out.flipped;
+    if (!(a2 > 0.0)) {
+      ++out.flipped;
+    } else if (a2 < 2e-3) {
+      ++out.slivers;
+    }
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
