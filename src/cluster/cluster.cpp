@@ -165,6 +165,11 @@ Clustering Driver::run() {
   std::size_t unassigned_faces = 0;
   for (Index c : growth_.face_cluster) unassigned_faces += c == kInvalidIndex ? 1 : 0;
   stats_.faces_in_final_growth = unassigned_faces;
+  // Seams make self-bordering charts, whose slits Phase II can squash onto one side of the
+  // rectangle: first give every face a cluster it joins without one, and only then the rest.
+  growth_.set_final_seams(false);
+  growth_.grow(true);
+  growth_.set_final_seams(true);
   growth_.grow(true);
   // Pieces no cluster touches (small components, or regions fenced off by creases) get their own.
   while (std::find(growth_.face_cluster.begin(), growth_.face_cluster.end(), kInvalidIndex) !=

@@ -239,6 +239,7 @@ bool Growth::evaluate(Index c, Face f, bool ignore_criteria, Candidate& out) con
     // and its flap cost more rectangularity than the face is worth, so only the final growth,
     // which must place every face, takes it.
     if (!ignore_criteria && !options_.seam_fallback) return false;
+    if (ignore_criteria && !final_seams_) return false;
   }
   return flatten_case1(c, f, glued[0], out) &&
          (ignore_criteria || passes(c, f, out, ignore_criteria));
@@ -412,7 +413,7 @@ void Growth::grow(bool ignore_criteria) {
       if (glued_edges(c, f, glued) < 2) continue;
       if (flatten_inherit(c, f, glued[0], glued[1], cand) && passes(c, f, cand, ignore_criteria)) {
         add(c, f, cand, ignore_criteria);
-      } else if ((ignore_criteria || options_.seam_fallback) &&
+      } else if (((ignore_criteria && final_seams_) || options_.seam_fallback) &&
                  flatten_case1(c, f, glued[0], cand, false)) {
         heap_.push({cand.distance, c, fi});
       } else {

@@ -54,6 +54,9 @@ class Growth {
   //! Grows the planted clusters until no frontier face is admissible. With ignore_criteria
   //! (the final growth of §4.6) only the disk topology and orientation are enforced.
   void grow(bool ignore_criteria);
+  //! Whether the final growth may attach a face by one edge where it touches its cluster along
+  //! another too, cutting a seam (the cluster then borders itself). Default true.
+  void set_final_seams(bool allowed) { final_seams_ = allowed; }
   //! Offers every frontier face to its clusters once more, under the criteria.
   void retry_frontier();
   std::size_t faces_added() const { return clock_; }
@@ -107,7 +110,8 @@ class Growth {
   std::vector<Eigen::Vector2d> aspect_;  // per cluster
   std::vector<std::uint64_t> added_at_;  // per face: the clock when it was added
   std::uint64_t clock_ = 0;
-  mutable bool last_smooth_ = false;  // the last evaluate() failed the smoothness test only
+  mutable bool last_smooth_ = false;
+  bool final_seams_ = true;
   EdgeGrid grid_;
   std::unordered_set<std::uint64_t> failed_;  // (cluster << 32 | face)
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap_;
