@@ -21,10 +21,15 @@ class ClusteringEditor {
     //! which itself now ends at the new vertex.
     Halfedge tail;
   };
+  //! The current coordinates of corner k (of vertices(f)) of face f in its chart's flattening,
+  //! also for faces made since the last commit().
+  const Eigen::Vector2d& corner_uv(Face f, int k) const {
+    return corner_uv_[mesh_.halfedges(f)[(k + 2) % 3]];
+  }
   //! Mesh::split_edge(e, t) (0 < t < 1 along halfedge(e, 0)).
   Split split_edge(Edge e, double t);
   //! Writes the attributes back into the clustering (arrays resized, new faces appended to their
-  //! cluster's face list). Call once after the splits.
+  //! cluster's face list). Call after the splits; O(#faces), so batch the splits before it.
   void commit();
 
  private:

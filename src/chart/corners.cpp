@@ -75,23 +75,22 @@ std::int64_t perimeter(const Borders& b, Index k) {
   return p;
 }
 
-Eigen::Vector2d uv_at(const Mesh& mesh, const cluster::Clustering& c, Halfedge out) {
+Eigen::Vector2d uv_at(const Mesh& mesh, const detail::ClusteringEditor& editor, Halfedge out) {
   const Face f = mesh.face(out);
-  return c.corner_uv[f.idx()][mesh.corner_index(f, mesh.from_vertex(out))];
+  return editor.corner_uv(f, mesh.corner_index(f, mesh.from_vertex(out)));
 }
 
-// Splits the border edge of walked half-edge `hw` at fraction t (0 < t < 1) along it, keeping
-// the clustering in step with the mesh through mesh attributes (a corner's UV is interpolated
-// along the edge, new faces keep their chart), and puts the new half-edge into its segment.
+// Splits the border edge of walked half-edge `hw` at fraction t (0 < t < 1) along it through the
+// editor (a corner's UV is interpolated along the edge, new faces keep their chart), and puts the
+// new half-edge into its segment.
 // Returns the new vertex. The surface is unchanged: the vertex lies on the edge.
-Vertex insert_on_border(Mesh& mesh, cluster::Clustering& c, Borders& b, Halfedge hw, double t) {
+Vertex insert_on_border(Mesh& mesh, detail::ClusteringEditor& editor, Borders& b, Halfedge hw,
+                        double t) {
   const Edge e = mesh.edge(hw);
   const Halfedge h0 = mesh.halfedge(e, 0), h1 = mesh.opposite(h0);
-  detail::ClusteringEditor editor(mesh, c);
   // After the split h0 runs a → m, then the tail m → b; h1 runs m → a, after b → m.
   const auto [m, h2] = editor.split_edge(e, hw == h0 ? t : 1.0 - t);
   const Halfedge h3 = mesh.opposite(h2);
-  editor.commit();
   b.fixed.resize(mesh.num_vertices(), 0);
 
   // The segment holding the edge gains the new half-edge next to the old one.
@@ -115,7 +114,10 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
   CornerResult result;
   const std::size_t charts = borders.loops.size();
   result.charts.resize(charts);
+  // One editor for every insertion: building and committing it costs O(#faces).
+  detail::ClusteringEditor editor(mesh, clustering);
   const auto fail = [&](Index k, std::string why) {
+    editor.commit();
     result.ok = false;
     result.failed_chart = k;
     result.reason = std::move(why);
@@ -123,13 +125,14 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
   };
   for (Index k = 0; k < charts; ++k) {
     const std::int64_t p = perimeter(borders, k);
-    // Bounding box of the Phase I flattening, in its frame.
+    // Bounding box of the Phase I flattening, in its frame. The face list predates this call's
+    // insertions, whose faces lie inside the faces they split.
     Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
     Eigen::Vector2d hi = -lo;
     for (Face f : clustering.clusters[k].faces)
-      for (const auto& x : clustering.corner_uv[f.idx()]) {
-        lo = lo.cwiseMin(x);
-        hi = hi.cwiseMax(x);
+      for (int j = 0; j < 3; ++j) {
+        lo = lo.cwiseMin(editor.corner_uv(f, j));
+        hi = hi.cwiseMax(editor.corner_uv(f, j));
       }
     const Eigen::Vector2d size = hi - lo;
     std::vector<Position> pos = positions(mesh, borders, k);
@@ -156,7 +159,7 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
     for (std::size_t i = 0; i < pos.size(); ++i) {
       Candidate c{std::numeric_limits<double>::infinity(), i, 0};
       for (int b = 0; b < 4; ++b) {
-        const double d = (uv_at(mesh, clustering, pos[i].out) - box[b]).squaredNorm();
+        const double d = (uv_at(mesh, editor, pos[i].out) - box[b]).squaredNorm();
         if (d < c.distance) c = {d, i, b};
       }
       candidates.push_back(c);
@@ -255,7 +258,7 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
                                       borders.segments[loop[pos[step_pos].step].segment].texels);
         const double t = std::clamp((static_cast<double>(target) - a) / (z - a), 0.05, 0.95);
         const std::size_t target_step = pos[step_pos].step;
-        const Vertex m = insert_on_border(mesh, clustering, borders, pos[edge_pos].out, t);
+        const Vertex m = insert_on_border(mesh, editor, borders, pos[edge_pos].out, t);
         pos = positions(mesh, borders, k);
         // On a seam the chart walks the split edge twice; the corner is the copy in this step.
         pick = kInvalidIndex;
@@ -270,6 +273,7 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
     result.charts[k].width = w;
     result.charts[k].height = h;
   }
+  editor.commit();
   // Corner steps are found only now: a later chart's split can insert steps into the loop of a
   // chart visited before it (never ahead of its lower-left step, and never moving an offset).
   for (Index k = 0; k < charts; ++k) {
