@@ -23,6 +23,7 @@ add_library(rectatlas STATIC
   chart/corners.cpp
   chart/clustering_editor.cpp
   chart/rectangle_embedding.cpp
+  chart/cut_surface.cpp
   chart/embedding.cpp
   chart/stretch.cpp
   io/file.cpp
@@ -46,5 +47,5 @@ target_include_directories(rectatlas
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rectatlas
   PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt $<BUILD_INTERFACE:PkgConfig::stb> $<BUILD_INTERFACE:rectatlas_build_flags>)
+  PRIVATE fmt::fmt TBB::tbb $<BUILD_INTERFACE:PkgConfig::stb> $<BUILD_INTERFACE:rectatlas_build_flags>)
 target_compile_features(rectatlas PUBLIC cxx_std_20)

@@ -7,7 +7,8 @@
 //! fixed vertices and corners, arc-length fractions in between — the same offsets from both sides
 //! of a shared segment); crossing edges (interior edges whose two ends land on one side of the
 //! rectangle, which would flatten their triangles) are split at their midpoints first; interior
-//! vertices come from the convex-combination embedding of embedding.h.
+//! vertices come from the convex-combination embedding of embedding.h, then the stretch
+//! relaxation of Yoshizawa et al. 2004 re-solves it with stretch-scaled weights.
 
 #include <rectatlas/chart_corners.h>
 #include <rectatlas/cluster.h>
@@ -18,6 +19,20 @@
 
 namespace rectatlas::chart {
 
+//! Options of embed_charts().
+struct RectangleEmbeddingOptions {
+  //! The convex-combination embedding of each chart (weights, tolerances).
+  EmbeddingOptions embedding;
+  //! Stretch relaxation of Yoshizawa, Belyaev, Seidel 2004 (§5.4): after the first solve, up to
+  //! this many re-solves with each neighbour's weight divided by its local L2 stretch raised to
+  //! `relaxation_power` (the divisors accumulate); a chart keeps its best solve by L2 stretch.
+  //! 0: the plain convex embedding.
+  int relaxation_iterations = 4;
+  double relaxation_power = 1.0;
+  //! Worker threads for the per-chart solves; 0: all cores. The result does not depend on it.
+  int threads = 0;
+};
+
 struct RectangleEmbedding {
   //! Per face: the texel coordinates of vertices(f)[k] in its chart's rectangle [0, w] × [0, h].
   std::vector<std::array<Eigen::Vector2d, 3>> corner_uv;
@@ -26,6 +41,8 @@ struct RectangleEmbedding {
   //! Faces thinner than 1/1000 of a texel in area: slivers the stretch optimization must remove
   //! (they ruin SE); counted, not repaired, for now.
   std::size_t slivers = 0;
+  //! Relaxation solves that improved a chart (summed over charts).
+  std::size_t relaxation_steps_kept = 0;
   double seconds = 0.0;
 };
 
@@ -37,6 +54,7 @@ Eigen::Vector2d rectangle_point(double offset, std::int64_t w, std::int64_t h);
 //! `mesh` and `clustering` grow together (surface unchanged), `borders` stays valid.
 //! \throws MethodError when a chart's embedding fails (the message names the chart).
 RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, const Borders& borders,
-                                const CornerResult& corners, const EmbeddingOptions& options = {});
+                                const CornerResult& corners,
+                                const RectangleEmbeddingOptions& options = {});
 
 }  // namespace rectatlas::chart

@@ -1,40 +1,24 @@
 #include <rectatlas/chart_embed.h>
 #include <rectatlas/error.h>
+#include <rectatlas/stretch.h>
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
-#include <numeric>
+#include <cmath>
+#include <exception>
+#include <mutex>
 
 #include "chart/clustering_editor.h"
+#include "chart/cut_surface.h"
 #include "chart/loop_walk.h"
-#include "mesh/union_find.h"
 
 namespace rectatlas::chart {
 namespace {
-
-using rectatlas::detail::UnionFind;
-
-bool glued(const Mesh& mesh, const cluster::Clustering& c, Edge e) {
-  const Halfedge h = mesh.halfedge(e, 0);
-  const Face f = mesh.face(h), g = mesh.face(mesh.opposite(h));
-  return f.is_valid() && g.is_valid() && c.face_cluster[f.idx()] == c.face_cluster[g.idx()] &&
-         c.edge_seam[e.idx()] == 0;
-}
-
-// Corners 3f + k joined across glued edges: one class per vertex of a chart's cut surface.
-UnionFind cut_surface_corners(const Mesh& mesh, const cluster::Clustering& c) {
-  UnionFind uf(3 * mesh.num_faces());
-  for (Edge e : mesh.edges()) {
-    if (!glued(mesh, c, e)) continue;
-    const Halfedge h = mesh.halfedge(e, 0);
-    const Face f = mesh.face(h), g = mesh.face(mesh.opposite(h));
-    for (Vertex v : {mesh.from_vertex(h), mesh.to_vertex(h)})
-      uf.unite(3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v)),
-               3 * g.idx() + static_cast<Index>(mesh.corner_index(g, v)));
-  }
-  return uf;
-}
 
 // The sides of the rectangle a boundary offset lies on (bits 0..3: bottom, right, top, left);
 // a corner lies on two.
@@ -51,6 +35,122 @@ unsigned sides_of(double offset, std::int64_t w, std::int64_t h) {
   return bits;
 }
 
+// Texel offset along its chart's loop of every boundary node; -1 for interior nodes.
+std::vector<double> boundary_offsets(const Mesh& mesh, const Borders& borders,
+                                     const detail::CutSurface& cut) {
+  std::vector<double> offset(cut.num_nodes(), -1.0);
+  for (Index k = 0; k < borders.loops.size(); ++k)
+    for (const detail::Position& x : detail::positions(mesh, borders, k))
+      offset[cut.node_leaving(mesh, x.out)] = x.offset;
+  return offset;
+}
+
+// One chart as a stand-alone disk for embed_disk().
+struct ChartDisk {
+  Mesh disk;
+  std::vector<Vertex> boundary;
+  std::vector<Eigen::Vector2d> boundary_uv;
+  std::vector<std::array<Index, 3>> tris;  // per chart face, its disk vertices
+};
+
+ChartDisk make_disk(const Mesh& mesh, const cluster::Clustering& clustering, const Borders& borders,
+                    const detail::CutSurface& cut, const std::vector<double>& offset,
+                    const ChartRectangle& r, Index k, std::vector<Index>& local) {
+  ChartDisk d;
+  const auto& faces = clustering.clusters[k].faces;
+  std::vector<Eigen::Vector3d> points;
+  std::vector<Index> used;
+  d.tris.reserve(faces.size());
+  for (Face f : faces) {
+    std::array<Index, 3> t{};
+    for (Index j = 0; j < 3; ++j) {
+      const Index n = cut.corner_node[3 * f.idx() + j];
+      if (local[n] == kInvalidIndex) {
+        local[n] = static_cast<Index>(points.size());
+        points.push_back(mesh.position(cut.node_vertex[n]));
+        used.push_back(n);
+      }
+      t[j] = local[n];
+    }
+    d.tris.push_back(t);
+  }
+  try {
+    d.disk = Mesh::from_triangles(points, d.tris);
+  } catch (const InputError& e) {
+    for (Index n : used) local[n] = kInvalidIndex;
+    throw MethodError(
+        fmt::format("chart {}: its cut surface is not a manifold disk ({})", k, e.what()));
+  }
+  for (const detail::Position& x : detail::positions(mesh, borders, k)) {
+    const Index n = cut.node_leaving(mesh, x.out);
+    d.boundary.push_back(Vertex(local[n]));
+    d.boundary_uv.push_back(rectangle_point(offset[n], r.width, r.height));
+  }
+  for (Index n : used) local[n] = kInvalidIndex;
+  return d;
+}
+
+StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2d>& uv,
+                            std::vector<std::array<Eigen::Vector3d, 3>>& p,
+                            std::vector<std::array<Eigen::Vector2d, 3>>& q) {
+  p.resize(d.tris.size());
+  q.resize(d.tris.size());
+  for (std::size_t i = 0; i < d.tris.size(); ++i)
+    for (int j = 0; j < 3; ++j) {
+      p[i][j] = d.disk.position(Vertex(d.tris[i][j]));
+      q[i][j] = uv[d.tris[i][j]];
+    }
+  return stretch_summary(p, q);
+}
+
+// §5.3 then the relaxation of Yoshizawa et al. 2004: re-solve with each neighbour's weight
+// divided by its local stretch, so under-sampled regions pull harder and grow; keep the best.
+EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOptions& o,
+                              std::size_t& kept) {
+  EmbeddingResult best = embed_disk(d.disk, d.boundary, d.boundary_uv, o.embedding);
+  std::vector<std::array<Eigen::Vector3d, 3>> p;
+  std::vector<std::array<Eigen::Vector2d, 3>> q;
+  double best_l2 = disk_stretch(d, best.uv, p, q).l2;
+  if (o.relaxation_iterations <= 0 || best.interior_vertices == 0) return best;
+  EmbeddingOptions eo = o.embedding;
+  eo.neighbor_divisor.assign(d.disk.num_vertices(), 1.0);
+  std::vector<double> num(d.disk.num_vertices()), den(d.disk.num_vertices());
+  const EmbeddingResult* current = &best;
+  EmbeddingResult trial;
+  for (int it = 0; it < o.relaxation_iterations; ++it) {
+    std::fill(num.begin(), num.end(), 0.0);
+    std::fill(den.begin(), den.end(), 0.0);
+    for (std::size_t i = 0; i < d.tris.size(); ++i) {
+      std::array<Eigen::Vector2d, 3> uv;
+      for (int j = 0; j < 3; ++j) uv[j] = current->uv[d.tris[i][j]];
+      const FaceStretch s = face_stretch(p[i], uv);
+      if (!std::isfinite(s.l2) || s.surface_area <= 0.0) continue;
+      for (Index v : d.tris[i]) {
+        num[v] += s.l2 * s.l2 * s.surface_area;
+        den[v] += s.surface_area;
+      }
+    }
+    for (std::size_t v = 0; v < num.size(); ++v) {
+      const double sigma = den[v] > 0.0 ? std::sqrt(num[v] / den[v]) : 1.0;
+      if (std::isfinite(sigma) && sigma > 0.0)
+        eo.neighbor_divisor[v] *= std::pow(sigma, o.relaxation_power);
+    }
+    // Divisors only matter relative to each other; keep them in a safe floating range.
+    double lo = eo.neighbor_divisor[0], hi = lo;
+    for (double x : eo.neighbor_divisor) lo = std::min(lo, x), hi = std::max(hi, x);
+    const double mid = std::sqrt(lo * hi);
+    for (double& x : eo.neighbor_divisor) x = std::clamp(x / mid, 1e-150, 1e150);
+    trial = embed_disk(d.disk, d.boundary, d.boundary_uv, eo);
+    const StretchSummary s = disk_stretch(d, trial.uv, p, q);
+    if (!(s.l2 < best_l2) || !trial.degenerate.empty()) break;
+    best_l2 = s.l2;
+    best = std::move(trial);
+    current = &best;
+    ++kept;
+  }
+  return best;
+}
+
 }  // namespace
 
 Eigen::Vector2d rectangle_point(double offset, std::int64_t w, std::int64_t h) {
@@ -62,41 +162,27 @@ Eigen::Vector2d rectangle_point(double offset, std::int64_t w, std::int64_t h) {
 }
 
 RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, const Borders& borders,
-                                const CornerResult& corners, const EmbeddingOptions& options) {
+                                const CornerResult& corners,
+                                const RectangleEmbeddingOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   if (!corners.ok) throw UsageError("embed_charts: the corners were not placed: " + corners.reason);
+  if (options.threads < 0) throw UsageError("embed_charts: threads must be >= 0");
   RectangleEmbedding out;
   const std::size_t charts = borders.loops.size();
 
-  // Boundary offsets per cut-surface corner class, from every chart's loop.
-  const auto boundary_offsets = [&](UnionFind& classes) {
-    std::vector<double> offset(3 * mesh.num_faces(), -1.0);
-    for (Index k = 0; k < charts; ++k)
-      for (const detail::Position& x : detail::positions(mesh, borders, k)) {
-        const Face f = mesh.face(x.out);
-        const Index root =
-            classes.find(3 * f.idx() + static_cast<Index>(mesh.corner_index(f, x.vertex)));
-        offset[root] = x.offset;
-      }
-    return offset;
-  };
-
   // §5.3: split crossing edges, whose two ends would land on one side of the rectangle.
   {
-    UnionFind classes = cut_surface_corners(mesh, clustering);
-    const std::vector<double> offset = boundary_offsets(classes);
+    const detail::CutSurface cut = detail::build_cut_surface(mesh, clustering);
+    const std::vector<double> offset = boundary_offsets(mesh, borders, cut);
     std::vector<Edge> crossing;
     for (Edge e : mesh.edges()) {
-      if (!glued(mesh, clustering, e)) continue;
+      if (!detail::glued(mesh, clustering, e)) continue;
       const Halfedge h = mesh.halfedge(e, 0);
       const Face f = mesh.face(h);
-      const Index k = clustering.face_cluster[f.idx()];
-      const double oa = offset[classes.find(
-          3 * f.idx() + static_cast<Index>(mesh.corner_index(f, mesh.from_vertex(h))))];
-      const double ob = offset[classes.find(
-          3 * f.idx() + static_cast<Index>(mesh.corner_index(f, mesh.to_vertex(h))))];
+      const double oa = offset[cut.node(mesh, f, mesh.from_vertex(h))];
+      const double ob = offset[cut.node(mesh, f, mesh.to_vertex(h))];
       if (oa < 0.0 || ob < 0.0) continue;
-      const ChartRectangle& r = corners.charts[k];
+      const ChartRectangle& r = corners.charts[clustering.face_cluster[f.idx()]];
       if ((sides_of(oa, r.width, r.height) & sides_of(ob, r.width, r.height)) != 0)
         crossing.push_back(e);
     }
@@ -108,56 +194,37 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
     out.crossing_edges_split = crossing.size();
   }
 
-  UnionFind classes = cut_surface_corners(mesh, clustering);
-  const std::vector<double> offset = boundary_offsets(classes);
-  out.corner_uv.assign(mesh.num_faces(), {});
-  std::vector<Index> local(3 * mesh.num_faces(), kInvalidIndex);  // class root → chart vertex
-  for (Index k = 0; k < charts; ++k) {
-    const ChartRectangle& r = corners.charts[k];
-    const auto& faces = clustering.clusters[k].faces;
-    std::vector<Eigen::Vector3d> points;
-    std::vector<std::array<Index, 3>> tris;
-    tris.reserve(faces.size());
-    for (Face f : faces) {
-      const auto vs = mesh.vertices(f);
-      std::array<Index, 3> t{};
-      for (Index j = 0; j < 3; ++j) {
-        const Index root = classes.find(3 * f.idx() + j);
-        if (local[root] == kInvalidIndex) {
-          local[root] = static_cast<Index>(points.size());
-          points.push_back(mesh.position(vs[j]));
-        }
-        t[j] = local[root];
-      }
-      tris.push_back(t);
-    }
-    Mesh disk;
-    try {
-      disk = Mesh::from_triangles(points, tris);
-    } catch (const InputError& e) {
-      throw MethodError(
-          fmt::format("chart {}: its cut surface is not a manifold disk ({})", k, e.what()));
-    }
-    std::vector<Vertex> boundary;
-    std::vector<Eigen::Vector2d> boundary_uv;
-    for (const detail::Position& x : detail::positions(mesh, borders, k)) {
-      const Face f = mesh.face(x.out);
-      const Index root =
-          classes.find(3 * f.idx() + static_cast<Index>(mesh.corner_index(f, x.vertex)));
-      boundary.push_back(Vertex(local[root]));
-      boundary_uv.push_back(rectangle_point(offset[root], r.width, r.height));
-    }
-    EmbeddingResult embedded;
-    try {
-      embedded = embed_disk(disk, boundary, boundary_uv, options);
-    } catch (const Error& e) {
-      throw MethodError(fmt::format("chart {}: {}", k, e.what()));
-    }
-    for (std::size_t i = 0; i < faces.size(); ++i)
-      for (int j = 0; j < 3; ++j) out.corner_uv[faces[i].idx()][j] = embedded.uv[tris[i][j]];
-    for (Face f : faces)
-      for (Index j = 0; j < 3; ++j) local[classes.find(3 * f.idx() + j)] = kInvalidIndex;
+  const detail::CutSurface cut = detail::build_cut_surface(mesh, clustering);
+  const std::vector<double> offset = boundary_offsets(mesh, borders, cut);
+  std::vector<ChartDisk> disks(charts);
+  {
+    std::vector<Index> local(cut.num_nodes(), kInvalidIndex);
+    for (Index k = 0; k < charts; ++k)
+      disks[k] = make_disk(mesh, clustering, borders, cut, offset, corners.charts[k], k, local);
   }
+  out.corner_uv.assign(mesh.num_faces(), {});
+  std::vector<std::size_t> kept(charts, 0);
+  std::vector<std::exception_ptr> errors(charts);
+  const auto solve = [&](const tbb::blocked_range<std::size_t>& range) {
+    for (std::size_t k = range.begin(); k != range.end(); ++k) {
+      try {
+        const EmbeddingResult e = embed_relaxed(disks[k], options, kept[k]);
+        const auto& faces = clustering.clusters[k].faces;
+        for (std::size_t i = 0; i < faces.size(); ++i)
+          for (int j = 0; j < 3; ++j) out.corner_uv[faces[i].idx()][j] = e.uv[disks[k].tris[i][j]];
+      } catch (const Error& e) {
+        errors[k] = std::make_exception_ptr(MethodError(fmt::format("chart {}: {}", k, e.what())));
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  };
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  arena.execute([&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, charts, 1), solve); });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  for (std::size_t x : kept) out.relaxation_steps_kept += x;
+
   for (Face f : mesh.faces()) {
     const auto& u = out.corner_uv[f.idx()];
     const double a2 = (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
