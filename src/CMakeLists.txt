@@ -24,6 +24,9 @@ add_library(rectatlas STATIC
   chart/clustering_editor.cpp
   chart/rectangle_embedding.cpp
   chart/cut_surface.cpp
+  chart/optimize.cpp
+  chart/parameterize.cpp
+  chart/check_chart_set.cpp
   chart/embedding.cpp
   chart/stretch.cpp
   io/file.cpp

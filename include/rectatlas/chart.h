@@ -1,0 +1,95 @@
+#pragma once
+//! \file chart.h
+//! \brief Phase II (Carr et al. 2006, §5): every cluster becomes a chart mapped onto an exact
+//! w × h rectangle of texels, with texel-exact borders.
+//!
+//! parameterize() runs the steps of chart_borders.h (§5.1–5.2), chart_corners.h (§5.2),
+//! chart_embed.h (§5.3) and chart_optimize.h (§5.4) on a copy of the mesh, raising γ until every
+//! chart fits a rectangle. The output mesh is the input with vertices inserted on edges (corners,
+//! crossing edges): the surface is unchanged, and source_face maps every face back.
+
+#include <rectatlas/chart_borders.h>
+#include <rectatlas/chart_corners.h>
+#include <rectatlas/chart_embed.h>
+#include <rectatlas/chart_optimize.h>
+#include <rectatlas/cluster.h>
+#include <rectatlas/mesh.h>
+
+#include <Eigen/Core>
+
+#include <array>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace rectatlas::chart {
+
+struct ChartOptions {
+  //! γ, texels per unit of 3D arc length. 0: chosen from `resolution`.
+  double texels_per_unit = 0.0;
+  //! When texels_per_unit is 0: γ is chosen so that the charts' sample blocks, (w+1)×(h+1)
+  //! texels each, add up to about resolution² × packing_fill texels, i.e. an atlas of about
+  //! resolution × resolution once packed at that fill.
+  int resolution = 1024;
+  double packing_fill = 0.8;
+  //! When a chart cannot be mapped to a rectangle at the current γ (a side would get no texel, a
+  //! corner cannot be placed), γ is multiplied by this and everything is redone, at most
+  //! max_gamma_attempts times in all.
+  double gamma_growth = 1.5;
+  int max_gamma_attempts = 12;
+  //! §5.3 and the Yoshizawa relaxation.
+  RectangleEmbeddingOptions embedding;
+  //! §5.4 per-vertex stretch optimization.
+  StretchOptimizationOptions optimization;
+  //! Worker threads (0: all cores). Results never depend on it.
+  int threads = 0;
+  //! Called with a short stage name as the work advances. May be empty.
+  std::function<void(const std::string&)> progress;
+};
+
+struct ChartStats {
+  int gamma_attempts = 0;             //!< 1 when the first γ worked
+  std::size_t vertices_inserted = 0;  //!< corners and crossing-edge splits
+  std::size_t crossing_edges_split = 0;
+  StretchSummary stretch_embedded;   //!< after §5.3 and the relaxation
+  StretchSummary stretch_optimized;  //!< after §5.4 (the final one)
+  double seconds_borders = 0.0;      //!< borders, texel lengths, corners (all γ attempts)
+  double seconds_embedding = 0.0;
+  double seconds_optimization = 0.0;
+  double seconds_total = 0.0;
+};
+
+struct ChartSet {
+  //! The refined mesh: the input with vertices inserted on edges (same surface).
+  Mesh mesh;
+  //! Per face of `mesh`, the input face it lies in.
+  std::vector<Face> source_face;
+  //! The clustering carried onto `mesh` (face → chart, seams).
+  cluster::Clustering clustering;
+  Borders borders;
+  //! Per chart: w, h and its corners.
+  std::vector<ChartRectangle> rectangles;
+  //! Per face of `mesh`, the texel coordinates of vertices(f)[k] in its chart's rectangle
+  //! [0, w] × [0, h] (DESIGN.md's texel convention before the atlas offset).
+  std::vector<std::array<Eigen::Vector2d, 3>> corner_uv;
+  double gamma = 0.0;  //!< the γ used in the end
+  ChartStats stats;
+};
+
+//! Phase II. \throws UsageError for invalid options; MethodError when no γ within
+//! max_gamma_attempts works (the message names the chart and the reason) or a chart's
+//! embedding fails.
+ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
+                      const ChartOptions& options = {});
+
+//! Stretch summary of a chart set (DESIGN.md invariant 5) over its mesh and corner_uv.
+StretchSummary chart_stretch(const ChartSet& charts);
+
+//! Checks invariants 1–3 of DESIGN.md on a chart set: faces in one chart each; per face positive
+//! UV area inside its rectangle; boundary nodes on the rectangle's sides, corners at its four
+//! corners; both sides of every border edge at matching texel offsets. Empty when all hold,
+//! else the first violation.
+std::string check_chart_set(const ChartSet& charts);
+
+}  // namespace rectatlas::chart
