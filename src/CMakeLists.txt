@@ -29,6 +29,8 @@ add_library(rectatlas STATIC
   chart/check_chart_set.cpp
   chart/embedding.cpp
   chart/stretch.cpp
+  atlas/pack.cpp
+  atlas/pictures.cpp
   io/file.cpp
   io/read.cpp
   io/read_mesh.cpp

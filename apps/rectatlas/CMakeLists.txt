@@ -3,6 +3,7 @@ add_executable(rectatlas_cli
   command_info.cpp
   command_demo.cpp
   command_cluster.cpp
+  command_atlas.cpp
   output_dir.cpp
   mesh_report.cpp
   progress.cpp

@@ -143,36 +143,39 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
   return result;
 }
 
+void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
+  cmd.add_option("--stretch-bound", c.stretch_bound,
+                  "Largest distortion max(Γ, 1/γ) a face may have when it joins a cluster")
+      ->check(CLI::Range(1.0, 1e6))
+      ->capture_default_str();
+  cmd.add_option("--smoothness-angle", c.smoothness_angle,
+                  "Boundary smoothness angle α of §4.3, degrees")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
+  cmd.add_option("--feature-angle", c.feature_angle,
+                  "Dihedral angle (degrees) above which an edge is a crease clusters never cross")
+      ->check(CLI::Range(1.0, 180.0))
+      ->capture_default_str();
+  cmd.add_option("--chart-size", c.max_chart_radius,
+                  "Chart-size hint: largest cluster radius as a fraction of sqrt(area); smaller "
+                  "gives more charts, 0 lets distortion alone decide")
+      ->check(CLI::Range(0.0, 10.0))
+      ->capture_default_str();
+  cmd.add_option("--max-iterations", c.max_iterations, "Cap on growth iterations")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  cmd.add_flag(
+      "--seam-fallback", c.seam_fallback,
+      "Let a face that fails as case 2 join as case 1, cutting a seam (the paper's rule)");
+}
+
 std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<ClusterCommandOptions>();
   CLI::App* cmd = app.add_subcommand(
       "cluster", "Phase I (paper §4): cut the mesh into quasi-rectangular clusters");
   cmd->add_option("file", opt->file, "Mesh file (OBJ, PLY, OFF, STL)")->required();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
-  auto& c = opt->cluster;
-  cmd->add_option("--stretch-bound", c.stretch_bound,
-                  "Largest distortion max(Γ, 1/γ) a face may have when it joins a cluster")
-      ->check(CLI::Range(1.0, 1e6))
-      ->capture_default_str();
-  cmd->add_option("--smoothness-angle", c.smoothness_angle,
-                  "Boundary smoothness angle α of §4.3, degrees")
-      ->check(CLI::Range(0.0, 180.0))
-      ->capture_default_str();
-  cmd->add_option("--feature-angle", c.feature_angle,
-                  "Dihedral angle (degrees) above which an edge is a crease clusters never cross")
-      ->check(CLI::Range(1.0, 180.0))
-      ->capture_default_str();
-  cmd->add_option("--chart-size", c.max_chart_radius,
-                  "Chart-size hint: largest cluster radius as a fraction of sqrt(area); smaller "
-                  "gives more charts, 0 lets distortion alone decide")
-      ->check(CLI::Range(0.0, 10.0))
-      ->capture_default_str();
-  cmd->add_option("--max-iterations", c.max_iterations, "Cap on growth iterations")
-      ->check(CLI::Range(1, 1000))
-      ->capture_default_str();
-  cmd->add_flag(
-      "--seam-fallback", c.seam_fallback,
-      "Let a face that fails as case 2 join as case 1, cutting a seam (the paper's rule)");
+  add_cluster_options(*cmd, opt->cluster);
   cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
   return [opt, &global] { return run_cluster(*opt, global); };
 }

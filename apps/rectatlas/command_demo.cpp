@@ -19,6 +19,7 @@ struct DemoOptions {
   std::string shape = "creature";
   std::size_t triangles = 50000;
   std::string out_dir = "out/demo";
+  AtlasOptions atlas;
 };
 
 int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
@@ -49,7 +50,8 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   report["seconds"] = seconds;
   std::fputs(format_report(report).c_str(), stdout);
   std::printf("wrote %s\n", obj.c_str());
-  cluster_and_write(mesh, cluster::ClusterOptions{}, report, obj, dir, progress);
+  cluster_and_write(mesh, opt.atlas.cluster, report, obj, dir, progress);
+  atlas_and_write(mesh, opt.atlas, report, obj, dir, progress);
   return 0;
 }
 
@@ -58,13 +60,14 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "demo", "Run on a built-in procedural mesh and write the results to a folder");
+      "demo", "Run cluster and atlas on a built-in procedural mesh, writing everything to a folder");
   cmd->add_option("--shape", opt->shape, "Built-in shape: creature, torus or terrain")
       ->capture_default_str();
   cmd->add_option("--triangles", opt->triangles, "About this many triangles (1000 to 2000000)")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{2000000}))
       ->capture_default_str();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->capture_default_str();
+  add_atlas_options(*cmd, opt->atlas);
   return [opt, &global] { return run_demo(*opt, global); };
 }
 

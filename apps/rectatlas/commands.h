@@ -2,6 +2,8 @@
 // The subcommands of the rectatlas tool. Each returns the process exit code (DESIGN.md) and may
 // throw rectatlas exceptions, which main() turns into one line on stderr and an exit code.
 
+#include <rectatlas/atlas.h>
+#include <rectatlas/chart.h>
 #include <rectatlas/cluster.h>
 
 #include <CLI/CLI.hpp>
@@ -24,6 +26,24 @@ struct GlobalOptions {
 std::function<int()> add_info_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `cluster` (Phase I).
 std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global);
+//! Adds the Phase I options (--stretch-bound, --chart-size, ...) to a subcommand.
+void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& options);
+//! Everything `atlas` runs with.
+struct AtlasOptions {
+  cluster::ClusterOptions cluster;
+  chart::ChartOptions chart;
+  atlas::PackOptions pack;
+};
+//! Adds the Phase I, Phase II and packing options to a subcommand.
+void add_atlas_options(CLI::App& cmd, AtlasOptions& options);
+//! Clusters, parameterizes and packs a mesh, checks the invariants and writes DIR/mesh.obj,
+//! atlas.json, atlas.png, stretch.png and preview.png (DESIGN.md's output contract).
+//! \throws MethodError when a stage fails or an invariant does not hold.
+void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
+                     const std::string& name, const std::filesystem::path& dir,
+                     Progress& progress);
+//! Adds `atlas` (Phase I, Phase II, packing and the output contract of DESIGN.md).
+std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& global);
 //! Runs Phase I on a mesh and writes DIR/clusters.obj, clusters.json (with `input_report` under
 //! "input") and charts.png; prints a summary line. \throws MethodError if the result is invalid.
 cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,

@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   const std::vector<std::pair<std::string, std::function<int()>>> commands = {
       {"info", cli::add_info_command(app, global)},
       {"cluster", cli::add_cluster_command(app, global)},
+      {"atlas", cli::add_atlas_command(app, global)},
       {"demo", cli::add_demo_command(app, global)},
   };
 

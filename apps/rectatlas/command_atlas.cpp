@@ -1,0 +1,205 @@
+#include <rectatlas/atlas.h>
+#include <rectatlas/atlas_pictures.h>
+#include <rectatlas/chart.h>
+#include <rectatlas/error.h>
+#include <rectatlas/io.h>
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "commands.h"
+#include "mesh_report.h"
+#include "output_dir.h"
+#include "progress.h"
+
+namespace rectatlas::cli {
+namespace {
+
+struct AtlasCommandOptions {
+  std::string file;
+  std::string out_dir;
+  AtlasOptions atlas;
+  mesh::RepairOptions repair;
+};
+
+nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
+                          const atlas::Metrics& m, const AtlasOptions& o) {
+  nlohmann::json j;
+  j["format"] = "rectatlas-atlas";
+  j["version"] = 1;
+  j["width"] = a.width;
+  j["height"] = a.height;
+  j["gamma"] = cs.gamma;
+  nlohmann::json charts = nlohmann::json::array();
+  for (std::size_t k = 0; k < cs.rectangles.size(); ++k)
+    charts.push_back({{"id", k},
+                      {"x", a.charts[k].x},
+                      {"y", a.charts[k].y},
+                      {"w", cs.rectangles[k].width},
+                      {"h", cs.rectangles[k].height},
+                      {"faces", cs.clustering.clusters[k].faces.size()}});
+  j["charts"] = charts;
+  const chart::ChartStats& s = cs.stats;
+  j["metrics"] = {{"stretch_efficiency", m.stretch_efficiency},
+                  {"packing_efficiency", m.packing_efficiency},
+                  {"texture_efficiency", m.texture_efficiency},
+                  {"l2_stretch", m.l2_stretch},
+                  {"max_stretch", m.max_stretch},
+                  {"stretch_efficiency_before_optimization", s.stretch_embedded.efficiency},
+                  {"max_stretch_before_optimization", s.stretch_embedded.max_linf}};
+  nlohmann::json segments = nlohmann::json::array();
+  for (const chart::Segment& sg : cs.borders.segments)
+    segments.push_back({{"chart", sg.chart},
+                        {"other_chart", sg.other_chart == kInvalidIndex
+                                            ? nlohmann::json(nullptr)
+                                            : nlohmann::json(sg.other_chart)},
+                        {"texels", sg.texels},
+                        {"edges", sg.halfedges.size()}});
+  j["segments"] = segments;
+  j["parameterization"] = {{"gamma_attempts", s.gamma_attempts},
+                           {"vertices_inserted", s.vertices_inserted},
+                           {"crossing_edges_split", s.crossing_edges_split},
+                           {"faces", cs.mesh.num_faces()},
+                           {"vertices", cs.mesh.num_vertices()}};
+  j["options"] = {{"resolution", o.chart.resolution},
+                  {"texels_per_unit", o.chart.texels_per_unit},
+                  {"relaxation_iterations", o.chart.embedding.relaxation_iterations},
+                  {"optimization_sweeps", o.chart.optimization.sweeps},
+                  {"gutter", o.pack.gutter},
+                  {"chart_size", o.cluster.max_chart_radius},
+                  {"stretch_bound", o.cluster.stretch_bound},
+                  {"feature_angle", o.cluster.feature_angle},
+                  {"smoothness_angle", o.cluster.smoothness_angle}};
+  return j;
+}
+
+int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
+  Progress progress(global.quiet);
+  progress.stage("reading " + opt.file);
+  const mesh::RepairResult input = io::read_mesh(opt.file, {}, opt.repair);
+  const std::filesystem::path dir = prepare_output_dir(opt.out_dir, opt.file);
+  nlohmann::json input_report = mesh_report(input.mesh, &input.report);
+  input_report["file"] = opt.file;
+  atlas_and_write(input.mesh, opt.atlas, input_report, opt.file, dir, progress);
+  return 0;
+}
+
+}  // namespace
+
+void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
+                     const std::string& name, const std::filesystem::path& dir,
+                     Progress& progress) {
+  using Clock = std::chrono::steady_clock;
+  const auto start = Clock::now();
+  const auto seconds = [](Clock::time_point t) {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  };
+  progress.stage("clustering");
+  options.cluster.progress = [&](int it, std::size_t clusters, double unassigned) {
+    progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
+                               clusters, 100.0 * unassigned));
+    return true;
+  };
+  const cluster::Clustering clusters = cluster::cluster(mesh, options.cluster);
+  if (const std::string problem = cluster::check_clustering(mesh, clusters); !problem.empty())
+    throw MethodError("clustering is invalid: " + problem);
+  const double t_cluster = seconds(start);
+
+  options.chart.progress = [&](const std::string& stage) { progress.stage(stage); };
+  const chart::ChartSet cs = chart::parameterize(mesh, clusters, options.chart);
+  progress.stage("packing");
+  const atlas::Atlas packed = atlas::pack(cs.rectangles, options.pack);
+  // Never write a broken atlas: invariants 1–4 of DESIGN.md are checked first.
+  if (const std::string problem = chart::check_chart_set(cs); !problem.empty())
+    throw MethodError(name + ": the charts break an invariant: " + problem);
+  if (const std::string problem = atlas::check_atlas(cs.rectangles, packed); !problem.empty())
+    throw MethodError(name + ": the packing breaks an invariant: " + problem);
+  const atlas::Metrics m = atlas::metrics(cs, packed);
+
+  progress.stage("writing");
+  Mesh out = cs.mesh;
+  auto uv = out.add_halfedge_attribute<Eigen::Vector2d>(Eigen::Vector2d::Zero());
+  auto group = out.add_face_attribute<std::uint32_t>(0);
+  const std::vector<std::array<Eigen::Vector2d, 3>> atlas_uv = atlas::atlas_uv(cs, packed);
+  std::vector<std::string> names(cs.rectangles.size());
+  for (std::size_t k = 0; k < names.size(); ++k) names[k] = fmt::format("chart_{}", k);
+  for (Face f : out.faces()) {
+    group[f] = cs.clustering.face_cluster[f.idx()];
+    const auto hs = out.halfedges(f);  // towards corners 1, 2, 0
+    for (int k = 0; k < 3; ++k) uv[hs[(k + 2) % 3]] = atlas_uv[f.idx()][k];
+  }
+  io::ObjWriteOptions write;
+  write.corner_uv = &uv;
+  write.face_group = &group;
+  write.group_names = names;
+  write.header_comment = fmt::format(
+      "rectatlas atlas of {}: {} charts in {}x{} texels; vt = ((x+i+0.5)/W, (y+j+0.5)/H)", name,
+      cs.rectangles.size(), packed.width, packed.height);
+  io::write_obj((dir / "mesh.obj").string(), out, write);
+
+  nlohmann::json report = atlas_json(cs, packed, m, options);
+  report["seconds"] = {{"cluster", t_cluster},
+                       {"parameterize", cs.stats.seconds_total},
+                       {"parameterize_borders", cs.stats.seconds_borders},
+                       {"parameterize_embedding", cs.stats.seconds_embedding},
+                       {"parameterize_optimization", cs.stats.seconds_optimization},
+                       {"pack", packed.seconds},
+                       {"total", seconds(start)}};
+  report["input"] = input_report;
+  write_text_file((dir / "atlas.json").string(), report.dump(2) + "\n");
+
+  progress.stage("drawing");
+  render::write_png((dir / "atlas.png").string(), atlas::layout_picture(cs, packed));
+  render::write_png((dir / "stretch.png").string(), atlas::stretch_picture(cs, packed));
+  render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, packed));
+  progress.done();
+  std::printf(
+      "%zu charts in a %lldx%lld atlas (gamma %.6g): SE %.3f (%.3f before optimization), PE "
+      "%.3f, TE %.3f, max stretch %.3g, in %.2f s\nwrote %s/mesh.obj, atlas.json, atlas.png, "
+      "stretch.png, preview.png\n",
+      cs.rectangles.size(), static_cast<long long>(packed.width),
+      static_cast<long long>(packed.height), cs.gamma, m.stretch_efficiency,
+      cs.stats.stretch_embedded.efficiency, m.packing_efficiency, m.texture_efficiency,
+      m.max_stretch, seconds(start), dir.string().c_str());
+}
+
+void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
+  add_cluster_options(cmd, o.cluster);
+  auto* res = cmd.add_option("--resolution", o.chart.resolution,
+                             "Choose γ so that the packed atlas is about N x N texels")
+                  ->check(CLI::Range(2, 65536))
+                  ->capture_default_str();
+  cmd.add_option("--texels-per-unit", o.chart.texels_per_unit,
+                 "γ: texels per unit of 3D arc length (overrides --resolution)")
+      ->check(CLI::PositiveNumber)
+      ->excludes(res);
+  cmd.add_option("--relaxation", o.chart.embedding.relaxation_iterations,
+                 "Stretch relaxation re-solves (Yoshizawa et al. 2004), 0 for none")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  cmd.add_option("--sweeps", o.chart.optimization.sweeps,
+                 "Sweeps of the per-vertex stretch optimization (§5.4), 0 for none")
+      ->check(CLI::Range(0, 10000))
+      ->capture_default_str();
+  cmd.add_option("--gutter", o.pack.gutter, "Empty texels between packed charts")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  cmd.add_option("--threads", o.chart.threads, "Worker threads, 0 for all cores")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+}
+
+std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& global) {
+  auto opt = std::make_shared<AtlasCommandOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "atlas", "Cluster, parameterize (paper §4–5) and pack: DIR/mesh.obj, atlas.json, pictures");
+  cmd->add_option("file", opt->file, "Mesh file (OBJ, PLY, OFF, STL)")->required();
+  cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
+  add_atlas_options(*cmd, opt->atlas);
+  cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
+  return [opt, &global] { return run_atlas(*opt, global); };
+}
+
+}  // namespace rectatlas::cli

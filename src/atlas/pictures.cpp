@@ -1,0 +1,150 @@
+#include <rectatlas/atlas_pictures.h>
+#include <rectatlas/error.h>
+#include <rectatlas/stretch.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace rectatlas::atlas {
+namespace {
+
+using Color = Eigen::Vector3f;
+
+std::array<std::uint8_t, 4> to_srgb(const Color& c) {
+  return {render::linear_to_srgb8(c.x()), render::linear_to_srgb8(c.y()),
+          render::linear_to_srgb8(c.z()), 255};
+}
+
+// Atlas pixels scaled into a picture of at most max_side pixels a side, row 0 at the top.
+struct Canvas {
+  render::Image image;
+  double scale = 1.0;
+  std::int64_t atlas_height = 0;
+
+  Canvas(const Atlas& a, int max_side) : atlas_height(a.height) {
+    if (max_side < 1) throw UsageError("atlas pictures: max_side must be >= 1");
+    scale = std::min(1.0, static_cast<double>(max_side) /
+                              static_cast<double>(std::max<std::int64_t>({a.width, a.height, 1})));
+    image = render::Image(std::max(1, static_cast<int>(std::ceil(a.width * scale))),
+                          std::max(1, static_cast<int>(std::ceil(a.height * scale))),
+                          {255, 255, 255, 255});
+  }
+  Eigen::Vector2d to_image(double ax, double ay) const {
+    return {ax * scale, (static_cast<double>(atlas_height) - ay) * scale};
+  }
+  void fill_box(double x0, double y0, double x1, double y1, const std::array<std::uint8_t, 4>& c) {
+    const Eigen::Vector2d a = to_image(x0, y1), b = to_image(x1, y0);
+    for (int y = std::max(0, static_cast<int>(a.y())); y < std::min(image.height, static_cast<int>(std::ceil(b.y()))); ++y)
+      for (int x = std::max(0, static_cast<int>(a.x())); x < std::min(image.width, static_cast<int>(std::ceil(b.x()))); ++x)
+        image.set(x, y, c);
+  }
+  // Fills pixels whose centres lie in the triangle (atlas pixel coordinates).
+  void fill_triangle(const std::array<Eigen::Vector2d, 3>& t, const std::array<std::uint8_t, 4>& c) {
+    std::array<Eigen::Vector2d, 3> q;
+    for (int k = 0; k < 3; ++k) q[k] = to_image(t[k].x(), t[k].y());
+    const double lx = std::min({q[0].x(), q[1].x(), q[2].x()}), hx = std::max({q[0].x(), q[1].x(), q[2].x()});
+    const double ly = std::min({q[0].y(), q[1].y(), q[2].y()}), hy = std::max({q[0].y(), q[1].y(), q[2].y()});
+    const auto edge = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double x, double y) {
+      return (b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x());
+    };
+    const double area = edge(q[0], q[1], q[2].x(), q[2].y());
+    if (area == 0.0) return;
+    for (int y = std::max(0, static_cast<int>(std::floor(ly))); y <= std::min(image.height - 1, static_cast<int>(hy)); ++y)
+      for (int x = std::max(0, static_cast<int>(std::floor(lx))); x <= std::min(image.width - 1, static_cast<int>(hx)); ++x) {
+        const double px = x + 0.5, py = y + 0.5;
+        const double e0 = edge(q[1], q[2], px, py) / area, e1 = edge(q[2], q[0], px, py) / area;
+        const double e2 = 1.0 - e0 - e1;
+        if (e0 >= -1e-9 && e1 >= -1e-9 && e2 >= -1e-9) image.set(x, y, c);
+      }
+  }
+};
+
+// Each face's corners in atlas pixel coordinates (sample (i, j) of a chart at x + i, y + j,
+// shifted by half a pixel so samples sit at pixel centres).
+std::array<Eigen::Vector2d, 3> face_pixels(const chart::ChartSet& cs, const Atlas& a, std::size_t f) {
+  const Placement& p = a.charts[cs.clustering.face_cluster[f]];
+  std::array<Eigen::Vector2d, 3> out;
+  for (int k = 0; k < 3; ++k)
+    out[k] = {static_cast<double>(p.x) + cs.corner_uv[f][k].x() + 0.5,
+              static_cast<double>(p.y) + cs.corner_uv[f][k].y() + 0.5};
+  return out;
+}
+
+void outline_blocks(Canvas& canvas, const chart::ChartSet& cs, const Atlas& a) {
+  const std::array<std::uint8_t, 4> dark{40, 40, 40, 255};
+  const double t = 1.0 / canvas.scale;  // one picture pixel, in atlas pixels
+  for (std::size_t k = 0; k < cs.rectangles.size(); ++k) {
+    const double x0 = static_cast<double>(a.charts[k].x) + 0.5, y0 = static_cast<double>(a.charts[k].y) + 0.5;
+    const double x1 = x0 + static_cast<double>(cs.rectangles[k].width);
+    const double y1 = y0 + static_cast<double>(cs.rectangles[k].height);
+    canvas.fill_box(x0, y0, x1, y0 + t, dark);
+    canvas.fill_box(x0, y1 - t, x1, y1, dark);
+    canvas.fill_box(x0, y0, x0 + t, y1, dark);
+    canvas.fill_box(x1 - t, y0, x1, y1, dark);
+  }
+}
+
+}  // namespace
+
+render::Image layout_picture(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
+  Canvas canvas(a, o.max_side);
+  const std::vector<Color> palette = render::distinct_colors(cs.rectangles.size());
+  for (std::size_t k = 0; k < cs.rectangles.size(); ++k) {
+    const Color tint = palette[k] * 0.3f + Color::Constant(0.7f);
+    canvas.fill_box(static_cast<double>(a.charts[k].x), static_cast<double>(a.charts[k].y),
+                    static_cast<double>(a.charts[k].x + cs.rectangles[k].width + 1),
+                    static_cast<double>(a.charts[k].y + cs.rectangles[k].height + 1), to_srgb(tint));
+  }
+  for (std::size_t f = 0; f < cs.corner_uv.size(); ++f)
+    canvas.fill_triangle(face_pixels(cs, a, f), to_srgb(palette[cs.clustering.face_cluster[f]]));
+  outline_blocks(canvas, cs, a);
+  return canvas.image;
+}
+
+render::Image stretch_picture(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
+  Canvas canvas(a, o.max_side);
+  const Mesh& mesh = cs.mesh;
+  std::vector<double> ratio(mesh.num_faces(), 1.0);
+  double surface = 0.0, uv = 0.0;
+  for (Face f : mesh.faces()) {
+    const auto vs = mesh.vertices(f);
+    const chart::FaceStretch s = chart::face_stretch(
+        {mesh.position(vs[0]), mesh.position(vs[1]), mesh.position(vs[2])}, cs.corner_uv[f.idx()]);
+    ratio[f.idx()] = s.uv_area > 0.0 ? s.surface_area / s.uv_area : 1e9;
+    surface += s.surface_area;
+    uv += std::max(0.0, s.uv_area);
+  }
+  const double mean = uv > 0.0 ? surface / uv : 1.0;
+  for (Face f : mesh.faces()) {
+    const float x = static_cast<float>(std::clamp(std::log2(ratio[f.idx()] / mean) / 2.0, -1.0, 1.0));
+    // White at 1; red (x > 0, under-sampled) or blue (x < 0, over-sampled) as |x| grows.
+    const Color c = x > 0.0f ? Color(1.0f, 1.0f - x, 1.0f - x) : Color(1.0f + x, 1.0f + x, 1.0f);
+    canvas.fill_triangle(face_pixels(cs, a, f.idx()), to_srgb(c));
+  }
+  outline_blocks(canvas, cs, a);
+  return canvas.image;
+}
+
+render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
+  if (o.checker_texels < 1) throw UsageError("preview: checker_texels must be >= 1");
+  const std::vector<Color> palette = render::distinct_colors(cs.rectangles.size());
+  const double cell = static_cast<double>(o.checker_texels);
+  const render::Shader shader = [&](Face f, const Eigen::Vector3d& b) -> Color {
+    const auto& u = cs.corner_uv[f.idx()];
+    const Placement& at = a.charts[cs.clustering.face_cluster[f.idx()]];
+    const Eigen::Vector2d t = b.x() * u[0] + b.y() * u[1] + b.z() * u[2] +
+                              Eigen::Vector2d(static_cast<double>(at.x), static_cast<double>(at.y));
+    const long parity = (static_cast<long>(std::floor(t.x() / cell)) +
+                         static_cast<long>(std::floor(t.y() / cell))) & 1L;
+    const Color tint = palette[cs.clustering.face_cluster[f.idx()]] * 0.35f + Color::Constant(0.65f);
+    return parity != 0 ? Color(tint * 0.25f) : tint;
+  };
+  render::RenderOptions ro;
+  ro.width = ro.height = o.view_size;
+  std::vector<render::Image> views;
+  for (const render::View& v : render::default_views(o.views))
+    views.push_back(render::render(cs.mesh, shader, v, ro));
+  return render::hconcat(views);
+}
+
+}  // namespace rectatlas::atlas
