@@ -27,6 +27,7 @@ add_library(rectatlas STATIC
   chart/optimize.cpp
   chart/parameterize.cpp
   chart/check_chart_set.cpp
+  chart/split_chart.cpp
   chart/embedding.cpp
   chart/stretch.cpp
   atlas/pack.cpp

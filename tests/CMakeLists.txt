@@ -22,6 +22,10 @@ add_executable(rectatlas_tests
   test_chart_embed.cpp
   test_embedding.cpp
   test_stretch.cpp
+  test_chart_optimize.cpp
+  test_parameterize.cpp
+  test_atlas.cpp
+  atlas_checker.cpp
 )
 target_link_libraries(rectatlas_tests PRIVATE rectatlas GTest::gtest_main nlohmann_json::nlohmann_json
                       rectatlas_build_flags)

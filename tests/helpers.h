@@ -8,6 +8,18 @@
 #include <initializer_list>
 #include <vector>
 
+// 1 in the ASan+UBSan build, where the slowest cases on the large shared meshes are skipped.
+#if defined(__SANITIZE_ADDRESS__)
+#define RECTATLAS_TEST_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define RECTATLAS_TEST_ASAN 1
+#endif
+#endif
+#ifndef RECTATLAS_TEST_ASAN
+#define RECTATLAS_TEST_ASAN 0
+#endif
+
 namespace rectatlas::test {
 
 inline PolygonSoup make_soup(std::vector<Eigen::Vector3d> positions,

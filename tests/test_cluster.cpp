@@ -28,16 +28,6 @@
 #include "cluster/growth.h"
 #include "helpers.h"
 
-#if defined(__SANITIZE_ADDRESS__)
-#define RECTATLAS_TEST_ASAN 1
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define RECTATLAS_TEST_ASAN 1
-#endif
-#endif
-#ifndef RECTATLAS_TEST_ASAN
-#define RECTATLAS_TEST_ASAN 0
-#endif
 
 namespace rectatlas {
 namespace {

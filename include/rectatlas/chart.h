@@ -38,6 +38,13 @@ struct ChartOptions {
   //! max_gamma_attempts times in all.
   double gamma_growth = 1.5;
   int max_gamma_attempts = 12;
+  //! A chart whose embedding leaves a face collapsed — UV area below collapse_ratio × its
+  //! nominal γ² × surface area, or L∞ stretch above 1 / collapse_ratio (in units of 1/γ) —
+  //! is split in two and Phase II is redone, at most
+  //! max_split_rounds times (each round splits every such chart). Thin arms of badly shaped
+  //! charts otherwise collapse onto a rectangle side.
+  double collapse_ratio = 1e-3;
+  int max_split_rounds = 8;
   //! §5.3 and the Yoshizawa relaxation.
   RectangleEmbeddingOptions embedding;
   //! §5.4 per-vertex stretch optimization.
@@ -52,6 +59,8 @@ struct ChartStats {
   int gamma_attempts = 0;             //!< 1 when the first γ worked
   std::size_t vertices_inserted = 0;  //!< corners and crossing-edge splits
   std::size_t crossing_edges_split = 0;
+  int split_rounds = 0;          //!< rounds that split collapsed charts
+  std::size_t charts_split = 0;  //!< charts added by those splits
   StretchSummary stretch_embedded;   //!< after §5.3 and the relaxation
   StretchSummary stretch_optimized;  //!< after §5.4 (the final one)
   double seconds_borders = 0.0;      //!< borders, texel lengths, corners (all γ attempts)
@@ -65,7 +74,8 @@ struct ChartSet {
   Mesh mesh;
   //! Per face of `mesh`, the input face it lies in.
   std::vector<Face> source_face;
-  //! The clustering carried onto `mesh` (face → chart, seams).
+  //! The clustering carried onto `mesh` (face → chart, seams). It has the input's charts first,
+  //! then the ones split off (ChartStats::charts_split).
   cluster::Clustering clustering;
   Borders borders;
   //! Per chart: w, h and its corners.

@@ -54,7 +54,8 @@ struct Borders {
 Borders find_borders(const Mesh& mesh, const cluster::Clustering& clustering);
 
 //! §5.2: texels = 3D arc length × gamma rounded to the nearest even integer, at least 2, for every
-//! segment (shared segments are stored once, so both sides agree). \throws UsageError for
+//! segment (shared segments are stored once, so both sides agree); a segment that is a chart's
+//! whole loop gets at least 4, so that every perimeter fits a 1 × 1 rectangle. \throws UsageError for
 //! gamma <= 0 or not finite.
 void assign_texel_lengths(Borders& borders, double gamma);
 

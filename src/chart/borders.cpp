@@ -156,6 +156,14 @@ void assign_texel_lengths(Borders& borders, double gamma) {
     // Nearest even integer, at least 2 (§5.2): even lengths make every perimeter even.
     s.texels = std::max<std::int64_t>(2, 2 * std::llround(texels / 2.0));
   }
+  // A chart bounded by one segment (an island inside another chart, a hemisphere) would get a
+  // perimeter of 2, too short for a 1 × 1 rectangle, and force γ up for the whole atlas:
+  // such a segment gets 4 texels instead.
+  for (const auto& loop : borders.loops)
+    if (loop.size() == 1) {
+      Segment& s = borders.segments[loop.front().segment];
+      s.texels = std::max<std::int64_t>(s.texels, 4);
+    }
 }
 
 std::vector<std::int64_t> loop_perimeters(const Borders& borders) {

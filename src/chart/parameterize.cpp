@@ -7,7 +7,7 @@
 #include <chrono>
 #include <cmath>
 
-#include "chart/cut_surface.h"
+#include "chart/split_chart.h"
 
 namespace rectatlas::chart {
 namespace {
@@ -25,6 +25,8 @@ void validate(const ChartOptions& o) {
   if (!(o.gamma_growth > 1.0) || o.max_gamma_attempts < 1)
     throw UsageError("parameterize: gamma_growth must be > 1 and max_gamma_attempts >= 1");
   if (o.threads < 0) throw UsageError("parameterize: threads must be >= 0");
+  if (o.max_split_rounds < 0 || !(o.collapse_ratio >= 0.0 && o.collapse_ratio < 1.0))
+    throw UsageError("parameterize: max_split_rounds must be >= 0 and collapse_ratio in [0, 1)");
 }
 
 // One attempt at γ: a fresh copy refined by the corner placement.
@@ -47,25 +49,29 @@ Attempt place(const Mesh& mesh, const cluster::Clustering& clustering, double ga
   return a;
 }
 
-double sample_area(const CornerResult& c) {
-  double s = 0.0;
-  for (const ChartRectangle& r : c.charts)
-    s += static_cast<double>(r.width + 1) * static_cast<double>(r.height + 1);
-  return s;
-}
-
-// γ for about resolution² × fill texels of sample blocks: the blocks' area grows as γ², so a
-// few rescalings from the area-based guess converge.
+// γ for about resolution² × fill texels of sample blocks. A chart's rectangle follows from its
+// texel perimeter p and its Phase I aspect α as in §5.2 (w = p / (2 + 2α), h = p/2 − w), so
+// the blocks are estimated from the borders alone; their area grows as γ², and a few rescalings
+// from the area-based guess absorb the rounding of segment lengths.
 double gamma_for_resolution(const Mesh& mesh, const cluster::Clustering& clustering,
                             const ChartOptions& o) {
   const double area = mesh::total_area(mesh);
   if (!(area > 0.0)) throw MethodError("parameterize: the mesh has zero surface area");
   const double target = static_cast<double>(o.resolution) * o.resolution * o.packing_fill;
   double gamma = std::sqrt(target / area);
-  for (int i = 0; i < 3; ++i) {
-    const Attempt a = place(mesh, clustering, gamma);
-    if (!a.corners.ok) break;  // the attempts in parameterize() raise γ as needed
-    gamma *= std::sqrt(target / sample_area(a.corners));
+  Borders borders = find_borders(mesh, clustering);
+  for (int i = 0; i < 4; ++i) {
+    assign_texel_lengths(borders, gamma);
+    const std::vector<std::int64_t> p = loop_perimeters(borders);
+    double blocks = 0.0;
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const Eigen::Vector2d& e = clustering.clusters[k].extent;
+      const double aspect = e.x() > 0.0 && e.y() > 0.0 ? e.y() / e.x() : 1.0;
+      const double w = std::max(1.0, static_cast<double>(p[k]) / (2.0 + 2.0 * aspect));
+      const double h = std::max(1.0, static_cast<double>(p[k]) / 2.0 - w);
+      blocks += (w + 1.0) * (h + 1.0);
+    }
+    gamma *= std::sqrt(target / blocks);
   }
   return gamma;
 }
@@ -83,38 +89,83 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
   };
   ChartSet out;
   progress("placing corners");
-  double gamma = options.texels_per_unit > 0.0 ? options.texels_per_unit
-                                               : gamma_for_resolution(mesh, clustering, options);
-  Attempt a;
-  for (int attempt = 1;; ++attempt) {
-    a = place(mesh, clustering, gamma);
-    out.stats.gamma_attempts = attempt;
-    if (a.corners.ok) break;
-    if (attempt >= options.max_gamma_attempts)
-      throw MethodError(fmt::format(
-          "chart {}: cannot be mapped to a rectangle ({}) even at {:.6g} texels per unit",
-          a.corners.failed_chart, a.corners.reason, gamma));
-    gamma *= options.gamma_growth;
-  }
-  out.stats.seconds_borders = since(start);
-
-  progress("embedding charts");
-  const auto t_embed = Clock::now();
+  const double gamma0 = options.texels_per_unit > 0.0
+                            ? options.texels_per_unit
+                            : gamma_for_resolution(mesh, clustering, options);
   RectangleEmbeddingOptions eo = options.embedding;
   if (eo.threads == 0) eo.threads = options.threads;
-  RectangleEmbedding e = embed_charts(a.mesh, a.clustering, a.borders, a.corners, eo);
-  out.stats.crossing_edges_split = e.crossing_edges_split;
-  out.stats.vertices_inserted = a.mesh.num_vertices() - mesh.num_vertices();
-  out.stats.seconds_embedding = since(t_embed);
+  cluster::Clustering charts = clustering;
+  for (int round = 0;; ++round) {
+    const auto t_borders = Clock::now();
+    double gamma = gamma0;
+    Attempt a;
+    for (int attempt = 1;; ++attempt) {
+      a = place(mesh, charts, gamma);
+      out.stats.gamma_attempts = attempt;
+      if (a.corners.ok) break;
+      if (attempt >= options.max_gamma_attempts)
+        throw MethodError(fmt::format(
+            "chart {}: cannot be mapped to a rectangle ({}) even at {:.6g} texels per unit",
+            a.corners.failed_chart, a.corners.reason, gamma));
+      progress(fmt::format("chart {} at {:.4g} texels per unit: {}; raising it",
+                           a.corners.failed_chart, gamma, a.corners.reason));
+      gamma *= options.gamma_growth;
+    }
+    out.stats.seconds_borders += since(t_borders);
 
-  out.source_face.reserve(a.mesh.num_faces());
-  for (Face f : a.mesh.faces()) out.source_face.push_back(Face(a.source[f]));
-  out.mesh = std::move(a.mesh);
-  out.clustering = std::move(a.clustering);
-  out.borders = std::move(a.borders);
-  out.rectangles = std::move(a.corners.charts);
-  out.corner_uv = std::move(e.corner_uv);
-  out.gamma = gamma;
+    progress("embedding charts");
+    const auto t_embed = Clock::now();
+    RectangleEmbedding e = embed_charts(a.mesh, a.clustering, a.borders, a.corners, eo);
+    out.stats.crossing_edges_split = e.crossing_edges_split;
+    out.stats.vertices_inserted = a.mesh.num_vertices() - mesh.num_vertices();
+    out.stats.seconds_embedding += since(t_embed);
+
+    // A chart whose embedding collapsed somewhere is split in two and everything is redone
+    // (split_chart.h says why); the split works on the input faces the collapsed ones came from.
+    std::vector<Face> collapsed(a.clustering.clusters.size());
+    for (Face f : a.mesh.faces()) {
+      const auto& u = e.corner_uv[f.idx()];
+      const double a2 =
+          (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
+      const double nominal = 2.0 * gamma * gamma * mesh::face_area(a.mesh, f);
+      Face& first = collapsed[a.clustering.face_cluster[f.idx()]];
+      if (first.is_valid()) continue;
+      // Collapsed: the UV area, or the UV width in some direction (the largest singular value
+      // Γ of the texel → surface map against 1/γ), shrunk by 1/collapse_ratio or more.
+      bool bad = a2 < options.collapse_ratio * nominal;
+      if (!bad && options.collapse_ratio > 0.0) {
+        const auto vs = a.mesh.vertices(f);
+        const FaceStretch fs = face_stretch(
+            {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])}, u);
+        bad = fs.linf * gamma > 1.0 / options.collapse_ratio;
+      }
+      if (bad) first = Face(a.source[f]);
+    }
+    bool split = false;
+    if (round < options.max_split_rounds)
+      for (Index k = 0; k < collapsed.size(); ++k)
+        if (collapsed[k].is_valid() && charts.face_cluster[collapsed[k].idx()] == k) {
+          const bool done = detail::split_chart(mesh, charts, k, collapsed[k]);
+          progress(fmt::format("chart {} collapses at face {}: {}", k, collapsed[k].idx(),
+                               done ? "split in two" : "cannot be split into two disks"));
+          split = done || split;
+        }
+    if (split) {
+      ++out.stats.split_rounds;
+      continue;
+    }
+
+    out.source_face.reserve(a.mesh.num_faces());
+    for (Face f : a.mesh.faces()) out.source_face.push_back(Face(a.source[f]));
+    out.mesh = std::move(a.mesh);
+    out.clustering = std::move(a.clustering);
+    out.borders = std::move(a.borders);
+    out.rectangles = std::move(a.corners.charts);
+    out.corner_uv = std::move(e.corner_uv);
+    out.gamma = gamma;
+    break;
+  }
+  out.stats.charts_split = out.rectangles.size() - clustering.clusters.size();
   out.stats.stretch_embedded = chart_stretch(out);
 
   progress("optimizing stretch");

@@ -11,7 +11,7 @@
 #include <chrono>
 #include <cmath>
 #include <exception>
-#include <mutex>
+#include <utility>
 
 #include "chart/clustering_editor.h"
 #include "chart/cut_surface.h"
@@ -106,27 +106,37 @@ StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2
 // §5.3 then the relaxation of Yoshizawa et al. 2004: re-solve with each neighbour's weight
 // divided by its local stretch, so under-sampled regions pull harder and grow; keep the best.
 EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOptions& o,
-                              std::size_t& kept) {
-  EmbeddingResult best = embed_disk(d.disk, d.boundary, d.boundary_uv, o.embedding);
+                              const EmbeddingOptions& base, std::size_t& kept) {
+  EmbeddingResult best = embed_disk(d.disk, d.boundary, d.boundary_uv, base);
   std::vector<std::array<Eigen::Vector3d, 3>> p;
   std::vector<std::array<Eigen::Vector2d, 3>> q;
-  double best_l2 = disk_stretch(d, best.uv, p, q).l2;
+  // Solves compare by collapsed faces first (a region squeezed into a thin bay of the boundary
+  // collapses numerically; the relaxation inflates it), then by L2 stretch.
+  const auto score = [&](const EmbeddingResult& e) {
+    return std::pair<std::size_t, double>(e.degenerate.size(), disk_stretch(d, e.uv, p, q).l2);
+  };
+  auto best_score = score(best);
   if (o.relaxation_iterations <= 0 || best.interior_vertices == 0) return best;
-  EmbeddingOptions eo = o.embedding;
+  EmbeddingOptions eo = base;
   eo.neighbor_divisor.assign(d.disk.num_vertices(), 1.0);
   std::vector<double> num(d.disk.num_vertices()), den(d.disk.num_vertices());
   const EmbeddingResult* current = &best;
   EmbeddingResult trial;
-  for (int it = 0; it < o.relaxation_iterations; ++it) {
+  // While faces are collapsed, keep relaxing past the usual count, up to this many solves.
+  const int cap = std::max(o.relaxation_iterations, 4 * o.relaxation_iterations);
+  for (int it = 0; it < cap; ++it) {
+    if (it >= o.relaxation_iterations && best_score.first == 0) break;
     std::fill(num.begin(), num.end(), 0.0);
     std::fill(den.begin(), den.end(), 0.0);
     for (std::size_t i = 0; i < d.tris.size(); ++i) {
       std::array<Eigen::Vector2d, 3> uv;
       for (int j = 0; j < 3; ++j) uv[j] = current->uv[d.tris[i][j]];
       const FaceStretch s = face_stretch(p[i], uv);
-      if (!std::isfinite(s.l2) || s.surface_area <= 0.0) continue;
+      if (s.surface_area <= 0.0) continue;
+      // A collapsed face counts as very stretched: its vertices must spread out.
+      const double l2 = std::isfinite(s.l2) ? s.l2 : 1e6;
       for (Index v : d.tris[i]) {
-        num[v] += s.l2 * s.l2 * s.surface_area;
+        num[v] += l2 * l2 * s.surface_area;
         den[v] += s.surface_area;
       }
     }
@@ -141,9 +151,9 @@ EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOption
     const double mid = std::sqrt(lo * hi);
     for (double& x : eo.neighbor_divisor) x = std::clamp(x / mid, 1e-150, 1e150);
     trial = embed_disk(d.disk, d.boundary, d.boundary_uv, eo);
-    const StretchSummary s = disk_stretch(d, trial.uv, p, q);
-    if (!(s.l2 < best_l2) || !trial.degenerate.empty()) break;
-    best_l2 = s.l2;
+    const auto trial_score = score(trial);
+    if (!(trial_score < best_score)) break;
+    best_score = trial_score;
     best = std::move(trial);
     current = &best;
     ++kept;
@@ -208,7 +218,15 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
   const auto solve = [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t k = range.begin(); k != range.end(); ++k) {
       try {
-        const EmbeddingResult e = embed_relaxed(disks[k], options, kept[k]);
+        EmbeddingResult e = embed_relaxed(disks[k], options, options.embedding, kept[k]);
+        // Thin bays of a badly shaped chart can collapse numerically under the shape-preserving
+        // weights; Tutte's uniform weights spread such regions more evenly.
+        if (!e.degenerate.empty() && options.embedding.weights != EmbeddingWeights::kUniform) {
+          EmbeddingOptions uniform = options.embedding;
+          uniform.weights = EmbeddingWeights::kUniform;
+          EmbeddingResult u = embed_relaxed(disks[k], options, uniform, kept[k]);
+          if (u.degenerate.size() < e.degenerate.size()) e = std::move(u);
+        }
         const auto& faces = clustering.clusters[k].faces;
         for (std::size_t i = 0; i < faces.size(); ++i)
           for (int j = 0; j < 3; ++j) out.corner_uv[faces[i].idx()][j] = e.uv[disks[k].tris[i][j]];

@@ -1,0 +1,178 @@
+// End to end: `rectatlas atlas` on built-in and shared meshes, checked by the independent
+// reader of tests/atlas_checker.h against DESIGN.md's invariants 1–5.
+
+#include <rectatlas/io.h>
+#include <rectatlas/shapes.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "atlas_checker.h"
+#include "cli_runner.h"
+#include "helpers.h"
+
+namespace rectatlas {
+namespace {
+
+namespace fs = std::filesystem;
+using test::Capture;
+using test::run_cli;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_atlas_" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+std::string describe(const test::AtlasCheck& c) {
+  std::string s;
+  for (const auto& v : c.violations) s += "\n  " + v;
+  return s;
+}
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  nlohmann::json j;
+  in >> j;
+  return j;
+}
+
+// Runs the CLI on `file` at three γ (from three resolutions) and checks every output.
+void check_three_gammas(const std::string& file, const std::string& name,
+                        const std::string& extra = "") {
+  for (const int resolution : {128, 512, 1024}) {
+    SCOPED_TRACE(name + " at --resolution " + std::to_string(resolution));
+    const fs::path out = scratch(name + "_" + std::to_string(resolution));
+    const test::CliRun run =
+        run_cli("-q atlas '" + file + "' -o '" + out.string() + "' --resolution " +
+                std::to_string(resolution) + " " + extra);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const test::AtlasCheck c = test::check_atlas_output(out.string());
+    EXPECT_TRUE(c.violations.empty()) << describe(c);
+    EXPECT_GT(c.charts, 0U);
+    EXPECT_GT(c.stretch_efficiency, 0.0);
+    for (const char* picture : {"atlas.png", "stretch.png", "preview.png"})
+      EXPECT_GT(fs::file_size(out / picture), 100U) << picture;
+    fs::remove_all(out);
+  }
+}
+
+void write_shape(const Mesh& mesh, const fs::path& path) { io::write_obj(path.string(), mesh); }
+
+TEST(AtlasCli, BuiltInShapesAtThreeGammas) {
+  const fs::path dir = scratch("shapes");
+  for (shapes::Shape s : shapes::all_shapes()) {
+    const std::string name(shapes::shape_name(s));
+    write_shape(shapes::make_shape(s, 4000), dir / (name + ".obj"));
+    check_three_gammas((dir / (name + ".obj")).string(), name);
+  }
+}
+
+TEST(AtlasCli, TinyAndSimpleMeshesAtThreeGammas) {
+  const fs::path dir = scratch("tiny");
+  const std::pair<const char*, Mesh> meshes[] = {
+      {"tetrahedron", shapes::tetrahedron()},
+      {"triangle", shapes::single_triangle()},
+      {"grid", shapes::grid(6, 4, 3.0, 2.0)},
+      {"cylinder", shapes::cylinder(24, 12, 1.0, 3.0)},
+      {"torus", shapes::torus(24, 12)},
+  };
+  for (const auto& [name, mesh] : meshes) {
+    write_shape(mesh, dir / (std::string(name) + ".obj"));
+    check_three_gammas((dir / (std::string(name) + ".obj")).string(), name);
+  }
+}
+
+TEST(AtlasCli, SeveralComponents) {
+  const fs::path dir = scratch("components");
+  Mesh a = shapes::cube(3), b = shapes::torus(16, 8);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<std::array<Index, 3>> tris;
+  double shift = 0.0;
+  for (const Mesh* m : {&a, &b}) {
+    const auto base = static_cast<Index>(points.size());
+    for (Vertex v : m->vertices()) points.push_back(m->position(v) + Eigen::Vector3d(shift, 0, 0));
+    shift += 4.0;
+    for (Face f : m->faces()) {
+      const auto vs = m->vertices(f);
+      tris.push_back({base + vs[0].idx(), base + vs[1].idx(), base + vs[2].idx()});
+    }
+  }
+  write_shape(Mesh::from_triangles(points, tris), dir / "two.obj");
+  check_three_gammas((dir / "two.obj").string(), "two_components");
+}
+
+TEST(AtlasCli, SharedMeshesAtThreeGammas) {
+  const fs::path shared(RECTATLAS_SHARED_MESHES);
+  if (!fs::exists(shared)) GTEST_SKIP() << "no shared meshes beside the checkout";
+  for (const char* name : {"spot", "fandisk", "demosthenes-low-res", "feline", "stanford-bunny",
+                           "horse", "gargoyle", "dragon"}) {
+    const fs::path file = shared / (std::string(name) + ".obj");
+    if (RECTATLAS_TEST_ASAN && fs::file_size(file) > 2'000'000) continue;  // minutes under ASan
+    check_three_gammas(file.string(), name);
+  }
+}
+
+TEST(AtlasCli, ReportMatchesTheContract) {
+  const fs::path dir = scratch("report");
+  write_shape(shapes::make_shape(shapes::Shape::kCreature, 3000), dir / "c.obj");
+  const test::CliRun run =
+      run_cli("-q atlas '" + (dir / "c.obj").string() + "' -o '" + (dir / "out").string() +
+              "' --texels-per-unit 40");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const nlohmann::json j = read_json(dir / "out" / "atlas.json");
+  EXPECT_EQ(j["format"], "rectatlas-atlas");
+  EXPECT_EQ(j["version"], 1);
+  EXPECT_DOUBLE_EQ(j["gamma"].get<double>(), 40.0);
+  for (const char* key : {"cluster", "parameterize", "pack", "total"})
+    EXPECT_GE(j["seconds"][key].get<double>(), 0.0) << key;
+  for (const char* key : {"stretch_efficiency", "packing_efficiency", "texture_efficiency"}) {
+    EXPECT_GT(j["metrics"][key].get<double>(), 0.0) << key;
+    EXPECT_LE(j["metrics"][key].get<double>(), 1.0) << key;
+  }
+  EXPECT_GE(j["metrics"]["stretch_efficiency"].get<double>(),
+            j["metrics"]["stretch_efficiency_before_optimization"].get<double>());
+}
+
+TEST(AtlasCli, DeterministicFiles) {
+  const fs::path dir = scratch("determinism");
+  write_shape(shapes::make_shape(shapes::Shape::kTorus, 4000), dir / "t.obj");
+  std::string first;
+  for (const char* threads : {"1", "2", "0"}) {
+    const fs::path out = dir / (std::string("out") + threads);
+    const test::CliRun run = run_cli("-q atlas '" + (dir / "t.obj").string() + "' -o '" +
+                                     out.string() + "' --threads " + threads);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    std::ifstream in(out / "mesh.obj");
+    const std::string text((std::istreambuf_iterator<char>(in)), {});
+    if (first.empty()) first = text;
+    EXPECT_EQ(text, first) << "threads " << threads;
+  }
+}
+
+TEST(AtlasCli, BadInputsGiveTheirExitCodes) {
+  const fs::path dir = scratch("bad");
+  {
+    std::ofstream(dir / "broken.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 7\n";
+  }
+  test::CliRun run = run_cli("atlas '" + (dir / "broken.obj").string() + "' -o '" +
+                                 (dir / "out").string() + "'",
+                             Capture::kStderr);
+  EXPECT_EQ(run.exit_code, 3) << run.output;
+  EXPECT_NE(run.output.find("broken.obj"), std::string::npos) << run.output;
+  run = run_cli("atlas '" + (dir / "broken.obj").string() + "' -o x --resolution 1",
+                Capture::kStderr);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  run = run_cli("atlas '" + (dir / "broken.obj").string() +
+                    "' -o x --resolution 64 --texels-per-unit 3",
+                Capture::kStderr);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+}
+
+}  // namespace
+}  // namespace rectatlas

@@ -1,0 +1,197 @@
+// Phase II as one call: chart::parameterize and its invariant checker.
+
+#include <rectatlas/chart.h>
+#include <rectatlas/error.h>
+#include <rectatlas/shapes.h>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace rectatlas {
+namespace {
+
+chart::ChartSet run(const Mesh& mesh, double chart_size, chart::ChartOptions o = {}) {
+  cluster::ClusterOptions co;
+  co.max_chart_radius = chart_size;
+  return chart::parameterize(mesh, cluster::cluster(mesh, co), o);
+}
+
+TEST(Parameterize, CubeGivesSixSquareChartsWithStretchEfficiencyOne) {
+  chart::ChartOptions o;
+  o.texels_per_unit = 16.0;
+  const chart::ChartSet cs = run(shapes::cube(8), 0.0, o);
+  ASSERT_EQ(cs.rectangles.size(), 6U);
+  for (const chart::ChartRectangle& r : cs.rectangles) {
+    EXPECT_EQ(r.width, r.height);
+    EXPECT_GE(r.width, 2);
+  }
+  EXPECT_EQ(chart::check_chart_set(cs), "");
+  EXPECT_NEAR(cs.stats.stretch_optimized.efficiency, 1.0, 1e-9);
+  EXPECT_EQ(cs.stats.gamma_attempts, 1);
+  EXPECT_DOUBLE_EQ(cs.gamma, 16.0);
+}
+
+// A quarter of a cylinder: developable, so a rectangle holds it almost without stretch.
+Mesh cylinder_strip(int n_around, int n_along) {
+  std::vector<Eigen::Vector3d> p;
+  std::vector<std::array<Index, 3>> t;
+  for (int j = 0; j <= n_along; ++j)
+    for (int i = 0; i <= n_around; ++i) {
+      const double a = 0.5 * 3.141592653589793 * i / n_around;
+      p.emplace_back(std::cos(a), std::sin(a), 1.5 * j / n_along);
+    }
+  const auto id = [&](int i, int j) { return static_cast<Index>(j * (n_around + 1) + i); };
+  for (int j = 0; j < n_along; ++j)
+    for (int i = 0; i < n_around; ++i) {
+      t.push_back({id(i, j), id(i + 1, j), id(i + 1, j + 1)});
+      t.push_back({id(i, j), id(i + 1, j + 1), id(i, j + 1)});
+    }
+  return Mesh::from_triangles(p, t);
+}
+
+TEST(Parameterize, DevelopableStripIsNearlyIsometric) {
+  chart::ChartOptions o;
+  o.resolution = 256;
+  const chart::ChartSet cs = run(cylinder_strip(40, 30), 0.0, o);
+  EXPECT_EQ(chart::check_chart_set(cs), "");
+  EXPECT_GE(cs.stats.stretch_optimized.efficiency, 0.98) << cs.rectangles.size() << " charts";
+}
+
+TEST(Parameterize, OrganicShapeHoldsTheInvariantsAndOptimizationHelps) {
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 5000);
+  const chart::ChartSet cs = run(mesh, 0.09);
+  EXPECT_EQ(chart::check_chart_set(cs), "");
+  EXPECT_EQ(cs.stats.stretch_optimized.flipped, 0U);
+  EXPECT_GT(cs.stats.stretch_optimized.efficiency, cs.stats.stretch_embedded.efficiency);
+  EXPECT_GT(cs.stats.stretch_optimized.efficiency, 0.6);
+  // Every refined face maps back to an input face.
+  ASSERT_EQ(cs.source_face.size(), cs.mesh.num_faces());
+  for (Face f : cs.source_face) EXPECT_LT(f.idx(), mesh.num_faces());
+  EXPECT_EQ(cs.mesh.num_vertices(), mesh.num_vertices() + cs.stats.vertices_inserted);
+}
+
+TEST(Parameterize, ResolutionSetsTheTexelBudget) {
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kTorus, 4000);
+  for (const int n : {256, 1024}) {
+    chart::ChartOptions o;
+    o.resolution = n;
+    const chart::ChartSet cs = run(mesh, 0.09, o);
+    double blocks = 0.0;
+    for (const chart::ChartRectangle& r : cs.rectangles)
+      blocks += static_cast<double>(r.width + 1) * static_cast<double>(r.height + 1);
+    EXPECT_NEAR(blocks / (o.packing_fill * n * n), 1.0, 0.1) << n;
+  }
+}
+
+TEST(Parameterize, DeterministicWhateverTheThreadCount) {
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 4000);
+  const cluster::Clustering c = cluster::cluster(mesh);
+  chart::ChartOptions one, two;
+  one.threads = 1;
+  two.threads = 2;
+  const chart::ChartSet a = chart::parameterize(mesh, c, one);
+  const chart::ChartSet b = chart::parameterize(mesh, c, two);
+  ASSERT_EQ(a.corner_uv.size(), b.corner_uv.size());
+  for (std::size_t f = 0; f < a.corner_uv.size(); ++f)
+    for (int k = 0; k < 3; ++k) ASSERT_EQ(a.corner_uv[f][k], b.corner_uv[f][k]) << f;
+}
+
+// A sphere as two hemispheres, flattened by projection: each chart's loop is one segment, so at
+// a small γ its perimeter is 2 texels and no rectangle fits.
+cluster::Clustering hemispheres(const Mesh& sphere) {
+  cluster::Clustering c;
+  c.clusters.resize(2);
+  c.edge_seam.assign(sphere.num_edges(), 0);
+  c.by_criteria.assign(sphere.num_faces(), 1);
+  for (Face f : sphere.faces()) {
+    const auto vs = sphere.vertices(f);
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    for (Vertex v : vs) centre += sphere.position(v) / 3.0;
+    const Index k = centre.z() > 0.0 ? 0 : 1;
+    c.face_cluster.push_back(k);
+    c.clusters[k].faces.push_back(f);
+    std::array<Eigen::Vector2d, 3> uv;
+    for (int j = 0; j < 3; ++j) {
+      const Eigen::Vector3d& p = sphere.position(vs[j]);
+      uv[j] = {p.x(), k == 0 ? p.y() : -p.y()};
+    }
+    c.corner_uv.push_back(uv);
+  }
+  return c;
+}
+
+TEST(Parameterize, RaisesGammaUntilEveryChartFitsOrFailsNamingTheChart) {
+  const Mesh sphere = shapes::sphere(32, 16);
+  const cluster::Clustering c = hemispheres(sphere);
+  ASSERT_EQ(cluster::check_clustering(sphere, c), "");
+  chart::ChartOptions o;
+  o.texels_per_unit = 0.1;
+  o.max_gamma_attempts = 1;
+  try {
+    chart::parameterize(sphere, c, o);
+    FAIL() << "no error";
+  } catch (const MethodError& e) {
+    EXPECT_NE(std::string(e.what()).find("chart 0"), std::string::npos) << e.what();
+  }
+  o.max_gamma_attempts = 30;
+  const chart::ChartSet cs = chart::parameterize(sphere, c, o);
+  EXPECT_GT(cs.stats.gamma_attempts, 1);
+  EXPECT_GT(cs.gamma, 0.1);
+  EXPECT_EQ(chart::check_chart_set(cs), "");
+}
+
+TEST(Parameterize, RejectsBadOptions) {
+  const Mesh mesh = shapes::cube(2);
+  const cluster::Clustering c = cluster::cluster(mesh);
+  chart::ChartOptions o;
+  o.texels_per_unit = -1.0;
+  EXPECT_THROW(chart::parameterize(mesh, c, o), UsageError);
+  o = {};
+  o.gamma_growth = 1.0;
+  EXPECT_THROW(chart::parameterize(mesh, c, o), UsageError);
+  o = {};
+  o.resolution = 1;
+  EXPECT_THROW(chart::parameterize(mesh, c, o), UsageError);
+  EXPECT_THROW(chart::parameterize(shapes::cube(3), c, {}), UsageError);
+}
+
+TEST(Parameterize, CheckerCatchesBrokenCharts) {
+  const chart::ChartSet good = run(shapes::make_shape(shapes::Shape::kCreature, 2000), 0.09);
+  ASSERT_EQ(chart::check_chart_set(good), "");
+  {
+    chart::ChartSet bad = good;
+    std::swap(bad.corner_uv[0][0], bad.corner_uv[0][1]);  // mirrored face
+    EXPECT_NE(chart::check_chart_set(bad).find("UV area"), std::string::npos);
+  }
+  {
+    chart::ChartSet bad = good;
+    bad.corner_uv[0][0].x() += 1e6;  // outside its rectangle
+    EXPECT_NE(chart::check_chart_set(bad), "");
+  }
+  {
+    // Shift one side of a shared segment's inner vertex along its side: invariant 3 breaks.
+    chart::ChartSet bad = good;
+    const chart::Segment* seg = nullptr;
+    for (const chart::Segment& s : bad.borders.segments)
+      if (s.other_chart != kInvalidIndex && s.other_chart != s.chart && s.halfedges.size() >= 2) {
+        seg = &s;
+        break;
+      }
+    ASSERT_NE(seg, nullptr);
+    const Halfedge h = seg->halfedges[1];
+    const Face f = bad.mesh.face(h);
+    const Vertex v = bad.mesh.from_vertex(h);
+    auto& uv = bad.corner_uv[f.idx()][bad.mesh.corner_index(f, v)];
+    const Eigen::Vector2d before = uv;
+    // Move it a tenth of a texel along whichever axis keeps it on its side.
+    const chart::ChartRectangle& r = bad.rectangles[seg->chart];
+    const bool horizontal = std::abs(before.y()) < 1e-9 || std::abs(before.y() - r.height) < 1e-9;
+    (horizontal ? uv.x() : uv.y()) += 0.1;
+    const std::string problem = chart::check_chart_set(bad);
+    EXPECT_NE(problem, "");
+  }
+}
+
+}  // namespace
+}  // namespace rectatlas
