@@ -90,14 +90,26 @@ TEST(ChartCorners, OrganicShapeSplitsSegmentsConsistently) {
     EXPECT_EQ(p.corners.charts[k].corner_step[0], 0U) << "loops start at the lower-left corner";
 }
 
-TEST(ChartCorners, TooFewTexelsIsReportedForTheCallerToRaiseGamma) {
-  // One chart, one boundary segment of the minimum 2 texels: no rectangle fits.
+TEST(ChartCorners, OneSegmentLoopGetsAUnitSquareAndTwoTexelsAreReported) {
+  // One chart, one boundary segment: assign_texel_lengths gives it 4 texels, a 1 × 1 rectangle.
   const Mesh mesh = shapes::grid(6, 4, 3.0, 2.0);
   const Placed p = place(mesh, 1e-3, no_cap());
-  EXPECT_FALSE(p.corners.ok);
-  EXPECT_EQ(p.corners.failed_chart, 0U);
-  EXPECT_NE(p.corners.reason.find("no texel"), std::string::npos) << p.corners.reason;
-  EXPECT_NE(chart::check_corners(p.borders, p.corners), "");
+  ASSERT_TRUE(p.corners.ok) << p.corners.reason;
+  EXPECT_EQ(p.corners.charts[0].width, 1);
+  EXPECT_EQ(p.corners.charts[0].height, 1);
+  EXPECT_EQ(chart::check_corners(p.borders, p.corners), "");
+  // Forced down to 2 texels, no rectangle fits and the caller is told so.
+  Mesh m = mesh;
+  cluster::Clustering c = cluster::cluster(m, no_cap());
+  chart::Borders b = chart::find_borders(m, c);
+  chart::assign_texel_lengths(b, 1e-3);
+  ASSERT_EQ(b.segments.size(), 1U);
+  b.segments[0].texels = 2;
+  const chart::CornerResult r = chart::place_corners(m, c, b);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.failed_chart, 0U);
+  EXPECT_NE(r.reason.find("no texel"), std::string::npos) << r.reason;
+  EXPECT_NE(chart::check_corners(b, r), "");
 }
 
 TEST(ChartCorners, SharedMeshesWithTheGammaRaisedUntilEveryChartFits) {

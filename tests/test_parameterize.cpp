@@ -97,8 +97,7 @@ TEST(Parameterize, DeterministicWhateverTheThreadCount) {
     for (int k = 0; k < 3; ++k) ASSERT_EQ(a.corner_uv[f][k], b.corner_uv[f][k]) << f;
 }
 
-// A sphere as two hemispheres, flattened by projection: each chart's loop is one segment, so at
-// a small γ its perimeter is 2 texels and no rectangle fits.
+// A sphere as two hemispheres, flattened by projection: each chart's loop is one segment.
 cluster::Clustering hemispheres(const Mesh& sphere) {
   cluster::Clustering c;
   c.clusters.resize(2);
@@ -121,24 +120,19 @@ cluster::Clustering hemispheres(const Mesh& sphere) {
   return c;
 }
 
-TEST(Parameterize, RaisesGammaUntilEveryChartFitsOrFailsNamingTheChart) {
+TEST(Parameterize, OneSegmentChartsFitAtAnyGamma) {
   const Mesh sphere = shapes::sphere(32, 16);
   const cluster::Clustering c = hemispheres(sphere);
   ASSERT_EQ(cluster::check_clustering(sphere, c), "");
-  chart::ChartOptions o;
-  o.texels_per_unit = 0.1;
-  o.max_gamma_attempts = 1;
-  try {
-    chart::parameterize(sphere, c, o);
-    FAIL() << "no error";
-  } catch (const MethodError& e) {
-    EXPECT_NE(std::string(e.what()).find("chart 0"), std::string::npos) << e.what();
+  for (const double gamma : {0.1, 3.0, 40.0}) {
+    chart::ChartOptions o;
+    o.texels_per_unit = gamma;
+    o.max_gamma_attempts = 1;
+    const chart::ChartSet cs = chart::parameterize(sphere, c, o);
+    EXPECT_EQ(cs.stats.gamma_attempts, 1);
+    ASSERT_GE(cs.rectangles.size(), 2U);
+    EXPECT_EQ(chart::check_chart_set(cs), "") << gamma;
   }
-  o.max_gamma_attempts = 30;
-  const chart::ChartSet cs = chart::parameterize(sphere, c, o);
-  EXPECT_GT(cs.stats.gamma_attempts, 1);
-  EXPECT_GT(cs.gamma, 0.1);
-  EXPECT_EQ(chart::check_chart_set(cs), "");
 }
 
 TEST(Parameterize, RejectsBadOptions) {

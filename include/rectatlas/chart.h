@@ -33,6 +33,12 @@ struct ChartOptions {
   //! resolution × resolution once packed at that fill.
   int resolution = 1024;
   double packing_fill = 0.8;
+  //! Texel lengths per §5.2 follow 3D arc length, which gives charts with long, jagged or
+  //! cap-like borders far more or fewer texels than their area: balanced, each chart's segments
+  //! are scaled (by at most max_density_factor either way, the two sides of a segment agreeing)
+  //! so that its rectangle gets about γ² × its area texels.
+  bool balance_texel_density = true;
+  double max_density_factor = 3.0;
   //! When a chart cannot be mapped to a rectangle at the current γ (a side would get no texel, a
   //! corner cannot be placed), γ is multiplied by this and everything is redone, at most
   //! max_gamma_attempts times in all.

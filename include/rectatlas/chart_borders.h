@@ -59,6 +59,16 @@ Borders find_borders(const Mesh& mesh, const cluster::Clustering& clustering);
 //! gamma <= 0 or not finite.
 void assign_texel_lengths(Borders& borders, double gamma);
 
+//! Texel lengths that give every chart about its share of texels by area instead: segment s gets
+//! γ × its arc length × sqrt(f_a f_b), the geometric mean of per-chart factors of the charts on
+//! its two sides (f_a alone on the mesh boundary), which a fixed point adjusts so that each
+//! chart's texel perimeter approaches target_perimeter[k]; factors stay within
+//! [1/max_factor, max_factor]. Rounding and the minimums are those of assign_texel_lengths().
+//! Both sides of a segment still agree, by construction. \throws UsageError for bad arguments.
+void assign_balanced_texel_lengths(Borders& borders, double gamma,
+                                   const std::vector<double>& target_perimeter,
+                                   double max_factor = 3.0);
+
 //! Perimeter of each chart's loop in texels (always even once lengths are assigned).
 std::vector<std::int64_t> loop_perimeters(const Borders& borders);
 

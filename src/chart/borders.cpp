@@ -166,6 +166,43 @@ void assign_texel_lengths(Borders& borders, double gamma) {
     }
 }
 
+void assign_balanced_texel_lengths(Borders& borders, double gamma,
+                                   const std::vector<double>& target_perimeter,
+                                   double max_factor) {
+  if (!(gamma > 0.0) || !std::isfinite(gamma))
+    throw UsageError(fmt::format("texels per unit must be positive and finite, not {}", gamma));
+  if (target_perimeter.size() != borders.loops.size() || !(max_factor >= 1.0))
+    throw UsageError("assign_balanced_texel_lengths: one target per chart and max_factor >= 1");
+  const std::size_t charts = borders.loops.size();
+  std::vector<double> factor(charts, 1.0), perimeter(charts);
+  // Fixed point: each chart scales its factor by target / current perimeter; a segment takes the
+  // geometric mean of its two charts' factors, so both sides still agree on its length.
+  const auto segment_factor = [&](const Segment& s) {
+    const double a = factor[s.chart];
+    const double b = s.other_chart == kInvalidIndex ? a : factor[s.other_chart];
+    return std::sqrt(a * b);
+  };
+  for (int it = 0; it < 8; ++it) {
+    std::fill(perimeter.begin(), perimeter.end(), 0.0);
+    for (std::size_t k = 0; k < charts; ++k)
+      for (const LoopStep& st : borders.loops[k]) {
+        const Segment& s = borders.segments[st.segment];
+        perimeter[k] += gamma * s.length * segment_factor(s);
+      }
+    for (std::size_t k = 0; k < charts; ++k)
+      if (perimeter[k] > 0.0 && target_perimeter[k] > 0.0)
+        factor[k] = std::clamp(factor[k] * target_perimeter[k] / perimeter[k], 1.0 / max_factor,
+                               max_factor);
+  }
+  for (Segment& s : borders.segments)
+    s.texels = std::max<std::int64_t>(2, 2 * std::llround(gamma * s.length * segment_factor(s) / 2.0));
+  for (const auto& loop : borders.loops)
+    if (loop.size() == 1) {
+      Segment& s = borders.segments[loop.front().segment];
+      s.texels = std::max<std::int64_t>(s.texels, 4);
+    }
+}
+
 std::vector<std::int64_t> loop_perimeters(const Borders& borders) {
   std::vector<std::int64_t> out;
   out.reserve(borders.loops.size());

@@ -39,12 +39,32 @@ struct Attempt {
   FaceAttribute<Index> source;
 };
 
-Attempt place(const Mesh& mesh, const cluster::Clustering& clustering, double gamma) {
+// §5.2's texel lengths; with balancing, scaled per chart so its rectangle w × h ≈ γ² × area.
+void assign_lengths(Borders& borders, const Mesh& mesh, const cluster::Clustering& clustering,
+                    double gamma, const ChartOptions& o) {
+  if (!o.balance_texel_density) {
+    assign_texel_lengths(borders, gamma);
+    return;
+  }
+  std::vector<double> target(clustering.clusters.size(), 0.0);
+  for (std::size_t k = 0; k < target.size(); ++k) {
+    double area = 0.0;
+    for (Face f : clustering.clusters[k].faces) area += mesh::face_area(mesh, f);
+    const Eigen::Vector2d& e = clustering.clusters[k].extent;
+    const double aspect = e.x() > 0.0 && e.y() > 0.0 ? e.y() / e.x() : 1.0;
+    // w = p / (2 + 2α) and h = α w give w h = γ² A for this perimeter.
+    target[k] = (2.0 + 2.0 * aspect) * gamma * std::sqrt(area / aspect);
+  }
+  assign_balanced_texel_lengths(borders, gamma, target, o.max_density_factor);
+}
+
+Attempt place(const Mesh& mesh, const cluster::Clustering& clustering, double gamma,
+              const ChartOptions& o) {
   Attempt a{mesh, clustering, {}, {}, {}};
   a.source = a.mesh.add_face_attribute<Index>(kInvalidIndex);
   for (Face f : a.mesh.faces()) a.source[f] = f.idx();
   a.borders = find_borders(a.mesh, a.clustering);
-  assign_texel_lengths(a.borders, gamma);
+  assign_lengths(a.borders, a.mesh, a.clustering, gamma, o);
   a.corners = place_corners(a.mesh, a.clustering, a.borders);
   return a;
 }
@@ -61,7 +81,7 @@ double gamma_for_resolution(const Mesh& mesh, const cluster::Clustering& cluster
   double gamma = std::sqrt(target / area);
   Borders borders = find_borders(mesh, clustering);
   for (int i = 0; i < 4; ++i) {
-    assign_texel_lengths(borders, gamma);
+    assign_lengths(borders, mesh, clustering, gamma, o);
     const std::vector<std::int64_t> p = loop_perimeters(borders);
     double blocks = 0.0;
     for (std::size_t k = 0; k < p.size(); ++k) {
@@ -100,7 +120,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
     double gamma = gamma0;
     Attempt a;
     for (int attempt = 1;; ++attempt) {
-      a = place(mesh, charts, gamma);
+      a = place(mesh, charts, gamma, options);
       out.stats.gamma_attempts = attempt;
       if (a.corners.ok) break;
       if (attempt >= options.max_gamma_attempts)
