@@ -10,3 +10,8 @@ add_executable(bench_cluster bench_cluster.cpp)
 target_link_libraries(bench_cluster PRIVATE rectatlas rectatlas_build_flags)
 target_compile_definitions(bench_cluster PRIVATE
   RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+add_executable(bench_chart bench_chart.cpp)
+target_link_libraries(bench_chart PRIVATE rectatlas rectatlas_build_flags)
+target_compile_definitions(bench_chart PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
