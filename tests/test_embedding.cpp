@@ -13,6 +13,8 @@
 #include <numbers>
 #include <vector>
 
+#include "helpers.h"
+
 namespace rectatlas {
 namespace {
 
@@ -325,8 +327,10 @@ TEST(Embedding, NonDisksThrowUsageError) {
   EXPECT_THROW(embed_disk(cyl, b, uv), UsageError);
 }
 
-TEST(Embedding, HundredThousandVerticesIsFast) {
-  const Mesh m = shapes::grid(316, 316);  // 100 489 vertices
+TEST(Embedding, LargeBumpyDiskHasNoDegenerateFace) {
+  // 100 489 vertices; a tenth of that under ASan, where the factorization is very slow.
+  const std::size_t n = RECTATLAS_TEST_ASAN ? 100 : 316;
+  const Mesh m = shapes::grid(n, n);
   Mesh bumpy = m;
   for (Vertex v : bumpy.vertices()) {
     Eigen::Vector3d& p = bumpy.position(v);

@@ -89,8 +89,8 @@ int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
 }  // namespace
 
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
-                     const std::string& name, const std::filesystem::path& dir,
-                     Progress& progress) {
+                     const std::string& name, const std::filesystem::path& dir, Progress& progress,
+                     const cluster::Clustering* clustered) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const auto seconds = [](Clock::time_point t) {
@@ -102,10 +102,11 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
                                clusters, 100.0 * unassigned));
     return true;
   };
-  const cluster::Clustering clusters = cluster::cluster(mesh, options.cluster);
+  const cluster::Clustering clusters =
+      clustered != nullptr ? *clustered : cluster::cluster(mesh, options.cluster);
   if (const std::string problem = cluster::check_clustering(mesh, clusters); !problem.empty())
     throw MethodError("clustering is invalid: " + problem);
-  const double t_cluster = seconds(start);
+  const double t_cluster = clusters.stats.seconds_total;
 
   options.chart.progress = [&](const std::string& stage) { progress.stage(stage); };
   const chart::ChartSet cs = chart::parameterize(mesh, clusters, options.chart);

@@ -50,8 +50,9 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   report["seconds"] = seconds;
   std::fputs(format_report(report).c_str(), stdout);
   std::printf("wrote %s\n", obj.c_str());
-  cluster_and_write(mesh, opt.atlas.cluster, report, obj, dir, progress);
-  atlas_and_write(mesh, opt.atlas, report, obj, dir, progress);
+  const cluster::Clustering clusters =
+      cluster_and_write(mesh, opt.atlas.cluster, report, obj, dir, progress);
+  atlas_and_write(mesh, opt.atlas, report, obj, dir, progress, &clusters);
   return 0;
 }
 

@@ -38,10 +38,11 @@ struct AtlasOptions {
 void add_atlas_options(CLI::App& cmd, AtlasOptions& options);
 //! Clusters, parameterizes and packs a mesh, checks the invariants and writes DIR/mesh.obj,
 //! atlas.json, atlas.png, stretch.png and preview.png (DESIGN.md's output contract).
+//! `clustered`, when given, is used instead of clustering again (with options.cluster).
 //! \throws MethodError when a stage fails or an invariant does not hold.
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
-                     const std::string& name, const std::filesystem::path& dir,
-                     Progress& progress);
+                     const std::string& name, const std::filesystem::path& dir, Progress& progress,
+                     const cluster::Clustering* clustered = nullptr);
 //! Adds `atlas` (Phase I, Phase II, packing and the output contract of DESIGN.md).
 std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& global);
 //! Runs Phase I on a mesh and writes DIR/clusters.obj, clusters.json (with `input_report` under
