@@ -77,12 +77,9 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
 
 int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
   Progress progress(global.quiet);
-  progress.stage("reading " + opt.file);
-  const mesh::RepairResult input = io::read_mesh(opt.file, {}, opt.repair);
+  const LoadedInput in = load_input(opt.file, opt.repair, progress);
   const std::filesystem::path dir = prepare_output_dir(opt.out_dir, opt.file);
-  nlohmann::json input_report = mesh_report(input.mesh, &input.report);
-  input_report["file"] = opt.file;
-  atlas_and_write(input.mesh, opt.atlas, input_report, opt.file, dir, progress);
+  atlas_and_write(in.repaired.mesh, opt.atlas, in.report, opt.file, dir, progress);
   return 0;
 }
 
@@ -96,16 +93,8 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   const auto seconds = [](Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
-  progress.stage("clustering");
-  options.cluster.progress = [&](int it, std::size_t clusters, double unassigned) {
-    progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
-                               clusters, 100.0 * unassigned));
-    return true;
-  };
   const cluster::Clustering clusters =
-      clustered != nullptr ? *clustered : cluster::cluster(mesh, options.cluster);
-  if (const std::string problem = cluster::check_clustering(mesh, clusters); !problem.empty())
-    throw MethodError("clustering is invalid: " + problem);
+      clustered != nullptr ? *clustered : checked_clustering(mesh, options.cluster, progress);
   const double t_cluster = clusters.stats.seconds_total;
 
   options.chart.progress = [&](const std::string& stage) { progress.stage(stage); };

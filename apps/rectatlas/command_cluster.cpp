@@ -75,20 +75,25 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
 
 int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
   Progress progress(global.quiet);
-  progress.stage("reading " + opt.file);
-  const mesh::RepairResult input = io::read_mesh(opt.file, {}, opt.repair);
+  const LoadedInput in = load_input(opt.file, opt.repair, progress);
   const std::filesystem::path dir = prepare_output_dir(opt.out_dir, opt.file);
-  nlohmann::json input_report = mesh_report(input.mesh, &input.report);
-  input_report["file"] = opt.file;
-  cluster_and_write(input.mesh, opt.cluster, input_report, opt.file, dir, progress);
+  cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, dir, progress);
   return 0;
 }
 
 }  // namespace
 
-cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
-                                      const nlohmann::json& input_report, const std::string& name,
-                                      const std::filesystem::path& dir, Progress& progress) {
+LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repair,
+                       Progress& progress) {
+  progress.stage("reading " + file);
+  LoadedInput in{io::read_mesh(file, {}, repair), {}};
+  in.report = mesh_report(in.repaired.mesh, &in.repaired.report);
+  in.report["file"] = file;
+  return in;
+}
+
+cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
+                                       Progress& progress) {
   progress.stage("clustering");
   options.progress = [&](int it, std::size_t clusters, double unassigned) {
     progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
@@ -98,6 +103,13 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
   cluster::Clustering result = cluster::cluster(mesh, options);
   if (const std::string problem = cluster::check_clustering(mesh, result); !problem.empty())
     throw MethodError("clustering is invalid: " + problem);
+  return result;
+}
+
+cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
+                                      const nlohmann::json& input_report, const std::string& name,
+                                      const std::filesystem::path& dir, Progress& progress) {
+  cluster::Clustering result = checked_clustering(mesh, std::move(options), progress);
 
   progress.stage("writing");
   Mesh out = mesh;

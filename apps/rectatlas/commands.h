@@ -5,6 +5,7 @@
 #include <rectatlas/atlas.h>
 #include <rectatlas/chart.h>
 #include <rectatlas/cluster.h>
+#include <rectatlas/repair.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -26,6 +27,16 @@ struct GlobalOptions {
 std::function<int()> add_info_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `cluster` (Phase I).
 std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global);
+//! The input mesh after reading and repair, with its `mesh_report` (and "file").
+struct LoadedInput {
+  mesh::RepairResult repaired;
+  nlohmann::json report;
+};
+LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repair,
+                       Progress& progress);
+//! Phase I with progress on stderr. \throws MethodError when check_clustering() fails.
+cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
+                                       Progress& progress);
 //! Adds the Phase I options (--stretch-bound, --chart-size, ...) to a subcommand.
 void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& options);
 //! Everything `atlas` runs with.
