@@ -5,12 +5,12 @@
 //! borders.
 //!
 //! Each vertex of a chart's cut surface moves within its one-ring to lower Σ A₃ L2² of the faces
-//! around it (gradient step, backtracking until the energy drops and no face around it gets a UV
-//! area below min_area; the L2 term itself grows without bound as a face degenerates). Interior
-//! vertices move freely; a vertex inside a border segment slides along its rectangle side, and
-//! its copy in the chart across the segment slides by the same texel offset (in the opposite loop
-//! direction), so both sides keep the same offsets (DESIGN.md invariant 3); fixed and corner
-//! vertices stay put.
+//! around it (over-relaxed Newton step on its 2 × 2 Hessian, backtracking until the energy drops
+//! and no face around it gets a UV area below min_area; the L2 term itself grows without bound as
+//! a face degenerates). Interior vertices move freely; a vertex inside a border segment slides
+//! along its rectangle side, and its copy in the chart across the segment slides by the same
+//! texel offset (in the opposite loop direction), so both sides keep the same offsets (DESIGN.md
+//! invariant 3); fixed and corner vertices stay put.
 
 #include <rectatlas/chart_corners.h>
 #include <rectatlas/cluster.h>
@@ -28,7 +28,11 @@ namespace rectatlas::chart {
 struct StretchOptimizationOptions {
   //! Sweeps over all vertices (interior vertices of every chart, then the border vertices).
   //! 0: no optimization.
-  int sweeps = 10;
+  int sweeps = 40;
+  //! Each vertex's Newton step is scaled by this before backtracking, in (0, 2). Vertex-by-vertex
+  //! sweeps spread stretch across a chart slowly; over-relaxation (as in SOR) speeds that up:
+  //! at 1.9, 25 sweeps lower the energy about as far as 60 plain Newton sweeps.
+  double over_relaxation = 1.9;
   //! Stop early when a sweep lowers Σ A₃ L2² by less than this fraction.
   double min_relative_gain = 1e-4;
   //! Let border vertices slide along their sides (with their copies across the border).

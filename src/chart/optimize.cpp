@@ -7,9 +7,11 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "chart/cut_surface.h"
 #include "chart/loop_walk.h"
@@ -32,6 +34,15 @@ Vec2 side_direction(double o, std::int64_t w, std::int64_t h) {
   return {0.0, -1.0};
 }
 
+// The loop offsets [lo, hi] of the rectangle side holding loop offset o (split as side_direction).
+std::pair<double, double> side_range(double o, std::int64_t w, std::int64_t h) {
+  const double W = static_cast<double>(w), H = static_cast<double>(h);
+  if (o < W) return {0.0, W};
+  if (o < W + H) return {W, W + H};
+  if (o < 2.0 * W + H) return {W + H, 2.0 * W + H};
+  return {2.0 * W + H, 2.0 * (W + H)};
+}
+
 // A border vertex that slides: node a in chart_a at loop offset offset_a; its copy across the
 // segment (node b, or none on the mesh boundary) sits at loop offset sum − offset_a in chart_b,
 // `sum` being an integer, so both offsets from the segment's ends stay equal (invariant 3).
@@ -42,15 +53,23 @@ struct Slider {
   double sum = 0.0;
 };
 
+// An energy with its gradient and Hessian in one node's UV position.
+struct Quadratic {
+  double e = 0.0;
+  Vec2 g = Vec2::Zero();
+  Eigen::Matrix2d h = Eigen::Matrix2d::Zero();
+};
+
 class Problem {
  public:
   Problem(const Mesh& mesh, const detail::CutSurface& cut, std::vector<Vec2>& uv, double min_area)
       : cut_(cut), uv_(uv), min_area_(min_area), p_(mesh.num_faces()), area3_(mesh.num_faces()) {
     for (Face f : mesh.faces()) {
       const auto vs = mesh.vertices(f);
-      auto& p = p_[f.idx()];
-      for (int j = 0; j < 3; ++j) p[j] = mesh.position(vs[j]);
+      const std::array<Vec3, 3> p = {mesh.position(vs[0]), mesh.position(vs[1]),
+                                     mesh.position(vs[2])};
       area3_[f.idx()] = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
+      p_[f.idx()] = planar(p);
     }
   }
 
@@ -63,29 +82,38 @@ class Problem {
     const double area = 0.5 * cross(q1 - q0, q2 - q0);
     if (!(area > min_area_)) return kInf;
     const auto& p = p_[f];
-    const Eigen::Matrix<double, 3, 2> m =
+    const Eigen::Matrix2d m =
         p[0] * (q2 - q1).transpose() + p[1] * (q0 - q2).transpose() + p[2] * (q1 - q0).transpose();
     return surface_area(f) * m.squaredNorm() / (8.0 * area * area);
   }
 
-  // ∂(A₃ L2²)/∂q_k of face f (0 where the face is degenerate).
-  Vec2 face_gradient(Index f, int k) const {
+  // A₃ L2² of face f and its gradient and Hessian in q_k. M = u q_kᵀ + C with u = p_{k+1} −
+  // p_{k+2}, so N = |M|² is quadratic and the UV area A affine in q_k: the energy is c N / A².
+  // All zero where the face is degenerate, the energy then +inf.
+  Quadratic face_quadratic(Index f, int k) const {
     const int i1 = (k + 1) % 3, i2 = (k + 2) % 3;
     const Vec2& qk = q(f, k);
     const Vec2& q1 = q(f, i1);
     const Vec2& q2 = q(f, i2);
     const double area = 0.5 * cross(q1 - qk, q2 - qk);
-    if (!(area > min_area_)) return Vec2::Zero();
+    if (!(area > min_area_)) return {kInf, Vec2::Zero(), Eigen::Matrix2d::Zero()};
     const auto& p = p_[f];
-    const Vec2& a = q(f, 0);
-    const Vec2& b = q(f, 1);
-    const Vec2& c = q(f, 2);
-    const Eigen::Matrix<double, 3, 2> m =
-        p[0] * (c - b).transpose() + p[1] * (a - c).transpose() + p[2] * (b - a).transpose();
-    const Vec2 d_m2 = 2.0 * m.transpose() * (p[i1] - p[i2]);
-    const Vec2 d_area = 0.5 * Vec2((q1 - q2).y(), (q2 - q1).x());
-    return surface_area(f) / 8.0 *
-           (d_m2 / (area * area) - 2.0 * m.squaredNorm() / (area * area * area) * d_area);
+    const Vec2 u = p[i1] - p[i2];
+    const Eigen::Matrix2d m = p[0] * (q(f, 2) - q(f, 1)).transpose() +
+                              p[1] * (q(f, 0) - q(f, 2)).transpose() +
+                              p[2] * (q(f, 1) - q(f, 0)).transpose();
+    const double n = m.squaredNorm();
+    const Vec2 gn = 2.0 * m.transpose() * u;
+    const Vec2 ga = 0.5 * Vec2((q1 - q2).y(), (q2 - q1).x());
+    const double c = surface_area(f) / 8.0, ia = 1.0 / area, ia2 = ia * ia;
+    Quadratic r;
+    r.e = c * ia2 * n;
+    r.g = c * ia2 * (gn - 2.0 * n * ia * ga);
+    r.h = c * ia2 *
+          (2.0 * u.squaredNorm() * Eigen::Matrix2d::Identity() -
+           2.0 * ia * (gn * ga.transpose() + ga * gn.transpose()) +
+           6.0 * n * ia2 * ga * ga.transpose());
+    return r;
   }
 
   double node_energy(Index n) const {
@@ -94,13 +122,16 @@ class Problem {
       e += face_energy(cut_.node_corners[i] / 3);
     return e;
   }
-  Vec2 node_gradient(Index n) const {
-    Vec2 g = Vec2::Zero();
+  Quadratic node_quadratic(Index n) const {
+    Quadratic r;
     for (Index i = cut_.node_start[n]; i < cut_.node_start[n + 1]; ++i) {
       const Index c = cut_.node_corners[i];
-      g += face_gradient(c / 3, static_cast<int>(c % 3));
+      const Quadratic fq = face_quadratic(c / 3, static_cast<int>(c % 3));
+      r.e += fq.e;
+      r.g += fq.g;
+      r.h += fq.h;
     }
-    return g;
+    return r;
   }
   // Shortest UV edge from node n to a neighbour.
   double shortest_edge(Index n) const {
@@ -119,33 +150,125 @@ class Problem {
   Vec2& uv(Index n) { return uv_[n]; }
 
  private:
+  // The corners of a triangle in a frame of its own plane: |M| only depends on their distances,
+  // and 2 × 2 products are cheaper than 3 × 2 ones.
+  static std::array<Vec2, 3> planar(const std::array<Vec3, 3>& p) {
+    const Vec3 e1 = p[1] - p[0], e2 = p[2] - p[0];
+    const double l1 = e1.norm();
+    if (!(l1 > 0.0)) return {Vec2::Zero(), Vec2::Zero(), Vec2(e2.norm(), 0.0)};
+    const double x = e2.dot(e1) / l1;
+    return {Vec2::Zero(), Vec2(l1, 0.0), Vec2(x, (e2 - x / l1 * e1).norm())};
+  }
+
   const Vec2& q(Index f, int k) const { return uv_[cut_.corner_node[3 * f + k]]; }
   double surface_area(Index f) const { return area3_[f]; }
 
   const detail::CutSurface& cut_;
   std::vector<Vec2>& uv_;
   double min_area_;
-  std::vector<std::array<Vec3, 3>> p_;
+  std::vector<std::array<Vec2, 3>> p_;  // per face, its corners in its plane
   std::vector<double> area3_;
 };
 
 constexpr int kBacktracks = 8;
 
-// One gradient step with backtracking for an interior node; true when it moved.
-bool move_interior(Problem& pb, Index n) {
-  const Vec2 g = pb.node_gradient(n);
-  const double gn = g.norm();
-  if (!(gn > 0.0) || !std::isfinite(gn)) return false;
-  const double e0 = pb.node_energy(n);
+// Newton step −H⁻¹g where H is positive definite, else the steepest descent step as long as the
+// curvature along −g suggests (half the shortest edge when that is not positive either).
+Vec2 descent_step(const Problem& pb, Index n, const Quadratic& qd) {
+  const Eigen::Matrix2d& h = qd.h;
+  const double det = h.determinant();
+  if (h(0, 0) > 0.0 && det > 0.0) {
+    const Vec2 step =
+        -Vec2(h(1, 1) * qd.g.x() - h(0, 1) * qd.g.y(), h(0, 0) * qd.g.y() - h(1, 0) * qd.g.x()) /
+        det;
+    if (step.allFinite()) return step;
+  }
+  const double gn = qd.g.norm();
+  const double curvature = qd.g.dot(h * qd.g) / (gn * gn);
+  const double edge = pb.shortest_edge(n);
+  const double length = curvature > 0.0 ? std::min(gn / curvature, edge) : 0.5 * edge;
+  return -qd.g / gn * length;
+}
+
+// One over-relaxed Newton step with backtracking for an interior node; true when it moved. The
+// UV areas are affine along the step, so a face positive at both ends never flipped in between.
+bool move_interior(Problem& pb, Index n, double omega) {
+  const Quadratic qd = pb.node_quadratic(n);
+  const double gn = qd.g.norm();
+  if (!(gn > 0.0) || !std::isfinite(gn) || !std::isfinite(qd.e) || !qd.h.allFinite()) return false;
   const Vec2 x0 = pb.uv(n);
-  Vec2 step = -g / gn * (0.5 * pb.shortest_edge(n));
+  Vec2 step = omega * descent_step(pb, n, qd);
   for (int t = 0; t < kBacktracks; ++t, step *= 0.5) {
     pb.uv(n) = x0 + step;
-    if (pb.node_energy(n) < e0) return true;
+    if (pb.node_energy(n) < qd.e) return true;
   }
   pb.uv(n) = x0;
   return false;
 }
+
+// Moves the border sliders, each with its copy across the border.
+class BorderMover {
+ public:
+  BorderMover(Problem& pb, const std::vector<ChartRectangle>& rectangles, double omega)
+      : pb_(pb), rectangles_(rectangles), omega_(omega) {}
+
+  void place(const Slider& sl, double oa) {
+    const ChartRectangle& ra = rectangles_[sl.chart_a];
+    pb_.uv(sl.a) = rectangle_point(oa, ra.width, ra.height);
+    if (sl.b != kInvalidIndex) {
+      const ChartRectangle& rb = rectangles_[sl.chart_b];
+      pb_.uv(sl.b) = rectangle_point(sl.sum - oa, rb.width, rb.height);
+    }
+  }
+
+  // One over-relaxed Newton step along the side, with backtracking; true when it moved. The
+  // step keeps both nodes on their sides (whose ends are fixed nodes), where every face around
+  // them changes area affinely, so the check at the end of the step rules out a flip.
+  bool slide(Slider& sl) {
+    const ChartRectangle& ra = rectangles_[sl.chart_a];
+    const Quadratic qa = pb_.node_quadratic(sl.a);
+    const Vec2 da = side_direction(sl.offset_a, ra.width, ra.height);
+    double e0 = qa.e, slope = qa.g.dot(da), curvature = da.dot(qa.h * da);
+    auto [lo, hi] = side_range(sl.offset_a, ra.width, ra.height);
+    if (sl.b != kInvalidIndex) {
+      // The copy moves by the opposite loop offset.
+      const ChartRectangle& rb = rectangles_[sl.chart_b];
+      const Quadratic qb = pb_.node_quadratic(sl.b);
+      const double ob = sl.sum - sl.offset_a;
+      const Vec2 db = side_direction(ob, rb.width, rb.height);
+      e0 += qb.e;
+      slope -= qb.g.dot(db);
+      curvature += db.dot(qb.h * db);
+      const auto [lb, hb] = side_range(ob, rb.width, rb.height);
+      lo = std::max(lo, sl.sum - hb);
+      hi = std::min(hi, sl.sum - lb);
+    }
+    if (!(std::abs(slope) > 0.0) || !std::isfinite(slope) || !std::isfinite(e0)) return false;
+    // Without positive curvature, head for the end of the room downhill and backtrack.
+    const double downhill = slope > 0.0 ? lo - sl.offset_a : hi - sl.offset_a;
+    double step = curvature > 0.0
+                      ? std::clamp(-omega_ * slope / curvature, lo - sl.offset_a, hi - sl.offset_a)
+                      : downhill;
+    for (int t = 0; t < kBacktracks; ++t, step *= 0.5) {
+      place(sl, sl.offset_a + step);
+      if (energy(sl) < e0) {
+        sl.offset_a += step;
+        return true;
+      }
+    }
+    place(sl, sl.offset_a);
+    return false;
+  }
+
+ private:
+  double energy(const Slider& sl) const {
+    return pb_.node_energy(sl.a) + (sl.b != kInvalidIndex ? pb_.node_energy(sl.b) : 0.0);
+  }
+
+  Problem& pb_;
+  const std::vector<ChartRectangle>& rectangles_;
+  double omega_;
+};
 
 }  // namespace
 
@@ -160,6 +283,8 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
     throw UsageError("optimize_stretch: sizes of the mesh, clustering, rectangles and UVs differ");
   if (options.sweeps < 0 || options.threads < 0 || !(options.min_area >= 0.0))
     throw UsageError("optimize_stretch: sweeps, threads and min_area must be >= 0");
+  if (!(options.over_relaxation > 0.0 && options.over_relaxation < 2.0))
+    throw UsageError("optimize_stretch: over_relaxation must be in (0, 2)");
   StretchOptimizationResult out;
   const detail::CutSurface cut = detail::build_cut_surface(mesh, clustering);
   std::vector<Vec2> uv(cut.num_nodes());
@@ -193,23 +318,14 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
     if (on_loop[n] == 0) interior[cut.node_chart[n]].push_back(n);
 
   Problem pb(mesh, cut, uv, options.min_area);
-  const auto place = [&](const Slider& sl, double oa) {
-    const ChartRectangle& ra = rectangles[sl.chart_a];
-    pb.uv(sl.a) = rectangle_point(oa, ra.width, ra.height);
-    if (sl.b != kInvalidIndex) {
-      const ChartRectangle& rb = rectangles[sl.chart_b];
-      pb.uv(sl.b) = rectangle_point(sl.sum - oa, rb.width, rb.height);
-    }
-  };
-  const auto slider_energy = [&](const Slider& sl) {
-    return pb.node_energy(sl.a) + (sl.b != kInvalidIndex ? pb.node_energy(sl.b) : 0.0);
-  };
+  BorderMover border(pb, rectangles, options.over_relaxation);
   // Copies across a border take the exact mirrored offset from the start.
-  for (const Slider& sl : sliders) place(sl, sl.offset_a);
+  for (const Slider& sl : sliders) border.place(sl, sl.offset_a);
 
   out.energy_before = pb.total_energy();
   double energy = out.energy_before;
   std::vector<std::size_t> moved(interior.size());
+  const double omega = options.over_relaxation;
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
     std::fill(moved.begin(), moved.end(), 0);
@@ -217,36 +333,13 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
       tbb::parallel_for(tbb::blocked_range<std::size_t>(0, interior.size(), 1),
                         [&](const tbb::blocked_range<std::size_t>& r) {
                           for (std::size_t k = r.begin(); k != r.end(); ++k)
-                            for (Index n : interior[k]) moved[k] += move_interior(pb, n) ? 1 : 0;
+                            for (Index n : interior[k])
+                              moved[k] += move_interior(pb, n, omega) ? 1 : 0;
                         });
     });
     for (std::size_t m : moved) out.moves += m;
-    if (options.move_border) {
-      for (Slider& sl : sliders) {
-        const ChartRectangle& ra = rectangles[sl.chart_a];
-        double slope = pb.node_gradient(sl.a).dot(side_direction(sl.offset_a, ra.width, ra.height));
-        double reach = pb.shortest_edge(sl.a);
-        if (sl.b != kInvalidIndex) {
-          const ChartRectangle& rb = rectangles[sl.chart_b];
-          slope -= pb.node_gradient(sl.b).dot(
-              side_direction(sl.sum - sl.offset_a, rb.width, rb.height));
-          reach = std::min(reach, pb.shortest_edge(sl.b));
-        }
-        if (!(std::abs(slope) > 0.0) || !std::isfinite(slope)) continue;
-        const double e0 = slider_energy(sl);
-        double step = (slope > 0.0 ? -0.5 : 0.5) * reach;
-        bool ok = false;
-        for (int t = 0; t < kBacktracks && !ok; ++t, step *= 0.5) {
-          place(sl, sl.offset_a + step);
-          if (slider_energy(sl) < e0) {
-            sl.offset_a += step;
-            ok = true;
-          }
-        }
-        if (!ok) place(sl, sl.offset_a);
-        out.moves += ok ? 1 : 0;
-      }
-    }
+    if (options.move_border)
+      for (Slider& sl : sliders) out.moves += border.slide(sl) ? 1 : 0;
     ++out.sweeps;
     const double now = pb.total_energy();
     const bool done = !(energy - now > options.min_relative_gain * energy);
