@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "atlas_checker.h"
 #include "cli_runner.h"
@@ -42,10 +43,13 @@ nlohmann::json read_json(const fs::path& path) {
   return j;
 }
 
-// Runs the CLI on `file` at three γ (from three resolutions) and checks every output.
+// Runs the CLI on `file` at three γ (from three resolutions) and checks every output; under
+// ASan, where every run is ten times slower, at one (the Release build covers all three).
 void check_three_gammas(const std::string& file, const std::string& name,
                         const std::string& extra = "") {
-  for (const int resolution : {128, 512, 1024}) {
+  const std::vector<int> resolutions =
+      RECTATLAS_TEST_ASAN ? std::vector<int>{512} : std::vector<int>{128, 512, 1024};
+  for (const int resolution : resolutions) {
     SCOPED_TRACE(name + " at --resolution " + std::to_string(resolution));
     const fs::path out = scratch(name + "_" + std::to_string(resolution));
     const test::CliRun run =
@@ -113,7 +117,7 @@ TEST(AtlasCli, SharedMeshesAtThreeGammas) {
   for (const char* name : {"spot", "fandisk", "demosthenes-low-res", "feline", "stanford-bunny",
                            "horse", "gargoyle", "dragon"}) {
     const fs::path file = shared / (std::string(name) + ".obj");
-    if (RECTATLAS_TEST_ASAN && fs::file_size(file) > 2'000'000) continue;  // minutes under ASan
+    if (RECTATLAS_TEST_ASAN && fs::file_size(file) > 500'000) continue;  // minutes under ASan
     check_three_gammas(file.string(), name);
   }
 }

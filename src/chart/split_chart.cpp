@@ -67,10 +67,21 @@ bool split_chart(const Mesh& mesh, cluster::Clustering& c, Index k, Face seed) {
       const Face g = mesh.face(mesh.opposite(h));
       if (g.is_valid() && split.face_cluster[g.idx()] == k) split.edge_seam[mesh.edge(h).idx()] = 0;
     }
+  // Area and extent of each part (in the parent's frame, which its flattening keeps): the
+  // texel balancing and the corner placement read them.
   for (Index part : {k, id}) {
     double area = 0.0;
-    for (Face f : split.clusters[part].faces) area += mesh::face_area(mesh, f);
+    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector2d hi = -lo;
+    for (Face f : split.clusters[part].faces) {
+      area += mesh::face_area(mesh, f);
+      for (const Eigen::Vector2d& u : split.corner_uv[f.idx()]) {
+        lo = lo.cwiseMin(u);
+        hi = hi.cwiseMax(u);
+      }
+    }
     split.clusters[part].area = area;
+    split.clusters[part].extent = hi - lo;
   }
   if (!cluster::check_clustering(mesh, split).empty()) return false;
   c = std::move(split);
