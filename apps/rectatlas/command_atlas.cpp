@@ -109,25 +109,11 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   const atlas::Metrics m = atlas::metrics(cs, packed);
 
   progress.stage("writing");
-  Mesh out = cs.mesh;
-  auto uv = out.add_halfedge_attribute<Eigen::Vector2d>(Eigen::Vector2d::Zero());
-  auto group = out.add_face_attribute<std::uint32_t>(0);
-  const std::vector<std::array<Eigen::Vector2d, 3>> atlas_uv = atlas::atlas_uv(cs, packed);
-  std::vector<std::string> names(cs.rectangles.size());
-  for (std::size_t k = 0; k < names.size(); ++k) names[k] = fmt::format("chart_{}", k);
-  for (Face f : out.faces()) {
-    group[f] = cs.clustering.face_cluster[f.idx()];
-    const auto hs = out.halfedges(f);  // towards corners 1, 2, 0
-    for (int k = 0; k < 3; ++k) uv[hs[(k + 2) % 3]] = atlas_uv[f.idx()][k];
-  }
-  io::ObjWriteOptions write;
-  write.corner_uv = &uv;
-  write.face_group = &group;
-  write.group_names = names;
-  write.header_comment = fmt::format(
-      "rectatlas atlas of {}: {} charts in {}x{} texels; vt = ((x+i+0.5)/W, (y+j+0.5)/H)", name,
-      cs.rectangles.size(), packed.width, packed.height);
-  io::write_obj((dir / "mesh.obj").string(), out, write);
+  write_charts_obj(
+      (dir / "mesh.obj").string(), cs.mesh, cs.clustering.face_cluster, cs.rectangles.size(),
+      atlas::atlas_uv(cs, packed),
+      fmt::format("rectatlas atlas of {}: {} charts in {}x{} texels; vt = ((x+i+0.5)/W, (y+j+0.5)/H)",
+                  name, cs.rectangles.size(), packed.width, packed.height));
 
   nlohmann::json report = atlas_json(cs, packed, m, options);
   report["seconds"] = {{"cluster", t_cluster},

@@ -112,25 +112,11 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
   cluster::Clustering result = checked_clustering(mesh, std::move(options), progress);
 
   progress.stage("writing");
-  Mesh out = mesh;
-  auto uv = out.add_halfedge_attribute<Eigen::Vector2d>(Eigen::Vector2d::Zero());
-  auto group = out.add_face_attribute<std::uint32_t>(0);
-  std::vector<std::string> names(result.clusters.size());
-  for (std::size_t k = 0; k < names.size(); ++k) names[k] = fmt::format("chart_{}", k);
-  for (Face f : out.faces()) {
-    group[f] = result.face_cluster[f.idx()];
-    const auto hs = out.halfedges(f);  // towards corners 1, 2, 0
-    for (int k = 0; k < 3; ++k) uv[hs[(k + 2) % 3]] = result.corner_uv[f.idx()][k];
-  }
-  io::ObjWriteOptions write;
-  write.corner_uv = &uv;
-  write.face_group = &group;
-  write.group_names = names;
-  write.header_comment = fmt::format(
-      "rectatlas clusters of {}: {} charts; vt = each chart's flattening in its frame (surface "
-      "units)",
-      name, result.clusters.size());
-  io::write_obj((dir / "clusters.obj").string(), out, write);
+  write_charts_obj((dir / "clusters.obj").string(), mesh, result.face_cluster,
+                   result.clusters.size(), result.corner_uv,
+                   fmt::format("rectatlas clusters of {}: {} charts; vt = each chart's flattening "
+                               "in its frame (surface units)",
+                               name, result.clusters.size()));
 
   nlohmann::json report = cluster_json(result, options);
   report["input"] = input_report;

@@ -148,17 +148,21 @@ Borders find_borders(const Mesh& mesh, const cluster::Clustering& clustering) {
   return out;
 }
 
-void assign_texel_lengths(Borders& borders, double gamma) {
+namespace {
+
+void check_gamma(double gamma) {
   if (!(gamma > 0.0) || !std::isfinite(gamma))
     throw UsageError(fmt::format("texels per unit must be positive and finite, not {}", gamma));
-  for (Segment& s : borders.segments) {
-    const double texels = s.length * gamma;
-    // Nearest even integer, at least 2 (§5.2): even lengths make every perimeter even.
-    s.texels = std::max<std::int64_t>(2, 2 * std::llround(texels / 2.0));
-  }
-  // A chart bounded by one segment (an island inside another chart, a hemisphere) would get a
-  // perimeter of 2, too short for a 1 × 1 rectangle, and force γ up for the whole atlas:
-  // such a segment gets 4 texels instead.
+}
+
+// Gives every segment `texels(s)` rounded to the nearest even integer, at least 2 (§5.2: even
+// lengths make every perimeter even). A chart bounded by one segment (an island inside another
+// chart, a hemisphere) would get a perimeter of 2, too short for a 1 × 1 rectangle, and force γ
+// up for the whole atlas: such a segment gets 4 texels instead.
+template <class Texels>
+void round_texel_lengths(Borders& borders, Texels texels) {
+  for (Segment& s : borders.segments)
+    s.texels = std::max<std::int64_t>(2, 2 * std::llround(texels(s) / 2.0));
   for (const auto& loop : borders.loops)
     if (loop.size() == 1) {
       Segment& s = borders.segments[loop.front().segment];
@@ -166,41 +170,38 @@ void assign_texel_lengths(Borders& borders, double gamma) {
     }
 }
 
+}  // namespace
+
+void assign_texel_lengths(Borders& borders, double gamma) {
+  check_gamma(gamma);
+  round_texel_lengths(borders, [gamma](const Segment& s) { return s.length * gamma; });
+}
+
 void assign_balanced_texel_lengths(Borders& borders, double gamma,
                                    const std::vector<double>& target_perimeter,
                                    double max_factor) {
-  if (!(gamma > 0.0) || !std::isfinite(gamma))
-    throw UsageError(fmt::format("texels per unit must be positive and finite, not {}", gamma));
+  check_gamma(gamma);
   if (target_perimeter.size() != borders.loops.size() || !(max_factor >= 1.0))
     throw UsageError("assign_balanced_texel_lengths: one target per chart and max_factor >= 1");
   const std::size_t charts = borders.loops.size();
   std::vector<double> factor(charts, 1.0), perimeter(charts);
   // Fixed point: each chart scales its factor by target / current perimeter; a segment takes the
   // geometric mean of its two charts' factors, so both sides still agree on its length.
-  const auto segment_factor = [&](const Segment& s) {
+  const auto texels = [&](const Segment& s) {
     const double a = factor[s.chart];
     const double b = s.other_chart == kInvalidIndex ? a : factor[s.other_chart];
-    return std::sqrt(a * b);
+    return gamma * s.length * std::sqrt(a * b);
   };
   for (int it = 0; it < 8; ++it) {
     std::fill(perimeter.begin(), perimeter.end(), 0.0);
     for (std::size_t k = 0; k < charts; ++k)
-      for (const LoopStep& st : borders.loops[k]) {
-        const Segment& s = borders.segments[st.segment];
-        perimeter[k] += gamma * s.length * segment_factor(s);
-      }
+      for (const LoopStep& st : borders.loops[k]) perimeter[k] += texels(borders.segments[st.segment]);
     for (std::size_t k = 0; k < charts; ++k)
       if (perimeter[k] > 0.0 && target_perimeter[k] > 0.0)
         factor[k] = std::clamp(factor[k] * target_perimeter[k] / perimeter[k], 1.0 / max_factor,
                                max_factor);
   }
-  for (Segment& s : borders.segments)
-    s.texels = std::max<std::int64_t>(2, 2 * std::llround(gamma * s.length * segment_factor(s) / 2.0));
-  for (const auto& loop : borders.loops)
-    if (loop.size() == 1) {
-      Segment& s = borders.segments[loop.front().segment];
-      s.texels = std::max<std::int64_t>(s.texels, 4);
-    }
+  round_texel_lengths(borders, texels);
 }
 
 std::vector<std::int64_t> loop_perimeters(const Borders& borders) {

@@ -125,13 +125,17 @@ std::string check_chart_set(const ChartSet& cs) {
     }
     if (s.other_chart == kInvalidIndex) continue;
     const double sum = off[0][0] + off[1][0];
+    // At a rectangle's lower-left corner the offset may read 0 or the perimeter.
+    const auto perimeter = [&](Index k) {
+      return 2.0 * static_cast<double>(cs.rectangles[k].width + cs.rectangles[k].height);
+    };
+    const double pa = perimeter(s.chart), pb = perimeter(s.other_chart);
     for (std::size_t j = 0; j <= n; ++j) {
-      // At a rectangle's lower-left corner the offset may read 0 or the perimeter.
-      const double pa = 2.0 * static_cast<double>(cs.rectangles[s.chart].width + cs.rectangles[s.chart].height);
-      const double pb = 2.0 * static_cast<double>(cs.rectangles[s.other_chart].width + cs.rectangles[s.other_chart].height);
       double d = std::abs(off[0][j] + off[1][j] - sum);
       d = std::min({d, std::abs(d - pa), std::abs(d - pb)});
-      if (d > 1e-6) return fmt::format("segment {}: vertex {} sits {:.3g} texels apart in charts {} and {}", si, j, d, s.chart, s.other_chart);
+      if (d > 1e-6)
+        return fmt::format("segment {}: vertex {} sits {:.3g} texels apart in charts {} and {}",
+                           si, j, d, s.chart, s.other_chart);
     }
   }
   return {};

@@ -11,7 +11,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <utility>
 
 #include "chart/cut_surface.h"
 #include "chart/loop_walk.h"
@@ -25,22 +24,19 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-// Direction in which a point moves along the rectangle side holding loop offset o when o grows.
-Vec2 side_direction(double o, std::int64_t w, std::int64_t h) {
-  const double W = static_cast<double>(w), H = static_cast<double>(h);
-  if (o < W) return {1.0, 0.0};
-  if (o < W + H) return {0.0, 1.0};
-  if (o < 2.0 * W + H) return {-1.0, 0.0};
-  return {0.0, -1.0};
-}
+// The rectangle side holding loop offset o: the direction a point on it moves as o grows, and
+// the loop offsets [lo, hi] of its ends.
+struct Side {
+  Vec2 direction;
+  double lo, hi;
+};
 
-// The loop offsets [lo, hi] of the rectangle side holding loop offset o (split as side_direction).
-std::pair<double, double> side_range(double o, std::int64_t w, std::int64_t h) {
+Side side_at(double o, std::int64_t w, std::int64_t h) {
   const double W = static_cast<double>(w), H = static_cast<double>(h);
-  if (o < W) return {0.0, W};
-  if (o < W + H) return {W, W + H};
-  if (o < 2.0 * W + H) return {W + H, 2.0 * W + H};
-  return {2.0 * W + H, 2.0 * (W + H)};
+  if (o < W) return {{1.0, 0.0}, 0.0, W};
+  if (o < W + H) return {{0.0, 1.0}, W, W + H};
+  if (o < 2.0 * W + H) return {{-1.0, 0.0}, W + H, 2.0 * W + H};
+  return {{0.0, -1.0}, 2.0 * W + H, 2.0 * (W + H)};
 }
 
 // A border vertex that slides: node a in chart_a at loop offset offset_a; its copy across the
@@ -227,21 +223,22 @@ class BorderMover {
   bool slide(Slider& sl) {
     const ChartRectangle& ra = rectangles_[sl.chart_a];
     const Quadratic qa = pb_.node_quadratic(sl.a);
-    const Vec2 da = side_direction(sl.offset_a, ra.width, ra.height);
+    const Side sa = side_at(sl.offset_a, ra.width, ra.height);
+    const Vec2& da = sa.direction;
     double e0 = qa.e, slope = qa.g.dot(da), curvature = da.dot(qa.h * da);
-    auto [lo, hi] = side_range(sl.offset_a, ra.width, ra.height);
+    double lo = sa.lo, hi = sa.hi;
     if (sl.b != kInvalidIndex) {
       // The copy moves by the opposite loop offset.
       const ChartRectangle& rb = rectangles_[sl.chart_b];
       const Quadratic qb = pb_.node_quadratic(sl.b);
       const double ob = sl.sum - sl.offset_a;
-      const Vec2 db = side_direction(ob, rb.width, rb.height);
+      const Side sb = side_at(ob, rb.width, rb.height);
+      const Vec2& db = sb.direction;
       e0 += qb.e;
       slope -= qb.g.dot(db);
       curvature += db.dot(qb.h * db);
-      const auto [lb, hb] = side_range(ob, rb.width, rb.height);
-      lo = std::max(lo, sl.sum - hb);
-      hi = std::min(hi, sl.sum - lb);
+      lo = std::max(lo, sl.sum - sb.hi);
+      hi = std::min(hi, sl.sum - sb.lo);
     }
     if (!(std::abs(slope) > 0.0) || !std::isfinite(slope) || !std::isfinite(e0)) return false;
     // Without positive curvature, head for the end of the room downhill and backtrack.

@@ -144,22 +144,17 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
     // (split_chart.h says why); the split works on the input faces the collapsed ones came from.
     std::vector<Face> collapsed(a.clustering.clusters.size());
     for (Face f : a.mesh.faces()) {
-      const auto& u = e.corner_uv[f.idx()];
-      const double a2 =
-          (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
-      const double nominal = 2.0 * gamma * gamma * mesh::face_area(a.mesh, f);
       Face& first = collapsed[a.clustering.face_cluster[f.idx()]];
       if (first.is_valid()) continue;
+      const auto vs = a.mesh.vertices(f);
+      const FaceStretch fs = face_stretch(
+          {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
+          e.corner_uv[f.idx()]);
       // Collapsed: the UV area, or the UV width in some direction (the largest singular value
       // Γ of the texel → surface map against 1/γ), shrunk by 1/collapse_ratio or more.
-      bool bad = a2 < options.collapse_ratio * nominal;
-      if (!bad && options.collapse_ratio > 0.0) {
-        const auto vs = a.mesh.vertices(f);
-        const FaceStretch fs = face_stretch(
-            {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])}, u);
-        bad = fs.linf * gamma > 1.0 / options.collapse_ratio;
-      }
-      if (bad) first = Face(a.source[f]);
+      if (fs.uv_area < options.collapse_ratio * gamma * gamma * fs.surface_area ||
+          fs.linf * gamma > 1.0 / options.collapse_ratio)
+        first = Face(a.source[f]);
     }
     bool split = false;
     if (round < options.max_split_rounds)

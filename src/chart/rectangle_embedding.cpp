@@ -123,8 +123,7 @@ EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOption
   const EmbeddingResult* current = &best;
   EmbeddingResult trial;
   // While faces are collapsed, keep relaxing past the usual count, up to this many solves.
-  const int cap = std::max(o.relaxation_iterations, 4 * o.relaxation_iterations);
-  for (int it = 0; it < cap; ++it) {
+  for (int it = 0; it < 4 * o.relaxation_iterations; ++it) {
     if (it >= o.relaxation_iterations && best_score.first == 0) break;
     std::fill(num.begin(), num.end(), 0.0);
     std::fill(den.begin(), den.end(), 0.0);
