@@ -100,14 +100,18 @@ AtlasCheck check_atlas_output(const std::string& dir) {
   if (j.value("format", "") != "rectatlas-atlas" || j.value("version", 0) != 1)
     fail("atlas.json is not rectatlas-atlas version 1");
   const double W = j["width"].get<double>(), H = j["height"].get<double>();
+  // A rotated chart's sample (i, j) is pixel (x + h - j, y + i); its block is (h+1) x (w+1).
   struct Rect {
     long x, y, w, h, faces;
+    bool rotated;
+    long bw() const { return rotated ? h + 1 : w + 1; }
+    long bh() const { return rotated ? w + 1 : h + 1; }
   };
   std::vector<Rect> rect;
   for (const auto& c : j["charts"]) {
     if (c["id"].get<std::size_t>() != rect.size()) fail("chart ids are not 0, 1, 2, ...");
     rect.push_back({c["x"].get<long>(), c["y"].get<long>(), c["w"].get<long>(),
-                    c["h"].get<long>(), c["faces"].get<long>()});
+                    c["h"].get<long>(), c["faces"].get<long>(), c.value("rotated", false)});
   }
   r.charts = rect.size();
   r.faces = obj.f.size();
@@ -117,11 +121,11 @@ AtlasCheck check_atlas_output(const std::string& dir) {
   for (std::size_t a = 0; a < rect.size(); ++a) {
     const Rect& p = rect[a];
     if (p.w < 1 || p.h < 1) fail("chart " + std::to_string(a) + " has an empty side");
-    if (p.x < 0 || p.y < 0 || p.x + p.w + 1 > W || p.y + p.h + 1 > H)
+    if (p.x < 0 || p.y < 0 || p.x + p.bw() > W || p.y + p.bh() > H)
       fail("chart " + std::to_string(a) + "'s sample block leaves the atlas");
     for (std::size_t b = a + 1; b < rect.size(); ++b) {
       const Rect& q = rect[b];
-      if (p.x < q.x + q.w + 1 && q.x < p.x + p.w + 1 && p.y < q.y + q.h + 1 && q.y < p.y + p.h + 1)
+      if (p.x < q.x + q.bw() && q.x < p.x + p.bw() && p.y < q.y + q.bh() && q.y < p.y + p.bh())
         fail("the sample blocks of charts " + std::to_string(a) + " and " + std::to_string(b) +
              " overlap");
     }
@@ -149,7 +153,9 @@ AtlasCheck check_atlas_output(const std::string& dir) {
       if (vt_chart[c.t] >= 0 && vt_chart[c.t] != k)
         fail("vt " + std::to_string(c.t + 1) + " is used by two charts");
       vt_chart[c.t] = k;
-      texel[c.t] = {obj.vt[c.t][0] * W - 0.5 - rect[k].x, obj.vt[c.t][1] * H - 0.5 - rect[k].y};
+      const double dx = obj.vt[c.t][0] * W - 0.5 - rect[k].x, dy = obj.vt[c.t][1] * H - 0.5 - rect[k].y;
+      texel[c.t] = rect[k].rotated ? std::array<double, 2>{dy, rect[k].h - dx}
+                                   : std::array<double, 2>{dx, dy};
     }
   }
   for (std::size_t k = 0; k < rect.size(); ++k)

@@ -39,6 +39,7 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
                       {"y", a.charts[k].y},
                       {"w", cs.rectangles[k].width},
                       {"h", cs.rectangles[k].height},
+                      {"rotated", a.charts[k].rotated},
                       {"faces", cs.clustering.clusters[k].faces.size()}});
   j["charts"] = charts;
   const chart::ChartStats& s = cs.stats;

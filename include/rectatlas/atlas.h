@@ -23,11 +23,30 @@ struct PackOptions {
   int gutter = 0;
 };
 
-//! Where a chart's block sits: its sample (0, 0) is atlas pixel (x, y).
+//! Where a chart's block sits. Unrotated, its sample (i, j) is atlas pixel (x + i, y + j) and
+//! the block is (w+1) × (h+1) pixels; rotated a quarter turn counter-clockwise, sample (i, j) is
+//! pixel (x + h − j, y + i) and the block is (h+1) × (w+1). The chart's own texel coordinates,
+//! sides and border offsets (w × h, lower-left corner first) never change with the rotation.
 struct Placement {
   std::int64_t x = 0;
   std::int64_t y = 0;
+  bool rotated = false;
 };
+
+//! The atlas pixel position of chart texel coordinates t (integer t: a sample), before the
+//! half-pixel shift to its centre.
+inline Eigen::Vector2d atlas_position(const Placement& p, const chart::ChartRectangle& r,
+                                      const Eigen::Vector2d& t) {
+  const double x = static_cast<double>(p.x), y = static_cast<double>(p.y);
+  if (!p.rotated) return {x + t.x(), y + t.y()};
+  return {x + static_cast<double>(r.height) - t.y(), y + t.x()};
+}
+
+//! The block's size in atlas pixels: (w+1) × (h+1), or (h+1) × (w+1) rotated.
+inline std::array<std::int64_t, 2> block_size(const Placement& p, const chart::ChartRectangle& r) {
+  return p.rotated ? std::array<std::int64_t, 2>{r.height + 1, r.width + 1}
+                   : std::array<std::int64_t, 2>{r.width + 1, r.height + 1};
+}
 
 struct Atlas {
   std::int64_t width = 0;   //!< W, pixels
@@ -45,7 +64,7 @@ Atlas pack(const std::vector<chart::ChartRectangle>& rectangles, const PackOptio
 //! Invariant 4: every block inside the atlas, no two overlapping. Empty when it holds.
 std::string check_atlas(const std::vector<chart::ChartRectangle>& rectangles, const Atlas& atlas);
 
-//! Per face, the atlas UV of vertices(f)[k]: ((x + i + 0.5) / W, (y + j + 0.5) / H).
+//! Per face, the atlas UV of vertices(f)[k]: its atlas_position() plus half a pixel, over (W, H).
 std::vector<std::array<Eigen::Vector2d, 3>> atlas_uv(const chart::ChartSet& charts,
                                                       const Atlas& atlas);
 

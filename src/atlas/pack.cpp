@@ -91,7 +91,8 @@ std::string check_atlas(const std::vector<chart::ChartRectangle>& rectangles, co
   std::vector<Box> boxes;
   for (std::size_t k = 0; k < rectangles.size(); ++k) {
     const Placement& p = atlas.charts[k];
-    const Box b{p.x, p.y, p.x + rectangles[k].width + 1, p.y + rectangles[k].height + 1, k};
+    const auto size = block_size(p, rectangles[k]);
+    const Box b{p.x, p.y, p.x + size[0], p.y + size[1], k};
     if (b.x0 < 0 || b.y0 < 0 || b.x1 > atlas.width || b.y1 > atlas.height)
       return fmt::format("chart {}'s block leaves the {}x{} atlas", k, atlas.width, atlas.height);
     boxes.push_back(b);
@@ -110,11 +111,11 @@ std::vector<std::array<Eigen::Vector2d, 3>> atlas_uv(const chart::ChartSet& char
   std::vector<std::array<Eigen::Vector2d, 3>> out(charts.corner_uv.size());
   const double W = static_cast<double>(atlas.width), H = static_cast<double>(atlas.height);
   for (std::size_t f = 0; f < out.size(); ++f) {
-    const Placement& p = atlas.charts[charts.clustering.face_cluster[f]];
-    for (int k = 0; k < 3; ++k) {
-      const Eigen::Vector2d& t = charts.corner_uv[f][k];
-      out[f][k] = {(static_cast<double>(p.x) + t.x() + 0.5) / W,
-                   (static_cast<double>(p.y) + t.y() + 0.5) / H};
+    const Index k = charts.clustering.face_cluster[f];
+    for (int c = 0; c < 3; ++c) {
+      const Eigen::Vector2d q =
+          atlas_position(atlas.charts[k], charts.rectangles[k], charts.corner_uv[f][c]);
+      out[f][c] = {(q.x() + 0.5) / W, (q.y() + 0.5) / H};
     }
   }
   return out;

@@ -59,14 +59,14 @@ struct Canvas {
   }
 };
 
-// Each face's corners in atlas pixel coordinates (sample (i, j) of a chart at x + i, y + j,
-// shifted by half a pixel so samples sit at pixel centres).
+// Each face's corners in atlas pixel coordinates, shifted by half a pixel so samples sit at
+// pixel centres.
 std::array<Eigen::Vector2d, 3> face_pixels(const chart::ChartSet& cs, const Atlas& a, std::size_t f) {
-  const Placement& p = a.charts[cs.clustering.face_cluster[f]];
+  const Index k = cs.clustering.face_cluster[f];
   std::array<Eigen::Vector2d, 3> out;
-  for (int k = 0; k < 3; ++k)
-    out[k] = {static_cast<double>(p.x) + cs.corner_uv[f][k].x() + 0.5,
-              static_cast<double>(p.y) + cs.corner_uv[f][k].y() + 0.5};
+  for (int c = 0; c < 3; ++c)
+    out[c] = atlas_position(a.charts[k], cs.rectangles[k], cs.corner_uv[f][c]) +
+             Eigen::Vector2d::Constant(0.5);
   return out;
 }
 
@@ -74,9 +74,10 @@ void outline_blocks(Canvas& canvas, const chart::ChartSet& cs, const Atlas& a) {
   const std::array<std::uint8_t, 4> dark{40, 40, 40, 255};
   const double t = 1.0 / canvas.scale;  // one picture pixel, in atlas pixels
   for (std::size_t k = 0; k < cs.rectangles.size(); ++k) {
+    const auto size = block_size(a.charts[k], cs.rectangles[k]);
     const double x0 = static_cast<double>(a.charts[k].x) + 0.5, y0 = static_cast<double>(a.charts[k].y) + 0.5;
-    const double x1 = x0 + static_cast<double>(cs.rectangles[k].width);
-    const double y1 = y0 + static_cast<double>(cs.rectangles[k].height);
+    const double x1 = x0 + static_cast<double>(size[0] - 1);
+    const double y1 = y0 + static_cast<double>(size[1] - 1);
     canvas.fill_box(x0, y0, x1, y0 + t, dark);
     canvas.fill_box(x0, y1 - t, x1, y1, dark);
     canvas.fill_box(x0, y0, x0 + t, y1, dark);
@@ -91,9 +92,10 @@ render::Image layout_picture(const chart::ChartSet& cs, const Atlas& a, const Pi
   const std::vector<Color> palette = render::distinct_colors(cs.rectangles.size());
   for (std::size_t k = 0; k < cs.rectangles.size(); ++k) {
     const Color tint = palette[k] * 0.3f + Color::Constant(0.7f);
+    const auto size = block_size(a.charts[k], cs.rectangles[k]);
     canvas.fill_box(static_cast<double>(a.charts[k].x), static_cast<double>(a.charts[k].y),
-                    static_cast<double>(a.charts[k].x + cs.rectangles[k].width + 1),
-                    static_cast<double>(a.charts[k].y + cs.rectangles[k].height + 1), to_srgb(tint));
+                    static_cast<double>(a.charts[k].x + size[0]),
+                    static_cast<double>(a.charts[k].y + size[1]), to_srgb(tint));
   }
   for (std::size_t f = 0; f < cs.corner_uv.size(); ++f)
     canvas.fill_triangle(face_pixels(cs, a, f), to_srgb(palette[cs.clustering.face_cluster[f]]));
@@ -131,9 +133,9 @@ render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a, const P
   const double cell = static_cast<double>(o.checker_texels);
   const render::Shader shader = [&](Face f, const Eigen::Vector3d& b) -> Color {
     const auto& u = cs.corner_uv[f.idx()];
-    const Placement& at = a.charts[cs.clustering.face_cluster[f.idx()]];
-    const Eigen::Vector2d t = b.x() * u[0] + b.y() * u[1] + b.z() * u[2] +
-                              Eigen::Vector2d(static_cast<double>(at.x), static_cast<double>(at.y));
+    const Index k = cs.clustering.face_cluster[f.idx()];
+    const Eigen::Vector2d t = atlas_position(a.charts[k], cs.rectangles[k],
+                                             b.x() * u[0] + b.y() * u[1] + b.z() * u[2]);
     const long parity = (static_cast<long>(std::floor(t.x() / cell)) +
                          static_cast<long>(std::floor(t.y() / cell))) & 1L;
     const Color tint = palette[cs.clustering.face_cluster[f.idx()]] * 0.35f + Color::Constant(0.65f);
