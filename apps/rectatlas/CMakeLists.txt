@@ -4,6 +4,7 @@ add_executable(rectatlas_cli
   command_demo.cpp
   command_cluster.cpp
   command_atlas.cpp
+  atlas_report.cpp
   output_dir.cpp
   mesh_report.cpp
   progress.cpp

@@ -1,0 +1,14 @@
+#pragma once
+// atlas.json (DESIGN.md's output contract) from the results of the atlas pipeline.
+
+#include <nlohmann/json.hpp>
+
+#include "commands.h"
+
+namespace rectatlas::cli {
+
+//! Everything in atlas.json but "seconds" and "input", which the caller adds.
+nlohmann::json atlas_json(const chart::ChartSet& charts, const atlas::Atlas& atlas,
+                          const atlas::Metrics& metrics, const AtlasOptions& options);
+
+}  // namespace rectatlas::cli
