@@ -15,3 +15,11 @@ add_executable(bench_chart bench_chart.cpp)
 target_link_libraries(bench_chart PRIVATE rectatlas rectatlas_build_flags)
 target_compile_definitions(bench_chart PRIVATE
   RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+add_executable(bench_pack bench_pack.cpp)
+target_link_libraries(bench_pack PRIVATE rectatlas PkgConfig::stb rectatlas_build_flags)
+target_compile_definitions(bench_pack PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+add_executable(paper_tables paper_tables.cpp)
+target_link_libraries(paper_tables PRIVATE nlohmann_json::nlohmann_json rectatlas_build_flags)

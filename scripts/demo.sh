@@ -5,4 +5,4 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh release
-build/release/apps/rectatlas/rectatlas demo -o out/demo "$@"
+build/release/apps/rectatlas/rectatlas demo -o out/demo --overwrite "$@"

@@ -16,13 +16,27 @@ for p in "${packages[@]}"; do
     missing+=("$p")
   fi
 done
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}" >&2
+  sudo=""
+  if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+  export DEBIAN_FRONTEND=noninteractive
+  $sudo apt-get update -qq
+  $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
 fi
 
-echo "setup: installing ${missing[*]}" >&2
-sudo=""
-if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
-export DEBIAN_FRONTEND=noninteractive
-$sudo apt-get update -qq
-$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"
+# The Khronos glTF validator (npm gltf-validator) for the GLB tests, into the git-ignored
+# build/tools. Optional: without node, npm or the network the tests that need it skip.
+validator_dir="$(dirname "$0")/../build/tools"
+if [ ! -f "$validator_dir/node_modules/gltf-validator/package.json" ]; then
+  if command -v npm >/dev/null 2>&1; then
+    mkdir -p "$validator_dir"
+    if ! npm install --prefix "$validator_dir" --no-audit --no-fund --silent --fetch-retries=1 \
+        --fetch-timeout=30000 gltf-validator >/dev/null 2>&1; then
+      echo "setup: warning: could not install the glTF validator (npm gltf-validator);" \
+           "the glTF validation tests will skip" >&2
+    fi
+  else
+    echo "setup: warning: npm is missing, so the glTF validation tests will skip" >&2
+  fi
+fi

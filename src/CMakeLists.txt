@@ -28,10 +28,15 @@ add_library(rectatlas STATIC
   chart/parameterize.cpp
   chart/check_chart_set.cpp
   chart/split_chart.cpp
+  chart/border_table.cpp
   chart/embedding.cpp
   chart/stretch.cpp
   atlas/pack.cpp
+  atlas/maxrects.cpp
+  atlas/skyline.cpp
   atlas/pictures.cpp
+  atlas/geometry_image.cpp
+  atlas/texture.cpp
   io/file.cpp
   io/read.cpp
   io/read_mesh.cpp
@@ -41,8 +46,11 @@ add_library(rectatlas STATIC
   io/read_stl.cpp
   io/write_obj.cpp
   io/write_ply.cpp
+  io/write_exr.cpp
+  io/write_glb.cpp
   render/rasterizer.cpp
   render/image.cpp
+  render/text.cpp
 )
 add_library(rectatlas::rectatlas ALIAS rectatlas)
 target_include_directories(rectatlas
@@ -51,7 +59,12 @@ target_include_directories(rectatlas
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/include>
     $<INSTALL_INTERFACE:include>
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# tinyexr and tinygltf are shared libraries that a consumer of the static rectatlas links too:
+# they are exported (as link-only dependencies) and rectatlasConfig.cmake finds them.
+find_package(tinyexr REQUIRED)
+find_package(TinyGLTF REQUIRED)
 target_link_libraries(rectatlas
   PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt TBB::tbb $<BUILD_INTERFACE:PkgConfig::stb> $<BUILD_INTERFACE:rectatlas_build_flags>)
+  PRIVATE fmt::fmt TBB::tbb tinyexr::tinyexr TinyGLTF::TinyGLTF $<BUILD_INTERFACE:PkgConfig::stb>
+          $<BUILD_INTERFACE:rectatlas_build_flags>)
 target_compile_features(rectatlas PUBLIC cxx_std_20)

@@ -25,16 +25,26 @@ add_executable(rectatlas_tests
   test_chart_optimize.cpp
   test_parameterize.cpp
   test_atlas.cpp
+  test_pack.cpp
+  test_border_table.cpp
+  test_geometry_image.cpp
+  test_gltf.cpp
+  test_atlas_outputs.cpp
   atlas_checker.cpp
 )
+find_package(tinyexr REQUIRED)
+find_package(TinyGLTF REQUIRED)
 target_link_libraries(rectatlas_tests PRIVATE rectatlas GTest::gtest_main nlohmann_json::nlohmann_json
-                      rectatlas_build_flags)
+                      tinyexr::tinyexr TinyGLTF::TinyGLTF rectatlas_build_flags)
 target_include_directories(rectatlas_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
 # Tests read shared meshes from ../shared/meshes beside the checkout and run the CLI binary.
 target_compile_definitions(rectatlas_tests PRIVATE
   RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
   RECTATLAS_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
-  RECTATLAS_CLI="$<TARGET_FILE:rectatlas_cli>")
+  RECTATLAS_CLI="$<TARGET_FILE:rectatlas_cli>"
+  # The Khronos glTF validator, installed by scripts/setup.sh (tests skip when it is missing).
+  RECTATLAS_GLTF_VALIDATOR="${PROJECT_SOURCE_DIR}/build/tools/node_modules/gltf-validator"
+  RECTATLAS_VALIDATE_GLTF_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.mjs")
 add_dependencies(rectatlas_tests rectatlas_cli)
 include(GoogleTest)
 gtest_discover_tests(rectatlas_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

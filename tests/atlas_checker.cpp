@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -99,43 +100,73 @@ AtlasCheck check_atlas_output(const std::string& dir) {
   }
   if (j.value("format", "") != "rectatlas-atlas" || j.value("version", 0) != 1)
     fail("atlas.json is not rectatlas-atlas version 1");
-  const double W = j["width"].get<double>(), H = j["height"].get<double>();
+  // The textures: "textures" [{"width", "height"}, ...] with each chart's "texture" index, or,
+  // without them, one texture of width x height. "width" and "height" are the largest sides.
+  std::vector<std::array<double, 2>> textures;
+  if (j.contains("textures")) {
+    double widest = 0.0, tallest = 0.0;
+    for (const auto& t : j["textures"]) {
+      textures.push_back({t["width"].get<double>(), t["height"].get<double>()});
+      widest = std::max(widest, textures.back()[0]);
+      tallest = std::max(tallest, textures.back()[1]);
+      if (!(textures.back()[0] >= 1.0 && textures.back()[1] >= 1.0))
+        fail("texture " + std::to_string(textures.size() - 1) + " is empty");
+    }
+    if (textures.empty()) fail("atlas.json lists no textures");
+    if (widest != j["width"].get<double>() || tallest != j["height"].get<double>())
+      fail("atlas.json's width x height is not its largest texture sides");
+  } else {
+    textures.push_back({j["width"].get<double>(), j["height"].get<double>()});
+  }
   // A rotated chart's sample (i, j) is pixel (x + h - j, y + i); its block is (h+1) x (w+1).
   struct Rect {
     long x, y, w, h, faces;
     bool rotated;
+    std::size_t texture;
+    double W, H;  // its texture's size
     long bw() const { return rotated ? h + 1 : w + 1; }
     long bh() const { return rotated ? w + 1 : h + 1; }
   };
   std::vector<Rect> rect;
   for (const auto& c : j["charts"]) {
     if (c["id"].get<std::size_t>() != rect.size()) fail("chart ids are not 0, 1, 2, ...");
+    const std::size_t t = c.value("texture", std::size_t{0});
+    if (t >= textures.size()) {
+      fail("chart " + std::to_string(rect.size()) + " is on a texture atlas.json does not list");
+      return r;
+    }
     rect.push_back({c["x"].get<long>(), c["y"].get<long>(), c["w"].get<long>(),
-                    c["h"].get<long>(), c["faces"].get<long>(), c.value("rotated", false)});
+                    c["h"].get<long>(), c["faces"].get<long>(), c.value("rotated", false), t,
+                    textures[t][0], textures[t][1]});
   }
   r.charts = rect.size();
   r.faces = obj.f.size();
 
-  // Invariant 4 and PE.
-  double used = 0.0;
+  // Invariant 4 (per texture) and PE = sum of w h over the textures' total area.
+  double used = 0.0, total = 0.0;
+  for (const auto& t : textures) total += t[0] * t[1];
   for (std::size_t a = 0; a < rect.size(); ++a) {
     const Rect& p = rect[a];
     if (p.w < 1 || p.h < 1) fail("chart " + std::to_string(a) + " has an empty side");
-    if (p.x < 0 || p.y < 0 || p.x + p.bw() > W || p.y + p.bh() > H)
-      fail("chart " + std::to_string(a) + "'s sample block leaves the atlas");
+    if (p.x < 0 || p.y < 0 || p.x + p.bw() > p.W || p.y + p.bh() > p.H)
+      fail("chart " + std::to_string(a) + "'s sample block leaves its texture");
     for (std::size_t b = a + 1; b < rect.size(); ++b) {
       const Rect& q = rect[b];
-      if (p.x < q.x + q.bw() && q.x < p.x + p.bw() && p.y < q.y + q.bh() && q.y < p.y + p.bh())
+      if (p.texture == q.texture && p.x < q.x + q.bw() && q.x < p.x + p.bw() &&
+          p.y < q.y + q.bh() && q.y < p.y + p.bh())
         fail("the sample blocks of charts " + std::to_string(a) + " and " + std::to_string(b) +
              " overlap");
     }
     used += static_cast<double>(p.w) * static_cast<double>(p.h);
   }
-  r.packing_efficiency = used / (W * H);
+  r.packing_efficiency = used / total;
 
-  // Texel coordinates (i, j) of every texture index, from the chart that uses it.
+  // Texel coordinates (i, j) of every texture index in the chart that uses it. In a single
+  // atlas no two charts may share a vt; with one texture per chart the same UV can stand for
+  // texels of two textures (a vt names no texture, the chart's group does), so it may.
   std::vector<long> vt_chart(obj.vt.size(), -1);
-  std::vector<std::array<double, 2>> texel(obj.vt.size());
+  std::map<std::pair<long, long>, std::array<double, 2>> texels;  // (chart, vt)
+  const auto texel = [&](long k, long t) { return texels[{k, t}]; };
   std::vector<long> count(rect.size(), 0);
   for (std::size_t f = 0; f < obj.f.size(); ++f) {
     const long k = obj.chart[f];
@@ -150,11 +181,12 @@ AtlasCheck check_atlas_output(const std::string& dir) {
         fail("face " + std::to_string(f) + " has an index out of range");
         return r;
       }
-      if (vt_chart[c.t] >= 0 && vt_chart[c.t] != k)
+      if (vt_chart[c.t] >= 0 && vt_chart[c.t] != k && textures.size() == 1)
         fail("vt " + std::to_string(c.t + 1) + " is used by two charts");
       vt_chart[c.t] = k;
-      const double dx = obj.vt[c.t][0] * W - 0.5 - rect[k].x, dy = obj.vt[c.t][1] * H - 0.5 - rect[k].y;
-      texel[c.t] = rect[k].rotated ? std::array<double, 2>{dy, rect[k].h - dx}
+      const double dx = obj.vt[c.t][0] * rect[k].W - 0.5 - rect[k].x;
+      const double dy = obj.vt[c.t][1] * rect[k].H - 0.5 - rect[k].y;
+      texels[{k, c.t}] = rect[k].rotated ? std::array<double, 2>{dy, rect[k].h - dx}
                                    : std::array<double, 2>{dx, dy};
     }
   }
@@ -171,7 +203,7 @@ AtlasCheck check_atlas_output(const std::string& dir) {
     std::array<std::array<double, 2>, 3> q{};
     std::array<std::array<double, 3>, 3> x{};
     for (int k = 0; k < 3; ++k) {
-      q[k] = texel[obj.f[f][k].t];
+      q[k] = texel(obj.chart[f], obj.f[f][k].t);
       x[k] = obj.v[obj.f[f][k].v];
       if (q[k][0] < -tol || q[k][0] > p.w + tol || q[k][1] < -tol || q[k][1] > p.h + tol)
         fail("face " + std::to_string(f) + " leaves its chart's rectangle");
@@ -239,7 +271,7 @@ AtlasCheck check_atlas_output(const std::string& dir) {
     const double tol = 1e-6 * std::max(p.w, p.h);
     int corners = 0;
     for (const auto& [c, d] : degree) {
-      const auto& t = texel[c.t];
+      const auto t = texel(static_cast<long>(k), c.t);
       const bool on_x = std::abs(t[0]) <= tol || std::abs(t[0] - p.w) <= tol;
       const bool on_y = std::abs(t[1]) <= tol || std::abs(t[1] - p.h) <= tol;
       if (!on_x && !on_y) fail("chart " + std::to_string(k) + " has a boundary vertex off its rectangle");
@@ -253,8 +285,8 @@ AtlasCheck check_atlas_output(const std::string& dir) {
   const auto side_offsets = [&](long k, const Corner& a, const Corner& b, double& oa, double& ob) {
     const Rect& p = rect[k];
     const double tol = 1e-6 * std::max(p.w, p.h);
-    const auto& ta = texel[a.t];
-    const auto& tb = texel[b.t];
+    const auto ta = texel(k, a.t);
+    const auto tb = texel(k, b.t);
     const double w = static_cast<double>(p.w), h = static_cast<double>(p.h);
     if (std::abs(ta[1]) <= tol && std::abs(tb[1]) <= tol) { oa = ta[0]; ob = tb[0]; return true; }
     if (std::abs(ta[0] - w) <= tol && std::abs(tb[0] - w) <= tol) { oa = w + ta[1]; ob = w + tb[1]; return true; }
@@ -296,7 +328,7 @@ AtlasCheck check_atlas_output(const std::string& dir) {
   if (std::abs(m["stretch_efficiency"].get<double>() - r.stretch_efficiency) > 1e-6 * r.stretch_efficiency + 1e-9)
     fail("atlas.json's SE " + std::to_string(m["stretch_efficiency"].get<double>()) + " is not the recomputed " + std::to_string(r.stretch_efficiency));
   if (std::abs(m["packing_efficiency"].get<double>() - r.packing_efficiency) > 1e-9)
-    fail("atlas.json's PE is not Σ w·h / (W·H)");
+    fail("atlas.json's PE is not Σ w·h / Σ texture areas");
   if (std::abs(m["texture_efficiency"].get<double>() - r.stretch_efficiency * r.packing_efficiency) > 1e-6)
     fail("atlas.json's TE is not SE · PE");
   return r;

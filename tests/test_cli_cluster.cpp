@@ -118,5 +118,26 @@ TEST_F(CliCluster, OutputFolderIsAFileExitsTwo) {
   EXPECT_EQ(read_all(file), "not a folder\n");  // left alone
 }
 
+// An existing folder is never silently mixed with an earlier run's outputs.
+TEST_F(CliCluster, NonEmptyOutputFolderNeedsOverwrite) {
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  std::ofstream(out / "notes.txt") << "mine\n";
+  std::ofstream(out / "mesh.obj") << "# an atlas from an earlier run\n";
+  CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(out));
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("is not empty"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("--overwrite"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(out / "clusters.json"));
+  EXPECT_TRUE(fs::exists(out / "mesh.obj"));
+
+  run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(out) + " --overwrite");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(fs::exists(out / "clusters.json"));
+  EXPECT_FALSE(fs::exists(out / "mesh.obj")) << "a stale output of another command stays behind";
+  EXPECT_EQ(read_all(out / "notes.txt"), "mine\n") << "a file rectatlas did not write is touched";
+  EXPECT_NE(run.output.find("notes.txt"), std::string::npos) << "the foreign file is not named";
+}
+
 }  // namespace
 }  // namespace rectatlas

@@ -3,11 +3,15 @@
 
 #include <gtest/gtest.h>
 
+#include "render/text.h"
+
 #include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <string>
 #include <vector>
 
 namespace rectatlas::render {
@@ -311,6 +315,40 @@ TEST(Render, WritePngHeader) {
   std::filesystem::remove(path);
   EXPECT_THROW(write_png(path, Image()), UsageError);
   EXPECT_THROW(write_png("/nonexistent-dir/x.png", im), Error);
+}
+
+int count_colour(const Image& im, std::array<std::uint8_t, 4> c) {
+  int n = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) n += im.at(x, y) == c ? 1 : 0;
+  return n;
+}
+
+TEST(Render, LabelsDrawTheirDigits) {
+  const std::array<std::uint8_t, 4> ink{0, 0, 0, 255}, paper{255, 255, 0, 255};
+  const auto draw = [&](const std::string& text, int scale) {
+    Image im(40, 30, {255, 255, 255, 255});
+    draw_label(im, 20, 15, text, scale, ink, paper);
+    return im;
+  };
+  // The glyphs of 1 and 8 have 10 and 17 pixels; at scale 2 each is a 2 x 2 block.
+  EXPECT_EQ(count_colour(draw("1", 2), ink), 40);
+  EXPECT_EQ(count_colour(draw("8", 2), ink), 68);
+  EXPECT_EQ(count_colour(draw("18", 1), ink), 27);
+  const std::array<int, 2> size = label_size("18", 2);
+  EXPECT_EQ(size[0], 26);
+  EXPECT_EQ(size[1], 18);
+  EXPECT_EQ(count_colour(draw("18", 2), ink) + count_colour(draw("18", 2), paper), 26 * 18);
+  std::set<std::string> shapes;
+  for (char d = '0'; d <= '9'; ++d) {
+    const Image im = draw(std::string(1, d), 1);
+    shapes.insert(std::string(im.rgba.begin(), im.rgba.end()));
+  }
+  EXPECT_EQ(shapes.size(), 10U) << "two digits look the same";
+  // Clipped at the image edge, not written out of bounds.
+  Image corner(6, 6, {255, 255, 255, 255});
+  draw_label(corner, 0, 0, "123", 3, ink, paper);
+  EXPECT_GT(count_colour(corner, paper) + count_colour(corner, ink), 0);
 }
 
 }  // namespace

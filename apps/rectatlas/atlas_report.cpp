@@ -1,6 +1,45 @@
 #include "atlas_report.h"
 
+#include <rectatlas/chart_border_table.h>
+
+#include <sys/resource.h>
+
 namespace rectatlas::cli {
+namespace {
+
+// Per chart, its border runs (chart_border_table.h): what a halo copy needs without the mesh.
+nlohmann::json borders_json(const chart::BorderTable& table) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const std::vector<chart::BorderRun>& runs : table) {
+    nlohmann::json chart_runs = nlohmann::json::array();
+    for (const chart::BorderRun& r : runs) {
+      nlohmann::json run = {{"side", chart::side_name(r.side)},
+                            {"begin", r.begin},
+                            {"texels", r.texels},
+                            {"segment", r.segment}};
+      if (r.neighbour == kInvalidIndex) {
+        run["neighbour"] = nullptr;
+      } else {
+        run["neighbour"] = r.neighbour;
+        run["neighbour_side"] = chart::side_name(r.neighbour_side);
+        run["neighbour_begin"] = r.neighbour_begin;
+        run["reversed"] = r.reversed;
+      }
+      chart_runs.push_back(run);
+    }
+    out.push_back(chart_runs);
+  }
+  return out;
+}
+
+// The process's peak resident memory so far (Linux reports ru_maxrss in KiB).
+double peak_rss_mb() {
+  rusage usage{};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;
+}
+
+}  // namespace
 
 nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
                           const atlas::Metrics& m, const AtlasOptions& o) {
@@ -18,8 +57,15 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
                       {"w", cs.rectangles[k].width},
                       {"h", cs.rectangles[k].height},
                       {"rotated", a.charts[k].rotated},
+                      {"texture", a.charts[k].texture},
                       {"faces", cs.clustering.clusters[k].faces.size()}});
   j["charts"] = charts;
+  // One entry, width × height, for a single atlas; one per chart with --per-chart-textures.
+  nlohmann::json textures = nlohmann::json::array();
+  for (const atlas::TextureSize& t : a.textures)
+    textures.push_back({{"width", t.width}, {"height", t.height}});
+  if (a.textures.empty()) textures.push_back({{"width", a.width}, {"height", a.height}});
+  j["textures"] = textures;
   const chart::ChartStats& s = cs.stats;
   j["metrics"] = {{"stretch_efficiency", m.stretch_efficiency},
                   {"packing_efficiency", m.packing_efficiency},
@@ -37,6 +83,8 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
                         {"texels", sg.texels},
                         {"edges", sg.halfedges.size()}});
   j["segments"] = segments;
+  j["borders"] = borders_json(chart::border_table(cs));
+  j["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   j["parameterization"] = {{"gamma_attempts", s.gamma_attempts},
                            {"vertices_inserted", s.vertices_inserted},
                            {"crossing_edges_split", s.crossing_edges_split},
@@ -47,6 +95,11 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
                   {"relaxation_iterations", o.chart.embedding.relaxation_iterations},
                   {"optimization_sweeps", o.chart.optimization.sweeps},
                   {"gutter", o.pack.gutter},
+                  {"square", o.pack.square},
+                  {"power_of_two", o.pack.power_of_two},
+                  {"allow_rotation", o.pack.allow_rotation},
+                  {"max_aspect", o.pack.max_aspect},
+                  {"per_chart_textures", o.pack.per_chart},
                   {"chart_size", o.cluster.max_chart_radius},
                   {"stretch_bound", o.cluster.stretch_bound},
                   {"feature_angle", o.cluster.feature_angle},

@@ -1,7 +1,10 @@
 #include <rectatlas/atlas.h>
 #include <rectatlas/atlas_pictures.h>
+#include <rectatlas/atlas_texture.h>
 #include <rectatlas/chart.h>
 #include <rectatlas/error.h>
+#include <rectatlas/geometry_image.h>
+#include <rectatlas/image_io.h>
 #include <rectatlas/io.h>
 
 #include <fmt/format.h>
@@ -23,13 +26,15 @@ struct AtlasCommandOptions {
   std::string out_dir;
   AtlasOptions atlas;
   mesh::RepairOptions repair;
+  bool overwrite = false;
 };
 
 int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
+  const OutputDir dir(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
   const LoadedInput in = load_input(opt.file, opt.repair, progress);
-  const std::filesystem::path dir = prepare_output_dir(opt.out_dir, opt.file);
-  atlas_and_write(in.repaired.mesh, opt.atlas, in.report, opt.file, dir, progress);
+  atlas_and_write(in.repaired.mesh, opt.atlas, in.report, opt.file, dir.path(), progress);
+  dir.finish();
   return 0;
 }
 
@@ -79,19 +84,47 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   progress.stage("drawing");
   render::write_png((dir / "atlas.png").string(), atlas::layout_picture(cs, packed));
   render::write_png((dir / "stretch.png").string(), atlas::stretch_picture(cs, packed));
-  render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, packed));
+  // The preview, the geometry images and the GLB share one texture over one atlas: a per-chart
+  // packing is laid out side by side for them.
+  const atlas::Atlas single = atlas::side_by_side(packed);
+  progress.stage("sampling");
+  atlas::GeometryImageOptions sampling;
+  sampling.threads = options.chart.threads;
+  const atlas::GeometryImage geometry = atlas::sample_geometry(cs, single, sampling);
+  const render::Image texture = atlas::bake_checker_texture(cs, single, geometry);
+  progress.stage("drawing");
+  render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, single, texture));
+  std::vector<std::string> written = {"mesh.obj", "atlas.json", "atlas.png", "stretch.png",
+                                      "preview.png"};
+  if (options.geometry_image) {
+    progress.stage("writing");
+    io::write_geometry_exr((dir / "positions.exr").string(), geometry,
+                           io::GeometryChannel::kPositions);
+    io::write_geometry_exr((dir / "normals.exr").string(), geometry,
+                           io::GeometryChannel::kNormals);
+    written.insert(written.end(), {"positions.exr", "normals.exr"});
+  }
+  if (options.glb) {
+    progress.stage("writing");
+    io::write_glb((dir / "mesh.glb").string(), cs, single, texture);
+    written.emplace_back("mesh.glb");
+  }
   progress.done();
+  std::string files;
+  for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
   std::printf(
       "%zu charts in a %lldx%lld atlas (gamma %.6g): SE %.3f (%.3f before optimization), PE "
-      "%.3f, TE %.3f, max stretch %.3g, in %.2f s\nwrote %s/mesh.obj, atlas.json, atlas.png, "
-      "stretch.png, preview.png\n",
+      "%.3f, TE %.3f, max stretch %.3g, in %.2f s\nwrote %s/%s\n",
       cs.rectangles.size(), static_cast<long long>(packed.width),
       static_cast<long long>(packed.height), cs.gamma, m.stretch_efficiency,
       cs.stats.stretch_embedded.efficiency, m.packing_efficiency, m.texture_efficiency,
-      m.max_stretch, seconds(start), dir.string().c_str());
+      m.max_stretch, seconds(start), dir.string().c_str(), files.c_str());
 }
 
 void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
+  cmd.add_flag("--geometry-image", o.geometry_image,
+               "Also write the geometry images DIR/positions.exr and DIR/normals.exr");
+  cmd.add_flag("--glb", o.glb, "Also write DIR/mesh.glb, the mesh textured through the atlas");
   add_cluster_options(cmd, o.cluster);
   auto* res = cmd.add_option("--resolution", o.chart.resolution,
                              "Choose γ so that the packed atlas is about N x N texels")
@@ -109,9 +142,20 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
                  "Sweeps of the per-vertex stretch optimization (§5.4), 0 for none")
       ->check(CLI::Range(0, 10000))
       ->capture_default_str();
-  cmd.add_option("--gutter", o.pack.gutter, "Empty texels between packed charts")
+  cmd.add_option("--gutter", o.pack.gutter,
+                 "Empty texels between packed charts and around the texture's edge")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
+  cmd.add_flag("--square", o.pack.square, "Pack into a square atlas (W = H)");
+  cmd.add_flag("--power-of-two", o.pack.power_of_two, "Atlas sides (or texture sides) are powers of two");
+  cmd.add_flag_callback("--no-rotation", [&o] { o.pack.allow_rotation = false; },
+                        "Never turn a chart a quarter turn");
+  cmd.add_option("--max-aspect", o.pack.max_aspect,
+                 "Without --square: the atlas's longer side is at most this times the shorter")
+      ->check(CLI::Range(1.0, 1e6))
+      ->capture_default_str();
+  cmd.add_flag("--per-chart-textures", o.pack.per_chart,
+               "One texture per chart instead of one atlas (atlas.json \"textures\")");
   cmd.add_option("--threads", o.chart.threads, "Worker threads, 0 for all cores")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
@@ -125,6 +169,7 @@ std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& globa
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   add_atlas_options(*cmd, opt->atlas);
   cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
+  add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_atlas(*opt, global); };
 }
 

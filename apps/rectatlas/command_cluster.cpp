@@ -22,6 +22,7 @@ struct ClusterCommandOptions {
   std::string out_dir;
   cluster::ClusterOptions cluster;
   mesh::RepairOptions repair;
+  bool overwrite = false;
 };
 
 nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::ClusterOptions& o) {
@@ -74,10 +75,11 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
 }
 
 int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
+  const OutputDir dir(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
   const LoadedInput in = load_input(opt.file, opt.repair, progress);
-  const std::filesystem::path dir = prepare_output_dir(opt.out_dir, opt.file);
-  cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, dir, progress);
+  cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, dir.path(), progress);
+  dir.finish();
   return 0;
 }
 
@@ -175,6 +177,7 @@ std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& glo
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   add_cluster_options(*cmd, opt->cluster);
   cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
+  add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_cluster(*opt, global); };
 }
 

@@ -20,6 +20,7 @@ struct DemoOptions {
   std::size_t triangles = 50000;
   std::string out_dir = "out/demo";
   AtlasOptions atlas;
+  bool overwrite = false;
 };
 
 int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
@@ -30,6 +31,8 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
       names += (names.empty() ? "" : ", ") + std::string(shapes::shape_name(s));
     throw UsageError(fmt::format("unknown shape '{}' (choose from {})", opt.shape, names));
   }
+  const OutputDir out(opt.out_dir, "", opt.overwrite);
+  const std::filesystem::path& dir = out.path();
   Progress progress(global.quiet);
   progress.stage("building " + opt.shape);
   const Mesh mesh = shapes::make_shape(*shape, opt.triangles);
@@ -38,7 +41,6 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   nlohmann::json report = mesh_report(mesh, nullptr);
   seconds["measure"] = progress.stage("writing");
 
-  const std::filesystem::path dir = prepare_output_dir(opt.out_dir, "");
   const std::string obj = (dir / (opt.shape + ".obj")).string();
   io::ObjWriteOptions write;
   write.header_comment =
@@ -53,6 +55,7 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   const cluster::Clustering clusters =
       cluster_and_write(mesh, opt.atlas.cluster, report, obj, dir, progress);
   atlas_and_write(mesh, opt.atlas, report, obj, dir, progress, &clusters);
+  out.finish();
   return 0;
 }
 
@@ -69,6 +72,7 @@ std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global
       ->capture_default_str();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->capture_default_str();
   add_atlas_options(*cmd, opt->atlas);
+  add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_demo(*opt, global); };
 }
 

@@ -44,6 +44,8 @@ struct AtlasOptions {
   cluster::ClusterOptions cluster;
   chart::ChartOptions chart;
   atlas::PackOptions pack;
+  bool geometry_image = false;  //!< also write DIR/positions.exr and DIR/normals.exr
+  bool glb = false;             //!< also write DIR/mesh.glb (glTF 2.0 binary, textured)
 };
 //! Adds the Phase I, Phase II and packing options to a subcommand.
 void add_atlas_options(CLI::App& cmd, AtlasOptions& options);

@@ -5,20 +5,80 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
 #include "io/file.h"
 
 namespace rectatlas::cli {
 
-std::filesystem::path prepare_output_dir(const std::string& dir, const std::string& input) {
-  namespace fs = std::filesystem;
+namespace {
+
+namespace fs = std::filesystem;
+
+// Every file name a rectatlas command writes into its output folder.
+bool is_output_name(const std::string& name) {
+  static constexpr const char* kNames[] = {
+      "clusters.obj", "clusters.json", "charts.png",    "mesh.obj",    "atlas.json",
+      "atlas.png",    "stretch.png",   "preview.png",   "mesh.glb",    "positions.exr",
+      "normals.exr",  "creature.obj",  "torus.obj",     "terrain.obj"};
+  for (const char* n : kNames)
+    if (name == n) return true;
+  return false;
+}
+
+}  // namespace
+
+OutputDir::OutputDir(const std::string& dir, const std::string& input, bool overwrite)
+    : path_(dir) {
   std::error_code ec;
   if (!input.empty() && fs::exists(dir, ec) && fs::equivalent(dir, input, ec))
     throw UsageError(fmt::format("the output folder {} is the input file", dir));
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw UsageError(fmt::format("{} exists and is not a folder", dir));
+  if (fs::is_directory(dir, ec) && !overwrite) {
+    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+      throw UsageError(fmt::format("the output folder {} is not empty (it holds {}); pass "
+                                   "--overwrite to replace rectatlas's files there",
+                                   dir, e.path().filename().string()));
+  }
   fs::create_directories(dir, ec);
   if (ec) throw Error(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
-  return fs::path(dir);
+  // Files written from now on are this run's; the filesystem's clock stamps them.
+  const fs::path probe = path_ / ".rectatlas-start";
+  { std::ofstream touch(probe); }
+  start_ = fs::last_write_time(probe, ec);
+  if (ec) start_ = fs::file_time_type::clock::now();
+  fs::remove(probe, ec);
+}
+
+void OutputDir::finish() const {
+  std::error_code ec;
+  std::vector<std::string> foreign;
+  for (const fs::directory_entry& e : fs::directory_iterator(path_, ec)) {
+    const std::string name = e.path().filename().string();
+    if (!is_output_name(name)) {
+      foreign.push_back(name);
+      continue;
+    }
+    std::error_code time_ec;
+    if (e.is_regular_file(time_ec) && fs::last_write_time(e.path(), time_ec) < start_ && !time_ec)
+      fs::remove(e.path(), time_ec);
+  }
+  if (!foreign.empty()) {
+    std::sort(foreign.begin(), foreign.end());
+    std::string list;
+    for (const std::string& n : foreign) list += (list.empty() ? "" : ", ") + n;
+    std::fprintf(stderr, "rectatlas: note: %s also holds files rectatlas did not write: %s\n",
+                 path_.string().c_str(), list.c_str());
+  }
+}
+
+void add_overwrite_flag(CLI::App& cmd, bool& overwrite) {
+  cmd.add_flag("--overwrite", overwrite,
+               "Write into a non-empty output folder: rectatlas's files there are replaced, and "
+               "those this run does not write are removed");
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

@@ -3,6 +3,8 @@
 
 #include <rectatlas/mesh.h>
 
+#include <CLI/CLI.hpp>
+
 #include <Eigen/Core>
 
 #include <array>
@@ -12,9 +14,24 @@
 
 namespace rectatlas::cli {
 
-//! Creates `dir` (and parents) if needed and returns it. \throws UsageError when it names the
-//! input file itself or an existing non-folder.
-std::filesystem::path prepare_output_dir(const std::string& dir, const std::string& input);
+//! An output folder that is never silently mixed with an earlier run's files.
+class OutputDir {
+ public:
+  //! Creates `dir` (and parents) if needed. \throws UsageError when it names the input file or
+  //! an existing non-folder, or when it is not empty and `overwrite` is false.
+  OutputDir(const std::string& dir, const std::string& input, bool overwrite);
+  const std::filesystem::path& path() const { return path_; }
+  //! Removes the files that rectatlas writes (kOutputNames) but this run did not rewrite, so
+  //! that the folder holds one run's outputs; other files stay, and are named on stderr.
+  void finish() const;
+
+ private:
+  std::filesystem::path path_;
+  std::filesystem::file_time_type start_;
+};
+
+//! Adds --overwrite, which lets a command write into a non-empty output folder (OutputDir).
+void add_overwrite_flag(CLI::App& cmd, bool& overwrite);
 
 //! Writes text through a temporary file renamed over `path`.
 void write_text_file(const std::string& path, const std::string& text);

@@ -11,7 +11,8 @@ namespace rectatlas::atlas {
 struct PictureOptions {
   //! The atlas pictures are drawn at the atlas's size, scaled down so neither side exceeds this.
   int max_side = 2048;
-  //! Checker cells of the preview, in texels.
+  //! Checker cells of the preview's baked texture (atlas_texture.h), in texels: 3D cubes of
+  //! checker_texels / γ units of length.
   int checker_texels = 8;
   //! Views of the preview, side by side (render::default_views).
   int views = 2;
@@ -30,9 +31,18 @@ render::Image layout_picture(const chart::ChartSet& charts, const Atlas& atlas,
 render::Image stretch_picture(const chart::ChartSet& charts, const Atlas& atlas,
                               const PictureOptions& options = {});
 
-//! The mesh rendered with a checker of checker_texels-texel cells through each chart's texels,
-//! tinted by chart, from `views` viewpoints.
+//! The mesh rendered through the atlas from `views` viewpoints (render::default_views): every
+//! fragment looks up the baked checker texture (bake_checker_texture with checker_texels)
+//! bilinearly at its interpolated atlas UV, so a wrong UV or a seam shows as a broken checker.
+//! One texture per chart (PackOptions::per_chart) is baked over side_by_side(atlas).
+//! \throws UsageError when checker_texels < 1, or as bake_checker_texture and render::render.
 render::Image preview_picture(const chart::ChartSet& charts, const Atlas& atlas,
                               const PictureOptions& options = {});
+
+//! preview_picture() with a texture already baked over the atlas (row 0 at the top, as
+//! bake_checker_texture makes it) of a single-texture atlas. \throws UsageError when the atlas
+//! has several textures or the texture is not W × H.
+render::Image preview_picture(const chart::ChartSet& charts, const Atlas& atlas,
+                              const render::Image& texture, const PictureOptions& options = {});
 
 }  // namespace rectatlas::atlas

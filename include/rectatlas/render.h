@@ -124,4 +124,8 @@ float srgb8_to_linear(std::uint8_t srgb);
 //! Error when encoding or writing fails.
 void write_png(const std::string& path, const Image& image);
 
+//! The image encoded as an 8-bit RGBA PNG in memory (to embed it, e.g. in a glTF binary).
+//! \throws UsageError as write_png; Error when encoding fails.
+std::vector<std::uint8_t> encode_png(const Image& image);
+
 }  // namespace rectatlas::render

@@ -1,6 +1,10 @@
 #include <rectatlas/atlas_pictures.h>
+#include <rectatlas/atlas_texture.h>
 #include <rectatlas/error.h>
+#include <rectatlas/geometry_image.h>
 #include <rectatlas/stretch.h>
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -87,7 +91,10 @@ void outline_blocks(Canvas& canvas, const chart::ChartSet& cs, const Atlas& a) {
 
 }  // namespace
 
-render::Image layout_picture(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
+render::Image layout_picture(const chart::ChartSet& cs, const Atlas& atlas,
+                             const PictureOptions& o) {
+  // One texture per chart is drawn with its textures side by side.
+  const Atlas a = side_by_side(atlas);
   Canvas canvas(a, o.max_side);
   const std::vector<Color> palette = render::distinct_colors(cs.rectangles.size());
   for (std::size_t k = 0; k < cs.rectangles.size(); ++k) {
@@ -103,7 +110,9 @@ render::Image layout_picture(const chart::ChartSet& cs, const Atlas& a, const Pi
   return canvas.image;
 }
 
-render::Image stretch_picture(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
+render::Image stretch_picture(const chart::ChartSet& cs, const Atlas& atlas,
+                              const PictureOptions& o) {
+  const Atlas a = side_by_side(atlas);
   Canvas canvas(a, o.max_side);
   const Mesh& mesh = cs.mesh;
   std::vector<double> ratio(mesh.num_faces(), 1.0);
@@ -127,19 +136,17 @@ render::Image stretch_picture(const chart::ChartSet& cs, const Atlas& a, const P
   return canvas.image;
 }
 
-render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
-  if (o.checker_texels < 1) throw UsageError("preview: checker_texels must be >= 1");
-  const std::vector<Color> palette = render::distinct_colors(cs.rectangles.size());
-  const double cell = static_cast<double>(o.checker_texels);
+render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a,
+                              const render::Image& texture, const PictureOptions& o) {
+  if (a.textures.size() > 1)
+    throw UsageError(fmt::format("preview: the atlas has {} textures, not one", a.textures.size()));
+  if (texture.width != a.width || texture.height != a.height)
+    throw UsageError(fmt::format("preview: the texture is {}x{}, the atlas {}x{}", texture.width,
+                                 texture.height, a.width, a.height));
+  const std::vector<std::array<Eigen::Vector2d, 3>> uv = atlas_uv(cs, a);
   const render::Shader shader = [&](Face f, const Eigen::Vector3d& b) -> Color {
-    const auto& u = cs.corner_uv[f.idx()];
-    const Index k = cs.clustering.face_cluster[f.idx()];
-    const Eigen::Vector2d t = atlas_position(a.charts[k], cs.rectangles[k],
-                                             b.x() * u[0] + b.y() * u[1] + b.z() * u[2]);
-    const long parity = (static_cast<long>(std::floor(t.x() / cell)) +
-                         static_cast<long>(std::floor(t.y() / cell))) & 1L;
-    const Color tint = palette[cs.clustering.face_cluster[f.idx()]] * 0.35f + Color::Constant(0.65f);
-    return parity != 0 ? Color(tint * 0.25f) : tint;
+    const auto& u = uv[f.idx()];
+    return sample_bilinear(texture, b.x() * u[0] + b.y() * u[1] + b.z() * u[2]);
   };
   render::RenderOptions ro;
   ro.width = ro.height = o.view_size;
@@ -147,6 +154,16 @@ render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a, const P
   for (const render::View& v : render::default_views(o.views))
     views.push_back(render::render(cs.mesh, shader, v, ro));
   return render::hconcat(views);
+}
+
+render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
+  if (o.checker_texels < 1) throw UsageError("preview: checker_texels must be >= 1");
+  TextureOptions to;
+  to.checker_texels = o.checker_texels;
+  // One texture per chart is drawn as the pictures draw it: its textures side by side.
+  const Atlas single = side_by_side(a);
+  const render::Image texture = bake_checker_texture(cs, single, sample_geometry(cs, single), to);
+  return preview_picture(cs, single, texture, o);
 }
 
 }  // namespace rectatlas::atlas

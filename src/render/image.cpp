@@ -176,4 +176,17 @@ void write_png(const std::string& path, const Image& image) {
   file.commit();
 }
 
+std::vector<std::uint8_t> encode_png(const Image& image) {
+  const std::size_t expected =
+      4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
+  if (image.empty() || image.rgba.size() != expected)
+    throw UsageError(fmt::format("encode_png: a {}x{} image holding {} bytes cannot be encoded",
+                                 image.width, image.height, image.rgba.size()));
+  std::vector<std::uint8_t> bytes;
+  const int ok = stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 4,
+                                        image.rgba.data(), 4 * image.width);
+  if (ok == 0 || bytes.empty()) throw Error("encode_png: PNG encoding failed");
+  return bytes;
+}
+
 }  // namespace rectatlas::render

@@ -1,0 +1,200 @@
+// End to end: `rectatlas atlas --geometry-image --glb` writes positions.exr, normals.exr and
+// mesh.glb, read back here as a user would (tinyexr, tinygltf, a small OBJ parser) and checked
+// against atlas.json and mesh.obj.
+
+#include <rectatlas/io.h>
+#include <rectatlas/shapes.h>
+
+#include <gtest/gtest.h>
+#include <tiny_gltf.h>
+#include <tinyexr.h>
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
+
+#include "cli_runner.h"
+#include "gltf_validator.h"
+
+namespace rectatlas {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path scratch(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() /
+                       ("rectatlas_test_atlas_outputs_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+struct Exr {
+  int width = 0, height = 0;
+  std::vector<float> rgba;  // row 0 at the top
+};
+
+Exr load_exr(const fs::path& path) {
+  Exr out;
+  float* rgba = nullptr;
+  const char* err = nullptr;
+  if (LoadEXR(&rgba, &out.width, &out.height, path.string().c_str(), &err) != TINYEXR_SUCCESS) {
+    ADD_FAILURE() << path << ": " << (err != nullptr ? err : "cannot load");
+    if (err != nullptr) FreeEXRErrorMessage(err);
+    return {};
+  }
+  out.rgba.assign(rgba, rgba + 4 * static_cast<std::size_t>(out.width) * out.height);
+  std::free(rgba);
+  return out;
+}
+
+// (x, y, z, u, v) of a vertex with v counted from the top, all as the 32-bit floats a GLB holds.
+using Corner = std::array<float, 5>;
+
+// Every face corner of mesh.obj, its vt turned to glTF's orientation.
+std::multiset<Corner> obj_corners(const fs::path& path, std::size_t& faces) {
+  std::ifstream in(path);
+  std::vector<std::array<double, 3>> v;
+  std::vector<std::array<double, 2>> vt;
+  std::multiset<Corner> out;
+  std::string line;
+  faces = 0;
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    std::string tag;
+    s >> tag;
+    if (tag == "v") {
+      std::array<double, 3> p{};
+      s >> p[0] >> p[1] >> p[2];
+      v.push_back(p);
+    } else if (tag == "vt") {
+      std::array<double, 2> t{};
+      s >> t[0] >> t[1];
+      vt.push_back(t);
+    } else if (tag == "f") {
+      ++faces;
+      std::string corner;
+      while (s >> corner) {
+        const std::size_t slash = corner.find('/');
+        const std::size_t a = std::stoul(corner.substr(0, slash)) - 1;
+        const std::size_t b = std::stoul(corner.substr(slash + 1)) - 1;
+        out.insert({static_cast<float>(v.at(a)[0]), static_cast<float>(v.at(a)[1]),
+                    static_cast<float>(v.at(a)[2]), static_cast<float>(vt.at(b)[0]),
+                    static_cast<float>(1.0 - vt.at(b)[1])});
+      }
+    }
+  }
+  return out;
+}
+
+std::multiset<Corner> glb_corners(const fs::path& path, std::size_t& triangles) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::Model model;
+  std::string err, warn;
+  std::multiset<Corner> out;
+  if (!loader.LoadBinaryFromFile(&model, &err, &warn, path.string())) {
+    ADD_FAILURE() << path << ": " << err;
+    return out;
+  }
+  const tinygltf::Primitive& prim = model.meshes.at(0).primitives.at(0);
+  const auto data = [&](int accessor) {
+    const tinygltf::Accessor& a = model.accessors.at(static_cast<std::size_t>(accessor));
+    const tinygltf::BufferView& b = model.bufferViews.at(static_cast<std::size_t>(a.bufferView));
+    return model.buffers.at(0).data.data() + b.byteOffset + a.byteOffset;
+  };
+  const auto* pos = reinterpret_cast<const float*>(data(prim.attributes.at("POSITION")));
+  const auto* uv = reinterpret_cast<const float*>(data(prim.attributes.at("TEXCOORD_0")));
+  const auto* idx = reinterpret_cast<const std::uint32_t*>(data(prim.indices));
+  const std::size_t n = model.accessors.at(static_cast<std::size_t>(prim.indices)).count;
+  triangles = n / 3;
+  for (std::size_t c = 0; c < n; ++c) {
+    const std::uint32_t i = idx[c];
+    out.insert({pos[3 * i], pos[3 * i + 1], pos[3 * i + 2], uv[2 * i], uv[2 * i + 1]});
+  }
+  return out;
+}
+
+TEST(AtlasOutputs, GeometryImagesAndGlbOfTheCreature) {
+  const fs::path dir = scratch("creature");
+  const fs::path input = dir / "creature.obj";
+  io::write_obj(input.string(), shapes::make_shape(shapes::Shape::kCreature, 3000));
+  const fs::path out = dir / "out";
+  const test::CliRun run = test::run_cli("-q atlas '" + input.string() + "' -o '" + out.string() +
+                                         "' --resolution 128 --geometry-image --glb");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("positions.exr, normals.exr, mesh.glb"), std::string::npos)
+      << run.output;
+
+  nlohmann::json report;
+  std::ifstream(out / "atlas.json") >> report;
+  const int W = report["width"].get<int>(), H = report["height"].get<int>();
+  std::size_t samples = 0;
+  for (const auto& c : report["charts"])
+    samples += (c["w"].get<std::size_t>() + 1) * (c["h"].get<std::size_t>() + 1);
+
+  const Exr positions = load_exr(out / "positions.exr");
+  const Exr normals = load_exr(out / "normals.exr");
+  ASSERT_EQ(positions.width, W);
+  ASSERT_EQ(positions.height, H);
+  ASSERT_EQ(normals.width, W);
+  ASSERT_EQ(normals.height, H);
+  std::size_t covered = 0;
+  for (std::size_t p = 0; p < static_cast<std::size_t>(W) * H; ++p) {
+    const float* x = &positions.rgba[4 * p];
+    const float* n = &normals.rgba[4 * p];
+    EXPECT_EQ(x[3], n[3]);
+    if (x[3] == 0.0F) {
+      EXPECT_EQ(x[0], 0.0F);
+      continue;
+    }
+    EXPECT_EQ(x[3], 1.0F);
+    ++covered;
+    EXPECT_NEAR(std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]), 1.0, 1e-5);
+    // The creature lies within a few units of the origin.
+    EXPECT_LT(std::abs(x[0]) + std::abs(x[1]) + std::abs(x[2]), 20.0F);
+  }
+  EXPECT_EQ(covered, samples);
+
+  std::size_t obj_faces = 0, glb_triangles = 0;
+  const std::multiset<Corner> from_obj = obj_corners(out / "mesh.obj", obj_faces);
+  const std::multiset<Corner> from_glb = glb_corners(out / "mesh.glb", glb_triangles);
+  EXPECT_EQ(glb_triangles, obj_faces);
+  EXPECT_GT(obj_faces, 2500U);
+  EXPECT_TRUE(from_obj == from_glb) << "mesh.glb's corners differ from mesh.obj's";
+
+  const test::ValidatorRun v = test::run_gltf_validator((out / "mesh.glb").string());
+  if (v.skipped.empty()) {
+    EXPECT_EQ(v.exit_code, 0) << v.output;
+  } else {
+    std::printf("glTF validation skipped: %s\n", v.skipped.c_str());
+  }
+  fs::remove_all(dir);
+}
+
+TEST(AtlasOutputs, NoGeometryImagesOrGlbUnlessAsked) {
+  const fs::path dir = scratch("plain");
+  const fs::path input = dir / "cube.obj";
+  io::write_obj(input.string(), shapes::cube(2));
+  const fs::path out = dir / "out";
+  const test::CliRun run =
+      test::run_cli("-q atlas '" + input.string() + "' -o '" + out.string() + "' --resolution 64");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_TRUE(fs::exists(out / "preview.png"));
+  for (const char* f : {"positions.exr", "normals.exr", "mesh.glb"})
+    EXPECT_FALSE(fs::exists(out / f)) << f;
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace rectatlas
