@@ -18,6 +18,8 @@ target_compile_definitions(bench_chart PRIVATE
 
 add_executable(bench_pack bench_pack.cpp)
 target_link_libraries(bench_pack PRIVATE rectatlas PkgConfig::stb rectatlas_build_flags)
+# The packer's internal building blocks are measured alone too.
+target_include_directories(bench_pack PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(bench_pack PRIVATE
   RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 

@@ -1,6 +1,8 @@
 // Packing benchmark (issue 5): packing efficiency and time of atlas::pack against the shelf
-// packer it replaced and against stb_rect_pack's skyline, on the charts of every shared mesh
-// at --resolution 1024 and 2048. Prints Markdown tables for BENCHMARKS.md.
+// packer it replaced, stb_rect_pack's skyline, MaxRects alone and Burke et al.'s best-fit
+// skyline alone (the two building blocks of atlas::pack), on the charts of every shared mesh
+// at --resolution 1024 and 2048; then PE under the packing options. Prints Markdown tables for
+// BENCHMARKS.md.
 //   build/release/bench/bench_pack [--resolution N]... [--repeat N] [--rectangles DIR]
 // Phase I and II take minutes on all shared meshes; --rectangles DIR keeps each mesh's chart
 // sizes in DIR/MESH_RES.txt (written when missing, read when present) so that packer changes can
@@ -13,6 +15,9 @@
 #define STBRP_STATIC
 #define STB_RECT_PACK_IMPLEMENTATION
 #include <stb_rect_pack.h>
+
+#include "atlas/maxrects.h"
+#include "atlas/skyline.h"
 
 #include <algorithm>
 #include <chrono>
@@ -124,12 +129,112 @@ Packed stb_pack(const Rectangles& rs) {
     while (!fits(bin(hi)[0], bin(hi)[1], box)) hi *= 1.5;
     for (int i = 0; i < 12; ++i) {
       const double mid = 0.5 * (lo + hi);
-      if (fits(bin(mid)[0], bin(mid)[1], box)) hi = mid;
-      else lo = mid;
+      if (fits(bin(mid)[0], bin(mid)[1], box))
+        hi = mid;
+      else
+        lo = mid;
     }
     fits(bin(hi)[0], bin(hi)[1], box);
     if (std::max(box.width, box.height) > 2 * std::min(box.width, box.height)) continue;
     if (best.width == 0 || box.width * box.height < best.width * best.height) best = box;
+  }
+  return best;
+}
+
+Packed bounding_box(const std::vector<atlas::detail::Box>& boxes) {
+  Packed p;
+  for (const auto& b : boxes) {
+    p.width = std::max(p.width, b.x + b.w);
+    p.height = std::max(p.height, b.y + b.h);
+  }
+  return p;
+}
+
+bool balanced(const Packed& p) {
+  return std::max(p.width, p.height) <= 2 * std::min(p.width, p.height);
+}
+
+std::vector<atlas::detail::BlockSize> blocks_of(const Rectangles& rs) {
+  std::vector<atlas::detail::BlockSize> out;
+  for (const auto& r : rs) out.push_back({r.width + 1, r.height + 1});
+  return out;
+}
+
+// MaxRects alone, with rotation: the area order with best short side, best area and
+// bottom-left, in bins of nine aspects from 1:2 to 2:1, each bisected on its area.
+Packed maxrects_pack(const Rectangles& rs) {
+  using atlas::detail::FitRule;
+  const auto blocks = blocks_of(rs);
+  double area = 0.0;
+  for (const auto& b : blocks) area += static_cast<double>(b.w * b.h);
+  std::vector<std::size_t> order(blocks.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return blocks[a].w * blocks[a].h > blocks[b].w * blocks[b].h;
+  });
+  std::vector<atlas::detail::Box> boxes(blocks.size());
+  const auto fits = [&](std::int64_t w, std::int64_t h, Packed& box) {
+    for (const FitRule rule : {FitRule::kBestShortSide, FitRule::kBestArea, FitRule::kBottomLeft}) {
+      atlas::detail::MaxRectsBin bin(w, h);
+      bool all = true;
+      for (std::size_t k : order) {
+        const auto b = bin.insert(blocks[k].w, blocks[k].h, true, rule);
+        if (!b) {
+          all = false;
+          break;
+        }
+        boxes[k] = *b;
+      }
+      if (all) {
+        box = bounding_box(boxes);
+        return true;
+      }
+    }
+    return false;
+  };
+  Packed best;
+  for (int i = -4; i <= 4; ++i) {
+    const double aspect = std::pow(2.0, i / 4.0);
+    const auto bin = [&](double s) {
+      return std::array<std::int64_t, 2>{
+          static_cast<std::int64_t>(std::ceil(std::sqrt(area * s * aspect))),
+          static_cast<std::int64_t>(std::ceil(std::sqrt(area * s / aspect)))};
+    };
+    double lo = 1.0, hi = 1.5;
+    Packed box;
+    while (!fits(bin(hi)[0], bin(hi)[1], box)) hi *= 1.5;
+    for (int step = 0; step < 10; ++step) {
+      const double mid = 0.5 * (lo + hi);
+      if (fits(bin(mid)[0], bin(mid)[1], box))
+        hi = mid;
+      else
+        lo = mid;
+    }
+    fits(bin(hi)[0], bin(hi)[1], box);
+    if (balanced(box) && (best.width == 0 || box.width * box.height < best.width * best.height))
+      best = box;
+  }
+  return best;
+}
+
+// Burke et al.'s best-fit skyline as published (against the taller neighbour, no flatness
+// slack, no tower fix), 1200 strip widths as atlas::pack spreads them.
+Packed burke_pack(const Rectangles& rs) {
+  const auto blocks = blocks_of(rs);
+  double area = 0.0;
+  for (const auto& b : blocks) area += static_cast<double>(b.w * b.h);
+  atlas::detail::SkylineOptions o;
+  o.lower_tops = false;
+  atlas::detail::SkylinePacker packer(blocks, o);
+  std::vector<atlas::detail::Box> boxes;
+  Packed best;
+  const double lo = std::sqrt(area / 2.0), hi = std::sqrt(area * 2.0 / 0.85);
+  for (int i = 0; i < 1200; ++i) {
+    const auto w = static_cast<std::int64_t>(std::ceil(lo + (hi - lo) * (i + 0.5) / 1200));
+    if (packer.pack(w, boxes) < 0) continue;
+    const Packed box = bounding_box(boxes);
+    if (balanced(box) && (best.width == 0 || box.width * box.height < best.width * best.height))
+      best = box;
   }
   return best;
 }
@@ -148,9 +253,8 @@ double time_ms(int repeat, const std::function<void()>& f) {
 Rectangles chart_rectangles(const std::string& file, int resolution, const std::string& cache) {
   const std::filesystem::path stored =
       cache.empty() ? std::filesystem::path()
-                    : std::filesystem::path(cache) /
-                          (std::filesystem::path(file).stem().string() + "_" +
-                           std::to_string(resolution) + ".txt");
+                    : std::filesystem::path(cache) / (std::filesystem::path(file).stem().string() +
+                                                      "_" + std::to_string(resolution) + ".txt");
   Rectangles rs;
   if (!cache.empty() && std::filesystem::exists(stored)) {
     std::ifstream in(stored);
@@ -194,41 +298,68 @@ int main(int argc, char** argv) {
                           "fandisk.obj",        "spot.obj"};
   for (const int resolution : resolutions) {
     std::printf(
-        "\nPacking at --resolution %d: PE (W×H) of the shelf packer, stb_rect_pack and "
-        "atlas::pack (default options), fastest of %d runs\n\n"
-        "| mesh | charts | shelf | stb skyline | atlas::pack | shelf ms | stb ms | pack ms | "
-        "square | square, power of two | gutter 2 | no rotation |\n"
-        "|---|---:|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n",
+        "\nPacking at --resolution %d: PE (W×H); times are the fastest of %d runs\n\n"
+        "| mesh | charts | shelf (before) | stb_rect_pack | MaxRects alone | Burke skyline "
+        "alone | **atlas::pack** | shelf ms | stb ms | MaxRects ms | Burke ms | pack ms |\n"
+        "|---|---:|---|---|---|---|---|---:|---:|---:|---:|---:|\n",
         resolution, repeat);
+    struct Row {
+      std::string name;
+      Rectangles rs;
+    };
+    std::vector<Row> rows;
     for (const char* file : meshes) {
-      const Rectangles rs = chart_rectangles(file, resolution, cache);
-      Packed shelf, stb;
+      Row row{std::filesystem::path(file).stem().string(),
+              chart_rectangles(file, resolution, cache)};
+      const Rectangles& rs = row.rs;
+      Packed shelf, stb, maxrects, burke;
       atlas::Atlas packed;
       const double t_shelf = time_ms(repeat, [&] { shelf = shelf_pack(rs); });
       const double t_stb = time_ms(repeat, [&] { stb = stb_pack(rs); });
+      const double t_maxrects = time_ms(repeat, [&] { maxrects = maxrects_pack(rs); });
+      const double t_burke = time_ms(repeat, [&] { burke = burke_pack(rs); });
       const double t_pack = time_ms(repeat, [&] { packed = atlas::pack(rs); });
-      const auto pe = [&](const atlas::PackOptions& o) {
-        const atlas::Atlas a = atlas::pack(rs, o);
-        const std::string problem = atlas::check_atlas(rs, a);
-        if (!problem.empty()) std::printf("INVALID: %s\n", problem.c_str());
-        return packing_efficiency(rs, {a.width, a.height});
-      };
-      atlas::PackOptions square, pot, gutter, fixed;
-      square.square = true;
-      pot.square = pot.power_of_two = true;
-      gutter.gutter = 2;
-      fixed.allow_rotation = false;
       const std::string problem = atlas::check_atlas(rs, packed);
+      const auto cell = [&](const Packed& p) {
+        char text[64];
+        std::snprintf(text, sizeof text, "%.3f (%s)", packing_efficiency(rs, p),
+                      size(p.width, p.height).c_str());
+        return std::string(text);
+      };
       std::printf(
-          "| %s | %zu | %.3f (%s) | %.3f (%s) | **%.3f** (%s) | %.2f | %.2f | %.2f | %.3f | %.3f "
-          "| %.3f | %.3f |%s\n",
-          std::filesystem::path(file).stem().c_str(), rs.size(), packing_efficiency(rs, shelf),
-          size(shelf.width, shelf.height).c_str(), packing_efficiency(rs, stb),
-          size(stb.width, stb.height).c_str(),
-          packing_efficiency(rs, {packed.width, packed.height}),
-          size(packed.width, packed.height).c_str(), t_shelf, t_stb, t_pack, pe(square), pe(pot),
-          pe(gutter), pe(fixed), problem.empty() ? "" : (" INVALID: " + problem).c_str());
+          "| %s | %zu | %s | %s | %s | %s | **%s** | %.2f | %.2f | %.2f | %.2f | %.2f |%s\n",
+          row.name.c_str(), rs.size(), cell(shelf).c_str(), cell(stb).c_str(),
+          cell(maxrects).c_str(), cell(burke).c_str(), cell({packed.width, packed.height}).c_str(),
+          t_shelf, t_stb, t_maxrects, t_burke, t_pack,
+          problem.empty() ? "" : (" INVALID: " + problem).c_str());
       std::fflush(stdout);
+      rows.push_back(std::move(row));
+    }
+    std::printf(
+        "\natlas::pack options at --resolution %d: PE (per chart: Σ w·h / Σ texture areas)\n\n"
+        "| mesh | default | square | power of two | square, power of two | gutter 2 | no "
+        "rotation | max aspect 1.25 | per-chart textures |\n"
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n",
+        resolution);
+    for (const Row& row : rows) {
+      std::vector<atlas::PackOptions> variants(8);
+      variants[1].square = true;
+      variants[2].power_of_two = true;
+      variants[3].square = variants[3].power_of_two = true;
+      variants[4].gutter = 2;
+      variants[5].allow_rotation = false;
+      variants[6].max_aspect = 1.25;
+      variants[7].per_chart = true;
+      std::printf("| %s |", row.name.c_str());
+      for (const atlas::PackOptions& o : variants) {
+        const atlas::Atlas a = atlas::pack(row.rs, o);
+        double used = 0.0, total = 0.0;
+        for (const auto& r : row.rs) used += static_cast<double>(r.width * r.height);
+        for (const auto& t : a.textures) total += static_cast<double>(t.width * t.height);
+        const std::string problem = atlas::check_atlas(row.rs, a);
+        std::printf(" %.3f%s |", used / total, problem.empty() ? "" : " INVALID");
+      }
+      std::printf("\n");
     }
   }
   return 0;

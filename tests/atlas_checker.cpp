@@ -161,9 +161,9 @@ AtlasCheck check_atlas_output(const std::string& dir) {
   }
   r.packing_efficiency = used / total;
 
-  // Texel coordinates (i, j) of every texture index in the chart that uses it. In a single
-  // atlas no two charts may share a vt; with one texture per chart the same UV can stand for
-  // texels of two textures (a vt names no texture, the chart's group does), so it may.
+  // Texel coordinates (i, j) of every texture index in the chart that uses it. No two charts
+  // share a vt (DESIGN.md: one vt per chart at a border vertex), not even with one texture per
+  // chart, where the same UV value can stand for texels of two textures.
   std::vector<long> vt_chart(obj.vt.size(), -1);
   std::map<std::pair<long, long>, std::array<double, 2>> texels;  // (chart, vt)
   const auto texel = [&](long k, long t) { return texels[{k, t}]; };
@@ -181,7 +181,7 @@ AtlasCheck check_atlas_output(const std::string& dir) {
         fail("face " + std::to_string(f) + " has an index out of range");
         return r;
       }
-      if (vt_chart[c.t] >= 0 && vt_chart[c.t] != k && textures.size() == 1)
+      if (vt_chart[c.t] >= 0 && vt_chart[c.t] != k)
         fail("vt " + std::to_string(c.t + 1) + " is used by two charts");
       vt_chart[c.t] = k;
       const double dx = obj.vt[c.t][0] * rect[k].W - 0.5 - rect[k].x;

@@ -49,7 +49,7 @@ std::vector<ChartRectangle> charts(std::size_t n, std::uint32_t seed, std::int64
   };
   for (std::size_t k = 0; k < n; ++k) {
     std::int64_t w = scale / 2 + next() % scale, h = scale / 2 + next() % scale;
-    if (k % 7 == 3) h = 1 + next() % 4;  // thin
+    if (k % 7 == 3) h = 1 + next() % 4;       // thin
     if (k % 11 == 5) w = h = 1 + next() % 3;  // tiny
     out.push_back(rect(w, h));
   }
@@ -171,7 +171,8 @@ TEST(Pack, KnownAnswers) {
   std::vector<std::array<std::int64_t, 2>> corners;
   for (const auto& p : a.charts) corners.push_back({p.x, p.y});
   std::sort(corners.begin(), corners.end());
-  EXPECT_EQ(corners, (std::vector<std::array<std::int64_t, 2>>{{0, 0}, {0, 10}, {10, 0}, {10, 10}}));
+  EXPECT_EQ(corners,
+            (std::vector<std::array<std::int64_t, 2>>{{0, 0}, {0, 10}, {10, 0}, {10, 10}}));
   // With a one-texel gutter: 1 + 10 + 1 + 10 + 1.
   PackOptions o;
   o.gutter = 1;
@@ -453,9 +454,8 @@ TEST(PackCli, PackingFlagsThroughTheChecker) {
       EXPECT_GT(c.packing_efficiency, 0.85);
     }
   }
-  const test::CliRun bad = test::run_cli("-q atlas '" + (dir / "creature.obj").string() +
-                                             "' -o '" + (dir / "bad").string() +
-                                             "' --max-aspect 0.5",
+  const test::CliRun bad = test::run_cli("-q atlas '" + (dir / "creature.obj").string() + "' -o '" +
+                                             (dir / "bad").string() + "' --max-aspect 0.5",
                                          test::Capture::kStderr);
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
 }

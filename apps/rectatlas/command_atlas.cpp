@@ -147,7 +147,8 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   cmd.add_flag("--square", o.pack.square, "Pack into a square atlas (W = H)");
-  cmd.add_flag("--power-of-two", o.pack.power_of_two, "Atlas sides (or texture sides) are powers of two");
+  cmd.add_flag("--power-of-two", o.pack.power_of_two,
+               "Atlas sides (or texture sides) are powers of two");
   cmd.add_flag_callback("--no-rotation", [&o] { o.pack.allow_rotation = false; },
                         "Never turn a chart a quarter turn");
   cmd.add_option("--max-aspect", o.pack.max_aspect,

@@ -33,7 +33,8 @@ struct PackOptions {
   //! W and H are powers of two. Beside tight layouts rounded up, the power-of-two sizes below
   //! them are tried as bins, so the blocks may spread over a whole rounded texture.
   bool power_of_two = false;
-  //! Free aspect: max(W, H) ≤ max_aspect · min(W, H); a finite number ≥ 1. Ignored when square.
+  //! Free aspect: max(W, H) ≤ max_aspect · min(W, H); a finite number ≥ 1. Ignored when
+  //! square.
   double max_aspect = 2.0;
   //! One texture per chart instead of one atlas: chart k alone on texture k, at (gutter,
   //! gutter), never rotated, the texture (w+1+2·gutter) × (h+1+2·gutter) samples — squared
@@ -94,13 +95,13 @@ TextureSize texture_size(const Atlas& atlas, const Placement& placement);
 
 //! Packs the charts' sample blocks, (w+1) × (h+1) samples each, into one atlas of small W·H
 //! (or, with options.per_chart, one texture per chart). Best-fit skyline strips (Burke, Kendall
-//! and Whitwell 2004) of many widths, in twelve variants (which side of the gap, which of equal
-//! widths first, how much a flatter skyline may cost), with the highest block moved lower at
-//! the end; each layout's bounding box, squared, rounded up to powers of two or padded to
-//! max_aspect as the options ask, is a candidate and the smallest wins. With square or
-//! power_of_two, smaller sizes are then tried as bins, by strips and by MaxRects (Jylänki
-//! 2010). Deterministic: the same rectangles and options give the same atlas. About 10–20 ms
-//! for 50–200 charts (BENCHMARKS.md).
+//! and Whitwell 2004) of many widths, in five variants (how much a flatter skyline may cost
+//! over the best fit), with the highest block moved lower at the end; each layout's bounding
+//! box, squared, rounded up to powers of two or padded to max_aspect as the options ask, is a
+//! candidate and the smallest wins (of equal ones, the one with fewer charts turned). With
+//! square or power_of_two, smaller sizes are then tried as bins, by strips and by MaxRects
+//! (Jylänki 2010). Deterministic: the same rectangles and options give the same atlas. About
+//! 10–15 ms for 50–200 charts (BENCHMARKS.md, docs/atlas.md).
 //! \throws UsageError when a rectangle side is outside 1 .. 2^24, the gutter outside
 //! 0 .. 2^24, or max_aspect below 1 or not finite.
 Atlas pack(const std::vector<chart::ChartRectangle>& rectangles, const PackOptions& options = {});

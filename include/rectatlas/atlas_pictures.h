@@ -13,7 +13,7 @@ struct PictureOptions {
   int max_side = 2048;
   //! Checker cells of the preview's baked texture (atlas_texture.h), in texels: 3D cubes of
   //! checker_texels / γ units of length.
-  int checker_texels = 8;
+  int checker_texels = 16;
   //! Views of the preview, side by side (render::default_views).
   int views = 2;
   int view_size = 640;  //!< pixels per preview view

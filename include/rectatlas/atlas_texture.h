@@ -22,7 +22,7 @@ namespace rectatlas::atlas {
 struct TextureOptions {
   //! Edge of a checker cell, in texels: cells are cubes of checker_texels / γ units of 3D length,
   //! so a cell spans about that many texels where the stretch is 1. > 0.
-  double checker_texels = 8.0;
+  double checker_texels = 16.0;
   //! How strongly a chart's colour (render::distinct_colors) tints its interior samples, 0 .. 1
   //! (0: plain grey checker). Border samples, shared by several charts, stay untinted so that
   //! they agree in every chart: each chart's tint fades out over its outermost texel.

@@ -38,8 +38,7 @@ MaxRectsBin::MaxRectsBin(std::int64_t width, std::int64_t height) {
   if (width > 0 && height > 0) free_.push_back({0, 0, width, height});
 }
 
-std::optional<Box> MaxRectsBin::insert(std::int64_t w, std::int64_t h, bool rotate,
-                                       FitRule rule) {
+std::optional<Box> MaxRectsBin::insert(std::int64_t w, std::int64_t h, bool rotate, FitRule rule) {
   constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
   Score best{kMax, kMax};
   std::optional<Box> at;
@@ -89,8 +88,9 @@ void MaxRectsBin::place(const Box& used) {
   // The untouched rectangles are maximal among themselves, and none lies inside a piece (each
   // piece lies inside a rectangle that was maximal), so only pieces inside them are dropped.
   for (const Box& p : fresh_) {
-    const bool inside = std::any_of(free_.begin(), free_.begin() + static_cast<std::ptrdiff_t>(kept),
-                                    [&](const Box& f) { return contains(f, p); });
+    const bool inside =
+        std::any_of(free_.begin(), free_.begin() + static_cast<std::ptrdiff_t>(kept),
+                    [&](const Box& f) { return contains(f, p); });
     if (!inside) free_.push_back(p);
   }
 }

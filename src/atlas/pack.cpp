@@ -1,9 +1,9 @@
 // atlas::pack: the size search around the skyline strips of skyline.h and the MaxRects bins of
 // maxrects.h, the one texture per chart mode, and what reads an Atlas (check_atlas, atlas_uv,
 // metrics). Charts come in similar sizes (Phase II sizes them by area), which fixed-order
-// packers handle badly: MaxRects alone reaches PE 0.87-0.92 on the shared meshes, Burke et
+// packers handle badly: MaxRects alone reaches PE 0.87-0.95 on the shared meshes, Burke et
 // al.'s best-fit skyline, which picks the block by the gap, 0.91-0.96 over enough strip widths
-// (BENCHMARKS.md). So the search is mostly strips: many widths, each with one of twelve skyline
+// (BENCHMARKS.md). So the search is mostly strips: many widths, each with one of five skyline
 // variants, every layout made into a texture size (squared, rounded, padded to the aspect
 // bound) and the smallest kept; then, for squares and powers of two, the smaller sizes are
 // tried as bins, with strips and MaxRects.
@@ -30,7 +30,6 @@ namespace {
 using detail::BlockSize;
 using detail::Box;
 using detail::FitRule;
-using detail::SkylineSide;
 
 // Sides and gutters up to 2^24 keep every bin's area far inside 64 bits.
 constexpr std::int64_t kMaxSide = std::int64_t{1} << 24;
@@ -43,9 +42,11 @@ std::int64_t ceil_power_of_two(std::int64_t n) {
 
 void validate(const std::vector<chart::ChartRectangle>& rectangles, const PackOptions& o) {
   if (o.gutter < 0 || o.gutter > kMaxSide)
-    throw UsageError(fmt::format("pack: the gutter must be in 0 .. {}, not {}", kMaxSide, o.gutter));
+    throw UsageError(
+        fmt::format("pack: the gutter must be in 0 .. {}, not {}", kMaxSide, o.gutter));
   if (!(o.max_aspect >= 1.0) || !std::isfinite(o.max_aspect))
-    throw UsageError(fmt::format("pack: max_aspect must be a finite number >= 1, not {}", o.max_aspect));
+    throw UsageError(
+        fmt::format("pack: max_aspect must be a finite number >= 1, not {}", o.max_aspect));
   for (std::size_t k = 0; k < rectangles.size(); ++k) {
     const chart::ChartRectangle& r = rectangles[k];
     if (r.width < 1 || r.height < 1 || r.width > kMaxSide || r.height > kMaxSide)
@@ -59,11 +60,12 @@ constexpr std::pair<int, FitRule> kTries[] = {
     {0, FitRule::kBottomLeft}, {0, FitRule::kBestShortSide}, {1, FitRule::kBestShortSide},
     {0, FitRule::kBestArea},   {2, FitRule::kBestShortSide}, {1, FitRule::kBestLongSide}};
 
-// Skyline variants (where a block goes on its segment, which of equal widths comes first, how
-// far a flatter skyline may win over the best fit) and the block placements all strips
-// together may take (what bounds the time: more strips for fewer charts).
-constexpr double kSlacks[] = {0.0, 0.03, 0.1};
-constexpr double kStripPlacements = 100000.0;
+// The skyline variants, by how far a flatter skyline may win over the best fit (each wins on
+// some of the shared meshes; which side of the gap, or which of equal widths first, made no
+// difference there), and the block placements all strips together may take: what bounds the
+// time, more strips for fewer charts.
+constexpr double kSlacks[] = {0.0, 0.02, 0.05, 0.1, 0.2};
+constexpr double kStripPlacements = 60000.0;
 constexpr int kMinStrips = 60, kMaxStrips = 1200;
 // The fill the widest strips are sized for: a strip this full is max_aspect times wider than
 // tall.
@@ -74,16 +76,12 @@ constexpr double kFill = 0.85;
 class Layouts {
  public:
   Layouts(const std::vector<BlockSize>& blocks, bool rotate) : blocks_(blocks), rotate_(rotate) {
-    for (const SkylineSide side : {SkylineSide::kTallerNeighbour, SkylineSide::kLeft})
-      for (const bool taller_first : {true, false})
-        for (const double slack : kSlacks) {
-          detail::SkylineOptions o;
-          o.side = side;
-          o.taller_first = taller_first;
-          o.rotate = rotate;
-          o.level_slack = slack;
-          strips_.emplace_back(blocks, o);
-        }
+    for (const double slack : kSlacks) {
+      detail::SkylineOptions o;
+      o.rotate = rotate;
+      o.level_slack = slack;
+      strips_.emplace_back(blocks, o);
+    }
     const auto sorted = [&](auto key) {
       std::vector<std::size_t> order(blocks.size());
       std::iota(order.begin(), order.end(), 0);
@@ -152,10 +150,14 @@ class Search {
       // Strips of many widths first; their best bounds the search of smaller squares or
       // power-of-two sizes.
       const double side = std::sqrt(area_);
-      if (o_.square) strips(0.95 * side, 1.02 * side / std::sqrt(kFill));
-      else strips(side / std::sqrt(o_.max_aspect), side * std::sqrt(o_.max_aspect / kFill));
-      if (o_.power_of_two) powers_of_two();
-      else if (o_.square) squares();
+      if (o_.square)
+        strips(0.95 * side, 1.02 * side / std::sqrt(kFill));
+      else
+        strips(side / std::sqrt(o_.max_aspect), side * std::sqrt(o_.max_aspect / kFill));
+      if (o_.power_of_two)
+        powers_of_two();
+      else if (o_.square)
+        squares();
     }
     Atlas a;
     if (best_.empty()) best_size_ = atlas_size(o_.gutter, o_.gutter);
@@ -163,8 +165,8 @@ class Search {
     a.height = best_size_[1];
     a.textures = {{a.width, a.height}};
     for (std::size_t k = 0; k < best_.size(); ++k)
-      a.charts.push_back({best_[k].x + o_.gutter, best_[k].y + o_.gutter,
-                          best_[k].w != blocks_[k].w, 0});
+      a.charts.push_back(
+          {best_[k].x + o_.gutter, best_[k].y + o_.gutter, best_[k].w != blocks_[k].w, 0});
     return a;
   }
 
@@ -206,7 +208,8 @@ class Search {
     w = round(w);
     h = round(h);
     const auto least = [&](std::int64_t longer) {
-      return round(static_cast<std::int64_t>(std::ceil(static_cast<double>(longer) / o_.max_aspect)));
+      return round(
+          static_cast<std::int64_t>(std::ceil(static_cast<double>(longer) / o_.max_aspect)));
     };
     w = std::max(w, least(h));
     h = std::max(h, least(w));
@@ -218,8 +221,8 @@ class Search {
     const double n = static_cast<double>(blocks_.size());
     const int count = std::clamp(static_cast<int>(kStripPlacements / n), kMinStrips, kMaxStrips);
     for (int i = 0; i < count; ++i) {
-      const auto w = std::max(narrowest_, static_cast<std::int64_t>(std::ceil(
-                                              lo + (hi - lo) * (i + 0.5) / count)));
+      const auto w = std::max(
+          narrowest_, static_cast<std::int64_t>(std::ceil(lo + (hi - lo) * (i + 0.5) / count)));
       if (layouts_.strip(static_cast<std::size_t>(i) % layouts_.strip_variants(), w) >= 0) keep();
     }
   }
@@ -231,8 +234,10 @@ class Search {
     std::int64_t hi = best_size_[0];
     while (hi - lo > 1) {
       const std::int64_t mid = lo + (hi - lo) / 2;
-      if (attempt(mid, mid)) hi = mid;
-      else lo = mid;
+      if (attempt(mid, mid))
+        hi = mid;
+      else
+        lo = mid;
     }
   }
 
@@ -240,7 +245,8 @@ class Search {
   // aspect bound, the squarer and then the wider first at equal area); the first that takes
   // the blocks is the smallest.
   void powers_of_two() {
-    const int spread = o_.square ? 0 : static_cast<int>(std::floor(std::log2(o_.max_aspect) + 1e-9));
+    const int spread =
+        o_.square ? 0 : static_cast<int>(std::floor(std::log2(o_.max_aspect) + 1e-9));
     const std::int64_t best = best_size_[0] * best_size_[1];
     for (int sum = 0; (std::int64_t{1} << sum) < best; ++sum)
       for (int d = sum % 2; d <= std::min(spread, sum); d += 2) {
@@ -265,7 +271,8 @@ class Search {
 Atlas pack_per_chart(const std::vector<chart::ChartRectangle>& rectangles, const PackOptions& o) {
   Atlas a;
   for (std::size_t k = 0; k < rectangles.size(); ++k) {
-    std::int64_t w = rectangles[k].width + 1 + 2 * o.gutter, h = rectangles[k].height + 1 + 2 * o.gutter;
+    std::int64_t w = rectangles[k].width + 1 + 2 * o.gutter,
+                 h = rectangles[k].height + 1 + 2 * o.gutter;
     if (o.square) w = h = std::max(w, h);
     if (o.power_of_two) {
       w = ceil_power_of_two(w);
@@ -363,16 +370,15 @@ std::string check_atlas(const std::vector<chart::ChartRectangle>& rectangles, co
     return a.texture != b.texture ? a.texture < b.texture : a.x0 < b.x0;
   });
   for (std::size_t i = 0; i < boxes.size(); ++i)
-    for (std::size_t j = i + 1; j < boxes.size() && boxes[j].texture == boxes[i].texture &&
-                                boxes[j].x0 < boxes[i].x1;
-         ++j)
+    for (std::size_t j = i + 1;
+         j < boxes.size() && boxes[j].texture == boxes[i].texture && boxes[j].x0 < boxes[i].x1; ++j)
       if (boxes[j].y0 < boxes[i].y1 && boxes[i].y0 < boxes[j].y1)
         return fmt::format("the blocks of charts {} and {} overlap", boxes[i].id, boxes[j].id);
   return {};
 }
 
 std::vector<std::array<Eigen::Vector2d, 3>> atlas_uv(const chart::ChartSet& charts,
-                                                      const Atlas& atlas) {
+                                                     const Atlas& atlas) {
   std::vector<std::array<Eigen::Vector2d, 3>> out(charts.corner_uv.size());
   for (std::size_t f = 0; f < out.size(); ++f) {
     const Index k = charts.clustering.face_cluster[f];

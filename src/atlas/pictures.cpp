@@ -1,5 +1,6 @@
 #include <rectatlas/atlas_pictures.h>
 #include <rectatlas/atlas_texture.h>
+#include <rectatlas/chart_border_table.h>
 #include <rectatlas/error.h>
 #include <rectatlas/geometry_image.h>
 #include <rectatlas/stretch.h>
@@ -8,6 +9,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
+
+#include "render/text.h"
 
 namespace rectatlas::atlas {
 namespace {
@@ -89,6 +93,52 @@ void outline_blocks(Canvas& canvas, const chart::ChartSet& cs, const Atlas& a) {
   }
 }
 
+// The mesh boundary along the outlines in orange, and a dark tick at each end of every border
+// run (chart_border_table.h): where segments meet at fixed and corner vertices.
+void mark_border_runs(Canvas& canvas, const chart::ChartSet& cs, const Atlas& a) {
+  const std::array<std::uint8_t, 4> boundary{230, 120, 20, 255}, tick{0, 0, 0, 255};
+  const double t = 1.0 / canvas.scale;  // one picture pixel, in atlas pixels
+  const chart::BorderTable table = chart::border_table(cs);
+  for (std::size_t k = 0; k < table.size(); ++k) {
+    const chart::ChartRectangle& r = cs.rectangles[k];
+    for (const chart::BorderRun& run : table[k]) {
+      const auto at = [&](std::int64_t along) -> Eigen::Vector2d {
+        const auto s = chart::side_sample(run.side, along, r);
+        return atlas_position(a.charts[k], r,
+                              {static_cast<double>(s[0]), static_cast<double>(s[1])}) +
+               Eigen::Vector2d::Constant(0.5);
+      };
+      const Eigen::Vector2d p0 = at(run.begin), p1 = at(run.begin + run.texels);
+      if (run.neighbour == kInvalidIndex)
+        canvas.fill_box(std::min(p0.x(), p1.x()) - t, std::min(p0.y(), p1.y()) - t,
+                        std::max(p0.x(), p1.x()) + t, std::max(p0.y(), p1.y()) + t, boundary);
+      // Ticks across the side, 8 picture pixels long.
+      const bool along_x = std::abs(p1.x() - p0.x()) >= std::abs(p1.y() - p0.y());
+      const double dx = along_x ? t : 4.0 * t, dy = along_x ? 4.0 * t : t;
+      for (const Eigen::Vector2d& p : {p0, p1})
+        canvas.fill_box(p.x() - dx, p.y() - dy, p.x() + dx, p.y() + dy, tick);
+    }
+  }
+}
+
+// Each chart's id at the centre of its block, as large as fits (up to 3 pixels per font pixel).
+void label_charts(Canvas& canvas, const chart::ChartSet& cs, const Atlas& a) {
+  for (std::size_t k = 0; k < cs.rectangles.size(); ++k) {
+    const std::string id = std::to_string(k);
+    const auto size = block_size(a.charts[k], cs.rectangles[k]);
+    const std::array<int, 2> unit = render::label_size(id, 1);
+    const double room = std::min(static_cast<double>(size[0]) * canvas.scale / unit[0],
+                                 static_cast<double>(size[1]) * canvas.scale / unit[1]);
+    const int scale = std::min(3, static_cast<int>(room / 2.0));
+    if (scale < 1) continue;
+    const Eigen::Vector2d c =
+        canvas.to_image(static_cast<double>(a.charts[k].x) + 0.5 * static_cast<double>(size[0]),
+                        static_cast<double>(a.charts[k].y) + 0.5 * static_cast<double>(size[1]));
+    render::draw_label(canvas.image, static_cast<int>(c.x()), static_cast<int>(c.y()), id, scale,
+                       {20, 20, 20, 255}, {255, 255, 255, 255});
+  }
+}
+
 }  // namespace
 
 render::Image layout_picture(const chart::ChartSet& cs, const Atlas& atlas,
@@ -107,6 +157,8 @@ render::Image layout_picture(const chart::ChartSet& cs, const Atlas& atlas,
   for (std::size_t f = 0; f < cs.corner_uv.size(); ++f)
     canvas.fill_triangle(face_pixels(cs, a, f), to_srgb(palette[cs.clustering.face_cluster[f]]));
   outline_blocks(canvas, cs, a);
+  mark_border_runs(canvas, cs, a);
+  label_charts(canvas, cs, a);
   return canvas.image;
 }
 

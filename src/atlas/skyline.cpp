@@ -1,20 +1,21 @@
 #include "atlas/skyline.h"
 
 #include <algorithm>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 
 namespace rectatlas::atlas::detail {
 
 SkylinePacker::SkylinePacker(const std::vector<BlockSize>& blocks, const SkylineOptions& o)
-    : side_(o.side), rotate_(o.rotate), lower_tops_(o.lower_tops), level_slack_(o.level_slack) {
+    : rotate_(o.rotate), lower_tops_(o.lower_tops), level_slack_(o.level_slack) {
   for (std::size_t k = 0; k < blocks.size(); ++k) {
     entries_.push_back({blocks[k].w, blocks[k].h, k});
     if (o.rotate && blocks[k].w != blocks[k].h) entries_.push_back({blocks[k].h, blocks[k].w, k});
   }
   std::sort(entries_.begin(), entries_.end(), [&](const Entry& a, const Entry& b) {
     if (a.w != b.w) return a.w > b.w;
-    if (a.h != b.h) return o.taller_first ? a.h > b.h : a.h < b.h;
+    if (a.h != b.h) return a.h > b.h;
     return a.block < b.block;
   });
   first_.assign(blocks.size(), 0);
@@ -76,8 +77,8 @@ std::int64_t SkylinePacker::pack(std::int64_t width, std::vector<Box>& at) {
           if (level != kWall) m = std::min(m, std::abs(s.y + e.h - level));
         return m;
       };
-      const auto least = static_cast<std::int64_t>(
-          static_cast<double>(entries_[best].w) - level_slack_ * static_cast<double>(s.w));
+      const auto least = static_cast<std::int64_t>(static_cast<double>(entries_[best].w) -
+                                                   level_slack_ * static_cast<double>(s.w));
       std::int64_t best_miss = miss(entries_[best]);
       for (std::size_t i = alive(best + 1); i < entries_.size() && entries_[i].w >= least;
            i = alive(i + 1))
@@ -97,7 +98,7 @@ std::int64_t SkylinePacker::pack(std::int64_t width, std::vector<Box>& at) {
     next_[second_[e.block]] = second_[e.block] + 1;
     --left;
     // Walls count as the tallest neighbours.
-    const bool right = side_ == SkylineSide::kTallerNeighbour && right_y > left_y;
+    const bool right = right_y > left_y;
     const std::int64_t x = right ? s.x + s.w - e.w : s.x;
     at[e.block] = {x, s.y, e.w, e.h};
     top = std::max(top, s.y + e.h);
@@ -123,8 +124,10 @@ void SkylinePacker::set_level(std::int64_t x, std::int64_t w, std::int64_t y) {
   out.reserve(sky_.size() + 2);
   const auto push = [&](Segment s) {
     if (s.w <= 0) return;
-    if (!out.empty() && out.back().y == s.y) out.back().w += s.w;
-    else out.push_back(s);
+    if (!out.empty() && out.back().y == s.y)
+      out.back().w += s.w;
+    else
+      out.push_back(s);
   };
   bool done = false;
   for (const Segment& s : sky_) {

@@ -2,9 +2,10 @@
 // Best-fit skyline strip packing (E. K. Burke, G. Kendall, G. Whitwell, "A new placement
 // heuristic for the orthogonal stock-cutting problem", Operations Research 52(4), 2004): the
 // packed region's top is a skyline; its lowest segment gets the block, in either orientation,
-// whose width fills it best, and when none fits the segment is raised to its lower neighbour
-// (the space below is lost). Unlike fixed-order packers it picks the next block by the gap,
-// which suits charts of similar sizes. Internal to atlas::pack.
+// whose width fills it best (of equal widths the taller), placed against the taller neighbour
+// (walls count as the tallest), and when none fits the segment is raised to its lower
+// neighbour (the space below is lost). Unlike fixed-order packers it picks the next block by
+// the gap, which suits charts of similar sizes. Internal to atlas::pack.
 
 #include <cstddef>
 #include <cstdint>
@@ -18,16 +19,7 @@ struct BlockSize {
   std::int64_t w = 0, h = 0;
 };
 
-//! Where, on the lowest segment, a block goes when it does not fill the segment.
-enum class SkylineSide {
-  kTallerNeighbour,  //!< against the higher of the two neighbours (Burke et al.'s best)
-  kLeft,             //!< at the segment's left end
-};
-
 struct SkylineOptions {
-  SkylineSide side = SkylineSide::kTallerNeighbour;
-  //! Between blocks of the same width: the taller first (else the shorter).
-  bool taller_first = true;
   bool rotate = true;  //!< blocks may be turned a quarter turn
   //! Blocks at most this fraction of the segment narrower than the best fit compete with it:
   //! the one whose top comes closest to a neighbour's level wins, so the skyline stays flat.
@@ -59,11 +51,10 @@ class SkylinePacker {
   void set_level(std::int64_t x, std::int64_t w, std::int64_t y);  // the skyline over [x, x+w)
   std::int64_t lower_tops(std::int64_t width, std::vector<Box>& at);
 
-  std::vector<Entry> entries_;  // every allowed orientation, widest first
+  std::vector<Entry> entries_;  // every allowed orientation, widest first, then tallest
   std::vector<std::size_t> next_;
   std::vector<std::size_t> first_, second_;  // per block, its entries (second_ = first_ if one)
   std::vector<Segment> sky_;
-  SkylineSide side_;
   bool rotate_, lower_tops_;
   double level_slack_;
 };

@@ -43,24 +43,32 @@ void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions&
     flush_if_large();
   }
 
-  // One `vt` per distinct UV at each vertex, numbered in order of first use.
+  // One `vt` per distinct UV and group at each vertex, numbered in order of first use: two
+  // groups never share a vt, even where their UVs coincide (one texture per chart).
   std::vector<Index> corner_vt;
   if (options.corner_uv != nullptr) {
     const auto& uv = *options.corner_uv;
+    const auto group_of = [&](Face f) {
+      return options.face_group != nullptr ? (*options.face_group)[f] : 0U;
+    };
     corner_vt.assign(mesh.num_halfedges(), 0);
     std::vector<std::vector<Index>> vertex_vts(mesh.num_vertices());
     std::vector<const Eigen::Vector2d*> vt_values;
+    std::vector<std::uint32_t> vt_group;
     for (Face f : mesh.faces()) {
+      const std::uint32_t g = group_of(f);
       for (Halfedge h : mesh.halfedges(f)) {
         auto& list = vertex_vts[mesh.to_vertex(h).idx()];
-        const auto same =
-            std::find_if(list.begin(), list.end(), [&](Index i) { return *vt_values[i] == uv[h]; });
+        const auto same = std::find_if(list.begin(), list.end(), [&](Index i) {
+          return vt_group[i] == g && *vt_values[i] == uv[h];
+        });
         if (same != list.end()) {
           corner_vt[h.idx()] = *same;
           continue;
         }
         const auto index = static_cast<Index>(vt_values.size());
         vt_values.push_back(&uv[h]);
+        vt_group.push_back(g);
         list.push_back(index);
         corner_vt[h.idx()] = index;
         append_vector(buf, "vt", uv[h].data(), 2);
