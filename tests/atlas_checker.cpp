@@ -323,6 +323,91 @@ AtlasCheck check_atlas_output(const std::string& dir) {
     ++r.border_edges;
   }
 
+  // The border table ("borders"): runs tile each side, and every chart-boundary edge of mesh.obj
+  // lies in a run of its chart that names the chart on its other side and maps both its ends
+  // onto that chart's texel coordinates of the same vertices.
+  struct Run {
+    int side;
+    double begin, texels, neighbour_begin;
+    long neighbour;  // -1 on the mesh boundary
+    int neighbour_side;
+    bool reversed;
+  };
+  const auto side_index = [](const std::string& s) {
+    return s == "bottom" ? 0 : s == "right" ? 1 : s == "top" ? 2 : s == "left" ? 3 : -1;
+  };
+  std::vector<std::vector<Run>> runs(rect.size());
+  if (!j.contains("borders") || j["borders"].size() != rect.size()) {
+    fail("atlas.json has no border table of one list per chart");
+  } else {
+    for (std::size_t k = 0; k < rect.size(); ++k) {
+      double next[4] = {0, 0, 0, 0};
+      for (const auto& x : j["borders"][k]) {
+        Run run{side_index(x["side"].get<std::string>()), x["begin"].get<double>(),
+                x["texels"].get<double>(), 0.0, -1, -1, false};
+        if (!x["neighbour"].is_null()) {
+          run.neighbour = x["neighbour"].get<long>();
+          run.neighbour_side = side_index(x["neighbour_side"].get<std::string>());
+          run.neighbour_begin = x["neighbour_begin"].get<double>();
+          run.reversed = x["reversed"].get<bool>();
+        }
+        if (run.side < 0 || run.begin != next[run.side])
+          fail("chart " + std::to_string(k) + "'s border runs do not tile its sides");
+        else
+          next[run.side] = run.begin + run.texels;
+        runs[k].push_back(run);
+      }
+      const double w = static_cast<double>(rect[k].w), h = static_cast<double>(rect[k].h);
+      if (next[0] != w || next[1] != h || next[2] != w || next[3] != h)
+        fail("chart " + std::to_string(k) + "'s border runs do not cover its sides");
+    }
+    // Position along side s of chart k of texel point t, or NaN when t is not on that side.
+    const auto along = [&](long k, int side, const std::array<double, 2>& t) {
+      const double tol = 1e-6 * std::max(rect[k].w, rect[k].h);
+      const double w = static_cast<double>(rect[k].w), h = static_cast<double>(rect[k].h);
+      const double fixed[4] = {t[1], t[0] - w, t[1] - h, t[0]};
+      if (std::abs(fixed[side]) > tol) return std::nan("");
+      return side == 0 || side == 2 ? t[0] : t[1];
+    };
+    std::size_t mismatches = 0;
+    for (const auto& [edge, sides] : border) {
+      for (std::size_t s = 0; s < sides.size() && s < 2; ++s) {
+        const auto& [k, e] = sides[s];
+        const Corner a = e.first.v == edge.first ? e.first : e.second;
+        const Corner b = e.first.v == edge.first ? e.second : e.first;
+        const Run* hit = nullptr;
+        double pa = 0.0, pb = 0.0;
+        for (const Run& run : runs[k]) {
+          pa = along(k, run.side, texel(k, a.t));
+          pb = along(k, run.side, texel(k, b.t));
+          const double mid = 0.5 * (pa + pb);
+          if (mid > run.begin && mid < run.begin + run.texels) {
+            hit = &run;
+            break;
+          }
+        }
+        bool ok = hit != nullptr;
+        if (ok && sides.size() == 1) ok = hit->neighbour < 0;
+        if (ok && sides.size() == 2) {
+          const auto& [ko, eo] = sides[1 - s];
+          const Corner ao = eo.first.v == edge.first ? eo.first : eo.second;
+          const Corner bo = eo.first.v == edge.first ? eo.second : eo.first;
+          const auto map = [&](double p) {
+            const double d = p - hit->begin;
+            return hit->neighbour_begin + (hit->reversed ? hit->texels - d : d);
+          };
+          ok = hit->neighbour == ko && hit->neighbour_side >= 0 &&
+               std::abs(map(pa) - along(ko, hit->neighbour_side, texel(ko, ao.t))) <= 1e-6 &&
+               std::abs(map(pb) - along(ko, hit->neighbour_side, texel(ko, bo.t))) <= 1e-6;
+        }
+        if (!ok && ++mismatches <= 3)
+          fail("border edge " + std::to_string(edge.first + 1) + "-" +
+               std::to_string(edge.second + 1) + " of chart " + std::to_string(k) +
+               " is not where atlas.json's border table puts it");
+      }
+    }
+  }
+
   // Invariant 5: the reported metrics agree with the files.
   const auto& m = j["metrics"];
   if (std::abs(m["stretch_efficiency"].get<double>() - r.stretch_efficiency) > 1e-6 * r.stretch_efficiency + 1e-9)

@@ -143,6 +143,33 @@ TEST(AtlasCli, ReportMatchesTheContract) {
             j["metrics"]["stretch_efficiency_before_optimization"].get<double>());
 }
 
+// The border table of atlas.json is checked against mesh.obj: a run flipped or pointed at the
+// wrong neighbour is found.
+TEST(AtlasCli, CheckerReadsTheBorderTable) {
+  const fs::path dir = scratch("borders");
+  write_shape(shapes::make_shape(shapes::Shape::kCreature, 3000), dir / "c.obj");
+  const fs::path out = dir / "out";
+  const test::CliRun run = run_cli("-q atlas '" + (dir / "c.obj").string() + "' -o '" +
+                                   out.string() + "' --resolution 256");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  ASSERT_TRUE(test::check_atlas_output(out.string()).violations.empty());
+  const nlohmann::json good = read_json(out / "atlas.json");
+  const auto corrupted = [&](const char* key) {
+    nlohmann::json j = good;
+    for (auto& runs : j["borders"])
+      for (auto& r : runs)
+        if (!r["neighbour"].is_null() && r["texels"].get<int>() >= 2) {
+          if (std::string(key) == "reversed") r["reversed"] = !r["reversed"].get<bool>();
+          else r["neighbour"] = (r["neighbour"].get<int>() + 1) % j["charts"].size();
+          std::ofstream(out / "atlas.json") << j.dump();
+          return describe(test::check_atlas_output(out.string()));
+        }
+    return std::string("no shared run");
+  };
+  for (const char* key : {"reversed", "neighbour"})
+    EXPECT_NE(corrupted(key).find("border table"), std::string::npos) << key;
+}
+
 TEST(AtlasCli, DeterministicFiles) {
   const fs::path dir = scratch("determinism");
   write_shape(shapes::make_shape(shapes::Shape::kTorus, 4000), dir / "t.obj");

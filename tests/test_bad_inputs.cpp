@@ -4,6 +4,7 @@
 // the library itself (read_soup + repair) must throw an InputError with the same message.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 #include <rectatlas/error.h>
 #include <rectatlas/io.h>
 #include <rectatlas/repair.h>
@@ -83,6 +84,23 @@ TEST(BadInputs, CliExitCodeAndMessage) {
     EXPECT_EQ(r.exit_code, row.exit_code);
     EXPECT_EQ(r.output, row.stderr_line + "\n");
   }
+}
+
+// The same corpus through `atlas`: the same code and line, and nothing written.
+TEST(BadInputs, AtlasExitCodeAndMessage) {
+  const std::filesystem::path out =
+      std::filesystem::temp_directory_path() / ("rectatlas-bad-atlas-" + std::to_string(::getpid()));
+  for (const Row& row : read_rows()) {
+    SCOPED_TRACE(row.file);
+    std::filesystem::remove_all(out);
+    const test::CliRun r =
+        run_cli("-q atlas '" + kBadDir + "/" + row.file + "' -o '" + out.string() + "'");
+    EXPECT_EQ(r.exit_code, row.exit_code);
+    EXPECT_EQ(r.output, row.stderr_line + "\n");
+    EXPECT_FALSE(std::filesystem::exists(out / "atlas.json"));
+    EXPECT_FALSE(std::filesystem::exists(out / "mesh.obj"));
+  }
+  std::filesystem::remove_all(out);
 }
 
 TEST(BadInputs, LibraryThrowsTheSameInputError) {
