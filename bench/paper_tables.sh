@@ -19,7 +19,7 @@ for m in "${meshes[@]}"; do
   echo "paper_tables: $m done" >&2
 done
 table=$(build/release/bench/paper_tables "${args[@]}")
-header="Measured $(date -u +%Y-%m-%d) on $(nproc) cores with \`bench/paper_tables.sh $*\`; paper rows from its Tables 1–2 (2.0 GHz Athlon)."
+header="Measured $(date -u +%Y-%m-%d) on $(nproc) cores with \`bench/paper_tables.sh${*:+ $*}\` (default options: \`--resolution 1024\`); paper rows from its Tables 1–2 (2.0 GHz Athlon, its own gargoyle, feline and dragon). End to end is the wall time of \`rectatlas atlas\`, reading the file to writing the pictures; peak memory is the process's peak RSS when atlas.json is written."
 begin='<!-- paper-tables:begin -->'
 finish='<!-- paper-tables:end -->'
 if ! grep -q "$begin" BENCHMARKS.md; then

@@ -112,11 +112,15 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   progress.done();
   std::string files;
   for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
+  const std::string where =
+      packed.textures.size() > 1
+          ? fmt::format("{} textures of up to {}x{}", packed.textures.size(), packed.width,
+                        packed.height)
+          : fmt::format("a {}x{} atlas", packed.width, packed.height);
   std::printf(
-      "%zu charts in a %lldx%lld atlas (gamma %.6g): SE %.3f (%.3f before optimization), PE "
+      "%zu charts in %s (gamma %.6g): SE %.3f (%.3f before optimization), PE "
       "%.3f, TE %.3f, max stretch %.3g, in %.2f s\nwrote %s/%s\n",
-      cs.rectangles.size(), static_cast<long long>(packed.width),
-      static_cast<long long>(packed.height), cs.gamma, m.stretch_efficiency,
+      cs.rectangles.size(), where.c_str(), cs.gamma, m.stretch_efficiency,
       cs.stats.stretch_embedded.efficiency, m.packing_efficiency, m.texture_efficiency,
       m.max_stretch, seconds(start), dir.string().c_str(), files.c_str());
 }
