@@ -27,6 +27,7 @@ add_executable(rectatlas_tests
   test_atlas.cpp
   test_pack.cpp
   test_border_table.cpp
+  test_atlas_pictures.cpp
   test_geometry_image.cpp
   test_gltf.cpp
   test_atlas_outputs.cpp

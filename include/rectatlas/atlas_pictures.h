@@ -25,8 +25,9 @@ render::Image layout_picture(const chart::ChartSet& charts, const Atlas& atlas,
                              const PictureOptions& options = {});
 
 //! Per-face sampling over the atlas, as in Fig. 7 of the paper: the ratio of surface area to UV
-//! area (UV scaled to the surface's total area), white at 1, towards red where a texel covers
-//! more surface than average (under-sampled), towards blue where it covers less, saturating at
+//! area (UV scaled to the surface's total area), white at 1, towards blue where a texel covers
+//! more surface than average (under-sampled), towards red where it covers less (over-sampled,
+//! the colours of the paper's Fig. 7), saturating at
 //! a factor 4.
 render::Image stretch_picture(const chart::ChartSet& charts, const Atlas& atlas,
                               const PictureOptions& options = {});

@@ -180,8 +180,9 @@ render::Image stretch_picture(const chart::ChartSet& cs, const Atlas& atlas,
   const double mean = uv > 0.0 ? surface / uv : 1.0;
   for (Face f : mesh.faces()) {
     const float x = static_cast<float>(std::clamp(std::log2(ratio[f.idx()] / mean) / 2.0, -1.0, 1.0));
-    // White at 1; red (x > 0, under-sampled) or blue (x < 0, over-sampled) as |x| grows.
-    const Color c = x > 0.0f ? Color(1.0f, 1.0f - x, 1.0f - x) : Color(1.0f + x, 1.0f + x, 1.0f);
+    // White at 1; as the paper's Fig. 7, blue (x > 0: a texel covers more surface than average,
+    // under-sampled) or red (x < 0, over-sampled) as |x| grows.
+    const Color c = x > 0.0f ? Color(1.0f - x, 1.0f - x, 1.0f) : Color(1.0f, 1.0f + x, 1.0f + x);
     canvas.fill_triangle(face_pixels(cs, a, f.idx()), to_srgb(c));
   }
   outline_blocks(canvas, cs, a);
