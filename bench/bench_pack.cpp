@@ -94,13 +94,48 @@ Packed shelf_pack(const Rectangles& rs) {
   return best;
 }
 
+bool balanced(const Packed& p) {
+  return std::max(p.width, p.height) <= 2 * std::min(p.width, p.height);
+}
+
+// For each bin aspect, a binary search (`steps` halvings from [1, hi]) of the smallest bin area,
+// as a multiple of the blocks' area, that `fits(w, h, box)` fills; the smallest balanced
+// bounding box found wins.
+template <class Fits>
+Packed smallest_bin(double area, const std::vector<double>& aspects, double hi0, int steps,
+                    const Fits& fits) {
+  Packed best;
+  for (const double aspect : aspects) {
+    const auto bin = [&](double s) {
+      return std::array<std::int64_t, 2>{
+          static_cast<std::int64_t>(std::ceil(std::sqrt(area * s * aspect))),
+          static_cast<std::int64_t>(std::ceil(std::sqrt(area * s / aspect)))};
+    };
+    double lo = 1.0, hi = hi0;
+    Packed box;
+    while (!fits(bin(hi)[0], bin(hi)[1], box)) hi *= 1.5;
+    for (int step = 0; step < steps; ++step) {
+      const double mid = 0.5 * (lo + hi);
+      if (fits(bin(mid)[0], bin(mid)[1], box))
+        hi = mid;
+      else
+        lo = mid;
+    }
+    fits(bin(hi)[0], bin(hi)[1], box);
+    if (balanced(box) && (best.width == 0 || box.width * box.height < best.width * best.height))
+      best = box;
+  }
+  return best;
+}
+
 // stb_rect_pack (skyline, best fit, no rotation) into W × H bins: for seven aspects from 1:2 to
 // 2:1, a binary search of the smallest bin it fills, keeping the smallest bounding box.
 Packed stb_pack(const Rectangles& rs) {
   double area = 0.0;
   for (const auto& r : rs) area += static_cast<double>((r.width + 1) * (r.height + 1));
   std::vector<stbrp_rect> rects(rs.size());
-  const auto fits = [&](int w, int h, Packed& box) {
+  const auto fits = [&](std::int64_t w64, std::int64_t h64, Packed& box) {
+    const int w = static_cast<int>(w64), h = static_cast<int>(h64);
     std::vector<stbrp_node> nodes(static_cast<std::size_t>(w));
     stbrp_context ctx;
     stbrp_init_target(&ctx, w, h, nodes.data(), w);
@@ -118,27 +153,7 @@ Packed stb_pack(const Rectangles& rs) {
     }
     return true;
   };
-  Packed best;
-  for (const double aspect : {0.5, 0.63, 0.8, 1.0, 1.25, 1.6, 2.0}) {
-    double lo = 1.0, hi = 2.0;  // scale of the bin's area over the block area
-    Packed box;
-    const auto bin = [&](double s) {
-      return std::array<int, 2>{static_cast<int>(std::ceil(std::sqrt(area * s * aspect))),
-                                static_cast<int>(std::ceil(std::sqrt(area * s / aspect)))};
-    };
-    while (!fits(bin(hi)[0], bin(hi)[1], box)) hi *= 1.5;
-    for (int i = 0; i < 12; ++i) {
-      const double mid = 0.5 * (lo + hi);
-      if (fits(bin(mid)[0], bin(mid)[1], box))
-        hi = mid;
-      else
-        lo = mid;
-    }
-    fits(bin(hi)[0], bin(hi)[1], box);
-    if (std::max(box.width, box.height) > 2 * std::min(box.width, box.height)) continue;
-    if (best.width == 0 || box.width * box.height < best.width * best.height) best = box;
-  }
-  return best;
+  return smallest_bin(area, {0.5, 0.63, 0.8, 1.0, 1.25, 1.6, 2.0}, 2.0, 12, fits);
 }
 
 Packed bounding_box(const std::vector<atlas::detail::Box>& boxes) {
@@ -148,10 +163,6 @@ Packed bounding_box(const std::vector<atlas::detail::Box>& boxes) {
     p.height = std::max(p.height, b.y + b.h);
   }
   return p;
-}
-
-bool balanced(const Packed& p) {
-  return std::max(p.width, p.height) <= 2 * std::min(p.width, p.height);
 }
 
 std::vector<atlas::detail::BlockSize> blocks_of(const Rectangles& rs) {
@@ -192,29 +203,9 @@ Packed maxrects_pack(const Rectangles& rs) {
     }
     return false;
   };
-  Packed best;
-  for (int i = -4; i <= 4; ++i) {
-    const double aspect = std::pow(2.0, i / 4.0);
-    const auto bin = [&](double s) {
-      return std::array<std::int64_t, 2>{
-          static_cast<std::int64_t>(std::ceil(std::sqrt(area * s * aspect))),
-          static_cast<std::int64_t>(std::ceil(std::sqrt(area * s / aspect)))};
-    };
-    double lo = 1.0, hi = 1.5;
-    Packed box;
-    while (!fits(bin(hi)[0], bin(hi)[1], box)) hi *= 1.5;
-    for (int step = 0; step < 10; ++step) {
-      const double mid = 0.5 * (lo + hi);
-      if (fits(bin(mid)[0], bin(mid)[1], box))
-        hi = mid;
-      else
-        lo = mid;
-    }
-    fits(bin(hi)[0], bin(hi)[1], box);
-    if (balanced(box) && (best.width == 0 || box.width * box.height < best.width * best.height))
-      best = box;
-  }
-  return best;
+  std::vector<double> aspects;
+  for (int i = -4; i <= 4; ++i) aspects.push_back(std::pow(2.0, i / 4.0));
+  return smallest_bin(area, aspects, 1.5, 10, fits);
 }
 
 // Burke et al.'s best-fit skyline as published (against the taller neighbour, no flatness

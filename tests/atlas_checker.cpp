@@ -11,21 +11,6 @@
 #include <sstream>
 
 namespace rectatlas::test {
-namespace {
-
-struct Corner {
-  long v = 0, t = 0;  // 0-based position and texture indices
-  bool operator<(const Corner& o) const { return v != o.v ? v < o.v : t < o.t; }
-  bool operator==(const Corner& o) const { return v == o.v && t == o.t; }
-};
-
-struct Obj {
-  std::vector<std::array<double, 3>> v;
-  std::vector<std::array<double, 2>> vt;
-  std::vector<std::array<Corner, 3>> f;
-  std::vector<long> chart;  // per face
-  std::vector<std::string> problems;
-};
 
 Obj read_obj(const std::string& path) {
   Obj o;
@@ -77,6 +62,8 @@ Obj read_obj(const std::string& path) {
   }
   return o;
 }
+
+namespace {
 
 double cross2(double ax, double ay, double bx, double by) { return ax * by - ay * bx; }
 

@@ -15,10 +15,8 @@ struct CliRun {
 
 enum class Capture { kStderr, kBoth };
 
-//! `args` are appended to the quoted binary path as shell words.
-inline CliRun run_cli(const std::string& args, Capture capture = Capture::kBoth) {
-  const std::string redirect = capture == Capture::kStderr ? " 2>&1 1>/dev/null" : " 2>&1";
-  const std::string command = std::string("'") + RECTATLAS_CLI + "' " + args + redirect;
+//! Runs a shell command line and collects what it prints on stdout.
+inline CliRun run_shell(const std::string& command) {
   CliRun result;
   std::FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return result;
@@ -28,6 +26,12 @@ inline CliRun run_cli(const std::string& args, Capture capture = Capture::kBoth)
   const int status = pclose(pipe);
   result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   return result;
+}
+
+//! `args` are appended to the quoted binary path as shell words.
+inline CliRun run_cli(const std::string& args, Capture capture = Capture::kBoth) {
+  const std::string redirect = capture == Capture::kStderr ? " 2>&1 1>/dev/null" : " 2>&1";
+  return run_shell(std::string("'") + RECTATLAS_CLI + "' " + args + redirect);
 }
 
 }  // namespace rectatlas::test

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include <sys/wait.h>
+#include "cli_runner.h"
 
 namespace rectatlas::test {
 
@@ -35,16 +35,9 @@ inline ValidatorRun run_gltf_validator(const std::string& file) {
   }
   const std::string command = std::string("node '") + RECTATLAS_VALIDATE_GLTF_SCRIPT + "' '" +
                               validator + "' '" + file + "' 2>&1";
-  std::FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) {
-    run.skipped = "cannot start node";
-    return run;
-  }
-  char buffer[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) run.output.append(buffer, n);
-  const int status = pclose(pipe);
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  const CliRun shell = run_shell(command);
+  run.exit_code = shell.exit_code;
+  run.output = shell.output;
   return run;
 }
 

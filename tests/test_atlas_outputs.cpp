@@ -24,6 +24,7 @@
 
 #include <unistd.h>
 
+#include "atlas_checker.h"
 #include "cli_runner.h"
 #include "gltf_validator.h"
 
@@ -62,39 +63,20 @@ Exr load_exr(const fs::path& path) {
 // (x, y, z, u, v) of a vertex with v counted from the top, all as the 32-bit floats a GLB holds.
 using Corner = std::array<float, 5>;
 
-// Every face corner of mesh.obj, its vt turned to glTF's orientation.
+// Every face corner of mesh.obj (read by the test checker's OBJ reader), its vt turned to
+// glTF's orientation.
 std::multiset<Corner> obj_corners(const fs::path& path, std::size_t& faces) {
-  std::ifstream in(path);
-  std::vector<std::array<double, 3>> v;
-  std::vector<std::array<double, 2>> vt;
+  const test::Obj obj = test::read_obj(path.string());
+  for (const std::string& p : obj.problems) ADD_FAILURE() << path << ": " << p;
   std::multiset<Corner> out;
-  std::string line;
-  faces = 0;
-  while (std::getline(in, line)) {
-    std::istringstream s(line);
-    std::string tag;
-    s >> tag;
-    if (tag == "v") {
-      std::array<double, 3> p{};
-      s >> p[0] >> p[1] >> p[2];
-      v.push_back(p);
-    } else if (tag == "vt") {
-      std::array<double, 2> t{};
-      s >> t[0] >> t[1];
-      vt.push_back(t);
-    } else if (tag == "f") {
-      ++faces;
-      std::string corner;
-      while (s >> corner) {
-        const std::size_t slash = corner.find('/');
-        const std::size_t a = std::stoul(corner.substr(0, slash)) - 1;
-        const std::size_t b = std::stoul(corner.substr(slash + 1)) - 1;
-        out.insert({static_cast<float>(v.at(a)[0]), static_cast<float>(v.at(a)[1]),
-                    static_cast<float>(v.at(a)[2]), static_cast<float>(vt.at(b)[0]),
-                    static_cast<float>(1.0 - vt.at(b)[1])});
-      }
+  faces = obj.f.size();
+  for (const auto& face : obj.f)
+    for (const test::Corner& c : face) {
+      const auto& p = obj.v.at(static_cast<std::size_t>(c.v));
+      const auto& t = obj.vt.at(static_cast<std::size_t>(c.t));
+      out.insert({static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]),
+                  static_cast<float>(t[0]), static_cast<float>(1.0 - t[1])});
     }
-  }
   return out;
 }
 
