@@ -170,6 +170,21 @@ TEST(AtlasCli, CheckerReadsTheBorderTable) {
     EXPECT_NE(corrupted(key).find("border table"), std::string::npos) << key;
 }
 
+// --glb needs a texture of at most 16384 pixels a side: a larger atlas is refused before any
+// file is written; without --glb the same atlas is written, its preview in texel space.
+TEST(AtlasCli, HugeAtlasesAndTheSampledOutputs) {
+  const fs::path dir = scratch("huge");
+  write_shape(shapes::tetrahedron(), dir / "t.obj");
+  const std::string base = "-q atlas '" + (dir / "t.obj").string() + "' --texels-per-unit 30000";
+  test::CliRun run = run_cli(base + " -o '" + (dir / "glb").string() + "' --glb", Capture::kStderr);
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("at most 16384 pixels a side"), std::string::npos) << run.output;
+  EXPECT_FALSE(fs::exists(dir / "glb" / "mesh.obj"));
+  run = run_cli(base + " -o '" + (dir / "plain").string() + "'");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_GT(fs::file_size(dir / "plain" / "preview.png"), 100U);
+}
+
 TEST(AtlasCli, DeterministicFiles) {
   const fs::path dir = scratch("determinism");
   write_shape(shapes::make_shape(shapes::Shape::kTorus, 4000), dir / "t.obj");

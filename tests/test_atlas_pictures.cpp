@@ -64,6 +64,24 @@ TEST(AtlasPictures, StretchColoursFollowTheSampling) {
   EXPECT_EQ(over[1], over[2]);
 }
 
+// Beyond max_baked_pixels the preview draws its checker in texel space instead of baking.
+TEST(AtlasPictures, LargeAtlasesArePreviewedWithoutBaking) {
+  const Cube c = cube_atlas();
+  atlas::PictureOptions o;
+  o.view_size = 64;
+  const render::Image baked = atlas::preview_picture(c.cs, c.packed, o);
+  o.max_baked_pixels = 1.0;
+  const render::Image texel = atlas::preview_picture(c.cs, c.packed, o);
+  EXPECT_EQ(texel.width, baked.width);
+  EXPECT_EQ(texel.height, baked.height);
+  EXPECT_NE(texel.rgba, baked.rgba) << "the fallback is the baked preview";
+  const std::array<std::uint8_t, 4> white{255, 255, 255, 255};
+  int drawn = 0;
+  for (int y = 0; y < texel.height; ++y)
+    for (int x = 0; x < texel.width; ++x) drawn += texel.at(x, y) != white ? 1 : 0;
+  EXPECT_GT(drawn, texel.width * texel.height / 10) << "the fallback draws no mesh";
+}
+
 TEST(AtlasPictures, LayoutShowsEveryChartId) {
   const Cube c = cube_atlas();
   const render::Image im = atlas::layout_picture(c.cs, c.packed);

@@ -38,6 +38,31 @@ int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
   return 0;
 }
 
+// The one-line summary on stdout and the files written.
+void report_written(const chart::ChartSet& cs, const atlas::Atlas& packed, const atlas::Metrics& m,
+                    std::chrono::steady_clock::time_point start, const std::filesystem::path& dir,
+                    const std::vector<std::string>& written) {
+  std::string files;
+  for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
+  const std::string where =
+      packed.textures.size() > 1
+          ? fmt::format("{} textures of up to {}x{}", packed.textures.size(), packed.width,
+                        packed.height)
+          : fmt::format("a {}x{} atlas", packed.width, packed.height);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf(
+      "%zu charts in %s (gamma %.6g): SE %.3f (%.3f before optimization), PE "
+      "%.3f, TE %.3f, max stretch %.3g, in %.2f s\nwrote %s/%s\n",
+      cs.rectangles.size(), where.c_str(), cs.gamma, m.stretch_efficiency,
+      cs.stats.stretch_embedded.efficiency, m.packing_efficiency, m.texture_efficiency,
+      m.max_stretch, seconds, dir.string().c_str(), files.c_str());
+}
+
+// The baked texture behind --glb (and the geometry images it is sampled from) is limited to this
+// many pixels a side (bake_checker_texture); about 13 GB of samples at the limit.
+constexpr std::int64_t kMaxSampledSide = 16384;
+
 }  // namespace
 
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
@@ -62,6 +87,15 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   if (const std::string problem = atlas::check_atlas(cs.rectangles, packed); !problem.empty())
     throw MethodError(name + ": the packing breaks an invariant: " + problem);
   const atlas::Metrics m = atlas::metrics(cs, packed);
+  // The preview, the geometry images and the GLB share one texture over one atlas: a per-chart
+  // packing is laid out side by side for them.
+  const atlas::Atlas single = atlas::side_by_side(packed);
+  const bool sampled = options.geometry_image || options.glb;
+  if (sampled && std::max(single.width, single.height) > kMaxSampledSide)
+    throw UsageError(fmt::format(
+        "{}: --geometry-image and --glb take atlases of at most {} pixels a side, this one is "
+        "{}x{}; lower --resolution",
+        name, kMaxSampledSide, single.width, single.height));
 
   progress.stage("writing");
   write_charts_obj(
@@ -84,9 +118,14 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   progress.stage("drawing");
   render::write_png((dir / "atlas.png").string(), atlas::layout_picture(cs, packed));
   render::write_png((dir / "stretch.png").string(), atlas::stretch_picture(cs, packed));
-  // The preview, the geometry images and the GLB share one texture over one atlas: a per-chart
-  // packing is laid out side by side for them.
-  const atlas::Atlas single = atlas::side_by_side(packed);
+  std::vector<std::string> written = {"mesh.obj", "atlas.json", "atlas.png", "stretch.png",
+                                      "preview.png"};
+  if (!sampled) {
+    render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, packed));
+    progress.done();
+    report_written(cs, packed, m, start, dir, written);
+    return;
+  }
   progress.stage("sampling");
   atlas::GeometryImageOptions sampling;
   sampling.threads = options.chart.threads;
@@ -94,8 +133,6 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   const render::Image texture = atlas::bake_checker_texture(cs, single, geometry);
   progress.stage("drawing");
   render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, single, texture));
-  std::vector<std::string> written = {"mesh.obj", "atlas.json", "atlas.png", "stretch.png",
-                                      "preview.png"};
   if (options.geometry_image) {
     progress.stage("writing");
     io::write_geometry_exr((dir / "positions.exr").string(), geometry,
@@ -110,19 +147,7 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
     written.emplace_back("mesh.glb");
   }
   progress.done();
-  std::string files;
-  for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
-  const std::string where =
-      packed.textures.size() > 1
-          ? fmt::format("{} textures of up to {}x{}", packed.textures.size(), packed.width,
-                        packed.height)
-          : fmt::format("a {}x{} atlas", packed.width, packed.height);
-  std::printf(
-      "%zu charts in %s (gamma %.6g): SE %.3f (%.3f before optimization), PE "
-      "%.3f, TE %.3f, max stretch %.3g, in %.2f s\nwrote %s/%s\n",
-      cs.rectangles.size(), where.c_str(), cs.gamma, m.stretch_efficiency,
-      cs.stats.stretch_embedded.efficiency, m.packing_efficiency, m.texture_efficiency,
-      m.max_stretch, seconds(start), dir.string().c_str(), files.c_str());
+  report_written(cs, packed, m, start, dir, written);
 }
 
 void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {

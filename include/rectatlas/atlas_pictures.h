@@ -17,6 +17,11 @@ struct PictureOptions {
   //! Views of the preview, side by side (render::default_views).
   int views = 2;
   int view_size = 640;  //!< pixels per preview view
+  //! The preview bakes its texture (and samples the geometry for it, about 50 bytes a pixel)
+  //! only for atlases of at most this many pixels; larger ones are previewed with a checker of
+  //! checker_texels-texel cells in each chart's own texel grid, which shows the layout but not
+  //! the seams.
+  double max_baked_pixels = 4096.0 * 4096.0;
 };
 
 //! The atlas with each chart's faces in its colour (render::distinct_colors), its sample block
@@ -35,7 +40,8 @@ render::Image stretch_picture(const chart::ChartSet& charts, const Atlas& atlas,
 //! The mesh rendered through the atlas from `views` viewpoints (render::default_views): every
 //! fragment looks up the baked checker texture (bake_checker_texture with checker_texels)
 //! bilinearly at its interpolated atlas UV, so a wrong UV or a seam shows as a broken checker.
-//! One texture per chart (PackOptions::per_chart) is baked over side_by_side(atlas).
+//! One texture per chart (PackOptions::per_chart) is baked over side_by_side(atlas). Beyond
+//! max_baked_pixels the checker is drawn in texel space instead (PictureOptions).
 //! \throws UsageError when checker_texels < 1, or as bake_checker_texture and render::render.
 render::Image preview_picture(const chart::ChartSet& charts, const Atlas& atlas,
                               const PictureOptions& options = {});

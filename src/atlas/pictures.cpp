@@ -139,6 +139,34 @@ void label_charts(Canvas& canvas, const chart::ChartSet& cs, const Atlas& a) {
   }
 }
 
+// The mesh from o.views viewpoints side by side.
+render::Image render_views(const chart::ChartSet& cs, const render::Shader& shader,
+                           const PictureOptions& o) {
+  render::RenderOptions ro;
+  ro.width = ro.height = o.view_size;
+  std::vector<render::Image> views;
+  for (const render::View& v : render::default_views(o.views))
+    views.push_back(render::render(cs.mesh, shader, v, ro));
+  return render::hconcat(views);
+}
+
+// A checker of o.checker_texels-texel cells in atlas texel space, tinted by chart: the preview of
+// atlases too large to bake a texture for.
+render::Shader texel_checker(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
+  const double cell = static_cast<double>(o.checker_texels);
+  return [&cs, a, cell, palette = render::distinct_colors(cs.rectangles.size())](
+             Face f, const Eigen::Vector3d& b) -> Color {
+    const auto& u = cs.corner_uv[f.idx()];
+    const Index k = cs.clustering.face_cluster[f.idx()];
+    const Eigen::Vector2d t =
+        atlas_position(a.charts[k], cs.rectangles[k], b.x() * u[0] + b.y() * u[1] + b.z() * u[2]);
+    const long parity = (static_cast<long>(std::floor(t.x() / cell)) +
+                         static_cast<long>(std::floor(t.y() / cell))) & 1L;
+    const Color tint = palette[k] * 0.35f + Color::Constant(0.65f);
+    return parity != 0 ? Color(tint * 0.25f) : tint;
+  };
+}
+
 }  // namespace
 
 render::Image layout_picture(const chart::ChartSet& cs, const Atlas& atlas,
@@ -201,20 +229,17 @@ render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a,
     const auto& u = uv[f.idx()];
     return sample_bilinear(texture, b.x() * u[0] + b.y() * u[1] + b.z() * u[2]);
   };
-  render::RenderOptions ro;
-  ro.width = ro.height = o.view_size;
-  std::vector<render::Image> views;
-  for (const render::View& v : render::default_views(o.views))
-    views.push_back(render::render(cs.mesh, shader, v, ro));
-  return render::hconcat(views);
+  return render_views(cs, shader, o);
 }
 
 render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
   if (o.checker_texels < 1) throw UsageError("preview: checker_texels must be >= 1");
-  TextureOptions to;
-  to.checker_texels = o.checker_texels;
   // One texture per chart is drawn as the pictures draw it: its textures side by side.
   const Atlas single = side_by_side(a);
+  if (static_cast<double>(single.width) * static_cast<double>(single.height) > o.max_baked_pixels)
+    return render_views(cs, texel_checker(cs, single, o), o);
+  TextureOptions to;
+  to.checker_texels = o.checker_texels;
   const render::Image texture = bake_checker_texture(cs, single, sample_geometry(cs, single), to);
   return preview_picture(cs, single, texture, o);
 }
