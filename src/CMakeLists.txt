@@ -28,6 +28,7 @@ add_library(rectatlas STATIC
   chart/parameterize.cpp
   chart/check_chart_set.cpp
   chart/split_chart.cpp
+  chart/embedding_cache.cpp
   chart/border_table.cpp
   chart/embedding.cpp
   chart/stretch.cpp

@@ -2,11 +2,15 @@
 
 #include <rectatlas/chart.h>
 #include <rectatlas/error.h>
+#include <rectatlas/io.h>
 #include <rectatlas/shapes.h>
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
+
+#include "helpers.h"
 
 namespace rectatlas {
 namespace {
@@ -118,6 +122,24 @@ cluster::Clustering hemispheres(const Mesh& sphere) {
     c.corner_uv.push_back(uv);
   }
   return c;
+}
+
+// Split rounds reuse the solves of unchanged charts; the result must be what solving every chart
+// again gives, bit for bit. Feline's default clustering has a chart that collapses and is split.
+TEST(Parameterize, ReusedEmbeddingsChangeNothing) {
+  if (RECTATLAS_TEST_ASAN) GTEST_SKIP() << "Release only: a 50K-triangle mesh";
+  const Mesh m = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/feline.obj").mesh;
+  const cluster::Clustering c = cluster::cluster(m);
+  chart::ChartOptions o;
+  const chart::ChartSet reused = chart::parameterize(m, c, o);
+  o.reuse_embeddings = false;
+  const chart::ChartSet fresh = chart::parameterize(m, c, o);
+  ASSERT_GE(reused.stats.split_rounds, 1) << "no split round: the test proves nothing";
+  EXPECT_GT(reused.stats.embeddings_reused, 0U);
+  EXPECT_EQ(fresh.stats.embeddings_reused, 0U);
+  ASSERT_EQ(reused.corner_uv.size(), fresh.corner_uv.size());
+  EXPECT_TRUE(reused.corner_uv == fresh.corner_uv);
+  EXPECT_EQ(reused.stats.stretch_optimized.efficiency, fresh.stats.stretch_optimized.efficiency);
 }
 
 TEST(Parameterize, OneSegmentChartsFitAtAnyGamma) {

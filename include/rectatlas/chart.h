@@ -51,6 +51,10 @@ struct ChartOptions {
   //! charts otherwise collapse onto a rectangle side.
   double collapse_ratio = 1e-3;
   int max_split_rounds = 8;
+  //! A split round reuses the solve of every chart whose disk (positions, triangles, boundary
+  //! texel positions) is exactly as in the round before, instead of solving it again. The result
+  //! is the same either way (a solve depends on its disk alone); false is for checking that.
+  bool reuse_embeddings = true;
   //! §5.3 and the Yoshizawa relaxation.
   RectangleEmbeddingOptions embedding;
   //! §5.4 per-vertex stretch optimization.
@@ -67,6 +71,7 @@ struct ChartStats {
   std::size_t crossing_edges_split = 0;
   int split_rounds = 0;          //!< rounds that split collapsed charts
   std::size_t charts_split = 0;  //!< charts added by those splits
+  std::size_t embeddings_reused = 0;  //!< chart solves taken from the round before
   StretchSummary stretch_embedded;   //!< after §5.3 and the relaxation
   StretchSummary stretch_optimized;  //!< after §5.4 (the final one)
   double seconds_borders = 0.0;      //!< borders, texel lengths, corners (all γ attempts)

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "chart/embedding_cache.h"
 #include "chart/split_chart.h"
 
 namespace rectatlas::chart {
@@ -115,6 +116,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
   RectangleEmbeddingOptions eo = options.embedding;
   if (eo.threads == 0) eo.threads = options.threads;
   cluster::Clustering charts = clustering;
+  detail::EmbeddingCache cache;
   for (int round = 0;; ++round) {
     const auto t_borders = Clock::now();
     double gamma = gamma0;
@@ -135,7 +137,9 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
 
     progress("embedding charts");
     const auto t_embed = Clock::now();
-    RectangleEmbedding e = embed_charts(a.mesh, a.clustering, a.borders, a.corners, eo);
+    RectangleEmbedding e =
+        detail::embed_charts_cached(a.mesh, a.clustering, a.borders, a.corners, eo,
+                                    options.reuse_embeddings ? &cache : nullptr);
     out.stats.crossing_edges_split = e.crossing_edges_split;
     out.stats.vertices_inserted = a.mesh.num_vertices() - mesh.num_vertices();
     out.stats.seconds_embedding += since(t_embed);
@@ -181,6 +185,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
     break;
   }
   out.stats.charts_split = out.rectangles.size() - clustering.clusters.size();
+  out.stats.embeddings_reused = cache.hits;
   out.stats.stretch_embedded = chart_stretch(out);
 
   progress("optimizing stretch");

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "chart/clustering_editor.h"
+#include "chart/embedding_cache.h"
 #include "chart/cut_surface.h"
 #include "chart/loop_walk.h"
 
@@ -51,7 +52,15 @@ struct ChartDisk {
   std::vector<Vertex> boundary;
   std::vector<Eigen::Vector2d> boundary_uv;
   std::vector<std::array<Index, 3>> tris;  // per chart face, its disk vertices
+  std::vector<Eigen::Vector3d> points;     // per disk vertex
 };
+
+detail::DiskKey key_of(const ChartDisk& d) {
+  detail::DiskKey key{d.points, d.tris, {}, d.boundary_uv};
+  key.boundary.reserve(d.boundary.size());
+  for (Vertex v : d.boundary) key.boundary.push_back(v.idx());
+  return key;
+}
 
 ChartDisk make_disk(const Mesh& mesh, const cluster::Clustering& clustering, const Borders& borders,
                     const detail::CutSurface& cut, const std::vector<double>& offset,
@@ -76,6 +85,7 @@ ChartDisk make_disk(const Mesh& mesh, const cluster::Clustering& clustering, con
   }
   try {
     d.disk = Mesh::from_triangles(points, d.tris);
+    d.points = std::move(points);
   } catch (const InputError& e) {
     for (Index n : used) local[n] = kInvalidIndex;
     throw MethodError(
@@ -173,6 +183,15 @@ Eigen::Vector2d rectangle_point(double offset, std::int64_t w, std::int64_t h) {
 RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, const Borders& borders,
                                 const CornerResult& corners,
                                 const RectangleEmbeddingOptions& options) {
+  return detail::embed_charts_cached(mesh, clustering, borders, corners, options, nullptr);
+}
+
+namespace detail {
+
+RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clustering,
+                                       const Borders& borders, const CornerResult& corners,
+                                       const RectangleEmbeddingOptions& options,
+                                       EmbeddingCache* cache) {
   const auto start = std::chrono::steady_clock::now();
   if (!corners.ok) throw UsageError("embed_charts: the corners were not placed: " + corners.reason);
   if (options.threads < 0) throw UsageError("embed_charts: threads must be >= 0");
@@ -214,9 +233,27 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
   out.corner_uv.assign(mesh.num_faces(), {});
   std::vector<std::size_t> kept(charts, 0);
   std::vector<std::exception_ptr> errors(charts);
+  // Disks solved in the previous round are looked up first (serially, before the parallel part).
+  std::vector<detail::DiskKey> keys(cache != nullptr ? charts : 0);
+  std::vector<std::uint64_t> hashes(keys.size());
+  std::vector<const detail::EmbeddingCache::Solved*> reused(charts, nullptr);
+  std::vector<std::vector<Eigen::Vector2d>> solved_uv(keys.size());
+  for (std::size_t k = 0; k < keys.size(); ++k) {
+    keys[k] = key_of(disks[k]);
+    hashes[k] = hash_of(keys[k]);
+    reused[k] = cache->find(keys[k], hashes[k]);
+  }
   const auto solve = [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t k = range.begin(); k != range.end(); ++k) {
       try {
+        const auto& faces = clustering.clusters[k].faces;
+        if (reused[k] != nullptr) {
+          kept[k] = reused[k]->relaxation_steps_kept;
+          for (std::size_t i = 0; i < faces.size(); ++i)
+            for (int j = 0; j < 3; ++j)
+              out.corner_uv[faces[i].idx()][j] = reused[k]->uv[disks[k].tris[i][j]];
+          continue;
+        }
         EmbeddingResult e = embed_relaxed(disks[k], options, options.embedding, kept[k]);
         // Thin bays of a badly shaped chart can collapse numerically under the shape-preserving
         // weights; Tutte's uniform weights spread such regions more evenly.
@@ -226,9 +263,9 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
           EmbeddingResult u = embed_relaxed(disks[k], options, uniform, kept[k]);
           if (u.degenerate.size() < e.degenerate.size()) e = std::move(u);
         }
-        const auto& faces = clustering.clusters[k].faces;
         for (std::size_t i = 0; i < faces.size(); ++i)
           for (int j = 0; j < 3; ++j) out.corner_uv[faces[i].idx()][j] = e.uv[disks[k].tris[i][j]];
+        if (cache != nullptr) solved_uv[k] = std::move(e.uv);
       } catch (const Error& e) {
         errors[k] = std::make_exception_ptr(MethodError(fmt::format("chart {}: {}", k, e.what())));
       } catch (...) {
@@ -241,6 +278,16 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
   for (std::size_t x : kept) out.relaxation_steps_kept += x;
+  if (cache != nullptr) {
+    for (std::size_t k = 0; k < charts; ++k) {
+      if (reused[k] != nullptr) {
+        ++cache->hits;
+        solved_uv[k] = reused[k]->uv;
+      }
+      cache->keep(std::move(keys[k]), hashes[k], {std::move(solved_uv[k]), kept[k]});
+    }
+    cache->next_round();
+  }
 
   for (Face f : mesh.faces()) {
     const auto& u = out.corner_uv[f.idx()];
@@ -254,5 +301,7 @@ RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, con
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }
+
+}  // namespace detail
 
 }  // namespace rectatlas::chart
