@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "chart/cut_surface.h"
+#include "mesh/union_find.h"
 
 namespace rectatlas::chart::detail {
 namespace {
@@ -36,6 +37,38 @@ void grow(const Mesh& mesh, const cluster::Clustering& c, Index k, const std::ve
   }
 }
 
+// Whether the faces of chart k labelled `part` (label 1 or not 1) form a disk once cut along
+// the chart's seams: connected, Euler characteristic 1 (as check_clustering() decides it).
+bool part_is_disk(const Mesh& mesh, const cluster::Clustering& c, const std::vector<Face>& faces,
+                  const std::vector<Index>& label, int part) {
+  const Index k = c.face_cluster[faces.front().idx()];
+  const auto in_part = [&](Face g) {
+    return g.is_valid() && c.face_cluster[g.idx()] == k && (label[g.idx()] == 1) == (part == 1);
+  };
+  std::vector<Index> local(mesh.num_faces(), kFar);
+  for (Index i = 0; i < faces.size(); ++i) local[faces[i].idx()] = i;
+  rectatlas::detail::UnionFind face_sets(faces.size()), corners(3 * faces.size());
+  long glued_edges = 0;
+  for (Index i = 0; i < faces.size(); ++i)
+    for (Halfedge h : mesh.halfedges(faces[i])) {
+      const Face g = mesh.face(mesh.opposite(h));
+      // Each glued edge once, from its lower face.
+      if (!in_part(g) || c.edge_seam[mesh.edge(h).idx()] != 0 || g.idx() < faces[i].idx()) continue;
+      ++glued_edges;
+      face_sets.unite(i, local[g.idx()]);
+      for (Vertex v : {mesh.from_vertex(h), mesh.to_vertex(h)})
+        corners.unite(3 * i + static_cast<Index>(mesh.corner_index(faces[i], v)),
+                      3 * local[g.idx()] + static_cast<Index>(mesh.corner_index(g, v)));
+    }
+  long nodes = 0;
+  for (Index i = 0; i < faces.size(); ++i) {
+    if (face_sets.find(i) != face_sets.find(0)) return false;
+    for (Index j = 0; j < 3; ++j) nodes += corners.find(3 * i + j) == 3 * i + j ? 1 : 0;
+  }
+  const auto f = static_cast<long>(faces.size());
+  return nodes - (3 * f - glued_edges) + f == 1;
+}
+
 }  // namespace
 
 bool split_chart(const Mesh& mesh, cluster::Clustering& c, Index k, Face seed) {
@@ -50,22 +83,25 @@ bool split_chart(const Mesh& mesh, cluster::Clustering& c, Index k, Face seed) {
   for (Face f : faces) distance[f.idx()] = kFar;
   grow(mesh, c, k, {far, seed}, distance, label);
 
-  cluster::Clustering split = c;
-  const auto id = static_cast<Index>(split.clusters.size());
-  split.clusters.push_back(c.clusters[k]);
-  split.clusters[k].faces.clear();
-  split.clusters[id].faces.clear();
-  for (Face f : faces) {
-    const Index part = label[f.idx()] == 1 ? id : k;
-    split.face_cluster[f.idx()] = part;
-    split.clusters[part].faces.push_back(f);
-  }
-  if (split.clusters[k].faces.empty() || split.clusters[id].faces.empty()) return false;
+  std::vector<Face> parts[2];
+  for (Face f : faces) parts[label[f.idx()] == 1 ? 1 : 0].push_back(f);
+  if (parts[0].empty() || parts[1].empty()) return false;
+  // Only the two parts change, so only they are checked (check_clustering() on the whole mesh,
+  // for each of dragon's 63 splits, cost a second); the flattening is unchanged.
+  for (int p = 0; p < 2; ++p)
+    if (!part_is_disk(mesh, c, parts[p], label, p == 1 ? 1 : 0)) return false;
+
+  const auto id = static_cast<Index>(c.clusters.size());
+  cluster::Cluster piece = c.clusters[k];
+  c.clusters.push_back(std::move(piece));
+  c.clusters[k].faces = std::move(parts[0]);
+  c.clusters[id].faces = std::move(parts[1]);
+  for (Face f : c.clusters[id].faces) c.face_cluster[f.idx()] = id;
   // A seam between the two parts is a border now.
-  for (Face f : split.clusters[id].faces)
+  for (Face f : c.clusters[id].faces)
     for (Halfedge h : mesh.halfedges(f)) {
       const Face g = mesh.face(mesh.opposite(h));
-      if (g.is_valid() && split.face_cluster[g.idx()] == k) split.edge_seam[mesh.edge(h).idx()] = 0;
+      if (g.is_valid() && c.face_cluster[g.idx()] == k) c.edge_seam[mesh.edge(h).idx()] = 0;
     }
   // Area and extent of each part (in the parent's frame, which its flattening keeps): the
   // texel balancing and the corner placement read them.
@@ -73,18 +109,16 @@ bool split_chart(const Mesh& mesh, cluster::Clustering& c, Index k, Face seed) {
     double area = 0.0;
     Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
     Eigen::Vector2d hi = -lo;
-    for (Face f : split.clusters[part].faces) {
+    for (Face f : c.clusters[part].faces) {
       area += mesh::face_area(mesh, f);
-      for (const Eigen::Vector2d& u : split.corner_uv[f.idx()]) {
+      for (const Eigen::Vector2d& u : c.corner_uv[f.idx()]) {
         lo = lo.cwiseMin(u);
         hi = hi.cwiseMax(u);
       }
     }
-    split.clusters[part].area = area;
-    split.clusters[part].extent = hi - lo;
+    c.clusters[part].area = area;
+    c.clusters[part].extent = hi - lo;
   }
-  if (!cluster::check_clustering(mesh, split).empty()) return false;
-  c = std::move(split);
   return true;
 }
 
