@@ -83,14 +83,7 @@ ChartDisk make_disk(const Mesh& mesh, const cluster::Clustering& clustering, con
     }
     d.tris.push_back(t);
   }
-  try {
-    d.disk = Mesh::from_triangles(points, d.tris);
-    d.points = std::move(points);
-  } catch (const InputError& e) {
-    for (Index n : used) local[n] = kInvalidIndex;
-    throw MethodError(
-        fmt::format("chart {}: its cut surface is not a manifold disk ({})", k, e.what()));
-  }
+  d.points = std::move(points);
   for (const detail::Position& x : detail::positions(mesh, borders, k)) {
     const Index n = cut.node_leaving(mesh, x.out);
     d.boundary.push_back(Vertex(local[n]));
@@ -98,6 +91,17 @@ ChartDisk make_disk(const Mesh& mesh, const cluster::Clustering& clustering, con
   }
   for (Index n : used) local[n] = kInvalidIndex;
   return d;
+}
+
+// The half-edge mesh of a disk, built only for the charts that are solved (not reused); the
+// caller names the chart in the message.
+void build_disk_mesh(ChartDisk& d) {
+  try {
+    d.disk = Mesh::from_triangles(d.points, d.tris);
+  } catch (const InputError& e) {
+    throw MethodError(
+        fmt::format("its cut surface is not a manifold disk ({})", e.what()));
+  }
 }
 
 StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2d>& uv,
@@ -254,6 +258,7 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
               out.corner_uv[faces[i].idx()][j] = reused[k]->uv[disks[k].tris[i][j]];
           continue;
         }
+        build_disk_mesh(disks[k]);
         EmbeddingResult e = embed_relaxed(disks[k], options, options.embedding, kept[k]);
         // Thin bays of a badly shaped chart can collapse numerically under the shape-preserving
         // weights; Tutte's uniform weights spread such regions more evenly.
