@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <string_view>
 
 #include "cli_runner.h"
 
@@ -21,7 +22,12 @@ namespace fs = std::filesystem;
 using test::CliRun;
 using test::run_cli;
 
-std::string shell_quote(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string shell_quote(const fs::path& p) {
+  std::string q = p.string();
+  q.insert(q.begin(), '\'');
+  q.push_back('\'');
+  return q;
+}
 
 std::string read_all(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -137,6 +143,45 @@ TEST_F(CliCluster, NonEmptyOutputFolderNeedsOverwrite) {
   EXPECT_FALSE(fs::exists(out / "mesh.obj")) << "a stale output of another command stays behind";
   EXPECT_EQ(read_all(out / "notes.txt"), "mine\n") << "a file rectatlas did not write is touched";
   EXPECT_NE(run.output.find("notes.txt"), std::string::npos) << "the foreign file is not named";
+}
+
+// The input may sit in the output folder, but --overwrite must never replace or remove it.
+TEST_F(CliCluster, OverwriteNeverTouchesTheInput) {
+  const fs::path out = dir_ / "out";
+  fs::create_directories(out);
+  fs::copy_file(kSpot, out / "mesh.obj");
+  const std::string before = read_all(out / "mesh.obj");
+  CliRun run = run_cli("-q cluster " + shell_quote(out / "mesh.obj") + " -o " + shell_quote(out) +
+                       " --overwrite");
+  EXPECT_EQ(run.exit_code, 2) << run.output;
+  EXPECT_NE(run.output.find("choose another output folder"), std::string::npos) << run.output;
+  EXPECT_EQ(read_all(out / "mesh.obj"), before);
+  // Under another name it is a foreign file: kept, and the run goes ahead.
+  fs::rename(out / "mesh.obj", out / "spot.obj");
+  run = run_cli("-q cluster " + shell_quote(out / "spot.obj") + " -o " + shell_quote(out) +
+                " --overwrite");
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  EXPECT_EQ(read_all(out / "spot.obj"), before);
+  EXPECT_TRUE(fs::exists(out / "clusters.json"));
+}
+
+// A run that fails leaves the folder as it was: no half-replaced outputs, no working folder.
+TEST_F(CliCluster, FailedRunLeavesTheFolderAlone) {
+  const fs::path out = dir_ / "out";
+  CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(out));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const std::string before = read_all(out / "clusters.json");
+  const std::string bad = RECTATLAS_TEST_DATA "/bad/nan_coordinate.obj";
+  run = run_cli("-q cluster " + shell_quote(bad) + " -o " + shell_quote(out) + " --overwrite");
+  EXPECT_EQ(run.exit_code, 3) << run.output;
+  EXPECT_EQ(read_all(out / "clusters.json"), before);
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(out)) {
+    ++entries;
+    const std::string name = e.path().filename().string();
+    EXPECT_FALSE(std::string_view(name).starts_with(".rectatlas")) << name;
+  }
+  EXPECT_EQ(entries, 3U) << "clusters.obj, clusters.json and charts.png";
 }
 
 }  // namespace

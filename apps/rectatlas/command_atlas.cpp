@@ -30,11 +30,10 @@ struct AtlasCommandOptions {
 };
 
 int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
-  const OutputDir dir(opt.out_dir, opt.file, opt.overwrite);
+  OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
   const LoadedInput in = load_input(opt.file, opt.repair, progress);
-  atlas_and_write(in.repaired.mesh, opt.atlas, in.report, opt.file, dir.path(), progress);
-  dir.finish();
+  atlas_and_write(in.repaired.mesh, opt.atlas, in.report, opt.file, out, progress);
   return 0;
 }
 
@@ -66,7 +65,7 @@ constexpr std::int64_t kMaxSampledSide = 16384;
 }  // namespace
 
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
-                     const std::string& name, const std::filesystem::path& dir, Progress& progress,
+                     const std::string& name, OutputDir& out, Progress& progress,
                      const cluster::Clustering* clustered) {
   using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
@@ -98,6 +97,7 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
         name, kMaxSampledSide, single.width, single.height));
 
   progress.stage("writing");
+  const std::filesystem::path dir = out.path();
   write_charts_obj(
       (dir / "mesh.obj").string(), cs.mesh, cs.clustering.face_cluster, cs.rectangles.size(),
       atlas::atlas_uv(cs, packed),
@@ -122,8 +122,9 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
                                       "preview.png"};
   if (!sampled) {
     render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, packed));
+    out.finish();
     progress.done();
-    report_written(cs, packed, m, start, dir, written);
+    report_written(cs, packed, m, start, out.folder(), written);
     return;
   }
   progress.stage("sampling");
@@ -146,8 +147,9 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
     io::write_glb((dir / "mesh.glb").string(), cs, single, texture);
     written.emplace_back("mesh.glb");
   }
+  out.finish();
   progress.done();
-  report_written(cs, packed, m, start, dir, written);
+  report_written(cs, packed, m, start, out.folder(), written);
 }
 
 void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {

@@ -75,11 +75,11 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
 }
 
 int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
-  const OutputDir dir(opt.out_dir, opt.file, opt.overwrite);
+  OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
   const LoadedInput in = load_input(opt.file, opt.repair, progress);
-  cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, dir.path(), progress);
-  dir.finish();
+  cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, out, progress);
+  out.finish();
   return 0;
 }
 
@@ -110,7 +110,8 @@ cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions
 
 cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
                                       const nlohmann::json& input_report, const std::string& name,
-                                      const std::filesystem::path& dir, Progress& progress) {
+                                      OutputDir& out, Progress& progress) {
+  const std::filesystem::path dir = out.path();
   cluster::Clustering result = checked_clustering(mesh, std::move(options), progress);
 
   progress.stage("writing");
@@ -139,7 +140,7 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
       result.clusters.size(), result.stats.iterations,
       100.0 * result.stats.unassigned_fraction_before_final,
       report["totals"]["median_rectangularity"].get<double>(), result.stats.seconds_total,
-      dir.string().c_str());
+      out.folder().string().c_str());
   return result;
 }
 

@@ -31,8 +31,7 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
       names += (names.empty() ? "" : ", ") + std::string(shapes::shape_name(s));
     throw UsageError(fmt::format("unknown shape '{}' (choose from {})", opt.shape, names));
   }
-  const OutputDir out(opt.out_dir, "", opt.overwrite);
-  const std::filesystem::path& dir = out.path();
+  OutputDir out(opt.out_dir, "", opt.overwrite);
   Progress progress(global.quiet);
   progress.stage("building " + opt.shape);
   const Mesh mesh = shapes::make_shape(*shape, opt.triangles);
@@ -41,11 +40,12 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   nlohmann::json report = mesh_report(mesh, nullptr);
   seconds["measure"] = progress.stage("writing");
 
-  const std::string obj = (dir / (opt.shape + ".obj")).string();
+  // Written into the working folder, named as it will be once the run is done.
+  const std::string obj = (out.folder() / (opt.shape + ".obj")).string();
   io::ObjWriteOptions write;
   write.header_comment =
       fmt::format("rectatlas built-in shape '{}', {} triangles", opt.shape, mesh.num_faces());
-  io::write_obj(obj, mesh, write);
+  io::write_obj((out.path() / (opt.shape + ".obj")).string(), mesh, write);
   seconds["write"] = progress.done();
   report["file"] = obj;
   report["shape"] = opt.shape;
@@ -53,9 +53,8 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   std::fputs(format_report(report).c_str(), stdout);
   std::printf("wrote %s\n", obj.c_str());
   const cluster::Clustering clusters =
-      cluster_and_write(mesh, opt.atlas.cluster, report, obj, dir, progress);
-  atlas_and_write(mesh, opt.atlas, report, obj, dir, progress, &clusters);
-  out.finish();
+      cluster_and_write(mesh, opt.atlas.cluster, report, obj, out, progress);
+  atlas_and_write(mesh, opt.atlas, report, obj, out, progress, &clusters);
   return 0;
 }
 

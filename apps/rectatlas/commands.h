@@ -17,6 +17,7 @@
 
 namespace rectatlas::cli {
 
+class OutputDir;
 class Progress;
 
 struct GlobalOptions {
@@ -54,7 +55,7 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& options);
 //! `clustered`, when given, is used instead of clustering again (with options.cluster).
 //! \throws MethodError when a stage fails or an invariant does not hold.
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
-                     const std::string& name, const std::filesystem::path& dir, Progress& progress,
+                     const std::string& name, OutputDir& out, Progress& progress,
                      const cluster::Clustering* clustered = nullptr);
 //! Adds `atlas` (Phase I, Phase II, packing and the output contract of DESIGN.md).
 std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& global);
@@ -62,7 +63,7 @@ std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& globa
 //! "input") and charts.png; prints a summary line. \throws MethodError if the result is invalid.
 cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
                                       const nlohmann::json& input_report, const std::string& name,
-                                      const std::filesystem::path& dir, Progress& progress);
+                                      OutputDir& out, Progress& progress);
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 

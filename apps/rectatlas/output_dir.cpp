@@ -7,7 +7,10 @@
 
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
+#include <cerrno>
+#include <cstring>
+
+#include <stdlib.h>
 
 #include "io/file.h"
 
@@ -37,35 +40,65 @@ OutputDir::OutputDir(const std::string& dir, const std::string& input, bool over
     throw UsageError(fmt::format("the output folder {} is the input file", dir));
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw UsageError(fmt::format("{} exists and is not a folder", dir));
-  if (fs::is_directory(dir, ec) && !overwrite) {
-    for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+  if (!fs::is_directory(dir, ec)) return;
+  fs::directory_iterator it(dir, ec);
+  if (ec) throw Error(fmt::format("{}: cannot list the folder: {}", dir, ec.message()));
+  for (; it != fs::directory_iterator(); it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (!overwrite)
       throw UsageError(fmt::format("the output folder {} is not empty (it holds {}); pass "
                                    "--overwrite to replace rectatlas's files there",
-                                   dir, e.path().filename().string()));
+                                   dir, name));
+    // Replacing the outputs there would replace (or remove) the input itself.
+    if (!input.empty() && is_output_name(name) && fs::equivalent(it->path(), input, ec))
+      throw UsageError(fmt::format("the input {} is one of the files rectatlas writes in {}; "
+                                   "choose another output folder",
+                                   input, dir));
   }
-  fs::create_directories(dir, ec);
-  if (ec) throw Error(fmt::format("{}: cannot create the folder: {}", dir, ec.message()));
-  // Files written from now on are this run's; the filesystem's clock stamps them.
-  const fs::path probe = path_ / ".rectatlas-start";
-  { std::ofstream touch(probe); }
-  start_ = fs::last_write_time(probe, ec);
-  if (ec) start_ = fs::file_time_type::clock::now();
-  fs::remove(probe, ec);
 }
 
-void OutputDir::finish() const {
+OutputDir::~OutputDir() {
   std::error_code ec;
-  std::vector<std::string> foreign;
+  if (!stage_.empty()) fs::remove_all(stage_, ec);
+}
+
+const fs::path& OutputDir::path() {
+  if (!stage_.empty()) return stage_;
+  std::error_code ec;
+  fs::create_directories(path_, ec);
+  if (ec) throw Error(fmt::format("{}: cannot create the folder: {}", path_.string(), ec.message()));
+  // A hidden folder inside the output folder: renames from it stay on one filesystem.
+  std::string pattern = (path_ / ".rectatlas-run-XXXXXX").string();
+  if (mkdtemp(pattern.data()) == nullptr)
+    throw Error(fmt::format("{}: cannot create a working folder: {}", path_.string(),
+                            std::strerror(errno)));
+  stage_ = pattern;
+  return stage_;
+}
+
+void OutputDir::finish() {
+  std::error_code ec;
+  std::vector<std::string> written, foreign;
+  for (const fs::directory_entry& e : fs::directory_iterator(path(), ec))
+    written.push_back(e.path().filename().string());
   for (const fs::directory_entry& e : fs::directory_iterator(path_, ec)) {
     const std::string name = e.path().filename().string();
+    if (e.path() == stage_) continue;
     if (!is_output_name(name)) {
       foreign.push_back(name);
-      continue;
+    } else if (std::find(written.begin(), written.end(), name) == written.end()) {
+      std::error_code remove_ec;
+      fs::remove(e.path(), remove_ec);
     }
-    std::error_code time_ec;
-    if (e.is_regular_file(time_ec) && fs::last_write_time(e.path(), time_ec) < start_ && !time_ec)
-      fs::remove(e.path(), time_ec);
   }
+  for (const std::string& name : written) {
+    fs::rename(stage_ / name, path_ / name, ec);
+    if (ec)
+      throw Error(fmt::format("{}: cannot move {} into place: {}", path_.string(), name,
+                              ec.message()));
+  }
+  fs::remove_all(stage_, ec);
+  stage_.clear();
   if (!foreign.empty()) {
     std::sort(foreign.begin(), foreign.end());
     std::string list;

@@ -14,20 +14,29 @@
 
 namespace rectatlas::cli {
 
-//! An output folder that is never silently mixed with an earlier run's files.
+//! An output folder that is never silently mixed with an earlier run's files. A run writes into
+//! a hidden working folder inside it (path()); finish() moves its files into place, removes the
+//! files that rectatlas writes (kOutputNames) but this run did not, and names other files on
+//! stderr. A run that fails before finish() leaves the folder as it was.
 class OutputDir {
  public:
-  //! Creates `dir` (and parents) if needed. \throws UsageError when it names the input file or
-  //! an existing non-folder, or when it is not empty and `overwrite` is false.
+  //! Checks `dir` without creating it. \throws UsageError when it names the input file or an
+  //! existing non-folder, when it is not empty and `overwrite` is false, or when the input is
+  //! one of the files a run would replace there.
   OutputDir(const std::string& dir, const std::string& input, bool overwrite);
-  const std::filesystem::path& path() const { return path_; }
-  //! Removes the files that rectatlas writes (kOutputNames) but this run did not rewrite, so
-  //! that the folder holds one run's outputs; other files stay, and are named on stderr.
-  void finish() const;
+  ~OutputDir();
+  OutputDir(const OutputDir&) = delete;
+  OutputDir& operator=(const OutputDir&) = delete;
+  //! The working folder to write into, created (with `dir`) on the first call.
+  const std::filesystem::path& path();
+  //! The output folder itself, for messages.
+  const std::filesystem::path& folder() const { return path_; }
+  //! Moves this run's files into `dir` (see the class comment).
+  void finish();
 
  private:
   std::filesystem::path path_;
-  std::filesystem::file_time_type start_;
+  std::filesystem::path stage_;
 };
 
 //! Adds --overwrite, which lets a command write into a non-empty output folder (OutputDir).
