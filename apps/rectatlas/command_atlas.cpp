@@ -58,10 +58,6 @@ void report_written(const chart::ChartSet& cs, const atlas::Atlas& packed, const
       m.max_stretch, seconds, dir.string().c_str(), files.c_str());
 }
 
-// The baked texture behind --glb (and the geometry images it is sampled from) is limited to this
-// many pixels a side (bake_checker_texture); about 13 GB of samples at the limit.
-constexpr std::int64_t kMaxSampledSide = 16384;
-
 }  // namespace
 
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
@@ -90,19 +86,23 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   // packing is laid out side by side for them.
   const atlas::Atlas single = atlas::side_by_side(packed);
   const bool sampled = options.geometry_image || options.glb;
-  if (sampled && std::max(single.width, single.height) > kMaxSampledSide)
+  if (sampled && std::max(single.width, single.height) > atlas::kMaxTextureSide)
     throw UsageError(fmt::format(
         "{}: --geometry-image and --glb take atlases of at most {} pixels a side, this one is "
         "{}x{}; lower --resolution",
-        name, kMaxSampledSide, single.width, single.height));
+        name, atlas::kMaxTextureSide, single.width, single.height));
 
   progress.stage("writing");
   const std::filesystem::path dir = out.path();
   write_charts_obj(
       (dir / "mesh.obj").string(), cs.mesh, cs.clustering.face_cluster, cs.rectangles.size(),
       atlas::atlas_uv(cs, packed),
-      fmt::format("rectatlas atlas of {}: {} charts in {}x{} texels; vt = ((x+i+0.5)/W, (y+j+0.5)/H)",
-                  name, cs.rectangles.size(), packed.width, packed.height));
+      fmt::format("rectatlas atlas of {}: {} charts in {}; vt = ((X+0.5)/W, (Y+0.5)/H) with (X, Y) = "
+                  "(x+i, y+j), or (x+h-j, y+i) for a rotated chart, W x H its texture (atlas.json)",
+                  name, cs.rectangles.size(),
+                  packed.textures.size() > 1
+                      ? fmt::format("{} textures", packed.textures.size())
+                      : fmt::format("{}x{} texels", packed.width, packed.height)));
 
   nlohmann::json report = atlas_json(cs, packed, m, options);
   report["seconds"] = {{"cluster", t_cluster},

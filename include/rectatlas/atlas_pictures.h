@@ -18,7 +18,8 @@ struct PictureOptions {
   int views = 2;
   int view_size = 640;  //!< pixels per preview view
   //! The preview bakes its texture (and samples the geometry for it, about 50 bytes a pixel)
-  //! only for atlases of at most this many pixels; larger ones are previewed with a checker of
+  //! only for atlases of at most this many pixels (and kMaxTextureSide a side); larger ones are
+  //! previewed with a checker of
   //! checker_texels-texel cells in each chart's own texel grid, which shows the layout but not
   //! the seams.
   double max_baked_pixels = 4096.0 * 4096.0;

@@ -19,6 +19,9 @@
 
 namespace rectatlas::atlas {
 
+//! The largest atlas side a baked texture (and so --glb) takes: 16384 pixels, about 1 GB of RGBA.
+inline constexpr std::int64_t kMaxTextureSide = 16384;
+
 struct TextureOptions {
   //! Edge of a checker cell, in texels: cells are cubes of checker_texels / γ units of 3D length,
   //! so a cell spans about that many texels where the stretch is 1. > 0.

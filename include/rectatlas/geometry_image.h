@@ -46,8 +46,9 @@ struct GeometryImage {
   //! Border samples computed: texels + 1 per segment (a segment end shared by several
   //! segments counts once for each).
   std::size_t border_samples = 0;
-  //! Interior samples farther than 10⁻⁶ × the rectangle's longer side (in texels) from every UV
-  //! triangle, i.e. in a round-off gap of the embedding, taken from the nearest face instead.
+  //! Interior samples farther than 10⁻⁶ × the rectangle's longer side (in texels) outside the
+  //! UV triangle that holds them best (largest smallest barycentric weight), i.e. in a round-off
+  //! gap of the embedding, taken from the nearest face instead.
   std::size_t nearest_face_fallbacks = 0;
   double seconds = 0.0;
 

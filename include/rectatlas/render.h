@@ -117,6 +117,8 @@ std::vector<Eigen::Vector3f> distinct_colors(std::size_t n);
 
 //! sRGB encoding of a linear value in [0, 1] (clamped) to 8 bits, and its inverse.
 std::uint8_t linear_to_srgb8(float linear);
+//! An opaque RGBA8 pixel from a linear RGB colour (each channel through linear_to_srgb8).
+std::array<std::uint8_t, 4> opaque_srgb8(const Eigen::Vector3f& linear);
 float srgb8_to_linear(std::uint8_t srgb);
 
 //! Writes the image as an 8-bit RGBA PNG, atomically (a temporary file renamed over `path`).

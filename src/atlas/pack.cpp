@@ -31,7 +31,8 @@ using detail::BlockSize;
 using detail::Box;
 using detail::FitRule;
 
-// Sides and gutters up to 2^24 keep every bin's area far inside 64 bits.
+// Sides and gutters up to 2^24, and blocks adding up to at most 2^56 pixels (checked), keep
+// every area and every bin size inside 64 bits.
 constexpr std::int64_t kMaxSide = std::int64_t{1} << 24;
 
 std::int64_t ceil_power_of_two(std::int64_t n) {
@@ -53,6 +54,12 @@ void validate(const std::vector<chart::ChartRectangle>& rectangles, const PackOp
       throw UsageError(fmt::format("pack: chart {} is {}x{} texels; sides must be in 1 .. {}", k,
                                    r.width, r.height, kMaxSide));
   }
+  double area = 0.0;
+  for (const chart::ChartRectangle& r : rectangles)
+    area += static_cast<double>(r.width + 1 + 2 * o.gutter) *
+            static_cast<double>(r.height + 1 + 2 * o.gutter);
+  if (area > std::ldexp(1.0, 56))
+    throw UsageError(fmt::format("pack: the blocks add up to {:.3g} pixels, more than 2^56", area));
 }
 
 // The MaxRects tries in a bin, (block order, rule), in order.

@@ -18,10 +18,6 @@ namespace {
 
 using Color = Eigen::Vector3f;
 
-std::array<std::uint8_t, 4> to_srgb(const Color& c) {
-  return {render::linear_to_srgb8(c.x()), render::linear_to_srgb8(c.y()),
-          render::linear_to_srgb8(c.z()), 255};
-}
 
 // Atlas pixels scaled into a picture of at most max_side pixels a side, row 0 at the top.
 struct Canvas {
@@ -150,16 +146,15 @@ render::Image render_views(const chart::ChartSet& cs, const render::Shader& shad
   return render::hconcat(views);
 }
 
-// A checker of o.checker_texels-texel cells in atlas texel space, tinted by chart: the preview of
-// atlases too large to bake a texture for.
-render::Shader texel_checker(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
+// A checker of o.checker_texels-texel cells in each chart's own texel grid, tinted by chart: the
+// preview of atlases too large to bake a texture for.
+render::Shader texel_checker(const chart::ChartSet& cs, const PictureOptions& o) {
   const double cell = static_cast<double>(o.checker_texels);
-  return [&cs, a, cell, palette = render::distinct_colors(cs.rectangles.size())](
+  return [&cs, cell, palette = render::distinct_colors(cs.rectangles.size())](
              Face f, const Eigen::Vector3d& b) -> Color {
     const auto& u = cs.corner_uv[f.idx()];
     const Index k = cs.clustering.face_cluster[f.idx()];
-    const Eigen::Vector2d t =
-        atlas_position(a.charts[k], cs.rectangles[k], b.x() * u[0] + b.y() * u[1] + b.z() * u[2]);
+    const Eigen::Vector2d t = b.x() * u[0] + b.y() * u[1] + b.z() * u[2];
     const long parity = (static_cast<long>(std::floor(t.x() / cell)) +
                          static_cast<long>(std::floor(t.y() / cell))) & 1L;
     const Color tint = palette[k] * 0.35f + Color::Constant(0.65f);
@@ -180,10 +175,10 @@ render::Image layout_picture(const chart::ChartSet& cs, const Atlas& atlas,
     const auto size = block_size(a.charts[k], cs.rectangles[k]);
     canvas.fill_box(static_cast<double>(a.charts[k].x), static_cast<double>(a.charts[k].y),
                     static_cast<double>(a.charts[k].x + size[0]),
-                    static_cast<double>(a.charts[k].y + size[1]), to_srgb(tint));
+                    static_cast<double>(a.charts[k].y + size[1]), render::opaque_srgb8(tint));
   }
   for (std::size_t f = 0; f < cs.corner_uv.size(); ++f)
-    canvas.fill_triangle(face_pixels(cs, a, f), to_srgb(palette[cs.clustering.face_cluster[f]]));
+    canvas.fill_triangle(face_pixels(cs, a, f), render::opaque_srgb8(palette[cs.clustering.face_cluster[f]]));
   outline_blocks(canvas, cs, a);
   mark_border_runs(canvas, cs, a);
   label_charts(canvas, cs, a);
@@ -211,7 +206,7 @@ render::Image stretch_picture(const chart::ChartSet& cs, const Atlas& atlas,
     // White at 1; as the paper's Fig. 7, blue (x > 0: a texel covers more surface than average,
     // under-sampled) or red (x < 0, over-sampled) as |x| grows.
     const Color c = x > 0.0f ? Color(1.0f - x, 1.0f - x, 1.0f) : Color(1.0f, 1.0f + x, 1.0f + x);
-    canvas.fill_triangle(face_pixels(cs, a, f.idx()), to_srgb(c));
+    canvas.fill_triangle(face_pixels(cs, a, f.idx()), render::opaque_srgb8(c));
   }
   outline_blocks(canvas, cs, a);
   return canvas.image;
@@ -224,6 +219,8 @@ render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a,
   if (texture.width != a.width || texture.height != a.height)
     throw UsageError(fmt::format("preview: the texture is {}x{}, the atlas {}x{}", texture.width,
                                  texture.height, a.width, a.height));
+  if (const std::string problem = check_atlas(cs.rectangles, a); !problem.empty())
+    throw UsageError("preview: the atlas is not of these charts: " + problem);
   const std::vector<std::array<Eigen::Vector2d, 3>> uv = atlas_uv(cs, a);
   const render::Shader shader = [&](Face f, const Eigen::Vector3d& b) -> Color {
     const auto& u = uv[f.idx()];
@@ -236,8 +233,9 @@ render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a, const P
   if (o.checker_texels < 1) throw UsageError("preview: checker_texels must be >= 1");
   // One texture per chart is drawn as the pictures draw it: its textures side by side.
   const Atlas single = side_by_side(a);
-  if (static_cast<double>(single.width) * static_cast<double>(single.height) > o.max_baked_pixels)
-    return render_views(cs, texel_checker(cs, single, o), o);
+  if (static_cast<double>(single.width) * static_cast<double>(single.height) > o.max_baked_pixels ||
+      std::max(single.width, single.height) > kMaxTextureSide)
+    return render_views(cs, texel_checker(cs, o), o);
   TextureOptions to;
   to.checker_texels = o.checker_texels;
   const render::Image texture = bake_checker_texture(cs, single, sample_geometry(cs, single), to);

@@ -26,19 +26,17 @@ void check_inputs(const chart::ChartSet& cs, const Atlas& atlas, const GeometryI
   if (atlas.textures.size() > 1)
     throw UsageError(
         fmt::format("checker texture: the atlas has {} textures, not one", atlas.textures.size()));
-  if (atlas.width < 1 || atlas.height < 1 || atlas.width > 16384 || atlas.height > 16384)
-    throw UsageError(fmt::format("checker texture: a {}x{} atlas is outside 1..16384 a side",
-                                 atlas.width, atlas.height));
+  if (atlas.width < 1 || atlas.height < 1 || atlas.width > kMaxTextureSide ||
+      atlas.height > kMaxTextureSide)
+    throw UsageError(fmt::format("checker texture: a {}x{} atlas is outside 1..{} a side",
+                                 atlas.width, atlas.height, kMaxTextureSide));
+  if (const std::string problem = check_atlas(cs.rectangles, atlas); !problem.empty())
+    throw UsageError("checker texture: the atlas is not of these charts: " + problem);
   if (!(cs.gamma > 0.0)) throw UsageError("checker texture: the chart set has no γ");
   if (g.width != atlas.width || g.height != atlas.height || g.positions.size() != g.mask.size() ||
       g.mask.size() != static_cast<std::size_t>(atlas.width * atlas.height))
     throw UsageError(fmt::format("checker texture: the geometry image is {}x{}, the atlas {}x{}",
                                  g.width, g.height, atlas.width, atlas.height));
-}
-
-std::array<std::uint8_t, 4> to_srgb8(const Color& c) {
-  return {render::linear_to_srgb8(c.x()), render::linear_to_srgb8(c.y()),
-          render::linear_to_srgb8(c.z()), 255};
 }
 
 Color decode(const std::uint8_t* p) {
@@ -64,7 +62,7 @@ void dilate_once(render::Image& image) {
           sum += decode(p);
           ++n;
         }
-      if (n > 0) image.set(x, y, to_srgb8(sum / static_cast<float>(n)));
+      if (n > 0) image.set(x, y, render::opaque_srgb8(sum / static_cast<float>(n)));
     }
 }
 
@@ -111,7 +109,7 @@ render::Image bake_checker_texture(const chart::ChartSet& cs, const Atlas& atlas
         const bool border = i == 0 || j == 0 || i == r.width || j == r.height;
         const Color base = border ? Color::Ones() : chart_tint;
         image.set(static_cast<int>(x), height - 1 - static_cast<int>(y),
-                  to_srgb8(base * (dark + (1.0F - dark) * light)));
+                  render::opaque_srgb8(base * (dark + (1.0F - dark) * light)));
       }
   }
   for (int round = 0; round < o.dilate; ++round) dilate_once(image);

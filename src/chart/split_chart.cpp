@@ -92,10 +92,12 @@ bool split_chart(const Mesh& mesh, cluster::Clustering& c, Index k, Face seed) {
     if (!part_is_disk(mesh, c, parts[p], label, p == 1 ? 1 : 0)) return false;
 
   const auto id = static_cast<Index>(c.clusters.size());
-  cluster::Cluster piece = c.clusters[k];
-  c.clusters.push_back(std::move(piece));
+  // `faces` (the parent's list) is not read from here on: it is emptied, then the vector grows.
+  c.clusters[k].faces.clear();
+  cluster::Cluster piece = c.clusters[k];  // the parent's frame
+  piece.faces = std::move(parts[1]);
   c.clusters[k].faces = std::move(parts[0]);
-  c.clusters[id].faces = std::move(parts[1]);
+  c.clusters.push_back(std::move(piece));
   for (Face f : c.clusters[id].faces) c.face_cluster[f.idx()] = id;
   // A seam between the two parts is a border now.
   for (Face f : c.clusters[id].faces)

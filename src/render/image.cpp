@@ -86,6 +86,11 @@ std::uint8_t linear_to_srgb8(float linear) {
   return encode_table()[i];
 }
 
+std::array<std::uint8_t, 4> opaque_srgb8(const Eigen::Vector3f& linear) {
+  return {linear_to_srgb8(linear.x()), linear_to_srgb8(linear.y()), linear_to_srgb8(linear.z()),
+          255};
+}
+
 float srgb8_to_linear(std::uint8_t srgb) { return decode_table()[srgb]; }
 
 std::vector<View> default_views(int count) {
