@@ -130,6 +130,8 @@ TEST_F(CliCluster, NonEmptyOutputFolderNeedsOverwrite) {
   fs::create_directories(out);
   std::ofstream(out / "notes.txt") << "mine\n";
   std::ofstream(out / "mesh.obj") << "# an atlas from an earlier run\n";
+  fs::create_directories(out / ".rectatlas-run-killed");
+  std::ofstream(out / ".rectatlas-run-killed" / "atlas.json") << "{}\n";
   CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(out));
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("is not empty"), std::string::npos) << run.output;
@@ -141,6 +143,7 @@ TEST_F(CliCluster, NonEmptyOutputFolderNeedsOverwrite) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(fs::exists(out / "clusters.json"));
   EXPECT_FALSE(fs::exists(out / "mesh.obj")) << "a stale output of another command stays behind";
+  EXPECT_FALSE(fs::exists(out / ".rectatlas-run-killed")) << "a killed run's working folder";
   EXPECT_EQ(read_all(out / "notes.txt"), "mine\n") << "a file rectatlas did not write is touched";
   EXPECT_NE(run.output.find("notes.txt"), std::string::npos) << "the foreign file is not named";
 }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cerrno>
 #include <cstring>
+#include <string_view>
 
 #include <stdlib.h>
 
@@ -81,15 +82,20 @@ void OutputDir::finish() {
   std::vector<std::string> written, foreign;
   for (const fs::directory_entry& e : fs::directory_iterator(path(), ec))
     written.push_back(e.path().filename().string());
+  std::vector<fs::path> stale;
   for (const fs::directory_entry& e : fs::directory_iterator(path_, ec)) {
     const std::string name = e.path().filename().string();
-    if (e.path() == stage_) continue;
-    if (!is_output_name(name)) {
+    if (name == stage_.filename().string()) continue;
+    // A working folder left by a run that was killed is never anyone else's.
+    if (std::string_view(name).starts_with(".rectatlas-run-") ||
+        (is_output_name(name) && std::find(written.begin(), written.end(), name) == written.end()))
+      stale.push_back(e.path());
+    else if (!is_output_name(name))
       foreign.push_back(name);
-    } else if (std::find(written.begin(), written.end(), name) == written.end()) {
-      std::error_code remove_ec;
-      fs::remove(e.path(), remove_ec);
-    }
+  }
+  for (const fs::path& p : stale) {
+    std::error_code remove_ec;
+    fs::remove_all(p, remove_ec);
   }
   for (const std::string& name : written) {
     fs::rename(stage_ / name, path_ / name, ec);

@@ -16,8 +16,8 @@ namespace rectatlas::cli {
 
 //! An output folder that is never silently mixed with an earlier run's files. A run writes into
 //! a hidden working folder inside it (path()); finish() moves its files into place, removes the
-//! files that rectatlas writes (kOutputNames) but this run did not, and names other files on
-//! stderr. A run that fails before finish() leaves the folder as it was.
+//! files that rectatlas writes (the names listed in output_dir.cpp) but this run did not, and
+//! names other files on stderr. A run that fails before finish() leaves the folder as it was.
 class OutputDir {
  public:
   //! Checks `dir` without creating it. \throws UsageError when it names the input file or an
