@@ -1,10 +1,14 @@
 #pragma once
-// Tiny meshes and soups built in code for the tests.
+// Tiny meshes and soups built in code for the tests, and their scratch folders.
 
 #include <rectatlas/mesh.h>
 #include <rectatlas/soup.h>
 
+#include <unistd.h>
+
 #include <array>
+#include <filesystem>
+#include <string>
 #include <initializer_list>
 #include <vector>
 
@@ -21,6 +25,15 @@
 #endif
 
 namespace rectatlas::test {
+
+//! A fresh, empty folder under the system temp folder, named after `name` and this process.
+inline std::filesystem::path scratch_dir(const std::string& name) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() /
+                                    ("rectatlas_test_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
 
 inline PolygonSoup make_soup(std::vector<Eigen::Vector3d> positions,
                              std::initializer_list<std::initializer_list<std::uint32_t>> faces) {

@@ -23,12 +23,7 @@ namespace fs = std::filesystem;
 using test::Capture;
 using test::run_cli;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_atlas_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir("atlas_" + name); }
 
 std::string describe(const test::AtlasCheck& c) {
   std::string s;

@@ -27,19 +27,14 @@
 #include "atlas_checker.h"
 #include "cli_runner.h"
 #include "gltf_validator.h"
+#include "helpers.h"
 
 namespace rectatlas {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() /
-                       ("rectatlas_test_atlas_outputs_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir("atlas_outputs_" + name); }
 
 struct Exr {
   int width = 0, height = 0;

@@ -13,6 +13,7 @@
 #include <string_view>
 
 #include "cli_runner.h"
+#include "helpers.h"
 
 namespace rectatlas {
 namespace {
@@ -41,10 +42,7 @@ class CliCluster : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("rectatlas-cli-cluster-" + std::to_string(::getpid()) + "-" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = test::scratch_dir(std::string("cli_cluster_") + info->name());
   }
   void TearDown() override {
     std::error_code ec;

@@ -23,6 +23,7 @@
 
 #include "atlas_checker.h"
 #include "cli_runner.h"
+#include "helpers.h"
 
 namespace rectatlas {
 namespace {
@@ -403,12 +404,7 @@ TEST(Pack, PerChartPackingEfficiency) {
   EXPECT_GT(m.packing_efficiency, single.packing_efficiency);
 }
 
-fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("rectatlas_test_pack_" + name);
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path scratch(const std::string& name) { return test::scratch_dir("pack_" + name); }
 
 TEST(PackCli, PackingFlagsThroughTheChecker) {
   const fs::path dir = scratch("cli");

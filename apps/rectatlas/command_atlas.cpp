@@ -58,6 +58,32 @@ void report_written(const chart::ChartSet& cs, const atlas::Atlas& packed, const
       m.max_stretch, seconds, dir.string().c_str(), files.c_str());
 }
 
+// The preview, the geometry images and the GLB from one sampling of the surface and one baked
+// texture over the single-texture atlas `single`.
+void write_sampled_outputs(const chart::ChartSet& cs, const atlas::Atlas& single,
+                           const AtlasOptions& options, const std::filesystem::path& dir,
+                           Progress& progress, std::vector<std::string>& written) {
+  progress.stage("sampling");
+  atlas::GeometryImageOptions sampling;
+  sampling.threads = options.chart.threads;
+  const atlas::GeometryImage geometry = atlas::sample_geometry(cs, single, sampling);
+  const render::Image texture = atlas::bake_checker_texture(cs, single, geometry);
+  progress.stage("drawing");
+  render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, single, texture));
+  progress.stage("writing");
+  if (options.geometry_image) {
+    io::write_geometry_exr((dir / "positions.exr").string(), geometry,
+                           io::GeometryChannel::kPositions);
+    io::write_geometry_exr((dir / "normals.exr").string(), geometry,
+                           io::GeometryChannel::kNormals);
+    written.insert(written.end(), {"positions.exr", "normals.exr"});
+  }
+  if (options.glb) {
+    io::write_glb((dir / "mesh.glb").string(), cs, single, texture);
+    written.emplace_back("mesh.glb");
+  }
+}
+
 }  // namespace
 
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
@@ -120,33 +146,10 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   render::write_png((dir / "stretch.png").string(), atlas::stretch_picture(cs, packed));
   std::vector<std::string> written = {"mesh.obj", "atlas.json", "atlas.png", "stretch.png",
                                       "preview.png"};
-  if (!sampled) {
+  if (sampled)
+    write_sampled_outputs(cs, single, options, dir, progress, written);
+  else
     render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, packed));
-    out.finish();
-    progress.done();
-    report_written(cs, packed, m, start, out.folder(), written);
-    return;
-  }
-  progress.stage("sampling");
-  atlas::GeometryImageOptions sampling;
-  sampling.threads = options.chart.threads;
-  const atlas::GeometryImage geometry = atlas::sample_geometry(cs, single, sampling);
-  const render::Image texture = atlas::bake_checker_texture(cs, single, geometry);
-  progress.stage("drawing");
-  render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, single, texture));
-  if (options.geometry_image) {
-    progress.stage("writing");
-    io::write_geometry_exr((dir / "positions.exr").string(), geometry,
-                           io::GeometryChannel::kPositions);
-    io::write_geometry_exr((dir / "normals.exr").string(), geometry,
-                           io::GeometryChannel::kNormals);
-    written.insert(written.end(), {"positions.exr", "normals.exr"});
-  }
-  if (options.glb) {
-    progress.stage("writing");
-    io::write_glb((dir / "mesh.glb").string(), cs, single, texture);
-    written.emplace_back("mesh.glb");
-  }
   out.finish();
   progress.done();
   report_written(cs, packed, m, start, out.folder(), written);

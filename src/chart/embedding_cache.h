@@ -16,11 +16,12 @@
 
 namespace rectatlas::chart::detail {
 
-//! Everything a chart's solve reads.
+//! Everything a chart's solve reads: its disk's vertex positions, triangles, boundary vertices
+//! and their texel positions.
 struct DiskKey {
   std::vector<Eigen::Vector3d> points;
   std::vector<std::array<Index, 3>> tris;
-  std::vector<Index> boundary;
+  std::vector<Vertex> boundary;
   std::vector<Eigen::Vector2d> boundary_uv;
   bool operator==(const DiskKey& o) const;
 };

@@ -47,20 +47,12 @@ std::vector<double> boundary_offsets(const Mesh& mesh, const Borders& borders,
 }
 
 // One chart as a stand-alone disk for embed_disk().
+// `in` holds what the solve reads (tris: per chart face, its disk vertices), which is also the
+// key of the embedding cache; `disk` is built from it only when the chart is solved.
 struct ChartDisk {
   Mesh disk;
-  std::vector<Vertex> boundary;
-  std::vector<Eigen::Vector2d> boundary_uv;
-  std::vector<std::array<Index, 3>> tris;  // per chart face, its disk vertices
-  std::vector<Eigen::Vector3d> points;     // per disk vertex
+  detail::DiskKey in;
 };
-
-detail::DiskKey key_of(const ChartDisk& d) {
-  detail::DiskKey key{d.points, d.tris, {}, d.boundary_uv};
-  key.boundary.reserve(d.boundary.size());
-  for (Vertex v : d.boundary) key.boundary.push_back(v.idx());
-  return key;
-}
 
 ChartDisk make_disk(const Mesh& mesh, const cluster::Clustering& clustering, const Borders& borders,
                     const detail::CutSurface& cut, const std::vector<double>& offset,
@@ -69,7 +61,7 @@ ChartDisk make_disk(const Mesh& mesh, const cluster::Clustering& clustering, con
   const auto& faces = clustering.clusters[k].faces;
   std::vector<Eigen::Vector3d> points;
   std::vector<Index> used;
-  d.tris.reserve(faces.size());
+  d.in.tris.reserve(faces.size());
   for (Face f : faces) {
     std::array<Index, 3> t{};
     for (Index j = 0; j < 3; ++j) {
@@ -81,13 +73,13 @@ ChartDisk make_disk(const Mesh& mesh, const cluster::Clustering& clustering, con
       }
       t[j] = local[n];
     }
-    d.tris.push_back(t);
+    d.in.tris.push_back(t);
   }
-  d.points = std::move(points);
+  d.in.points = std::move(points);
   for (const detail::Position& x : detail::positions(mesh, borders, k)) {
     const Index n = cut.node_leaving(mesh, x.out);
-    d.boundary.push_back(Vertex(local[n]));
-    d.boundary_uv.push_back(rectangle_point(offset[n], r.width, r.height));
+    d.in.boundary.push_back(Vertex(local[n]));
+    d.in.boundary_uv.push_back(rectangle_point(offset[n], r.width, r.height));
   }
   for (Index n : used) local[n] = kInvalidIndex;
   return d;
@@ -97,7 +89,7 @@ ChartDisk make_disk(const Mesh& mesh, const cluster::Clustering& clustering, con
 // caller names the chart in the message.
 void build_disk_mesh(ChartDisk& d) {
   try {
-    d.disk = Mesh::from_triangles(d.points, d.tris);
+    d.disk = Mesh::from_triangles(d.in.points, d.in.tris);
   } catch (const InputError& e) {
     throw MethodError(
         fmt::format("its cut surface is not a manifold disk ({})", e.what()));
@@ -107,12 +99,12 @@ void build_disk_mesh(ChartDisk& d) {
 StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2d>& uv,
                             std::vector<std::array<Eigen::Vector3d, 3>>& p,
                             std::vector<std::array<Eigen::Vector2d, 3>>& q) {
-  p.resize(d.tris.size());
-  q.resize(d.tris.size());
-  for (std::size_t i = 0; i < d.tris.size(); ++i)
+  p.resize(d.in.tris.size());
+  q.resize(d.in.tris.size());
+  for (std::size_t i = 0; i < d.in.tris.size(); ++i)
     for (int j = 0; j < 3; ++j) {
-      p[i][j] = d.disk.position(Vertex(d.tris[i][j]));
-      q[i][j] = uv[d.tris[i][j]];
+      p[i][j] = d.disk.position(Vertex(d.in.tris[i][j]));
+      q[i][j] = uv[d.in.tris[i][j]];
     }
   return stretch_summary(p, q);
 }
@@ -121,7 +113,7 @@ StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2
 // divided by its local stretch, so under-sampled regions pull harder and grow; keep the best.
 EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOptions& o,
                               const EmbeddingOptions& base, std::size_t& kept) {
-  EmbeddingResult best = embed_disk(d.disk, d.boundary, d.boundary_uv, base);
+  EmbeddingResult best = embed_disk(d.disk, d.in.boundary, d.in.boundary_uv, base);
   std::vector<std::array<Eigen::Vector3d, 3>> p;
   std::vector<std::array<Eigen::Vector2d, 3>> q;
   // Solves compare by collapsed faces first (a region squeezed into a thin bay of the boundary
@@ -141,14 +133,14 @@ EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOption
     if (it >= o.relaxation_iterations && best_score.first == 0) break;
     std::fill(num.begin(), num.end(), 0.0);
     std::fill(den.begin(), den.end(), 0.0);
-    for (std::size_t i = 0; i < d.tris.size(); ++i) {
+    for (std::size_t i = 0; i < d.in.tris.size(); ++i) {
       std::array<Eigen::Vector2d, 3> uv;
-      for (int j = 0; j < 3; ++j) uv[j] = current->uv[d.tris[i][j]];
+      for (int j = 0; j < 3; ++j) uv[j] = current->uv[d.in.tris[i][j]];
       const FaceStretch s = face_stretch(p[i], uv);
       if (s.surface_area <= 0.0) continue;
       // A collapsed face counts as very stretched: its vertices must spread out.
       const double l2 = std::isfinite(s.l2) ? s.l2 : 1e6;
-      for (Index v : d.tris[i]) {
+      for (Index v : d.in.tris[i]) {
         num[v] += l2 * l2 * s.surface_area;
         den[v] += s.surface_area;
       }
@@ -163,7 +155,7 @@ EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOption
     for (double x : eo.neighbor_divisor) lo = std::min(lo, x), hi = std::max(hi, x);
     const double mid = std::sqrt(lo * hi);
     for (double& x : eo.neighbor_divisor) x = std::clamp(x / mid, 1e-150, 1e150);
-    trial = embed_disk(d.disk, d.boundary, d.boundary_uv, eo);
+    trial = embed_disk(d.disk, d.in.boundary, d.in.boundary_uv, eo);
     const auto trial_score = score(trial);
     if (!(trial_score < best_score)) break;
     best_score = trial_score;
@@ -238,14 +230,12 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
   std::vector<std::size_t> kept(charts, 0);
   std::vector<std::exception_ptr> errors(charts);
   // Disks solved in the previous round are looked up first (serially, before the parallel part).
-  std::vector<detail::DiskKey> keys(cache != nullptr ? charts : 0);
-  std::vector<std::uint64_t> hashes(keys.size());
+  std::vector<std::uint64_t> hashes(cache != nullptr ? charts : 0);
   std::vector<const detail::EmbeddingCache::Solved*> reused(charts, nullptr);
-  std::vector<std::vector<Eigen::Vector2d>> solved_uv(keys.size());
-  for (std::size_t k = 0; k < keys.size(); ++k) {
-    keys[k] = key_of(disks[k]);
-    hashes[k] = hash_of(keys[k]);
-    reused[k] = cache->find(keys[k], hashes[k]);
+  std::vector<std::vector<Eigen::Vector2d>> solved_uv(hashes.size());
+  for (std::size_t k = 0; k < hashes.size(); ++k) {
+    hashes[k] = hash_of(disks[k].in);
+    reused[k] = cache->find(disks[k].in, hashes[k]);
   }
   const auto solve = [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t k = range.begin(); k != range.end(); ++k) {
@@ -255,7 +245,7 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
           kept[k] = reused[k]->relaxation_steps_kept;
           for (std::size_t i = 0; i < faces.size(); ++i)
             for (int j = 0; j < 3; ++j)
-              out.corner_uv[faces[i].idx()][j] = reused[k]->uv[disks[k].tris[i][j]];
+              out.corner_uv[faces[i].idx()][j] = reused[k]->uv[disks[k].in.tris[i][j]];
           continue;
         }
         build_disk_mesh(disks[k]);
@@ -269,7 +259,7 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
           if (u.degenerate.size() < e.degenerate.size()) e = std::move(u);
         }
         for (std::size_t i = 0; i < faces.size(); ++i)
-          for (int j = 0; j < 3; ++j) out.corner_uv[faces[i].idx()][j] = e.uv[disks[k].tris[i][j]];
+          for (int j = 0; j < 3; ++j) out.corner_uv[faces[i].idx()][j] = e.uv[disks[k].in.tris[i][j]];
         if (cache != nullptr) solved_uv[k] = std::move(e.uv);
       } catch (const Error& e) {
         errors[k] = std::make_exception_ptr(MethodError(fmt::format("chart {}: {}", k, e.what())));
@@ -289,7 +279,7 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
         ++cache->hits;
         solved_uv[k] = reused[k]->uv;
       }
-      cache->keep(std::move(keys[k]), hashes[k], {std::move(solved_uv[k]), kept[k]});
+      cache->keep(std::move(disks[k].in), hashes[k], {std::move(solved_uv[k]), kept[k]});
     }
     cache->next_round();
   }
