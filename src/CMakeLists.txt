@@ -18,6 +18,7 @@ add_library(rectatlas STATIC
   cluster/growth.cpp
   cluster/realign.cpp
   cluster/seeds.cpp
+  cluster/smooth_borders.cpp
   cluster/check.cpp
   chart/borders.cpp
   chart/corners.cpp

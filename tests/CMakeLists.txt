@@ -16,6 +16,7 @@ add_executable(rectatlas_tests
   test_bad_inputs.cpp
   test_render.cpp
   test_cluster.cpp
+  test_cluster_borders.cpp
   test_cli_cluster.cpp
   test_chart_borders.cpp
   test_chart_corners.cpp

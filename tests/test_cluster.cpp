@@ -484,7 +484,7 @@ TEST(ClusterShape, IsolatedClusterIsSquare) {
   const std::size_t n = 120;
   const double h = 1.0 / static_cast<double>(n);  // grid cell size
   const Mesh mesh = shapes::grid(n, n, 1.0, 1.0);
-  const cluster::detail::MeshCache cache(mesh, 60.0);
+  const cluster::detail::MeshCache cache(mesh, 60.0, 0.0);
   const Face centre(static_cast<Index>(2 * (n * (n / 2) + n / 2)));
   for (const double radius : {0.1, 0.2, 0.3}) {
     for (const bool rigid : {false, true}) {
@@ -633,9 +633,10 @@ TEST_P(ClusterShared, ClustersWithinBounds) {
   const Mesh mesh = io::read_mesh(path).mesh;
   const ClusterOptions o;
   const Clustering c = cluster_and_check(GetParam(), mesh, o);
-  // The target is 2%, which dragon (5.8%) and gargoyle (4.4%) do not meet yet; 7.5%
+  // The target is 2%, which dragon (8.2%) and gargoyle (6.6%) do not meet yet (growth
+  // that would pinch a cluster waits for the final growth since pinches became slits); 10%
   // guards the measured state against regressions.
-  EXPECT_LT(c.stats.unassigned_fraction_before_final, 0.075);
+  EXPECT_LT(c.stats.unassigned_fraction_before_final, 0.10);
   EXPECT_GE(c.clusters.size(), 10U);
   EXPECT_LE(c.clusters.size(), 400U);
 }

@@ -106,6 +106,7 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
                   {"chart_size", o.cluster.max_chart_radius},
                   {"stretch_bound", o.cluster.stretch_bound},
                   {"feature_angle", o.cluster.feature_angle},
+                  {"min_crease_length", o.cluster.min_crease_length},
                   {"smoothness_angle", o.cluster.smoothness_angle}};
   return j;
 }

@@ -56,6 +56,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                  {"seam_edges", seams},
                  {"unassigned_fraction_before_final", s.unassigned_fraction_before_final},
                  {"faces_in_final_growth", s.faces_in_final_growth},
+                 {"faces_smoothed", s.faces_smoothed},
                  {"median_rectangularity", rect.empty() ? 0.0 : rect[rect.size() / 2]}};
   j["seconds"] = {{"seeding", s.seconds_seeding},
                   {"growth", s.seconds_growth},
@@ -65,6 +66,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
   j["options"] = {{"stretch_bound", o.stretch_bound},
                   {"smoothness_angle", o.smoothness_angle},
                   {"feature_angle", o.feature_angle},
+                  {"min_crease_length", o.min_crease_length},
                   {"max_chart_radius", o.max_chart_radius},
                   {"seam_fallback", o.seam_fallback},
                   {"max_unassigned_fraction", o.max_unassigned_fraction},
@@ -156,6 +158,11 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
   cmd.add_option("--feature-angle", c.feature_angle,
                   "Dihedral angle (degrees) above which an edge is a crease clusters never cross")
       ->check(CLI::Range(1.0, 180.0))
+      ->capture_default_str();
+  cmd.add_option("--min-crease", c.min_crease_length,
+                  "Shortest crease line that counts, as a multiple of the chart radius; 0 keeps "
+                  "every sharp edge")
+      ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   cmd.add_option("--chart-size", c.max_chart_radius,
                   "Chart-size hint: largest cluster radius as a fraction of sqrt(area); smaller "

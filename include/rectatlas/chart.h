@@ -50,7 +50,7 @@ struct ChartOptions {
   //! max_split_rounds times (each round splits every such chart). Thin arms of badly shaped
   //! charts otherwise collapse onto a rectangle side.
   double collapse_ratio = 1e-3;
-  int max_split_rounds = 8;
+  int max_split_rounds = 32;
   //! A split round reuses the solve of every chart whose disk (positions, triangles, boundary
   //! texel positions) is exactly as in the round before, instead of solving it again. The result
   //! is the same either way (a solve depends on its disk alone); false is for checking that.

@@ -33,6 +33,10 @@ struct ClusterOptions {
   //! Edges whose dihedral angle exceeds this (degrees) are features: growth never crosses them,
   //! and seeds keep away from them. 180 disables.
   double feature_angle = 80.0;
+  //! ... when they lie on a crease line (sharp edges chained at vertices) at least this long, as
+  //! a multiple of the chart radius below (of its default when that is 0). Scans have many short
+  //! sharp runs that are noise; every chart would wrap around them. 0: every sharp edge counts.
+  double min_crease_length = 1.0;
   //! Chart-size hint: the largest chessboard radius of a cluster, as a fraction of
   //! sqrt(surface area). Smaller gives more charts; the default gives about the paper's counts
   //! (bunny 66 vs 64). 0: no limit, distortion alone bounds the charts (few, large, irregular).
@@ -79,6 +83,8 @@ struct ClusterStats {
   //! Unassigned area / surface area just before the final growth.
   double unassigned_fraction_before_final = 0.0;
   std::size_t faces_in_final_growth = 0;
+  //! Faces moved to a neighbour after the final growth to straighten a border.
+  std::size_t faces_smoothed = 0;
   double seconds_seeding = 0.0;
   double seconds_growth = 0.0;
   double seconds_realign = 0.0;

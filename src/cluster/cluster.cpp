@@ -1,5 +1,6 @@
 #include <rectatlas/cluster.h>
 #include <rectatlas/error.h>
+#include <rectatlas/geometry.h>
 
 #include <fmt/format.h>
 #include <Eigen/Geometry>
@@ -12,6 +13,7 @@
 #include "cluster/growth.h"
 #include "cluster/realign.h"
 #include "cluster/seeds.h"
+#include "cluster/smooth_borders.h"
 
 namespace rectatlas::cluster {
 namespace {
@@ -30,11 +32,19 @@ void check_options(const ClusterOptions& o) {
   if (!(o.feature_angle > 0.0 && o.feature_angle <= 180.0))
     fail(fmt::format("feature_angle {} must be in (0, 180] degrees", o.feature_angle));
   if (!(o.max_chart_radius >= 0.0)) fail("max_chart_radius must be >= 0");
+  if (!(o.min_crease_length >= 0.0) || !std::isfinite(o.min_crease_length))
+    fail("min_crease_length must be >= 0 and finite");
   if (!(o.max_unassigned_fraction >= 0.0 && o.max_unassigned_fraction < 1.0))
     fail("max_unassigned_fraction must be in [0, 1)");
   if (!(o.max_gap_fraction >= 0.0)) fail("max_gap_fraction must be >= 0");
   if (o.settle_iterations < 0 || o.max_iterations < 1)
     fail("settle_iterations must be >= 0 and max_iterations >= 1");
+}
+
+// The crease length, in surface units, below which sharp edges are not features.
+double min_crease_length(const Mesh& mesh, const ClusterOptions& o) {
+  const double radius = o.max_chart_radius > 0.0 ? o.max_chart_radius : ClusterOptions{}.max_chart_radius;
+  return o.min_crease_length * radius * std::sqrt(mesh::total_area(mesh));
 }
 
 double median(std::vector<double> v) {
@@ -47,7 +57,7 @@ double median(std::vector<double> v) {
 class Driver {
  public:
   Driver(const Mesh& mesh, const ClusterOptions& options)
-      : options_(options), cache_(mesh, options.feature_angle), growth_(cache_, growth_options()) {}
+      : options_(options), cache_(mesh, options.feature_angle, min_crease_length(mesh, options)), growth_(cache_, growth_options()) {}
 
   Clustering run();
 
@@ -177,6 +187,8 @@ Clustering Driver::run() {
     add_seeds(0.0, 0.0, false);
     growth_.grow(true);
   }
+  stats_.faces_smoothed = detail::smooth_borders(cache_, growth_.face_cluster, growth_.uv,
+                                                 growth_.seam, growth_.by_criteria);
   stats_.seconds_final = since(t);
   realign(0);
 

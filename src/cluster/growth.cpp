@@ -1,5 +1,7 @@
 #include "cluster/growth.h"
 
+#include "mesh/union_find.h"
+
 #include <rectatlas/geometry.h>
 
 #include <Eigen/Geometry>
@@ -22,8 +24,10 @@ bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Ei
   return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
-// Rigid unfolding about the hinge a-b (§4.2 case 1): c lands left of a→b, so the face keeps its
-// counter-clockwise orientation and lies across the hinge from the cluster.
+Eigen::Vector2d centroid(const Uv3& u) { return (u[0] + u[1] + u[2]) / 3.0; }
+
+}  // namespace
+
 Eigen::Vector2d unfold(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                        const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
                        const Eigen::Vector3d& pc) {
@@ -39,11 +43,8 @@ Eigen::Vector2d unfold(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
   return a + x * t + y * n;
 }
 
-Eigen::Vector2d centroid(const Uv3& u) { return (u[0] + u[1] + u[2]) / 3.0; }
-
-}  // namespace
-
-MeshCache::MeshCache(const Mesh& m, double feature_angle_degrees) : mesh(m) {
+MeshCache::MeshCache(const Mesh& m, double feature_angle_degrees, double min_crease_length)
+    : mesh(m) {
   centroid.resize(m.num_faces());
   area.resize(m.num_faces());
   edge_scale.resize(m.num_faces());
@@ -63,6 +64,21 @@ MeshCache::MeshCache(const Mesh& m, double feature_angle_degrees) : mesh(m) {
     if (std::abs(mesh::dihedral_angle(m, e)) > limit) feature[e.idx()] = 1;
   }
   mean_edge = m.num_edges() > 0 ? length / static_cast<double>(m.num_edges()) : 1.0;
+  // Scans have many isolated sharp edges (dragon's scales: 1936 over 80°). Growth does not cross
+  // them, so a cluster wraps around each and carries it as a seam, a slit in its chart; only
+  // crease lines at least min_crease_length long are features.
+  if (min_crease_length > 0.0) {
+    rectatlas::detail::UnionFind lines(m.num_vertices());
+    for (Edge e : m.edges())
+      if (feature[e.idx()] != 0)
+        lines.unite(m.from_vertex(m.halfedge(e, 0)).idx(), m.to_vertex(m.halfedge(e, 0)).idx());
+    std::vector<double> line_length(m.num_vertices(), 0.0);
+    const auto line = [&](Edge e) { return lines.find(m.from_vertex(m.halfedge(e, 0)).idx()); };
+    for (Edge e : m.edges())
+      if (feature[e.idx()] != 0) line_length[line(e)] += mesh::edge_length(m, e);
+    for (Edge e : m.edges())
+      if (feature[e.idx()] != 0 && line_length[line(e)] < min_crease_length) feature[e.idx()] = 0;
+  }
 }
 
 std::array<Eigen::Vector3d, 3> MeshCache::points(Face f) const {
@@ -241,8 +257,28 @@ bool Growth::evaluate(Index c, Face f, bool ignore_criteria, Candidate& out) con
     if (!ignore_criteria && !options_.seam_fallback) return false;
     if (ignore_criteria && !final_seams_) return false;
   }
+  // One glued edge whose opposite vertex c has already would pinch c there: c would touch
+  // itself at that vertex around a pocket, which can later be filled only through a seam. A
+  // seam, or a pinch, is a slit in the chart that Phase II opens onto a side of its rectangle,
+  // squashing the faces around it (on gargoyle and dragon most of the stretch came from
+  // those). So only the seam pass of the final growth may pinch.
+  if (n == 1 && !(ignore_criteria && final_seams_) &&
+      touches(c, f, mesh_.vertices(f)[(glued[0] + 2) % 3])) {
+    // Not a final border: the face may join as a case-2 notch once its neighbour has.
+    last_smooth_ = true;
+    return false;
+  }
   return flatten_case1(c, f, glued[0], out) &&
          (ignore_criteria || passes(c, f, out, ignore_criteria));
+}
+
+bool Growth::touches(Index c, Face f, Vertex v) const {
+  bool found = false;
+  mesh_.for_each_outgoing(v, [&](Halfedge h) {
+    const Face g = mesh_.face(h);
+    if (g.is_valid() && g != f && face_cluster[g.idx()] == c) found = true;
+  });
+  return found;
 }
 
 bool Growth::passes(Index c, Face f, const Candidate& cand, bool ignore_criteria) const {

@@ -13,7 +13,9 @@ namespace rectatlas::cluster::detail {
 
 //! What every growth reads of the mesh, computed once.
 struct MeshCache {
-  explicit MeshCache(const Mesh& mesh, double feature_angle_degrees);
+  //! Features: edges sharper than the angle, on crease lines (chains of such edges meeting at
+  //! vertices) at least min_crease_length long in all.
+  MeshCache(const Mesh& mesh, double feature_angle_degrees, double min_crease_length);
   const Mesh& mesh;
   std::vector<Eigen::Vector3d> centroid;  //!< per face
   std::vector<double> area;               //!< per face
@@ -26,6 +28,12 @@ struct MeshCache {
 };
 
 using Uv3 = std::array<Eigen::Vector2d, 3>;
+
+//! Rigid unfolding about the hinge a-b (§4.2 case 1): where pc lands, left of a→b, so that the
+//! face (pa, pb, pc) keeps its counter-clockwise orientation across the hinge from the cluster.
+Eigen::Vector2d unfold(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
+                       const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
+                       const Eigen::Vector3d& pc);
 
 //! Rigid flattening of a face: centroid at the origin, its first edge along +u.
 Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p);
@@ -89,6 +97,8 @@ class Growth {
   // Case 2/3: inherit all three coordinates across edges k1, k2 (sharing one vertex).
   bool flatten_inherit(Index c, Face f, int k1, int k2, Candidate& out) const;
   bool fan_closes(Index c, Face f, int k1, int k2) const;
+  //! Whether a face of c other than f has vertex v.
+  bool touches(Index c, Face f, Vertex v) const;
   //! Flattens f for c and tests the criteria; true when admissible (out is then filled).
   bool evaluate(Index c, Face f, bool ignore_criteria, Candidate& out) const;
   bool passes(Index c, Face f, const Candidate& cand, bool ignore_criteria) const;
