@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 
 namespace rectatlas::cluster::detail {
@@ -97,7 +98,11 @@ Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p) {
 }
 
 Growth::Growth(const MeshCache& cache, const GrowthOptions& options)
-    : cache_(cache), mesh_(cache.mesh), options_(options), grid_(2.0 * cache.mean_edge) {
+    : cache_(cache),
+      mesh_(cache.mesh),
+      options_(options),
+      distance_scale_(4.0 * std::sqrt(cache.total_area) + 1e-300),
+      grid_(2.0 * cache.mean_edge) {
   reset();
 }
 
@@ -107,6 +112,7 @@ void Growth::reset() {
   seam.assign(mesh_.num_edges(), 0);
   by_criteria.assign(mesh_.num_faces(), 0);
   added_at_.assign(mesh_.num_faces(), 0);
+  steps_.assign(mesh_.num_faces(), 0);
   clock_ = 0;
   grid_.clear();
   failed_.clear();
@@ -364,6 +370,15 @@ void Growth::add(Index c, Face f, const Candidate& cand, bool ignore_criteria) {
   face_cluster[f.idx()] = c;
   uv[f.idx()] = cand.uv;
   by_criteria[f.idx()] = ignore_criteria ? 0 : 1;
+  std::uint32_t steps = 0;
+  if (ignore_criteria) {
+    steps = std::numeric_limits<std::uint32_t>::max();
+    for (int k = 0; k < 3; ++k)
+      if (((cand.glued >> k) & 1U) != 0)
+        steps = std::min(steps, steps_[mesh_.face(mesh_.opposite(mesh_.halfedges(f)[k])).idx()]);
+    steps = steps == std::numeric_limits<std::uint32_t>::max() ? 0 : steps + 1;
+  }
+  steps_[f.idx()] = steps;
   added_at_[f.idx()] = ++clock_;
   const auto hs = mesh_.halfedges(f);
   for (int k = 0; k < 3; ++k) {
@@ -418,8 +433,21 @@ void Growth::schedule_neighbours(Index c, Face f) {
     // The queue only needs the distance: the rigid unfolding gives it without the look-ahead,
     // which evaluate() adds when the face comes up.
     Candidate cand;
-    if (flatten_case1(c, nb, j, cand, false)) heap_.push({cand.distance, c, nb.idx()});
+    if (flatten_case1(c, nb, j, cand, false)) heap_.push({key(c, nb, cand.distance), c, nb.idx()});
   }
+}
+
+double Growth::key(Index c, Face f, double distance) const {
+  if (!final_ || getenv("OLDFINAL")) return distance;
+  // The final growth fills the gaps by face steps from the clusters, as a breadth-first front:
+  // ordered by distance alone, one cluster whose frame runs along a thin gap would take the
+  // whole gap as a long thin arm, which Phase II then squashes onto one side of its rectangle.
+  std::uint32_t steps = std::numeric_limits<std::uint32_t>::max();
+  for (Halfedge h : mesh_.halfedges(f)) {
+    const Face g = mesh_.face(mesh_.opposite(h));
+    if (g.is_valid() && face_cluster[g.idx()] == c) steps = std::min(steps, steps_[g.idx()]);
+  }
+  return static_cast<double>(steps) + 1.0 + std::min(0.999, distance / distance_scale_);
 }
 
 void Growth::retry_frontier() {
@@ -431,6 +459,7 @@ void Growth::retry_frontier() {
 }
 
 void Growth::grow(bool ignore_criteria) {
+  final_ = ignore_criteria;
   if (ignore_criteria) {
     // The final growth of §4.6 starts from every cluster's current frontier.
     for (Face f : mesh_.faces())
@@ -451,7 +480,7 @@ void Growth::grow(bool ignore_criteria) {
         add(c, f, cand, ignore_criteria);
       } else if (((ignore_criteria && final_seams_) || options_.seam_fallback) &&
                  flatten_case1(c, f, glued[0], cand, false)) {
-        heap_.push({cand.distance, c, fi});
+        heap_.push({key(c, f, cand.distance), c, fi});
       } else {
         reject(c, f, true);
       }

@@ -112,6 +112,9 @@ class Growth {
   //! the next face and the border would freeze).
   void reject(Index c, Face f, bool final_border);
   void schedule_neighbours(Index c, Face f);
+  //! Queue key of f for c: its distance, or in the final growth its face steps from c's border
+  //! before the final growth, then its distance.
+  double key(Index c, Face f, double distance) const;
   void mark_final(Index c, Halfedge h);
 
   const MeshCache& cache_;
@@ -119,6 +122,9 @@ class Growth {
   GrowthOptions options_;
   std::vector<Eigen::Vector2d> aspect_;  // per cluster
   std::vector<std::uint64_t> added_at_;  // per face: the clock when it was added
+  std::vector<std::uint32_t> steps_;     // per face: face steps from where the final growth began
+  double distance_scale_ = 1.0;          // above any chessboard distance on the mesh
+  bool final_ = false;                   // the current grow() ignores the criteria
   std::uint64_t clock_ = 0;
   mutable bool last_smooth_ = false;
   bool final_seams_ = true;
