@@ -33,9 +33,11 @@ struct Built {
   atlas::Atlas atlas;
 };
 
-Built build(const Mesh& mesh, int resolution, double chart_size = 0.09) {
+Built build(const Mesh& mesh, int resolution, double chart_size = 0.09,
+            bool seam_fallback = false) {
   cluster::ClusterOptions co;
   co.max_chart_radius = chart_size;
+  co.seam_fallback = seam_fallback;
   chart::ChartOptions o;
   o.resolution = resolution;
   Built b{chart::parameterize(mesh, cluster::cluster(mesh, co), o), {}};
@@ -122,8 +124,9 @@ TEST(GeometryImage, SharedBorderSamplesAreBitIdenticalInBothCharts) {
 }
 
 TEST(GeometryImage, SeamOfAChartBorderingItselfIsBitIdentical) {
-  // A torus in few large charts: some chart wraps around and borders itself.
-  const Built b = build(shapes::torus(24, 12), 96, 0.0);
+  // A torus in few large charts with the paper's seam fallback: some chart wraps around the
+  // tube and borders itself.
+  const Built b = build(shapes::torus(24, 12), 96, 0.0, true);
   const atlas::GeometryImage g = atlas::sample_geometry(b.cs, b.atlas);
   std::size_t seams = 0;
   for (Index si = 0; si < b.cs.borders.segments.size(); ++si) {

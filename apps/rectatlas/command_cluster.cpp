@@ -71,6 +71,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                   {"seam_fallback", o.seam_fallback},
                   {"max_unassigned_fraction", o.max_unassigned_fraction},
                   {"max_gap_fraction", o.max_gap_fraction},
+                  {"min_seed_gap_fraction", o.min_seed_gap_fraction},
                   {"settle_iterations", o.settle_iterations},
                   {"max_iterations", o.max_iterations}};
   return j;

@@ -45,6 +45,10 @@ struct ClusterOptions {
   double max_unassigned_fraction = 0.02;
   //! ... and no unassigned region is larger than this fraction of the median cluster area.
   double max_gap_fraction = 0.25;
+  //! While the unassigned area is above max_unassigned_fraction but no region is that large
+  //! (thin slivers between clusters, typical of bumpy scans), regions of at least this fraction
+  //! of the median cluster area are seeded as well. 0 seeds every region.
+  double min_seed_gap_fraction = 0.05;
   //! The paper's fallback (§4.2): a case-2/3 face that fails joins as case 1 about the edge it
   //! shares with the most recent face, cutting a seam into the cluster. Off by default: the slit
   //! and its flap cost more rectangularity than the face is worth (the final growth always may).
@@ -52,7 +56,7 @@ struct ClusterOptions {
   //! k-means iterations after the last seed was added, to let the clusters settle.
   int settle_iterations = 2;
   //! Hard cap on growth iterations (each regrows every cluster).
-  int max_iterations = 20;
+  int max_iterations = 12;
   //! Called after each iteration with (iteration, clusters, unassigned fraction); return false
   //! to stop early (the final growth still runs). May be empty.
   std::function<bool(int, std::size_t, double)> progress;

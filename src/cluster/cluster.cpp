@@ -37,6 +37,7 @@ void check_options(const ClusterOptions& o) {
   if (!(o.max_unassigned_fraction >= 0.0 && o.max_unassigned_fraction < 1.0))
     fail("max_unassigned_fraction must be in [0, 1)");
   if (!(o.max_gap_fraction >= 0.0)) fail("max_gap_fraction must be >= 0");
+  if (!(o.min_seed_gap_fraction >= 0.0)) fail("min_seed_gap_fraction must be >= 0");
   if (o.settle_iterations < 0 || o.max_iterations < 1)
     fail("settle_iterations must be >= 0 and max_iterations >= 1");
 }
@@ -150,8 +151,13 @@ Clustering Driver::run() {
     if (options_.progress && !options_.progress(it, frames_.size(), unassigned)) break;
     const bool gappy = unassigned > options_.max_unassigned_fraction ||
                        gaps.largest_region_area > options_.max_gap_fraction * median_area;
-    const std::size_t added =
+    std::size_t added =
         gappy ? add_seeds(options_.max_gap_fraction * median_area, median_area, false) : 0;
+    // Gaps left by the criteria on bumpy scans are many thin slivers, none that large; while
+    // their area is above the bound, every sliver region of some size gets a seed too (§4.5's
+    // feature-driven seeding, scaled down). Gargoyle and dragon get about the paper's counts.
+    if (added == 0 && unassigned > options_.max_unassigned_fraction)
+      added = add_seeds(options_.min_seed_gap_fraction * median_area, median_area, false);
     if (added > 0) {
       settled = 0;
     } else if (++settled > options_.settle_iterations) {
