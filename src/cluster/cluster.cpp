@@ -44,7 +44,8 @@ void check_options(const ClusterOptions& o) {
 
 // The crease length, in surface units, below which sharp edges are not features.
 double min_crease_length(const Mesh& mesh, const ClusterOptions& o) {
-  const double radius = o.max_chart_radius > 0.0 ? o.max_chart_radius : ClusterOptions{}.max_chart_radius;
+  const double radius =
+      o.max_chart_radius > 0.0 ? o.max_chart_radius : ClusterOptions{}.max_chart_radius;
   return o.min_crease_length * radius * std::sqrt(mesh::total_area(mesh));
 }
 
@@ -58,7 +59,9 @@ double median(std::vector<double> v) {
 class Driver {
  public:
   Driver(const Mesh& mesh, const ClusterOptions& options)
-      : options_(options), cache_(mesh, options.feature_angle, min_crease_length(mesh, options)), growth_(cache_, growth_options()) {}
+      : options_(options),
+        cache_(mesh, options.feature_angle, min_crease_length(mesh, options)),
+        growth_(cache_, growth_options()) {}
 
   Clustering run();
 

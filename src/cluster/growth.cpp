@@ -1,15 +1,14 @@
 #include "cluster/growth.h"
 
-#include "mesh/union_find.h"
-
 #include <rectatlas/geometry.h>
 
 #include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <limits>
+
+#include "mesh/union_find.h"
 
 namespace rectatlas::cluster::detail {
 namespace {
@@ -101,7 +100,7 @@ Growth::Growth(const MeshCache& cache, const GrowthOptions& options)
     : cache_(cache),
       mesh_(cache.mesh),
       options_(options),
-      distance_scale_(4.0 * std::sqrt(cache.total_area) + 1e-300),
+      distance_scale_(4.0 * std::sqrt(cache.total_area) + std::numeric_limits<double>::min()),
       grid_(2.0 * cache.mean_edge) {
   reset();
 }
@@ -438,7 +437,7 @@ void Growth::schedule_neighbours(Index c, Face f) {
 }
 
 double Growth::key(Index c, Face f, double distance) const {
-  if (!final_ || getenv("OLDFINAL")) return distance;
+  if (!final_) return distance;
   // The final growth fills the gaps by face steps from the clusters, as a breadth-first front:
   // ordered by distance alone, one cluster whose frame runs along a thin gap would take the
   // whole gap as a long thin arm, which Phase II then squashes onto one side of its rectangle.
