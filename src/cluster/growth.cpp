@@ -86,6 +86,16 @@ std::array<Eigen::Vector3d, 3> MeshCache::points(Face f) const {
   return {mesh.position(v[0]), mesh.position(v[1]), mesh.position(v[2])};
 }
 
+bool touches(const Mesh& mesh, const std::vector<Index>& face_cluster, Index c, Face f,
+             Vertex v) {
+  bool found = false;
+  mesh.for_each_outgoing(v, [&](Halfedge h) {
+    const Face g = mesh.face(h);
+    if (g.is_valid() && g != f && face_cluster[g.idx()] == c) found = true;
+  });
+  return found;
+}
+
 Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p) {
   Uv3 u;
   u[0] = Eigen::Vector2d::Zero();
@@ -268,22 +278,13 @@ bool Growth::evaluate(Index c, Face f, bool ignore_criteria, Candidate& out) con
   // squashing the faces around it (on gargoyle and dragon most of the stretch came from
   // those). So only the seam pass of the final growth may pinch.
   if (n == 1 && !(ignore_criteria && final_seams_) &&
-      touches(c, f, mesh_.vertices(f)[(glued[0] + 2) % 3])) {
+      touches(mesh_, face_cluster, c, f, mesh_.vertices(f)[(glued[0] + 2) % 3])) {
     // Not a final border: the face may join as a case-2 notch once its neighbour has.
     last_smooth_ = true;
     return false;
   }
   return flatten_case1(c, f, glued[0], out) &&
          (ignore_criteria || passes(c, f, out, ignore_criteria));
-}
-
-bool Growth::touches(Index c, Face f, Vertex v) const {
-  bool found = false;
-  mesh_.for_each_outgoing(v, [&](Halfedge h) {
-    const Face g = mesh_.face(h);
-    if (g.is_valid() && g != f && face_cluster[g.idx()] == c) found = true;
-  });
-  return found;
 }
 
 bool Growth::passes(Index c, Face f, const Candidate& cand, bool ignore_criteria) const {
@@ -369,17 +370,17 @@ void Growth::add(Index c, Face f, const Candidate& cand, bool ignore_criteria) {
   face_cluster[f.idx()] = c;
   uv[f.idx()] = cand.uv;
   by_criteria[f.idx()] = ignore_criteria ? 0 : 1;
+  added_at_[f.idx()] = ++clock_;
+  const auto hs = mesh_.halfedges(f);
   std::uint32_t steps = 0;
   if (ignore_criteria) {
     steps = std::numeric_limits<std::uint32_t>::max();
     for (int k = 0; k < 3; ++k)
       if (((cand.glued >> k) & 1U) != 0)
-        steps = std::min(steps, steps_[mesh_.face(mesh_.opposite(mesh_.halfedges(f)[k])).idx()]);
+        steps = std::min(steps, steps_[mesh_.face(mesh_.opposite(hs[k])).idx()]);
     steps = steps == std::numeric_limits<std::uint32_t>::max() ? 0 : steps + 1;
   }
   steps_[f.idx()] = steps;
-  added_at_[f.idx()] = ++clock_;
-  const auto hs = mesh_.halfedges(f);
   for (int k = 0; k < 3; ++k) {
     const Halfedge h = hs[k];
     const Face nb = mesh_.face(mesh_.opposite(h));

@@ -35,6 +35,10 @@ Eigen::Vector2d unfold(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                        const Eigen::Vector3d& pa, const Eigen::Vector3d& pb,
                        const Eigen::Vector3d& pc);
 
+//! Whether a face of cluster c other than f has vertex v.
+bool touches(const Mesh& mesh, const std::vector<Index>& face_cluster, Index c, Face f,
+             Vertex v);
+
 //! Rigid flattening of a face: centroid at the origin, its first edge along +u.
 Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p);
 
@@ -97,8 +101,6 @@ class Growth {
   // Case 2/3: inherit all three coordinates across edges k1, k2 (sharing one vertex).
   bool flatten_inherit(Index c, Face f, int k1, int k2, Candidate& out) const;
   bool fan_closes(Index c, Face f, int k1, int k2) const;
-  //! Whether a face of c other than f has vertex v.
-  bool touches(Index c, Face f, Vertex v) const;
   //! Flattens f for c and tests the criteria; true when admissible (out is then filled).
   bool evaluate(Index c, Face f, bool ignore_criteria, Candidate& out) const;
   bool passes(Index c, Face f, const Candidate& cand, bool ignore_criteria) const;

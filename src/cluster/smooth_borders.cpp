@@ -1,6 +1,5 @@
 #include "cluster/smooth_borders.h"
 
-#include <algorithm>
 #include <deque>
 #include <optional>
 
@@ -36,9 +35,7 @@ class Smoother {
       queued[f.idx()] = 0;
       const Index c = cluster_[f.idx()];
       if (c == kInvalidIndex) continue;
-      Index target = kInvalidIndex;
-      for (const auto& [d, edges] : neighbours(f))
-        if (edges == 2) target = d;
+      const Index target = two_edge_neighbour(f);
       if (target == kInvalidIndex || !move(f, target)) continue;
       ++moves;
       // The faces around the moved one may stick out now.
@@ -55,22 +52,22 @@ class Smoother {
   }
 
  private:
-  // The other clusters across f's non-crease edges, with the number of edges to each.
-  std::vector<std::pair<Index, int>> neighbours(Face f) const {
-    std::vector<std::pair<Index, int>> out;
-    const Index c = cluster_[f.idx()];
+  // The other cluster f meets across exactly two of its non-crease edges, if any.
+  Index two_edge_neighbour(Face f) const {
+    Index across[3];
+    int k = 0;
     for (Halfedge h : mesh_.halfedges(f)) {
       const Face g = mesh_.face(mesh_.opposite(h));
-      if (!g.is_valid() || cache_.feature[mesh_.edge(h).idx()] != 0) continue;
-      const Index d = cluster_[g.idx()];
-      if (d == c || d == kInvalidIndex) continue;
-      auto it = std::find_if(out.begin(), out.end(), [&](const auto& x) { return x.first == d; });
-      if (it == out.end())
-        out.emplace_back(d, 1);
-      else
-        ++it->second;
+      across[k++] = g.is_valid() && cache_.feature[mesh_.edge(h).idx()] == 0
+                        ? cluster_[g.idx()]
+                        : kInvalidIndex;
     }
-    return out;
+    const Index c = cluster_[f.idx()];
+    for (int j = 0; j < 3; ++j)
+      if (across[j] != c && across[j] != kInvalidIndex && across[j] == across[(j + 1) % 3] &&
+          across[j] != across[(j + 2) % 3])
+        return across[j];
+    return kInvalidIndex;
   }
 
   // Whether v's faces, other than f, are all in cluster k with no seam among them.
@@ -82,14 +79,6 @@ class Smoother {
         ok = false;
     });
     return ok;
-  }
-  bool touches(Vertex v, Face f, Index k) const {
-    bool found = false;
-    mesh_.for_each_outgoing(v, [&](Halfedge h) {
-      const Face g = mesh_.face(h);
-      if (g.is_valid() && g != f && cluster_[g.idx()] == k) found = true;
-    });
-    return found;
   }
 
   // Whether cluster k stays a disk when f leaves or joins it: f meets k along one edge (an ear,
@@ -103,7 +92,7 @@ class Smoother {
       if ((nb[j] == k) == (n == 1)) apex = (j + 2) % 3;
     if (n != 1 && n != 2) return false;
     const Vertex v = mesh_.vertices(f)[static_cast<std::size_t>(apex)];
-    return n == 1 ? !touches(v, f, k) : surrounded(v, f, k);
+    return n == 1 ? !touches(mesh_, cluster_, k, f, v) : surrounded(v, f, k);
   }
 
   // f's flattening continued from cluster d's across their shared edges (§4.2 cases 1 and 2);
@@ -111,6 +100,7 @@ class Smoother {
   std::optional<Uv3> flattening(Face f, Index d, const Index nb[3]) const {
     const auto hs = mesh_.halfedges(f);
     const auto vs = mesh_.vertices(f);
+    const auto p = cache_.points(f);
     Uv3 u;
     unsigned known = 0;
     for (int k = 0; k < 3; ++k) {
@@ -123,10 +113,9 @@ class Smoother {
     }
     if (known != 7U) {
       const int j = known == 3U ? 2 : known == 6U ? 0 : 1;
-      u[j] = unfold(u[(j + 1) % 3], u[(j + 2) % 3], mesh_.position(vs[(j + 1) % 3]),
-                    mesh_.position(vs[(j + 2) % 3]), mesh_.position(vs[j]));
+      u[j] = unfold(u[(j + 1) % 3], u[(j + 2) % 3], p[(j + 1) % 3], p[(j + 2) % 3], p[j]);
     }
-    if (!std::isfinite(distortion(cache_.points(f), u))) return std::nullopt;
+    if (!std::isfinite(distortion(p, u))) return std::nullopt;
     return u;
   }
 
