@@ -39,7 +39,7 @@ int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
 
 // The one-line summary on stdout and the files written.
 void report_written(const chart::ChartSet& cs, const atlas::Atlas& packed, const atlas::Metrics& m,
-                    std::chrono::steady_clock::time_point start, const std::filesystem::path& dir,
+                    double seconds, const std::filesystem::path& dir,
                     const std::vector<std::string>& written) {
   std::string files;
   for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
@@ -48,8 +48,6 @@ void report_written(const chart::ChartSet& cs, const atlas::Atlas& packed, const
           ? fmt::format("{} textures of up to {}x{}", packed.textures.size(), packed.width,
                         packed.height)
           : fmt::format("a {}x{} atlas", packed.width, packed.height);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::printf(
       "%zu charts in %s (gamma %.6g): SE %.3f (%.3f before optimization), PE "
       "%.3f, TE %.3f, max stretch %.3g, in %.2f s\nwrote %s/%s\n",
@@ -142,17 +140,18 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   write_text_file((dir / "atlas.json").string(), report.dump(2) + "\n");
 
   progress.stage("drawing");
-  render::write_png((dir / "atlas.png").string(), atlas::layout_picture(cs, packed));
-  render::write_png((dir / "stretch.png").string(), atlas::stretch_picture(cs, packed));
+  // The pictures lay a per-chart packing out as `single` does; given it, they do not pack again.
+  render::write_png((dir / "atlas.png").string(), atlas::layout_picture(cs, single));
+  render::write_png((dir / "stretch.png").string(), atlas::stretch_picture(cs, single));
   std::vector<std::string> written = {"mesh.obj", "atlas.json", "atlas.png", "stretch.png",
                                       "preview.png"};
   if (sampled)
     write_sampled_outputs(cs, single, options, dir, progress, written);
   else
-    render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, packed));
+    render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, single));
   out.finish();
   progress.done();
-  report_written(cs, packed, m, start, out.folder(), written);
+  report_written(cs, packed, m, seconds(start), out.folder(), written);
 }
 
 void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {

@@ -114,8 +114,9 @@ cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions
 cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
                                       const nlohmann::json& input_report, const std::string& name,
                                       OutputDir& out, Progress& progress) {
-  const std::filesystem::path dir = out.path();
   cluster::Clustering result = checked_clustering(mesh, std::move(options), progress);
+  // The folder is made only once there is something to write into it.
+  const std::filesystem::path dir = out.path();
 
   progress.stage("writing");
   write_charts_obj((dir / "clusters.obj").string(), mesh, result.face_cluster,

@@ -2,6 +2,7 @@
 
 #include <rectatlas/error.h>
 #include <rectatlas/io.h>
+#include <rectatlas/shapes.h>
 
 #include <fmt/format.h>
 
@@ -26,10 +27,11 @@ bool is_output_name(const std::string& name) {
   static constexpr const char* kNames[] = {
       "clusters.obj", "clusters.json", "charts.png",    "mesh.obj",    "atlas.json",
       "atlas.png",    "stretch.png",   "preview.png",   "mesh.glb",    "positions.exr",
-      "normals.exr",  "creature.obj",  "torus.obj",     "terrain.obj"};
+      "normals.exr"};
   for (const char* n : kNames)
     if (name == n) return true;
-  return false;
+  // `demo` writes its built-in shape as SHAPE.obj.
+  return name.ends_with(".obj") && shapes::shape_from_name(name.substr(0, name.size() - 4));
 }
 
 }  // namespace

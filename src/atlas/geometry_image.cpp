@@ -2,6 +2,7 @@
 // chart that walks the segment, so shared samples are bit-identical; interior samples come from
 // rasterizing each face's UV triangle over the integer samples strictly inside its rectangle.
 
+#include <rectatlas/chart_embed.h>
 #include <rectatlas/error.h>
 #include <rectatlas/geometry.h>
 #include <rectatlas/geometry_image.h>
@@ -41,17 +42,6 @@ double cross(const Vector2d& a, const Vector2d& b, const Vector2d& p) {
 
 Vector2d corner_uv(const chart::ChartSet& cs, Face f, Vertex v) {
   return cs.corner_uv[f.idx()][static_cast<std::size_t>(cs.mesh.corner_index(f, v))];
-}
-
-// The chart texel coordinates of the point `o` texels counter-clockwise from the lower-left
-// corner along the rectangle's boundary.
-Vector2d perimeter_point(std::int64_t o, const chart::ChartRectangle& r) {
-  const std::int64_t w = r.width, h = r.height, p = 2 * (w + h);
-  o = ((o % p) + p) % p;
-  if (o <= w) return {static_cast<double>(o), 0.0};
-  if (o <= w + h) return {static_cast<double>(w), static_cast<double>(o - w)};
-  if (o <= 2 * w + h) return {static_cast<double>(2 * w + h - o), static_cast<double>(h)};
-  return {0.0, static_cast<double>(p - o)};
 }
 
 // The samples of segment `si` at texel offsets 0 .. texels from its start, from the side its
@@ -258,13 +248,15 @@ struct ChartSampler {
           st.reversed ? cs.mesh.opposite(s.halfedges.front()) : s.halfedges.back();
       const Vector2d a = corner_uv(cs, cs.mesh.face(first), cs.mesh.from_vertex(first));
       const Vector2d b = corner_uv(cs, cs.mesh.face(last), cs.mesh.to_vertex(last));
-      if ((a - perimeter_point(start[q], r)).norm() > tol ||
-          (b - perimeter_point(start[q] + t, r)).norm() > tol)
+      const auto at = [&](std::int64_t o) {
+        return chart::rectangle_point(static_cast<double>(start[q] + o), r.width, r.height);
+      };
+      if ((a - at(0)).norm() > tol || (b - at(t)).norm() > tol)
         throw MethodError(fmt::format(
             "geometry image: chart {}: segment {} is not at texel offsets {}..{} of its boundary",
             k, st.segment, start[q], start[q] + t));
       for (std::int64_t o = 0; o <= t; ++o) {
-        const Vector2d c = perimeter_point(start[q] + o, r);
+        const Vector2d c = at(o);
         put(k, std::llround(c.x()), std::llround(c.y()),
             samples[static_cast<std::size_t>(st.reversed ? t - o : o)]);
       }

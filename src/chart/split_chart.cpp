@@ -37,16 +37,12 @@ void grow(const Mesh& mesh, const cluster::Clustering& c, Index k, const std::ve
   }
 }
 
-// Whether the faces of chart k labelled `part` (label 1 or not 1) form a disk once cut along
-// the chart's seams: connected, Euler characteristic 1 (as check_clustering() decides it).
-bool part_is_disk(const Mesh& mesh, const cluster::Clustering& c, const std::vector<Face>& faces,
-                  const std::vector<Index>& label, int part) {
-  const Index k = c.face_cluster[faces.front().idx()];
-  const auto in_part = [&](Face g) {
-    return g.is_valid() && c.face_cluster[g.idx()] == k && (label[g.idx()] == 1) == (part == 1);
-  };
+// Whether `faces` (part of one chart) form a disk once cut along the chart's seams: connected,
+// Euler characteristic 1 (as check_clustering() decides it).
+bool part_is_disk(const Mesh& mesh, const cluster::Clustering& c, const std::vector<Face>& faces) {
   std::vector<Index> local(mesh.num_faces(), kFar);
   for (Index i = 0; i < faces.size(); ++i) local[faces[i].idx()] = i;
+  const auto in_part = [&](Face g) { return g.is_valid() && local[g.idx()] != kFar; };
   rectatlas::detail::UnionFind face_sets(faces.size()), corners(3 * faces.size());
   long glued_edges = 0;
   for (Index i = 0; i < faces.size(); ++i)
@@ -89,7 +85,7 @@ bool split_chart(const Mesh& mesh, cluster::Clustering& c, Index k, Face seed) {
   // Only the two parts change, so only they are checked (check_clustering() on the whole mesh,
   // for each of dragon's 63 splits, cost a second); the flattening is unchanged.
   for (int p = 0; p < 2; ++p)
-    if (!part_is_disk(mesh, c, parts[p], label, p == 1 ? 1 : 0)) return false;
+    if (!part_is_disk(mesh, c, parts[p])) return false;
 
   const auto id = static_cast<Index>(c.clusters.size());
   // `faces` (the parent's list) is not read from here on: it is emptied, then the vector grows.

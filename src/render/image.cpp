@@ -13,6 +13,7 @@
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <string_view>
 
 // Static linkage keeps stb's symbols private to this file, so another translation unit (or a
 // library such as tinygltf) that also carries the implementation does not clash at link time.
@@ -163,35 +164,34 @@ std::vector<Eigen::Vector3f> distinct_colors(std::size_t n) {
   return colors;
 }
 
-void write_png(const std::string& path, const Image& image) {
+namespace {
+
+// `who` names the image in the messages: its file, or the function.
+std::vector<std::uint8_t> encode(const Image& image, std::string_view who) {
   if (image.empty())
     throw UsageError(
-        fmt::format("{}: cannot write an empty {}x{} image", path, image.width, image.height));
+        fmt::format("{}: cannot write an empty {}x{} image", who, image.width, image.height));
   const std::size_t expected =
       4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
   if (image.rgba.size() != expected)
-    throw UsageError(fmt::format("{}: image holds {} bytes, {}x{} RGBA needs {}", path,
+    throw UsageError(fmt::format("{}: image holds {} bytes, {}x{} RGBA needs {}", who,
                                  image.rgba.size(), image.width, image.height, expected));
   std::vector<std::uint8_t> bytes;
   const int ok = stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 4,
                                         image.rgba.data(), 4 * image.width);
-  if (ok == 0 || bytes.empty()) throw Error(fmt::format("{}: PNG encoding failed", path));
+  if (ok == 0 || bytes.empty()) throw Error(fmt::format("{}: PNG encoding failed", who));
+  return bytes;
+}
+
+}  // namespace
+
+void write_png(const std::string& path, const Image& image) {
+  const std::vector<std::uint8_t> bytes = encode(image, path);
   io::AtomicFile file(path);
   file.write(bytes.data(), bytes.size());
   file.commit();
 }
 
-std::vector<std::uint8_t> encode_png(const Image& image) {
-  const std::size_t expected =
-      4 * static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
-  if (image.empty() || image.rgba.size() != expected)
-    throw UsageError(fmt::format("encode_png: a {}x{} image holding {} bytes cannot be encoded",
-                                 image.width, image.height, image.rgba.size()));
-  std::vector<std::uint8_t> bytes;
-  const int ok = stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 4,
-                                        image.rgba.data(), 4 * image.width);
-  if (ok == 0 || bytes.empty()) throw Error("encode_png: PNG encoding failed");
-  return bytes;
-}
+std::vector<std::uint8_t> encode_png(const Image& image) { return encode(image, "encode_png"); }
 
 }  // namespace rectatlas::render
