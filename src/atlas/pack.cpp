@@ -40,6 +40,14 @@ std::int64_t ceil_power_of_two(std::int64_t n) {
   return p;
 }
 
+// A texture's size as PackOptions::square and power_of_two ask.
+std::pair<std::int64_t, std::int64_t> square_and_round(std::int64_t w, std::int64_t h,
+                                                       const PackOptions& o) {
+  if (o.square) w = h = std::max(w, h);
+  if (o.power_of_two) return {ceil_power_of_two(w), ceil_power_of_two(h)};
+  return {w, h};
+}
+
 void validate(const std::vector<chart::ChartRectangle>& rectangles, const PackOptions& o) {
   if (o.gutter < 0 || o.gutter > kMaxSide)
     throw UsageError(
@@ -209,10 +217,8 @@ class Search {
   std::array<std::int64_t, 2> atlas_size(std::int64_t w, std::int64_t h) const {
     w = std::max<std::int64_t>(w, 1);
     h = std::max<std::int64_t>(h, 1);
-    if (o_.square) w = h = std::max(w, h);
+    std::tie(w, h) = square_and_round(w, h, o_);
     const auto round = [&](std::int64_t n) { return o_.power_of_two ? ceil_power_of_two(n) : n; };
-    w = round(w);
-    h = round(h);
     const auto least = [&](std::int64_t longer) {
       return round(
           static_cast<std::int64_t>(std::ceil(static_cast<double>(longer) / o_.max_aspect)));
@@ -279,11 +285,7 @@ Atlas pack_per_chart(const std::vector<chart::ChartRectangle>& rectangles, const
   for (std::size_t k = 0; k < rectangles.size(); ++k) {
     std::int64_t w = rectangles[k].width + 1 + 2 * o.gutter,
                  h = rectangles[k].height + 1 + 2 * o.gutter;
-    if (o.square) w = h = std::max(w, h);
-    if (o.power_of_two) {
-      w = ceil_power_of_two(w);
-      h = ceil_power_of_two(h);
-    }
+    std::tie(w, h) = square_and_round(w, h, o);
     a.charts.push_back({o.gutter, o.gutter, false, k});
     a.textures.push_back({w, h});
     a.width = std::max(a.width, w);

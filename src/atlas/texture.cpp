@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace rectatlas::atlas {
 namespace {
@@ -47,23 +48,29 @@ Color decode(const std::uint8_t* p) {
 // One round of dilation: every unused pixel next to a used one (8-neighbourhood) takes their
 // mean, computed from the previous round only, so the result does not depend on the scan order.
 void dilate_once(render::Image& image) {
-  const render::Image before = image;
+  // The new pixels are set after the scan: only the frontier changes, so no copy of the image.
+  struct Write {
+    int x, y;
+    Color c;
+  };
+  std::vector<Write> writes;
   for (int y = 0; y < image.height; ++y)
     for (int x = 0; x < image.width; ++x) {
-      if (before.pixel(x, y)[3] != 0) continue;
+      if (image.pixel(x, y)[3] != 0) continue;
       Color sum = Color::Zero();
       int n = 0;
       for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
           const int nx = x + dx, ny = y + dy;
           if (nx < 0 || ny < 0 || nx >= image.width || ny >= image.height) continue;
-          const std::uint8_t* p = before.pixel(nx, ny);
+          const std::uint8_t* p = image.pixel(nx, ny);
           if (p[3] == 0) continue;
           sum += decode(p);
           ++n;
         }
-      if (n > 0) image.set(x, y, render::opaque_srgb8(sum / static_cast<float>(n)));
+      if (n > 0) writes.push_back({x, y, sum / static_cast<float>(n)});
     }
+  for (const Write& w : writes) image.set(w.x, w.y, render::opaque_srgb8(w.c));
 }
 
 // The solid checker at p: 1 in light cells, 0 in dark ones (odd sum of cell coordinates), and
