@@ -152,8 +152,9 @@ AtlasCheck check_atlas_output(const std::string& dir) {
   // share a vt (DESIGN.md: one vt per chart at a border vertex), not even with one texture per
   // chart, where the same UV value can stand for texels of two textures.
   std::vector<long> vt_chart(obj.vt.size(), -1);
-  std::map<std::pair<long, long>, std::array<double, 2>> texels;  // (chart, vt)
-  const auto texel = [&](long k, long t) { return texels[{k, t}]; };
+  // Per vt: a vt in two charts fails above, so one texel each is enough.
+  std::vector<std::array<double, 2>> texels(obj.vt.size(), {0.0, 0.0});
+  const auto texel = [&](long, long t) { return texels[static_cast<std::size_t>(t)]; };
   std::vector<long> count(rect.size(), 0);
   for (std::size_t f = 0; f < obj.f.size(); ++f) {
     const long k = obj.chart[f];
@@ -173,7 +174,7 @@ AtlasCheck check_atlas_output(const std::string& dir) {
       vt_chart[c.t] = k;
       const double dx = obj.vt[c.t][0] * rect[k].W - 0.5 - rect[k].x;
       const double dy = obj.vt[c.t][1] * rect[k].H - 0.5 - rect[k].y;
-      texels[{k, c.t}] = rect[k].rotated ? std::array<double, 2>{dy, rect[k].h - dx}
+      texels[static_cast<std::size_t>(c.t)] = rect[k].rotated ? std::array<double, 2>{dy, rect[k].h - dx}
                                    : std::array<double, 2>{dx, dy};
     }
   }

@@ -13,19 +13,15 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <set>
-#include <sstream>
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include "atlas_checker.h"
 #include "cli_runner.h"
+#include "exr_reader.h"
 #include "gltf_validator.h"
 #include "helpers.h"
 
@@ -35,25 +31,6 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) { return test::scratch_dir("atlas_outputs_" + name); }
-
-struct Exr {
-  int width = 0, height = 0;
-  std::vector<float> rgba;  // row 0 at the top
-};
-
-Exr load_exr(const fs::path& path) {
-  Exr out;
-  float* rgba = nullptr;
-  const char* err = nullptr;
-  if (LoadEXR(&rgba, &out.width, &out.height, path.string().c_str(), &err) != TINYEXR_SUCCESS) {
-    ADD_FAILURE() << path << ": " << (err != nullptr ? err : "cannot load");
-    if (err != nullptr) FreeEXRErrorMessage(err);
-    return {};
-  }
-  out.rgba.assign(rgba, rgba + 4 * static_cast<std::size_t>(out.width) * out.height);
-  std::free(rgba);
-  return out;
-}
 
 // (x, y, z, u, v) of a vertex with v counted from the top, all as the 32-bit floats a GLB holds.
 using Corner = std::array<float, 5>;
@@ -120,8 +97,8 @@ TEST(AtlasOutputs, GeometryImagesAndGlbOfTheCreature) {
   for (const auto& c : report["charts"])
     samples += (c["w"].get<std::size_t>() + 1) * (c["h"].get<std::size_t>() + 1);
 
-  const Exr positions = load_exr(out / "positions.exr");
-  const Exr normals = load_exr(out / "normals.exr");
+  const test::Exr positions = test::load_exr(out / "positions.exr");
+  const test::Exr normals = test::load_exr(out / "normals.exr");
   ASSERT_EQ(positions.width, W);
   ASSERT_EQ(positions.height, H);
   ASSERT_EQ(normals.width, W);

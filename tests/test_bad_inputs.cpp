@@ -4,7 +4,6 @@
 // the library itself (read_soup + repair) must throw an InputError with the same message.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 #include <rectatlas/error.h>
 #include <rectatlas/io.h>
 #include <rectatlas/repair.h>
@@ -17,6 +16,7 @@
 #include <vector>
 
 #include "cli_runner.h"
+#include "helpers.h"
 
 namespace rectatlas {
 namespace {
@@ -88,8 +88,8 @@ TEST(BadInputs, CliExitCodeAndMessage) {
 
 // The same corpus through `atlas`: the same code and line, and nothing written.
 TEST(BadInputs, AtlasExitCodeAndMessage) {
-  const std::filesystem::path out =
-      std::filesystem::temp_directory_path() / ("rectatlas-bad-atlas-" + std::to_string(::getpid()));
+  const std::filesystem::path scratch = test::scratch_dir("bad_atlas");
+  const std::filesystem::path out = scratch / "out";
   for (const Row& row : read_rows()) {
     SCOPED_TRACE(row.file);
     std::filesystem::remove_all(out);
@@ -100,7 +100,7 @@ TEST(BadInputs, AtlasExitCodeAndMessage) {
     EXPECT_FALSE(std::filesystem::exists(out / "atlas.json"));
     EXPECT_FALSE(std::filesystem::exists(out / "mesh.obj"));
   }
-  std::filesystem::remove_all(out);
+  std::filesystem::remove_all(scratch);
 }
 
 TEST(BadInputs, LibraryThrowsTheSameInputError) {

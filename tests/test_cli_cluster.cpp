@@ -23,6 +23,7 @@ namespace fs = std::filesystem;
 using test::CliRun;
 using test::run_cli;
 
+// Built in place: "'" + p.string() + "'" trips GCC 12's -Wrestrict false positive at -O2.
 std::string shell_quote(const fs::path& p) {
   std::string q = p.string();
   q.insert(q.begin(), '\'');

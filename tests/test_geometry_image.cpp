@@ -12,7 +12,6 @@
 #include <rectatlas/shapes.h>
 
 #include <gtest/gtest.h>
-#include <tinyexr.h>
 
 #include <cmath>
 #include <cstdlib>
@@ -20,7 +19,8 @@
 #include <filesystem>
 #include <limits>
 
-#include <unistd.h>
+#include "exr_reader.h"
+#include "helpers.h"
 
 namespace rectatlas {
 namespace {
@@ -96,31 +96,30 @@ void for_each_sample(const Built& b, const atlas::GeometryImage& g, Fn&& fn) {
 }
 
 TEST(GeometryImage, SharedBorderSamplesAreBitIdenticalInBothCharts) {
-  for (const Built* b : {&creature()}) {
-    const atlas::GeometryImage g = atlas::sample_geometry(b->cs, b->atlas);
-    std::size_t pairs = 0, shared = 0;
-    for (Index si = 0; si < b->cs.borders.segments.size(); ++si) {
-      const chart::Segment& s = b->cs.borders.segments[si];
-      if (s.other_chart == kInvalidIndex) continue;
-      ++shared;
-      const std::vector<std::size_t> a = side_pixels(*b, g, si, 0), o = side_pixels(*b, g, si, 1);
-      ASSERT_EQ(a.size(), o.size());
-      for (std::size_t t = 0; t < a.size(); ++t) {
-        ASSERT_EQ(g.mask[a[t]], 1) << "segment " << si << " offset " << t;
-        ASSERT_EQ(g.mask[o[t]], 1) << "segment " << si << " offset " << t;
-        EXPECT_TRUE(same_bits(g.positions[a[t]], g.positions[o[t]]))
-            << "segment " << si << " offset " << t << ": " << g.positions[a[t]].transpose()
-            << " vs " << g.positions[o[t]].transpose();
-        EXPECT_TRUE(same_bits(g.normals[a[t]], g.normals[o[t]])) << "segment " << si;
-        ++pairs;
-      }
-      // Segment ends are fixed vertices: exactly their position.
-      EXPECT_TRUE(same_bits(g.positions[a.front()], b->cs.mesh.position(s.start)));
-      EXPECT_TRUE(same_bits(g.positions[a.back()], b->cs.mesh.position(s.end)));
+  const Built& b = creature();
+  const atlas::GeometryImage g = atlas::sample_geometry(b.cs, b.atlas);
+  std::size_t pairs = 0, shared = 0;
+  for (Index si = 0; si < b.cs.borders.segments.size(); ++si) {
+    const chart::Segment& s = b.cs.borders.segments[si];
+    if (s.other_chart == kInvalidIndex) continue;
+    ++shared;
+    const std::vector<std::size_t> a = side_pixels(b, g, si, 0), o = side_pixels(b, g, si, 1);
+    ASSERT_EQ(a.size(), o.size());
+    for (std::size_t t = 0; t < a.size(); ++t) {
+      ASSERT_EQ(g.mask[a[t]], 1) << "segment " << si << " offset " << t;
+      ASSERT_EQ(g.mask[o[t]], 1) << "segment " << si << " offset " << t;
+      EXPECT_TRUE(same_bits(g.positions[a[t]], g.positions[o[t]]))
+          << "segment " << si << " offset " << t << ": " << g.positions[a[t]].transpose()
+          << " vs " << g.positions[o[t]].transpose();
+      EXPECT_TRUE(same_bits(g.normals[a[t]], g.normals[o[t]])) << "segment " << si;
+      ++pairs;
     }
-    EXPECT_GT(shared, 20U);
-    EXPECT_GT(pairs, 200U);
+    // Segment ends are fixed vertices: exactly their position.
+    EXPECT_TRUE(same_bits(g.positions[a.front()], b.cs.mesh.position(s.start)));
+    EXPECT_TRUE(same_bits(g.positions[a.back()], b.cs.mesh.position(s.end)));
   }
+  EXPECT_GT(shared, 20U);
+  EXPECT_GT(pairs, 200U);
 }
 
 TEST(GeometryImage, SeamOfAChartBorderingItselfIsBitIdentical) {
@@ -291,31 +290,24 @@ TEST(GeometryImage, RejectsBadInputs) {
 TEST(GeometryImage, ExrRoundTripIsBitExactAndTopRowFirst) {
   const Built& b = creature();
   const atlas::GeometryImage g = atlas::sample_geometry(b.cs, b.atlas);
-  const std::filesystem::path path =
-      std::filesystem::temp_directory_path() /
-      ("rectatlas_test_positions_" + std::to_string(getpid()) + ".exr");
+  const std::filesystem::path path = test::scratch_dir("geometry_exr") / "positions.exr";
   for (const auto channel : {io::GeometryChannel::kPositions, io::GeometryChannel::kNormals}) {
     const io::FloatImage want = io::geometry_float_image(g, channel);
     io::write_geometry_exr(path.string(), g, channel);
-    float* rgba = nullptr;
-    int w = 0, h = 0;
-    const char* err = nullptr;
-    ASSERT_EQ(LoadEXR(&rgba, &w, &h, path.string().c_str(), &err), TINYEXR_SUCCESS)
-        << (err != nullptr ? err : "");
-    ASSERT_EQ(w, g.width);
-    ASSERT_EQ(h, g.height);
-    EXPECT_EQ(std::memcmp(rgba, want.rgba.data(), want.rgba.size() * sizeof(float)), 0);
+    const test::Exr got = test::load_exr(path);
+    ASSERT_EQ(got.width, g.width);
+    ASSERT_EQ(got.height, g.height);
+    EXPECT_EQ(std::memcmp(got.rgba.data(), want.rgba.data(), want.rgba.size() * sizeof(float)), 0);
     // EXR row 0 is the atlas's top row y = H - 1.
     const auto& values = channel == io::GeometryChannel::kPositions ? g.positions : g.normals;
-    for (int x = 0; x < w; ++x) {
+    for (int x = 0; x < got.width; ++x) {
       const std::size_t at = g.index(x, g.height - 1);
-      EXPECT_EQ(rgba[4 * x + 0], static_cast<float>(values[at].x()));
-      EXPECT_EQ(rgba[4 * x + 3], g.mask[at] != 0 ? 1.0F : 0.0F);
+      EXPECT_EQ(got.rgba[4 * x + 0], static_cast<float>(values[at].x()));
+      EXPECT_EQ(got.rgba[4 * x + 3], g.mask[at] != 0 ? 1.0F : 0.0F);
     }
-    std::free(rgba);
   }
-  std::filesystem::remove(path);
   EXPECT_THROW(io::write_exr(path.string(), io::FloatImage{}), UsageError);
+  std::filesystem::remove_all(path.parent_path());
 }
 
 // ---- the baked checker texture and the preview ----

@@ -18,9 +18,8 @@
 #include <set>
 #include <tuple>
 
-#include <unistd.h>
-
 #include "gltf_validator.h"
+#include "helpers.h"
 
 namespace rectatlas {
 namespace {
@@ -51,8 +50,7 @@ const Written& written() {
 
 // A GLB of written(), in a file of this process that the destructor removes.
 struct TempGlb {
-  fs::path path =
-      fs::temp_directory_path() / ("rectatlas_test_gltf_" + std::to_string(getpid()) + ".glb");
+  fs::path path = test::scratch_dir("gltf") / "mesh.glb";
   TempGlb() {
     const Written& w = written();
     io::write_glb(path.string(), w.cs, w.atlas, w.texture);
@@ -61,7 +59,7 @@ struct TempGlb {
   TempGlb& operator=(const TempGlb&) = delete;
   ~TempGlb() {
     std::error_code ec;
-    fs::remove(path, ec);
+    fs::remove_all(path.parent_path(), ec);
   }
 };
 
@@ -173,8 +171,7 @@ TEST(Gltf, PassesTheKhronosValidator) {
 
 TEST(Glb, RejectsATextureOfAnotherSizeAndSeveralTextures) {
   const Written& w = written();
-  const fs::path path =
-      fs::temp_directory_path() / ("rectatlas_test_gltf_bad_" + std::to_string(getpid()) + ".glb");
+  const fs::path path = test::scratch_dir("gltf_bad") / "mesh.glb";
   EXPECT_THROW(io::write_glb(path.string(), w.cs, w.atlas, render::Image(4, 4)), UsageError);
   atlas::Atlas two = w.atlas;
   two.textures = {{w.atlas.width, w.atlas.height}, {w.atlas.width, w.atlas.height}};
