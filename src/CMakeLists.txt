@@ -19,6 +19,7 @@ add_library(rectatlas STATIC
   cluster/realign.cpp
   cluster/seeds.cpp
   cluster/smooth_borders.cpp
+  cluster/straighten_borders.cpp
   cluster/check.cpp
   chart/borders.cpp
   chart/corners.cpp

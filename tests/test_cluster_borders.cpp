@@ -1,19 +1,23 @@
-// What keeps Phase I's charts free of slits: growth never pinches a cluster, short sharp runs are
-// not creases, and faces sticking out of a cluster are handed back (cluster/growth.h,
+// What keeps Phase I's charts free of slits and their borders short: growth never pinches a
+// cluster, short sharp runs are not creases, borders are replaced by shortest paths, and faces
+// sticking out of a cluster are handed back (cluster/growth.h, cluster/straighten_borders.h,
 // cluster/smooth_borders.h).
 
 #include <rectatlas/cluster.h>
+#include <rectatlas/geometry.h>
 #include <rectatlas/io.h>
 #include <rectatlas/shapes.h>
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "cluster/growth.h"
 #include "cluster/smooth_borders.h"
+#include "cluster/straighten_borders.h"
 #include "helpers.h"
 
 namespace rectatlas {
@@ -111,7 +115,109 @@ TEST(ClusterSmoothBorders, SpikeFaceGoesBack) {
   EXPECT_EQ(cluster::detail::smooth_borders(cache, face_cluster, uv, seam, by_criteria), 0U);
 }
 
+// Total length of the edges between two clusters.
+double border_length(const Mesh& mesh, const std::vector<Index>& face_cluster) {
+  double length = 0.0;
+  for (Edge e : mesh.edges()) {
+    const Face f = mesh.face(mesh.halfedge(e, 0)), g = mesh.face(mesh.halfedge(e, 1));
+    if (f.is_valid() && g.is_valid() && face_cluster[f.idx()] != face_cluster[g.idx()])
+      length += mesh::edge_length(mesh, e);
+  }
+  return length;
+}
+
+// A 16 × 16 grid cut by a staircase from (6, 0) to (10, 16), x = 6 and 10 by turns every four
+// rows: cluster 0 left of it, 1 right; flattenings where the faces are.
+void staircase(const cluster::detail::MeshCache& cache, std::vector<Index>& face_cluster,
+               std::vector<cluster::detail::Uv3>& uv) {
+  face_cluster.resize(cache.mesh.num_faces());
+  uv.resize(cache.mesh.num_faces());
+  for (Face f : cache.mesh.faces()) {
+    const auto p = cache.points(f);
+    const Eigen::Vector3d centre = (p[0] + p[1] + p[2]) / 3.0;
+    const double step = static_cast<int>(centre.y() / 4.0) % 2 == 0 ? 6.0 : 10.0;
+    face_cluster[f.idx()] = centre.x() < step ? 0 : 1;
+    for (int k = 0; k < 3; ++k) uv[f.idx()][k] = p[k].head<2>();
+  }
+}
+
+TEST(ClusterStraightenBorders, StaircaseBecomesShortestPath) {
+  // The staircase is 28 long. The shortest edge path between its ends through the two clusters follows the
+  // grid's diagonals: 12 vertical edges and 4 diagonals, 12 + 4√2 = 17.66 (in one of several
+  // orders). On a flat grid the conformal continuation of a flattening is the flattening: the
+  // moved faces land where they are.
+  const Mesh mesh = shapes::grid(16, 16, 16.0, 16.0);
+  const cluster::detail::MeshCache cache(mesh, 80.0, 0.0);
+  cluster::Clustering c;
+  staircase(cache, c.face_cluster, c.corner_uv);
+  EXPECT_NEAR(border_length(mesh, c.face_cluster), 28.0, 1e-9);
+  c.edge_seam.assign(mesh.num_edges(), 0);
+  c.by_criteria.assign(mesh.num_faces(), 1);
+  const auto result = cluster::detail::straighten_borders(cache, c.face_cluster, c.corner_uv,
+                                                          c.edge_seam, c.by_criteria, 4.0);
+  EXPECT_EQ(result.borders, 1U);
+  EXPECT_GT(result.faces, 0U);
+  EXPECT_NEAR(border_length(mesh, c.face_cluster), 12.0 + 4.0 * std::sqrt(2.0), 1e-9);
+  c.clusters.resize(2);
+  std::size_t unmarked = 0;
+  for (Face f : mesh.faces()) {
+    const Index k = c.face_cluster[f.idx()];
+    c.clusters[k].faces.push_back(f);
+    unmarked += c.by_criteria[f.idx()] == 0 ? 1 : 0;
+    const auto p = cache.points(f);
+    for (int j = 0; j < 3; ++j)
+      EXPECT_LT((c.corner_uv[f.idx()][j] - p[j].head<2>()).norm(), 1e-9) << "face " << f.idx();
+  }
+  EXPECT_GE(unmarked, result.faces);
+  EXPECT_EQ(cluster::check_clustering(mesh, c), "");
+  // Already a shortest path: nothing moves.
+  const std::vector<Index> straight = c.face_cluster;
+  EXPECT_EQ(cluster::detail::straighten_borders(cache, c.face_cluster, c.corner_uv, c.edge_seam,
+                                                c.by_criteria, 4.0)
+                .borders,
+            0U);
+  EXPECT_EQ(c.face_cluster, straight);
+}
+
+TEST(ClusterStraightenBorders, SeamedClustersAreLeftAlone) {
+  // The same staircase, but cluster 0 has a seam (an edge between two of its faces where its
+  // flattening is cut): its border is not touched.
+  const Mesh mesh = shapes::grid(16, 16, 16.0, 16.0);
+  const cluster::detail::MeshCache cache(mesh, 80.0, 0.0);
+  std::vector<Index> face_cluster;
+  std::vector<cluster::detail::Uv3> uv;
+  staircase(cache, face_cluster, uv);
+  std::vector<std::uint8_t> seam(mesh.num_edges(), 0);
+  for (Edge e : mesh.edges()) {
+    const Face f = mesh.face(mesh.halfedge(e, 0)), g = mesh.face(mesh.halfedge(e, 1));
+    if (f.is_valid() && g.is_valid() && face_cluster[f.idx()] == 0 && face_cluster[g.idx()] == 0) {
+      seam[e.idx()] = 1;
+      break;
+    }
+  }
+  std::vector<std::uint8_t> by_criteria(mesh.num_faces(), 1);
+  const std::vector<Index> before = face_cluster;
+  EXPECT_EQ(
+      cluster::detail::straighten_borders(cache, face_cluster, uv, seam, by_criteria, 4.0).borders,
+      0U);
+  EXPECT_EQ(face_cluster, before);
+}
+
 #if !RECTATLAS_TEST_ASAN
+TEST(ClusterStraightenBorders, ShorterBordersOnGargoyle) {
+  // Measured: 7056 before, 5407 after (0.77).
+  const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/gargoyle.obj").mesh;
+  cluster::ClusterOptions o;
+  o.straighten_borders = false;
+  const cluster::Clustering grown = cluster::cluster(mesh, o);
+  const cluster::Clustering straight = cluster::cluster(mesh);
+  EXPECT_EQ(cluster::check_clustering(mesh, straight), "");
+  EXPECT_GT(straight.stats.borders_straightened, 100U);
+  const double before = border_length(mesh, grown.face_cluster);
+  const double after = border_length(mesh, straight.face_cluster);
+  EXPECT_LT(after, 0.85 * before) << before << " -> " << after;
+}
+
 class ClusterSeams : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(ClusterSeams, FewSeams) {

@@ -125,11 +125,10 @@ cluster::Clustering hemispheres(const Mesh& sphere) {
 }
 
 // Split rounds reuse the solves of unchanged charts; the result must be what solving every chart
-// again gives, bit for bit. The bunny's default clustering has charts that collapse and are split.
+// again gives, bit for bit. The horse's default clustering has charts that collapse and are split.
 TEST(Parameterize, ReusedEmbeddingsChangeNothing) {
-  if (RECTATLAS_TEST_ASAN) GTEST_SKIP() << "Release only: a 69K-triangle mesh";
-  const Mesh m =
-      io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/stanford-bunny.obj").mesh;
+  if (RECTATLAS_TEST_ASAN) GTEST_SKIP() << "Release only: a 97K-triangle mesh";
+  const Mesh m = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/horse.obj").mesh;
   const cluster::Clustering c = cluster::cluster(m);
   chart::ChartOptions o;
   const chart::ChartSet reused = chart::parameterize(m, c, o);

@@ -56,6 +56,8 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                  {"seam_edges", seams},
                  {"unassigned_fraction_before_final", s.unassigned_fraction_before_final},
                  {"faces_in_final_growth", s.faces_in_final_growth},
+                 {"borders_straightened", s.borders_straightened},
+                 {"faces_straightened", s.faces_straightened},
                  {"faces_smoothed", s.faces_smoothed},
                  {"median_rectangularity", rect.empty() ? 0.0 : rect[rect.size() / 2]}};
   j["seconds"] = {{"seeding", s.seconds_seeding},
@@ -69,6 +71,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                   {"min_crease_length", o.min_crease_length},
                   {"max_chart_radius", o.max_chart_radius},
                   {"seam_fallback", o.seam_fallback},
+                  {"straighten_borders", o.straighten_borders},
                   {"max_unassigned_fraction", o.max_unassigned_fraction},
                   {"max_gap_fraction", o.max_gap_fraction},
                   {"min_seed_gap_fraction", o.min_seed_gap_fraction},
@@ -177,6 +180,8 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
   cmd.add_flag(
       "--seam-fallback", c.seam_fallback,
       "Let a face that fails as case 2 join as case 1, cutting a seam (the paper's rule)");
+  cmd.add_flag("!--no-straighten", c.straighten_borders,
+               "Keep the borders the growth drew instead of shortest paths between their ends");
 }
 
 std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global) {

@@ -53,6 +53,9 @@ struct ClusterOptions {
   //! shares with the most recent face, cutting a seam into the cluster. Off by default: the slit
   //! and its flap cost more rectangularity than the face is worth (the final growth always may).
   bool seam_fallback = false;
+  //! After the final growth, replace each border between two clusters by the shortest edge path
+  //! between its ends through them, where both stay disks (see docs/cluster.md).
+  bool straighten_borders = true;
   //! k-means iterations after the last seed was added, to let the clusters settle.
   int settle_iterations = 2;
   //! Hard cap on growth iterations (each regrows every cluster).
@@ -87,6 +90,9 @@ struct ClusterStats {
   //! Unassigned area / surface area just before the final growth.
   double unassigned_fraction_before_final = 0.0;
   std::size_t faces_in_final_growth = 0;
+  //! Borders replaced by shortest paths after the final growth, and the faces that moved.
+  std::size_t borders_straightened = 0;
+  std::size_t faces_straightened = 0;
   //! Faces moved to a neighbour after the final growth to straighten a border.
   std::size_t faces_smoothed = 0;
   double seconds_seeding = 0.0;

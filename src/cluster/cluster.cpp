@@ -14,6 +14,7 @@
 #include "cluster/realign.h"
 #include "cluster/seeds.h"
 #include "cluster/smooth_borders.h"
+#include "cluster/straighten_borders.h"
 
 namespace rectatlas::cluster {
 namespace {
@@ -195,6 +196,15 @@ Clustering Driver::run() {
          growth_.face_cluster.end()) {
     add_seeds(0.0, 0.0, false);
     growth_.grow(true);
+  }
+  if (options_.straighten_borders) {
+    // Re-flattened faces may stretch more than the criteria allow, as final-growth faces do;
+    // three times the bound keeps the borders that would swap a jagged edge for a squashed cap.
+    const auto straightened =
+        detail::straighten_borders(cache_, growth_.face_cluster, growth_.uv, growth_.seam,
+                                   growth_.by_criteria, 3.0 * options_.stretch_bound);
+    stats_.borders_straightened = straightened.borders;
+    stats_.faces_straightened = straightened.faces;
   }
   stats_.faces_smoothed = detail::smooth_borders(cache_, growth_.face_cluster, growth_.uv,
                                                  growth_.seam, growth_.by_criteria);
