@@ -125,7 +125,7 @@ TEST(GeometryImage, SharedBorderSamplesAreBitIdenticalInBothCharts) {
 TEST(GeometryImage, SeamOfAChartBorderingItselfIsBitIdentical) {
   // A torus in few large charts with the paper's seam fallback: some chart wraps around the
   // tube and borders itself.
-  const Built b = build(shapes::torus(24, 12), 96, 0.0, true);
+  const Built b = build(shapes::torus(32, 16), 96, 0.0, true);
   const atlas::GeometryImage g = atlas::sample_geometry(b.cs, b.atlas);
   std::size_t seams = 0;
   for (Index si = 0; si < b.cs.borders.segments.size(); ++si) {

@@ -50,6 +50,12 @@ struct ChartOptions {
   //! max_split_rounds times (each round splits every such chart). Thin arms of badly shaped
   //! charts otherwise collapse onto a rectangle side.
   double collapse_ratio = 1e-3;
+  //! A chart of at least split_min_faces faces whose embedding stretches it so much that its
+  //! own SE (its area over its L2-stretch energy at its own density) is below split_below_se is
+  //! split in two as well, at its most stretched face: one such chart can hold half of a mesh's
+  //! excess stretch. 0 disables.
+  double split_below_se = 0.05;
+  std::size_t split_min_faces = 64;
   int max_split_rounds = 32;
   //! A split round reuses the solve of every chart whose disk (positions, triangles, boundary
   //! texel positions) is exactly as in the round before, instead of solving it again. The result

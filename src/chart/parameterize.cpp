@@ -28,6 +28,8 @@ void validate(const ChartOptions& o) {
   if (o.threads < 0) throw UsageError("parameterize: threads must be >= 0");
   if (o.max_split_rounds < 0 || !(o.collapse_ratio >= 0.0 && o.collapse_ratio < 1.0))
     throw UsageError("parameterize: max_split_rounds must be >= 0 and collapse_ratio in [0, 1)");
+  if (!(o.split_below_se >= 0.0 && o.split_below_se <= 1.0))
+    throw UsageError("parameterize: split_below_se must be in [0, 1]");
 }
 
 // One attempt at γ: a fresh copy refined by the corner placement.
@@ -146,19 +148,38 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
 
     // A chart whose embedding collapsed somewhere is split in two and everything is redone
     // (split_chart.h says why); the split works on the input faces the collapsed ones came from.
-    std::vector<Face> collapsed(a.clustering.clusters.size());
+    const std::size_t n = a.clustering.clusters.size();
+    std::vector<Face> collapsed(n), worst(n);
+    std::vector<double> worst_l2(n, 0.0), area(n, 0.0), energy(n, 0.0), uv_area(n, 0.0);
+    std::vector<std::size_t> faces(n, 0);
     for (Face f : a.mesh.faces()) {
-      Face& first = collapsed[a.clustering.face_cluster[f.idx()]];
-      if (first.is_valid()) continue;
+      const Index k = a.clustering.face_cluster[f.idx()];
       const auto vs = a.mesh.vertices(f);
       const FaceStretch fs = face_stretch(
           {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
           e.corner_uv[f.idx()]);
+      area[k] += fs.surface_area;
+      energy[k] += fs.l2 * fs.l2 * fs.surface_area;
+      uv_area[k] += fs.uv_area;
+      ++faces[k];
+      if (fs.l2 > worst_l2[k]) {
+        worst_l2[k] = fs.l2;
+        worst[k] = Face(a.source[f]);
+      }
       // Collapsed: the UV area, or the UV width in some direction (the largest singular value
       // Γ of the texel → surface map against 1/γ), shrunk by 1/collapse_ratio or more.
-      if (fs.uv_area < options.collapse_ratio * gamma * gamma * fs.surface_area ||
-          fs.linf * gamma > 1.0 / options.collapse_ratio)
-        first = Face(a.source[f]);
+      if (!collapsed[k].is_valid() &&
+          (fs.uv_area < options.collapse_ratio * gamma * gamma * fs.surface_area ||
+           fs.linf * gamma > 1.0 / options.collapse_ratio))
+        collapsed[k] = Face(a.source[f]);
+    }
+    for (Index k = 0; k < n; ++k) {
+      // The chart's SE at its own density: area² / (energy × UV area), 1 for an isometry.
+      const double se = energy[k] * uv_area[k] > 0.0 ? area[k] * area[k] / (energy[k] * uv_area[k])
+                                                     : 0.0;
+      if (!collapsed[k].is_valid() && faces[k] >= options.split_min_faces &&
+          se < options.split_below_se)
+        collapsed[k] = worst[k];
     }
     bool split = false;
     if (round < options.max_split_rounds)

@@ -15,6 +15,13 @@ namespace rectatlas::cluster::detail {
 
 enum class GridKind : std::uint64_t { kBoundary = 0, kFinal = 1 };
 
+//! A half-edge with the segment it was inserted with: queries test the geometry without reading
+//! the mesh, which they do only for the few entries that pass.
+struct GridEntry {
+  Index h;
+  Eigen::Vector2d a, b;
+};
+
 class EdgeGrid {
  public:
   explicit EdgeGrid(double cell) : inv_cell_(1.0 / cell) {}
@@ -25,7 +32,7 @@ class EdgeGrid {
   void insert(Index cluster, GridKind kind, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
               Index h) {
     for_cells(a.cwiseMin(b), a.cwiseMax(b), [&](std::int64_t x, std::int64_t y) {
-      cells_[key(cluster, kind, x, y)].push_back(h);
+      cells_[key(cluster, kind, x, y)].push_back({h, a, b});
     });
   }
 
@@ -37,7 +44,7 @@ class EdgeGrid {
       if (it == cells_.end()) return;
       auto& list = it->second;
       for (std::size_t i = 0; i < list.size(); ++i)
-        if (list[i] == h) {
+        if (list[i].h == h) {
           list[i] = list.back();
           list.pop_back();
           break;
@@ -45,15 +52,15 @@ class EdgeGrid {
     });
   }
 
-  //! Calls fn(h) for the half-edges registered in the cells overlapping [lo, hi]; a half-edge in
-  //! several of those cells is visited once per cell.
+  //! Calls fn(entry) for the half-edges registered in the cells overlapping [lo, hi]; a half-edge
+  //! in several of those cells is visited once per cell.
   template <class Fn>
   void query(Index cluster, GridKind kind, const Eigen::Vector2d& lo, const Eigen::Vector2d& hi,
              Fn&& fn) const {
     for_cells(lo, hi, [&](std::int64_t x, std::int64_t y) {
       const auto it = cells_.find(key(cluster, kind, x, y));
       if (it == cells_.end()) return;
-      for (Index h : it->second) fn(h);
+      for (const GridEntry& e : it->second) fn(e);
     });
   }
 
@@ -79,7 +86,7 @@ class EdgeGrid {
   }
 
   double inv_cell_;
-  std::unordered_map<std::uint64_t, std::vector<Index>> cells_;
+  std::unordered_map<std::uint64_t, std::vector<GridEntry>> cells_;
 };
 
 }  // namespace rectatlas::cluster::detail

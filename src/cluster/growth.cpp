@@ -309,9 +309,9 @@ bool Growth::folds_over(Index c, Face f, const Candidate& cand) const {
     const Eigen::Vector2d& a = cand.uv[k];
     const Eigen::Vector2d& b = cand.uv[(k + 1) % 3];
     bool crossed = false;
-    grid_.query(c, GridKind::kBoundary, a.cwiseMin(b), a.cwiseMax(b), [&](Index hi) {
-      if (crossed) return;
-      const Halfedge h(hi);
+    grid_.query(c, GridKind::kBoundary, a.cwiseMin(b), a.cwiseMax(b), [&](const GridEntry& e) {
+      if (crossed || !segments_cross(a, b, e.a, e.b)) return;
+      const Halfedge h(e.h);
       const Face g = mesh_.face(h);
       const Face across = mesh_.face(mesh_.opposite(h));
       if (across.is_valid() && face_cluster[across.idx()] == c && seam[mesh_.edge(h).idx()] == 0)
@@ -323,7 +323,7 @@ bool Growth::folds_over(Index c, Face f, const Candidate& cand) const {
             (p == v[(k + 1) % 3] && uv_of(g, p) == b) || (q == v[(k + 1) % 3] && uv_of(g, q) == b))
           return;
       }
-      crossed = segments_cross(a, b, uv_of(g, p), uv_of(g, q));
+      crossed = true;
     });
     if (crossed) return true;
   }
@@ -337,20 +337,19 @@ bool Growth::breaks_smoothness(Index c, Face f, const Candidate& cand) const {
   const double r = 1.0 * cache_.edge_scale[f.idx()];
   const Eigen::Vector2d reach(r, r);
   bool breaks = false;
-  grid_.query(c, GridKind::kFinal, p - reach, p + reach, [&](Index hi) {
+  grid_.query(c, GridKind::kFinal, p - reach, p + reach, [&](const GridEntry& e) {
     if (breaks) return;
-    const Halfedge h(hi);
-    const Face g = mesh_.face(h);
+    const Eigen::Vector2d& m = e.a;
+    const Eigen::Vector2d d = p - m;
+    const double len = d.norm();
+    if (len > r || len == 0.0) return;
+    const Halfedge h(e.h);
     const Face across = mesh_.face(mesh_.opposite(h));
     if (across.is_valid() && face_cluster[across.idx()] == c && seam[mesh_.edge(h).idx()] == 0)
       return;
     // The candidate's own shared edges were made final when it failed before; they must not
     // keep it out for good once it passes the other tests.
     if (across == f) return;
-    const Eigen::Vector2d m = 0.5 * (uv_of(g, mesh_.from_vertex(h)) + uv_of(g, mesh_.to_vertex(h)));
-    const Eigen::Vector2d d = p - m;
-    const double len = d.norm();
-    if (len > r || len == 0.0) return;
     // The outward normal quantized to the frame's axes: the axis whose term of eq. (1) wins.
     const double qu = m.x() / aspect_[c].x(), qv = m.y() / aspect_[c].y();
     const Eigen::Vector2d n = std::abs(qu) >= std::abs(qv) ? Eigen::Vector2d(qu >= 0 ? 1 : -1, 0)
@@ -450,8 +449,28 @@ double Growth::key(Index c, Face f, double distance) const {
   return static_cast<double>(steps) + 1.0 + std::min(0.999, distance / distance_scale_);
 }
 
+void Growth::rebuild_grid() {
+  grid_.clear();
+  for (Face f : mesh_.faces()) {
+    const Index c = face_cluster[f.idx()];
+    if (c == kInvalidIndex) continue;
+    const auto hs = mesh_.halfedges(f);
+    for (int k = 0; k < 3; ++k) {
+      const Halfedge h = hs[k];
+      const Face nb = mesh_.face(mesh_.opposite(h));
+      const Index other = nb.is_valid() ? face_cluster[nb.idx()] : kInvalidIndex;
+      if (other != c || seam[mesh_.edge(h).idx()] != 0)
+        grid_.insert(c, GridKind::kBoundary, uv[f.idx()][k], uv[f.idx()][(k + 1) % 3], h.idx());
+      if (other != kInvalidIndex && other != c && cache_.feature[mesh_.edge(h).idx()] == 0)
+        mark_final(c, h);
+    }
+  }
+}
+
 void Growth::retry_frontier() {
-  // A face turned down early, when its cluster looked different, may pass now.
+  // A face turned down early, when its cluster looked different, may pass now. The clusters
+  // were re-aligned since they grew: their edges go back into the grid in their new frames.
+  rebuild_grid();
   failed_.clear();
   for (Face f : mesh_.faces())
     if (face_cluster[f.idx()] != kInvalidIndex) schedule_neighbours(face_cluster[f.idx()], f);

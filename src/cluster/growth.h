@@ -69,7 +69,8 @@ class Growth {
   //! Whether the final growth may attach a face by one edge where it touches its cluster along
   //! another too, cutting a seam (the cluster then borders itself). Default true.
   void set_final_seams(bool allowed) { final_seams_ = allowed; }
-  //! Offers every frontier face to its clusters once more, under the criteria.
+  //! Offers every frontier face to its clusters once more, under the criteria, in the clusters'
+  //! current frames.
   void retry_frontier();
   std::size_t faces_added() const { return clock_; }
 
@@ -118,6 +119,8 @@ class Growth {
   //! before the final growth, then its distance.
   double key(Index c, Face f, double distance) const;
   void mark_final(Index c, Halfedge h);
+  //! The grid of every cluster's boundary and final edges from the current flattenings.
+  void rebuild_grid();
 
   const MeshCache& cache_;
   const Mesh& mesh_;
