@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 #include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -97,8 +99,12 @@ double Driver::median_cluster_area() const {
 void Driver::realign(std::size_t first) {
   const auto t = Clock::now();
   const auto groups = detail::members(growth_.face_cluster, frames_.size());
-  for (std::size_t c = first; c < frames_.size(); ++c)
-    detail::realign(cache_, groups[c], growth_.uv, frames_[c]);
+  // Each cluster moves only its own faces' flattenings: the result is the same on any thread.
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(first, frames_.size()),
+                    [&](const tbb::blocked_range<std::size_t>& r) {
+                      for (std::size_t c = r.begin(); c != r.end(); ++c)
+                        detail::realign(cache_, groups[c], growth_.uv, frames_[c]);
+                    });
   stats_.seconds_realign += since(t);
 }
 
