@@ -101,6 +101,29 @@ TEST_F(CliCluster, WritesConsistentOutputs) {
   EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 }
 
+TEST_F(CliCluster, NoStraightenKeepsTheGrownBorders) {
+  // Spot's default clustering replaces 78 borders by shortest paths; --no-straighten none, and
+  // clusters.json says which was asked.
+  ASSERT_TRUE(fs::exists(kSpot)) << kSpot;
+  for (const bool straighten : {true, false}) {
+    const fs::path out = dir_ / (straighten ? "default" : "kept");
+    const CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(out) +
+                               (straighten ? "" : " --no-straighten"));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json j = nlohmann::json::parse(read_all(out / "clusters.json"));
+    EXPECT_EQ(j.at("options").at("straighten_borders").get<bool>(), straighten);
+    const auto borders = j.at("totals").at("borders_straightened").get<std::size_t>();
+    const auto faces = j.at("totals").at("faces_straightened").get<std::size_t>();
+    if (straighten) {
+      EXPECT_GT(borders, 20U);
+      EXPECT_GE(faces, borders);
+    } else {
+      EXPECT_EQ(borders, 0U);
+      EXPECT_EQ(faces, 0U);
+    }
+  }
+}
+
 TEST_F(CliCluster, BadInputExitsThree) {
   const std::string bad = RECTATLAS_TEST_DATA "/bad/nan_coordinate.obj";
   ASSERT_TRUE(fs::exists(bad)) << bad;
