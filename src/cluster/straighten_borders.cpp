@@ -172,7 +172,9 @@ class Straightener {
     touched.push_back(chain.s.idx());
     queue.push({0.0, chain.s.idx()});
     while (!queue.empty()) {
-      const auto [d, vi] = queue.top();
+      // Named, not a structured binding: the lambda below captures them.
+      const double d = queue.top().first;
+      const Index vi = queue.top().second;
       queue.pop();
       if (d > dist_[vi]) continue;
       if (vi == chain.t.idx()) break;
