@@ -124,12 +124,26 @@ cluster::Clustering hemispheres(const Mesh& sphere) {
   return c;
 }
 
+// The horse and its default clustering, made once for the tests below.
+struct Horse {
+  Mesh mesh;
+  cluster::Clustering clustering;
+};
+const Horse& horse() {
+  static const Horse h = [] {
+    Horse x{io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/horse.obj").mesh, {}};
+    x.clustering = cluster::cluster(x.mesh);
+    return x;
+  }();
+  return h;
+}
+
 // Split rounds reuse the solves of unchanged charts; the result must be what solving every chart
 // again gives, bit for bit. The horse's default clustering has charts that collapse and are split.
 TEST(Parameterize, ReusedEmbeddingsChangeNothing) {
   if (RECTATLAS_TEST_ASAN) GTEST_SKIP() << "Release only: a 97K-triangle mesh";
-  const Mesh m = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/horse.obj").mesh;
-  const cluster::Clustering c = cluster::cluster(m);
+  const Mesh& m = horse().mesh;
+  const cluster::Clustering& c = horse().clustering;
   chart::ChartOptions o;
   const chart::ChartSet reused = chart::parameterize(m, c, o);
   o.reuse_embeddings = false;
@@ -140,6 +154,45 @@ TEST(Parameterize, ReusedEmbeddingsChangeNothing) {
   ASSERT_EQ(reused.corner_uv.size(), fresh.corner_uv.size());
   EXPECT_TRUE(reused.corner_uv == fresh.corner_uv);
   EXPECT_EQ(reused.stats.stretch_optimized.efficiency, fresh.stats.stretch_optimized.efficiency);
+}
+
+TEST(Parameterize, SplittingStretchedChartsHelpsTheHorse) {
+  // Measured: one horse chart has SE 0.06 and holds 47% of the excess stretch; without the split
+  // SE is 0.684, with it 0.814.
+  if (RECTATLAS_TEST_ASAN) GTEST_SKIP() << "Release only: a 97K-triangle mesh";
+  chart::ChartOptions o;
+  const chart::ChartSet split = chart::parameterize(horse().mesh, horse().clustering, o);
+  o.split_below_se = 0.0;
+  const chart::ChartSet whole = chart::parameterize(horse().mesh, horse().clustering, o);
+  EXPECT_GT(split.stats.charts_split, whole.stats.charts_split);
+  EXPECT_GT(split.stats.stretch_optimized.efficiency,
+            whole.stats.stretch_optimized.efficiency + 0.05);
+}
+
+TEST(Parameterize, SplitsChartsStretchedBelowTheThreshold) {
+  // A sphere in three clusters (no size cap). Each chart's own SE after the embedding is above
+  // 0.6 (measured), so thresholds up to 0.6 split nothing; at 0.9 every chart of 64 faces or
+  // more is split until none is left below it or the rounds run out, and the result is still a
+  // valid chart set. (Splitting these charts makes SE worse, 0.62 → 0.45: the default is 0.05.)
+  const Mesh sphere = shapes::sphere(32, 16);
+  cluster::ClusterOptions co;
+  co.max_chart_radius = 0.0;
+  const cluster::Clustering c = cluster::cluster(sphere, co);
+  chart::ChartOptions o;
+  o.resolution = 256;
+  for (const double threshold : {0.0, 0.05, 0.6}) {
+    o.split_below_se = threshold;
+    const chart::ChartSet cs = chart::parameterize(sphere, c, o);
+    EXPECT_EQ(cs.stats.charts_split, 0U) << threshold;
+    EXPECT_EQ(cs.rectangles.size(), c.clusters.size()) << threshold;
+  }
+  o.split_below_se = 0.9;
+  const chart::ChartSet split = chart::parameterize(sphere, c, o);
+  EXPECT_GT(split.stats.charts_split, 0U);
+  EXPECT_EQ(split.rectangles.size(), c.clusters.size() + split.stats.charts_split);
+  EXPECT_EQ(chart::check_chart_set(split), "");
+  o.split_below_se = 1.5;
+  EXPECT_THROW(chart::parameterize(sphere, c, o), UsageError);
 }
 
 TEST(Parameterize, OneSegmentChartsFitAtAnyGamma) {
