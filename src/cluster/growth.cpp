@@ -124,7 +124,7 @@ void Growth::reset() {
   steps_.assign(mesh_.num_faces(), 0);
   clock_ = 0;
   grid_.clear();
-  failed_.clear();
+  clear_failed();
   heap_ = {};
   immediate_.clear();
 }
@@ -399,15 +399,34 @@ void Growth::add(Index c, Face f, const Candidate& cand, bool ignore_criteria) {
       mark_final(c, h);
       mark_final(other, mesh_.opposite(h));
     } else if (other == kInvalidIndex &&
-               failed_.count(static_cast<std::uint64_t>(c) << 32 | nb.idx()) != 0) {
+               failed(c, nb)) {
       mark_final(c, h);
     }
   }
   schedule_neighbours(c, f);
 }
 
+bool Growth::failed(Index c, Face f) const {
+  const auto& slots = failed_for_[f.idx()];
+  if (slots[0] == c || slots[1] == c) return true;
+  return slots[1] != kInvalidIndex &&
+         failed_more_.count(static_cast<std::uint64_t>(c) << 32 | f.idx()) != 0;
+}
+
+void Growth::clear_failed() {
+  failed_for_.assign(mesh_.num_faces(), {kInvalidIndex, kInvalidIndex});
+  failed_more_.clear();
+}
+
 void Growth::reject(Index c, Face f, bool final_border) {
-  failed_.insert(static_cast<std::uint64_t>(c) << 32 | f.idx());
+  auto& slots = failed_for_[f.idx()];
+  if (slots[0] == kInvalidIndex || slots[0] == c) {
+    slots[0] = c;
+  } else if (slots[1] == kInvalidIndex || slots[1] == c) {
+    slots[1] = c;
+  } else {
+    failed_more_.insert(static_cast<std::uint64_t>(c) << 32 | f.idx());
+  }
   if (!final_border) return;
   const auto hs = mesh_.halfedges(f);
   for (int k = 0; k < 3; ++k)
@@ -471,7 +490,7 @@ void Growth::retry_frontier() {
   // A face turned down early, when its cluster looked different, may pass now. The clusters
   // were re-aligned since they grew: their edges go back into the grid in their new frames.
   rebuild_grid();
-  failed_.clear();
+  clear_failed();
   for (Face f : mesh_.faces())
     if (face_cluster[f.idx()] != kInvalidIndex) schedule_neighbours(face_cluster[f.idx()], f);
   grow(false);

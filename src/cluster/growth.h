@@ -134,7 +134,12 @@ class Growth {
   mutable bool last_smooth_ = false;
   bool final_seams_ = true;
   EdgeGrid grid_;
-  std::unordered_set<std::uint64_t> failed_;  // (cluster << 32 | face)
+  //! The clusters a face failed for: two per face inline (nearly every face fails for at most
+  //! two), the rest as (cluster << 32 | face).
+  std::vector<std::array<Index, 2>> failed_for_;
+  std::unordered_set<std::uint64_t> failed_more_;
+  bool failed(Index c, Face f) const;
+  void clear_failed();
   std::priority_queue<Entry, std::vector<Entry>, std::greater<>> heap_;
   std::vector<std::pair<Index, Index>> immediate_;  // case-2 faces admitted ahead of the heap
 };
