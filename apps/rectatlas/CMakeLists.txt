@@ -12,4 +12,4 @@ add_executable(rectatlas_cli
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)
 target_include_directories(rectatlas_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rectatlas_cli PRIVATE rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json
-                      fmt::fmt rectatlas_build_flags)
+                      fmt::fmt TBB::tbb rectatlas_build_flags)

@@ -8,9 +8,12 @@
 #include <rectatlas/io.h>
 
 #include <fmt/format.h>
+#include <tbb/task_arena.h>
+#include <tbb/task_group.h>
 
 #include <chrono>
 #include <cstdio>
+#include <exception>
 
 #include "atlas_report.h"
 #include "commands.h"
@@ -140,15 +143,33 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   write_text_file((dir / "atlas.json").string(), report.dump(2) + "\n");
 
   progress.stage("drawing");
-  // The pictures lay a per-chart packing out as `single` does; given it, they do not pack again.
-  render::write_png((dir / "atlas.png").string(), atlas::layout_picture(cs, single));
-  render::write_png((dir / "stretch.png").string(), atlas::stretch_picture(cs, single));
   std::vector<std::string> written = {"mesh.obj", "atlas.json", "atlas.png", "stretch.png",
                                       "preview.png"};
-  if (sampled)
-    write_sampled_outputs(cs, single, options, dir, progress, written);
-  else
-    render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, single));
+  // The two layout pictures depend on nothing else written here: they are drawn beside the
+  // preview (and the sampled outputs), within --threads. The pictures lay a per-chart packing
+  // out as `single` does; given it, they do not pack again.
+  tbb::task_arena arena(options.chart.threads > 0 ? options.chart.threads
+                                                  : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::task_group pictures;
+    pictures.run([&] {
+      render::write_png((dir / "atlas.png").string(), atlas::layout_picture(cs, single));
+    });
+    pictures.run([&] {
+      render::write_png((dir / "stretch.png").string(), atlas::stretch_picture(cs, single));
+    });
+    std::exception_ptr failure;
+    try {
+      if (sampled)
+        write_sampled_outputs(cs, single, options, dir, progress, written);
+      else
+        render::write_png((dir / "preview.png").string(), atlas::preview_picture(cs, single));
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    pictures.wait();  // rethrows a picture's failure
+    if (failure) std::rethrow_exception(failure);
+  });
   out.finish();
   progress.done();
   report_written(cs, packed, m, seconds(start), out.folder(), written);
