@@ -121,45 +121,46 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
 
   progress.stage("writing");
   const std::filesystem::path dir = out.path();
-  write_charts_obj(
-      (dir / "mesh.obj").string(), cs.mesh, cs.clustering.face_cluster, cs.rectangles.size(),
-      atlas::atlas_uv(cs, packed),
-      fmt::format("rectatlas atlas of {}: {} charts in {}; vt = ((X+0.5)/W, (Y+0.5)/H) with (X, Y) = "
-                  "(x+i, y+j), or (x+h-j, y+i) for a rotated chart, W x H its texture (atlas.json)",
-                  name, cs.rectangles.size(),
-                  packed.textures.size() > 1
-                      ? fmt::format("{} textures", packed.textures.size())
-                      : fmt::format("{}x{} texels", packed.width, packed.height)));
-
-  nlohmann::json report = atlas_json(cs, packed, m, options);
-  report["seconds"] = {{"cluster", t_cluster},
-                       {"parameterize", cs.stats.seconds_total},
-                       {"parameterize_borders", cs.stats.seconds_borders},
-                       {"parameterize_embedding", cs.stats.seconds_embedding},
-                       {"parameterize_optimization", cs.stats.seconds_optimization},
-                       {"pack", packed.seconds},
-                       {"total", seconds(start)}};
-  report["input"] = input_report;
-  write_text_file((dir / "atlas.json").string(), report.dump(2) + "\n");
-
-  progress.stage("drawing");
   std::vector<std::string> written = {"mesh.obj", "atlas.json", "atlas.png", "stretch.png",
                                       "preview.png"};
-  // The two layout pictures depend on nothing else written here: they are drawn beside the
-  // preview (and the sampled outputs), within --threads. The pictures lay a per-chart packing
-  // out as `single` does; given it, they do not pack again.
+  // mesh.obj and the two layout pictures depend on nothing else written here: they are made
+  // beside atlas.json and the preview (and the sampled outputs), within --threads. The pictures
+  // lay a per-chart packing out as `single` does; given it, they do not pack again.
   tbb::task_arena arena(options.chart.threads > 0 ? options.chart.threads
                                                   : tbb::task_arena::automatic);
   arena.execute([&] {
-    tbb::task_group pictures;
-    pictures.run([&] {
+    tbb::task_group side;
+    side.run([&] {
+      write_charts_obj(
+          (dir / "mesh.obj").string(), cs.mesh, cs.clustering.face_cluster, cs.rectangles.size(),
+          atlas::atlas_uv(cs, packed),
+          fmt::format(
+              "rectatlas atlas of {}: {} charts in {}; vt = ((X+0.5)/W, (Y+0.5)/H) with (X, Y) = "
+              "(x+i, y+j), or (x+h-j, y+i) for a rotated chart, W x H its texture (atlas.json)",
+              name, cs.rectangles.size(),
+              packed.textures.size() > 1
+                  ? fmt::format("{} textures", packed.textures.size())
+                  : fmt::format("{}x{} texels", packed.width, packed.height)));
+    });
+    side.run([&] {
       render::write_png((dir / "atlas.png").string(), atlas::layout_picture(cs, single));
     });
-    pictures.run([&] {
+    side.run([&] {
       render::write_png((dir / "stretch.png").string(), atlas::stretch_picture(cs, single));
     });
     std::exception_ptr failure;
     try {
+      nlohmann::json report = atlas_json(cs, packed, m, options);
+      report["seconds"] = {{"cluster", t_cluster},
+                           {"parameterize", cs.stats.seconds_total},
+                           {"parameterize_borders", cs.stats.seconds_borders},
+                           {"parameterize_embedding", cs.stats.seconds_embedding},
+                           {"parameterize_optimization", cs.stats.seconds_optimization},
+                           {"pack", packed.seconds},
+                           {"total", seconds(start)}};
+      report["input"] = input_report;
+      write_text_file((dir / "atlas.json").string(), report.dump(2) + "\n");
+      progress.stage("drawing");
       if (sampled)
         write_sampled_outputs(cs, single, options, dir, progress, written);
       else
@@ -167,7 +168,7 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
     } catch (...) {
       failure = std::current_exception();
     }
-    pictures.wait();  // rethrows a picture's failure
+    side.wait();  // rethrows a failure of the side tasks
     if (failure) std::rethrow_exception(failure);
   });
   out.finish();
