@@ -16,7 +16,7 @@ namespace {
 
 struct Chain {
   Index a = kInvalidIndex, b = kInvalidIndex;  // the clusters on either side
-  Vertex s, t;                                  // its ends
+  Vertex s, t;                                 // its ends
   std::vector<Edge> edges;
   bool closed = false;
 };
@@ -269,8 +269,8 @@ class Straightener {
         for (Vertex v : mesh_.vertices(solved[static_cast<std::size_t>(i)]))
           mesh_.for_each_outgoing(v, [&](Halfedge h) {
             const Face g = mesh_.face(h);
-            if (g.is_valid() && face_mark_[g.idx()] != in_solve && face_stamp_[g.idx()] == region_ &&
-                side_[g.idx()] == k) {
+            if (g.is_valid() && face_mark_[g.idx()] != in_solve &&
+                face_stamp_[g.idx()] == region_ && side_[g.idx()] == k) {
               face_mark_[g.idx()] = in_solve;
               solved.push_back(g);
             }
@@ -449,8 +449,7 @@ class Straightener {
     if (moved == 0 || euler(faces, chain.a) != 1 || euler(faces, chain.b) != 1) return 0;
     std::vector<Face> to_a, to_b;
     std::vector<Uv3> uv_a, uv_b;
-    if (!flatten(faces, chain.a, to_a, uv_a) || !flatten(faces, chain.b, to_b, uv_b))
-      return 0;
+    if (!flatten(faces, chain.a, to_a, uv_a) || !flatten(faces, chain.b, to_b, uv_b)) return 0;
     const auto commit = [&](const std::vector<Face>& to, const std::vector<Uv3>& u, Index k) {
       for (std::size_t i = 0; i < to.size(); ++i) {
         uv_[to[i].idx()] = u[i];
@@ -479,7 +478,7 @@ class Straightener {
   std::vector<std::uint8_t> on_path_;
   std::vector<Index> side_;
   std::vector<std::uint64_t> face_stamp_;
-  std::vector<Index> free_index_;  // per vertex, its unknown in the conformal solve
+  std::vector<Index> free_index_;         // per vertex, its unknown in the conformal solve
   std::vector<std::uint64_t> face_mark_;  // the stamp of the faces in the current solve
   std::uint64_t stamp_ = 0;
   std::uint64_t region_ = 0;  // the stamp of the current region's faces
@@ -489,8 +488,7 @@ class Straightener {
 
 StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& face_cluster,
                                     std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                                    std::vector<std::uint8_t>& by_criteria,
-                                    double max_distortion) {
+                                    std::vector<std::uint8_t>& by_criteria, double max_distortion) {
   return Straightener(cache, face_cluster, uv, seam, by_criteria, max_distortion).run();
 }
 

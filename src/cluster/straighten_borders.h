@@ -25,7 +25,6 @@ struct StraightenResult {
 //! deterministic.
 StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& face_cluster,
                                     std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                                    std::vector<std::uint8_t>& by_criteria,
-                                    double max_distortion);
+                                    std::vector<std::uint8_t>& by_criteria, double max_distortion);
 
 }  // namespace rectatlas::cluster::detail
