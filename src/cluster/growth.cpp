@@ -398,8 +398,7 @@ void Growth::add(Index c, Face f, const Candidate& cand, bool ignore_criteria) {
     if (other != kInvalidIndex && other != c) {
       mark_final(c, h);
       mark_final(other, mesh_.opposite(h));
-    } else if (other == kInvalidIndex &&
-               failed(c, nb)) {
+    } else if (other == kInvalidIndex && failed(c, nb)) {
       mark_final(c, h);
     }
   }
