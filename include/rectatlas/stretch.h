@@ -59,6 +59,22 @@ struct StretchSummary {
   std::size_t flipped = 0;
 };
 
+//! stretch_summary() over faces given one at a time, for any subset of a parameterization (one
+//! chart, say): add() each face's stretch, then summary().
+class StretchSums {
+ public:
+  void add(const FaceStretch& fs);
+  StretchSummary summary() const;
+
+ private:
+  double l2sq_area_ = 0.0;  // Σ L2² A3, before normalization
+  double area3_ = 0.0;      // Σ A3
+  double area_uv_ = 0.0;    // Σ A (signed)
+  double max_linf_ = 0.0;
+  bool infinite_ = false;
+  std::size_t flipped_ = 0;
+};
+
 //! Summary over faces f: p[f] and uv[f] are the corners of face f as in face_stretch().
 //! Faces of zero surface area cover nothing and are left out of l2 and max_linf (they still count
 //! in flipped). An empty input, or one of zero total surface or UV area, gives l2 = +infinity and

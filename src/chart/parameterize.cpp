@@ -150,18 +150,15 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
     // (split_chart.h says why); the split works on the input faces the collapsed ones came from.
     const std::size_t n = a.clustering.clusters.size();
     std::vector<Face> collapsed(n), worst(n);
-    std::vector<double> worst_l2(n, 0.0), area(n, 0.0), energy(n, 0.0), uv_area(n, 0.0);
-    std::vector<std::size_t> faces(n, 0);
+    std::vector<double> worst_l2(n, 0.0);
+    std::vector<StretchSums> sums(n);
     for (Face f : a.mesh.faces()) {
       const Index k = a.clustering.face_cluster[f.idx()];
       const auto vs = a.mesh.vertices(f);
       const FaceStretch fs = face_stretch(
           {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
           e.corner_uv[f.idx()]);
-      area[k] += fs.surface_area;
-      energy[k] += fs.l2 * fs.l2 * fs.surface_area;
-      uv_area[k] += fs.uv_area;
-      ++faces[k];
+      sums[k].add(fs);
       if (fs.l2 > worst_l2[k]) {
         worst_l2[k] = fs.l2;
         worst[k] = Face(a.source[f]);
@@ -173,14 +170,12 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
            fs.linf * gamma > 1.0 / options.collapse_ratio))
         collapsed[k] = Face(a.source[f]);
     }
-    for (Index k = 0; k < n; ++k) {
-      // The chart's SE at its own density: area² / (energy × UV area), 1 for an isometry.
-      const double se = energy[k] * uv_area[k] > 0.0 ? area[k] * area[k] / (energy[k] * uv_area[k])
-                                                     : 0.0;
-      if (!collapsed[k].is_valid() && faces[k] >= options.split_min_faces &&
-          se < options.split_below_se)
+    // The chart's own SE: its stretch at its own texel density, 1 for an isometry.
+    for (Index k = 0; k < n; ++k)
+      if (!collapsed[k].is_valid() &&
+          a.clustering.clusters[k].faces.size() >= options.split_min_faces &&
+          sums[k].summary().efficiency < options.split_below_se)
         collapsed[k] = worst[k];
-    }
     bool split = false;
     if (round < options.max_split_rounds)
       for (Index k = 0; k < collapsed.size(); ++k)

@@ -57,43 +57,45 @@ FaceStretch face_stretch(const std::array<Eigen::Vector3d, 3>& p,
   return r;
 }
 
+void StretchSums::add(const FaceStretch& fs) {
+  if (fs.flipped) ++flipped_;
+  area_uv_ += fs.uv_area;
+  // A face covering no surface contributes nothing to Sander's area-weighted norm.
+  if (!(fs.surface_area > 0.0)) return;
+  area3_ += fs.surface_area;
+  if (!std::isfinite(fs.l2)) {
+    infinite_ = true;
+    return;
+  }
+  l2sq_area_ += fs.l2 * fs.l2 * fs.surface_area;
+  max_linf_ = std::max(max_linf_, fs.linf);
+}
+
+StretchSummary StretchSums::summary() const {
+  StretchSummary s;
+  s.flipped = flipped_;
+  if (infinite_ || !(area3_ > 0.0) || !(area_uv_ > 0.0)) {
+    s.l2 = s.max_linf = kInf;
+    s.efficiency = 0.0;
+    return s;
+  }
+  // Scaling UV by k = sqrt(ΣA3 / ΣA) makes the areas equal and divides each stretch by k.
+  const double inv_k = std::sqrt(area_uv_ / area3_);
+  s.l2 = std::sqrt(l2sq_area_ / area3_) * inv_k;
+  s.max_linf = max_linf_ * inv_k;
+  s.efficiency = 1.0 / (s.l2 * s.l2);
+  return s;
+}
+
 StretchSummary stretch_summary(std::span<const std::array<Eigen::Vector3d, 3>> p,
                                std::span<const std::array<Eigen::Vector2d, 3>> uv) {
   if (p.size() != uv.size()) {
     throw UsageError("stretch_summary: " + std::to_string(p.size()) + " position triples but " +
                      std::to_string(uv.size()) + " UV triples");
   }
-  StretchSummary s;
-  double sum_l2sq_area = 0.0;  // Σ L2² A3, before normalization
-  double sum_area3 = 0.0;      // Σ A3
-  double sum_area_uv = 0.0;    // Σ A (signed)
-  double max_linf = 0.0;
-  bool infinite = false;
-  for (std::size_t f = 0; f < p.size(); ++f) {
-    const FaceStretch fs = face_stretch(p[f], uv[f]);
-    if (fs.flipped) ++s.flipped;
-    sum_area_uv += fs.uv_area;
-    // A face covering no surface contributes nothing to Sander's area-weighted norm.
-    if (!(fs.surface_area > 0.0)) continue;
-    sum_area3 += fs.surface_area;
-    if (!std::isfinite(fs.l2)) {
-      infinite = true;
-      continue;
-    }
-    sum_l2sq_area += fs.l2 * fs.l2 * fs.surface_area;
-    max_linf = std::max(max_linf, fs.linf);
-  }
-  if (infinite || !(sum_area3 > 0.0) || !(sum_area_uv > 0.0)) {
-    s.l2 = s.max_linf = kInf;
-    s.efficiency = 0.0;
-    return s;
-  }
-  // Scaling UV by k = sqrt(ΣA3 / ΣA) makes the areas equal and divides each stretch by k.
-  const double inv_k = std::sqrt(sum_area_uv / sum_area3);
-  s.l2 = std::sqrt(sum_l2sq_area / sum_area3) * inv_k;
-  s.max_linf = max_linf * inv_k;
-  s.efficiency = 1.0 / (s.l2 * s.l2);
-  return s;
+  StretchSums sums;
+  for (std::size_t f = 0; f < p.size(); ++f) sums.add(face_stretch(p[f], uv[f]));
+  return sums.summary();
 }
 
 }  // namespace rectatlas::chart
