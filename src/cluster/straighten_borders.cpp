@@ -162,8 +162,8 @@ class Straightener {
     return ok;
   }
 
-  // The shortest edge path from s to t through the two clusters (Dijkstra), marked in on_path_;
-  // its length, or infinity when there is none.
+  // The shortest edge path from s to t through the two clusters (Dijkstra) into `path`; its
+  // length, or infinity when there is none.
   double shortest_path(const Chain& chain, std::vector<Edge>& path) {
     using Item = std::pair<double, Index>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -221,8 +221,9 @@ class Straightener {
     return faces;
   }
 
-  // Euler characteristic of the faces given side k, counting real vertices: 1 for a connected
-  // set is a disk that touches itself nowhere.
+  // Euler characteristic of the faces given side k as the cluster they would make (no seams:
+  // every edge between two of them is glued), counting real vertices: 1 for a connected set is
+  // a disk that touches itself nowhere.
   long euler(const std::vector<Face>& faces, Index k) {
     ++stamp_;
     long v = 0, f = 0, inner = 0;
@@ -236,8 +237,7 @@ class Straightener {
           ++v;
         }
         const Face g = mesh_.face(mesh_.opposite(h));
-        if (g.is_valid() && on_path_[mesh_.edge(h).idx()] == 0 && face_stamp_[g.idx()] == region_ &&
-            side_[g.idx()] == k)
+        if (g.is_valid() && face_stamp_[g.idx()] == region_ && side_[g.idx()] == k)
           ++inner;
       }
     }
