@@ -20,6 +20,7 @@ add_library(rectatlas STATIC
   cluster/seeds.cpp
   cluster/smooth_borders.cpp
   cluster/straighten_borders.cpp
+  cluster/territories.cpp
   cluster/check.cpp
   chart/borders.cpp
   chart/corners.cpp

@@ -124,6 +124,31 @@ TEST_F(CliCluster, NoStraightenKeepsTheGrownBorders) {
   }
 }
 
+TEST_F(CliCluster, SplitGrowthIsTheSameOnAnyThreadCount) {
+  // Spot reaches 32 clusters, so its iterations grow in two halves: one thread or two, the same
+  // clusters.obj; --no-split-growth gives other clusters, and clusters.json says which was asked.
+  ASSERT_TRUE(fs::exists(kSpot)) << kSpot;
+  std::string first;
+  int run_index = 0;
+  for (const char* flags : {" --threads 1", " --threads 2", " --no-split-growth"}) {
+    const fs::path out = dir_ / ("run" + std::to_string(run_index++));
+    const CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(out) + flags);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json j = nlohmann::json::parse(read_all(out / "clusters.json"));
+    const bool split = std::string(flags) != " --no-split-growth";
+    EXPECT_EQ(j.at("options").at("split_growth").get<bool>(), split);
+    const std::string obj = read_all(out / "clusters.obj");
+    if (first.empty()) {
+      first = obj;
+      EXPECT_GE(j.at("totals").at("clusters").get<std::size_t>(), 32U);
+    } else if (split) {
+      EXPECT_EQ(obj, first) << flags;
+    } else {
+      EXPECT_NE(obj, first);
+    }
+  }
+}
+
 TEST_F(CliCluster, BadInputExitsThree) {
   const std::string bad = RECTATLAS_TEST_DATA "/bad/nan_coordinate.obj";
   ASSERT_TRUE(fs::exists(bad)) << bad;

@@ -215,6 +215,11 @@ TEST(ClusterOptions, InvalidOptionsThrowUsageError) {
     o.stretch_bound = std::numeric_limits<double>::quiet_NaN();
     EXPECT_THROW(cluster::cluster(mesh, o), UsageError);
   }
+  {
+    ClusterOptions o;
+    o.threads = -1;
+    EXPECT_THROW(cluster::cluster(mesh, o), UsageError);
+  }
   // The boundary values are accepted.
   ClusterOptions ok;
   ok.stretch_bound = 1.0;
@@ -409,6 +414,23 @@ TEST(ClusterShapes, Creature) {
   EXPECT_LT(c.stats.unassigned_fraction_before_final, 0.05);
 }
 
+TEST(ClusterShapes, SplitGrowthAgreesWithOneGrowth) {
+  // The split growth freezes the border between its two halves for an iteration; it must still
+  // give valid clusters, about as many as one growth, no more stretched.
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 20000);
+  ClusterOptions o;
+  o.split_growth = false;
+  const Clustering whole = cluster_and_check("creature 20K, one growth", mesh, o);
+  o.split_growth = true;
+  const Clustering split = cluster_and_check("creature 20K, split growth", mesh, o);
+  ASSERT_GE(whole.clusters.size(), 32U);
+  EXPECT_NE(whole.face_cluster, split.face_cluster);
+  EXPECT_LT(std::abs(static_cast<double>(split.clusters.size()) - whole.clusters.size()),
+            0.3 * whole.clusters.size());
+  EXPECT_LT(split.stats.unassigned_fraction_before_final,
+            1.5 * whole.stats.unassigned_fraction_before_final + 0.005);
+}
+
 TEST(ClusterShapes, StretchBoundIsHonoured) {
   // A tighter bound than the default still holds for every face admitted by the criteria.
   const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 5000);
@@ -439,9 +461,14 @@ TEST(ClusterShapes, PaperSeamFallbackKeepsDisks) {
 }
 
 TEST(ClusterShapes, Deterministic) {
+  // Twice, on one thread and on all: the split growth (32 clusters or more) runs its two halves
+  // side by side only with two threads or more.
   const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 20000);
-  const Clustering a = cluster::cluster(mesh);
+  ClusterOptions one;
+  one.threads = 1;
+  const Clustering a = cluster::cluster(mesh, one);
   const Clustering b = cluster::cluster(mesh);
+  ASSERT_GE(a.clusters.size(), 32U);
   ASSERT_EQ(a.face_cluster, b.face_cluster);
   ASSERT_EQ(a.edge_seam, b.edge_seam);
   ASSERT_EQ(a.by_criteria, b.by_criteria);

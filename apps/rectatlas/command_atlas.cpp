@@ -95,6 +95,7 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   const auto seconds = [](Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
+  options.cluster.threads = options.chart.threads;
   const cluster::Clustering clusters =
       clustered != nullptr ? *clustered : checked_clustering(mesh, options.cluster, progress);
   const double t_cluster = clusters.stats.seconds_total;

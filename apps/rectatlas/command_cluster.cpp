@@ -72,6 +72,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                   {"max_chart_radius", o.max_chart_radius},
                   {"seam_fallback", o.seam_fallback},
                   {"straighten_borders", o.straighten_borders},
+                  {"split_growth", o.split_growth},
                   {"max_unassigned_fraction", o.max_unassigned_fraction},
                   {"max_gap_fraction", o.max_gap_fraction},
                   {"min_seed_gap_fraction", o.min_seed_gap_fraction},
@@ -182,6 +183,8 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
       "Let a face that fails as case 2 join as case 1, cutting a seam (the paper's rule)");
   cmd.add_flag("!--no-straighten", c.straighten_borders,
                "Keep the borders the growth drew instead of shortest paths between their ends");
+  cmd.add_flag("!--no-split-growth", c.split_growth,
+               "Regrow all clusters in one growth per iteration instead of two halves side by side");
 }
 
 std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global) {
@@ -191,6 +194,9 @@ std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& glo
   cmd->add_option("file", opt->file, "Mesh file (OBJ, PLY, OFF, STL)")->required();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   add_cluster_options(*cmd, opt->cluster);
+  cmd->add_option("--threads", opt->cluster.threads, "Worker threads, 0 for all cores")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
   cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
   add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_cluster(*opt, global); };

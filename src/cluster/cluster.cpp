@@ -6,6 +6,8 @@
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
+#include <tbb/task_arena.h>
 
 #include <algorithm>
 #include <chrono>
@@ -17,6 +19,7 @@
 #include "cluster/seeds.h"
 #include "cluster/smooth_borders.h"
 #include "cluster/straighten_borders.h"
+#include "cluster/territories.h"
 
 namespace rectatlas::cluster {
 namespace {
@@ -41,6 +44,7 @@ void check_options(const ClusterOptions& o) {
     fail("max_unassigned_fraction must be in [0, 1)");
   if (!(o.max_gap_fraction >= 0.0)) fail("max_gap_fraction must be >= 0");
   if (!(o.min_seed_gap_fraction >= 0.0)) fail("min_seed_gap_fraction must be >= 0");
+  if (o.threads < 0) fail("threads must be >= 0");
   if (o.settle_iterations < 0 || o.max_iterations < 1)
     fail("settle_iterations must be >= 0 and max_iterations >= 1");
 }
@@ -51,6 +55,9 @@ double min_crease_length(const Mesh& mesh, const ClusterOptions& o) {
       o.max_chart_radius > 0.0 ? o.max_chart_radius : ClusterOptions{}.max_chart_radius;
   return o.min_crease_length * radius * std::sqrt(mesh::total_area(mesh));
 }
+
+// Fewest clusters for which an iteration's growth is split in two (ClusterOptions::split_growth).
+constexpr std::size_t kMinSplitClusters = 32;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -64,7 +71,8 @@ class Driver {
   Driver(const Mesh& mesh, const ClusterOptions& options)
       : options_(options),
         cache_(mesh, options.feature_angle, min_crease_length(mesh, options)),
-        growth_(cache_, growth_options()) {}
+        growth_(cache_, growth_options()),
+        other_(cache_, growth_options()) {}
 
   Clustering run();
 
@@ -80,11 +88,15 @@ class Driver {
   //! Plants new clusters at the seeds and grows them alone, the others staying in place (§4.5).
   std::size_t add_seeds(double min_region_area, double spacing_area, bool ignore_criteria);
   void realign(std::size_t first);
+  //! One k-means step: every cluster regrows from its centre face in its current frame;
+  //! split along `axis` (0–2) into two growths side by side, or as one when axis < 0.
+  void regrow(int axis);
   double median_cluster_area() const;
 
   ClusterOptions options_;
   detail::MeshCache cache_;
   detail::Growth growth_;
+  detail::Growth other_;  // the second group's growth of a split iteration
   std::vector<ClusterFrame> frames_;
   ClusterStats stats_;
 };
@@ -106,6 +118,43 @@ void Driver::realign(std::size_t first) {
                         detail::realign(cache_, groups[c], growth_.uv, frames_[c]);
                     });
   stats_.seconds_realign += since(t);
+}
+
+void Driver::regrow(int axis) {
+  const std::size_t clusters = frames_.size();
+  std::vector<detail::Uv3> centre_uv(clusters);
+  std::vector<Face> centres(clusters);
+  for (std::size_t c = 0; c < clusters; ++c) {
+    centres[c] = frames_[c].centre_face;
+    centre_uv[c] = growth_.uv[centres[c].idx()];
+  }
+  const auto plant = [&](detail::Growth& g, const std::vector<std::uint8_t>* group, int which) {
+    for (std::size_t c = 0; c < clusters; ++c)
+      if (!group || (*group)[c] == which)
+        g.plant(static_cast<Index>(c), centres[c], centre_uv[c], frames_[c].aspect);
+  };
+  if (axis < 0) {
+    growth_.reset();
+    plant(growth_, nullptr, 0);
+    growth_.grow(false);
+    return;
+  }
+  auto split = detail::split_territories(cache_, growth_.face_cluster, centres, axis);
+  // A cluster grows where its centre face is (its last region may straddle the split).
+  for (std::size_t c = 0; c < clusters; ++c) split.cluster_group[c] = split.face_group[centres[c].idx()];
+  // One id no cluster has stands for every face of the other territory.
+  const auto others = static_cast<Index>(clusters);
+  detail::Growth* growth[2] = {&growth_, &other_};
+  for (int s = 0; s < 2; ++s) {
+    growth[s]->reset();
+    for (std::size_t f = 0; f < split.face_group.size(); ++f)
+      if (split.face_group[f] != s) growth[s]->freeze(Face(static_cast<Index>(f)), others);
+    plant(*growth[s], &split.cluster_group, s);
+  }
+  tbb::parallel_invoke([&] { growth_.grow(false); }, [&] { other_.grow(false); });
+  for (std::size_t f = 0; f < split.face_group.size(); ++f)
+    if (split.face_group[f] != 0) growth_.face_cluster[f] = kInvalidIndex;
+  growth_.adopt(other_, split.cluster_group, 1);
 }
 
 std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool ignore_criteria) {
@@ -140,15 +189,12 @@ Clustering Driver::run() {
   add_seeds(0.0, radius > 0.0 ? 0.6 * 4.0 * radius * radius : 0.0, false);
   int settled = 0;
   for (int it = 0; it < options_.max_iterations; ++it) {
-    // One k-means step: every cluster regrows from its centre face in its current frame.
     const auto t = Clock::now();
-    std::vector<detail::Uv3> centre_uv(frames_.size());
-    for (std::size_t c = 0; c < frames_.size(); ++c)
-      centre_uv[c] = growth_.uv[frames_[c].centre_face.idx()];
-    growth_.reset();
-    for (std::size_t c = 0; c < frames_.size(); ++c)
-      growth_.plant(static_cast<Index>(c), frames_[c].centre_face, centre_uv[c], frames_[c].aspect);
-    growth_.grow(false);
+    // The first iteration regrows the seeds' clusters whole: they have no places yet to keep.
+    // With few clusters most of them would touch the frozen border between the groups (a
+    // 32 × 16 torus without a size cap: 13 clusters instead of 6), so they grow as one.
+    const bool split = options_.split_growth && it > 0 && frames_.size() >= kMinSplitClusters;
+    regrow(split ? (it - 1) % 3 : -1);
     stats_.seconds_growth += since(t);
     realign(0);
     stats_.iterations = it + 1;
@@ -281,8 +327,11 @@ double distortion(const std::array<Eigen::Vector3d, 3>& p,
 Clustering cluster(const Mesh& mesh, const ClusterOptions& options) {
   check_options(options);
   if (mesh.num_faces() == 0) return {};
-  Driver driver(mesh, options);
-  return driver.run();
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  return arena.execute([&] {
+    Driver driver(mesh, options);
+    return driver.run();
+  });
 }
 
 }  // namespace rectatlas::cluster

@@ -129,6 +129,21 @@ void Growth::reset() {
   immediate_.clear();
 }
 
+void Growth::adopt(const Growth& other, const std::vector<std::uint8_t>& cluster_group,
+                   std::uint8_t group) {
+  for (Face f : mesh_.faces()) {
+    const std::size_t i = f.idx();
+    const Index c = other.face_cluster[i];
+    if (c >= cluster_group.size() || cluster_group[c] != group) continue;
+    face_cluster[i] = c;
+    uv[i] = other.uv[i];
+    by_criteria[i] = other.by_criteria[i];
+    added_at_[i] = other.added_at_[i];
+    steps_[i] = other.steps_[i];
+    for (Halfedge h : mesh_.halfedges(f)) seam[mesh_.edge(h).idx()] = other.seam[mesh_.edge(h).idx()];
+  }
+}
+
 void Growth::plant(Index c, Face f, const Uv3& flattening, const Eigen::Vector2d& aspect) {
   if (aspect_.size() <= c) aspect_.resize(c + 1, Eigen::Vector2d::Ones());
   aspect_[c] = aspect;

@@ -73,6 +73,13 @@ class Growth {
   //! current frames.
   void retry_frontier();
   std::size_t faces_added() const { return clock_; }
+  //! Marks f as taken by a cluster this growth does not grow (`others`, an id no planted
+  //! cluster has): f stands still, and borders with it are final like any neighbour's.
+  void freeze(Face f, Index others) { face_cluster[f.idx()] = others; }
+  //! Takes over the faces `other` gave to the clusters c of group `group`
+  //! (cluster_group[c] == group), with their flattenings and their edges' seams.
+  void adopt(const Growth& other, const std::vector<std::uint8_t>& cluster_group,
+             std::uint8_t group);
 
  private:
   struct Candidate {
