@@ -53,6 +53,7 @@ class CliCluster : public ::testing::Test {
 };
 
 const std::string kSpot = std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj";
+const std::string kBunny = std::string(RECTATLAS_SHARED_MESHES) + "/stanford-bunny.obj";
 
 TEST_F(CliCluster, WritesConsistentOutputs) {
   ASSERT_TRUE(fs::exists(kSpot)) << kSpot;
@@ -125,14 +126,16 @@ TEST_F(CliCluster, NoStraightenKeepsTheGrownBorders) {
 }
 
 TEST_F(CliCluster, SplitGrowthIsTheSameOnAnyThreadCount) {
-  // Spot reaches 32 clusters, so its iterations grow in two halves: one thread or two, the same
-  // clusters.obj; --no-split-growth gives other clusters, and clusters.json says which was asked.
-  ASSERT_TRUE(fs::exists(kSpot)) << kSpot;
+  // The bunny (69K faces) reaches 32 clusters, so its iterations grow in two halves: one thread
+  // or two, the same clusters.obj; --no-split-growth gives other clusters, and clusters.json
+  // says which was asked.
+  ASSERT_TRUE(fs::exists(kBunny)) << kBunny;
   std::string first;
   int run_index = 0;
   for (const char* flags : {" --threads 1", " --threads 2", " --no-split-growth"}) {
     const fs::path out = dir_ / ("run" + std::to_string(run_index++));
-    const CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(out) + flags);
+    const CliRun run =
+        run_cli("-q cluster " + shell_quote(kBunny) + " -o " + shell_quote(out) + flags);
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const nlohmann::json j = nlohmann::json::parse(read_all(out / "clusters.json"));
     const bool split = std::string(flags) != " --no-split-growth";

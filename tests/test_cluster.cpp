@@ -416,13 +416,15 @@ TEST(ClusterShapes, Creature) {
 
 TEST(ClusterShapes, SplitGrowthAgreesWithOneGrowth) {
   // The split growth freezes the border between its two halves for an iteration; it must still
-  // give valid clusters, about as many as one growth, no more stretched.
-  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 20000);
+  // give valid clusters (the criteria's stretch bound included), about as many as one growth,
+  // with about as much left for the final growth.
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 30000);
+  ASSERT_GE(mesh.num_faces(), 20000U);
   ClusterOptions o;
   o.split_growth = false;
-  const Clustering whole = cluster_and_check("creature 20K, one growth", mesh, o);
+  const Clustering whole = cluster_and_check("creature 30K, one growth", mesh, o);
   o.split_growth = true;
-  const Clustering split = cluster_and_check("creature 20K, split growth", mesh, o);
+  const Clustering split = cluster_and_check("creature 30K, split growth", mesh, o);
   ASSERT_GE(whole.clusters.size(), 32U);
   EXPECT_NE(whole.face_cluster, split.face_cluster);
   EXPECT_LT(std::abs(static_cast<double>(split.clusters.size()) - whole.clusters.size()),
@@ -461,9 +463,10 @@ TEST(ClusterShapes, PaperSeamFallbackKeepsDisks) {
 }
 
 TEST(ClusterShapes, Deterministic) {
-  // Twice, on one thread and on all: the split growth (32 clusters or more) runs its two halves
-  // side by side only with two threads or more.
-  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 20000);
+  // Twice, on one thread and on all: the split growth (20K faces, 32 clusters or more) runs its
+  // two halves side by side only with two threads or more.
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 30000);
+  ASSERT_GE(mesh.num_faces(), 20000U);
   ClusterOptions one;
   one.threads = 1;
   const Clustering a = cluster::cluster(mesh, one);

@@ -56,12 +56,12 @@ struct ClusterOptions {
   //! After the final growth, replace each border between two clusters by the shortest edge path
   //! between its ends through them, where both stay disks (see docs/cluster.md).
   bool straighten_borders = true;
-  //! Each k-means iteration after the first, with 32 clusters or more, splits them into two
-  //! groups by where their centre faces lie (along the mesh's x, y, z axes in turn) and regrows
-  //! the groups side by side, each in its own territory: the faces the other group had stand
-  //! still, so the borders between the groups keep their last place for that iteration. Nearly
-  //! twice as fast on two cores; the result does not depend on the thread count. Off: one
-  //! growth per iteration, as in the paper.
+  //! Each k-means iteration after the first, on meshes of 20K faces or more with 32 clusters or
+  //! more, splits the clusters into two groups by where their centre faces lie (along the mesh's
+  //! x, y, z axes in turn) and regrows the groups side by side, each in its own territory: the
+  //! faces the other group had stand still, so the borders between the groups keep their last
+  //! place for that iteration. About 30% faster on two cores; the result does not depend on the
+  //! thread count. Off: one growth per iteration, as in the paper.
   bool split_growth = true;
   //! k-means iterations after the last seed was added, to let the clusters settle.
   int settle_iterations = 2;

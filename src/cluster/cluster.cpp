@@ -56,8 +56,10 @@ double min_crease_length(const Mesh& mesh, const ClusterOptions& o) {
   return o.min_crease_length * radius * std::sqrt(mesh::total_area(mesh));
 }
 
-// Fewest clusters for which an iteration's growth is split in two (ClusterOptions::split_growth).
+// Fewest clusters and faces for which an iteration's growth is split in two
+// (ClusterOptions::split_growth); a growth of fewer faces takes under 20 ms.
 constexpr std::size_t kMinSplitClusters = 32;
+constexpr std::size_t kMinSplitFaces = 20000;
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -144,14 +146,14 @@ void Driver::regrow(int axis) {
   for (std::size_t c = 0; c < clusters; ++c) split.cluster_group[c] = split.face_group[centres[c].idx()];
   // One id no cluster has stands for every face of the other territory.
   const auto others = static_cast<Index>(clusters);
-  detail::Growth* growth[2] = {&growth_, &other_};
-  for (int s = 0; s < 2; ++s) {
-    growth[s]->reset();
+  const auto grow_group = [&](detail::Growth& g, std::uint8_t s) {
+    g.reset();
     for (std::size_t f = 0; f < split.face_group.size(); ++f)
-      if (split.face_group[f] != s) growth[s]->freeze(Face(static_cast<Index>(f)), others);
-    plant(*growth[s], &split.cluster_group, s);
-  }
-  tbb::parallel_invoke([&] { growth_.grow(false); }, [&] { other_.grow(false); });
+      if (split.face_group[f] != s) g.freeze(Face(static_cast<Index>(f)), others);
+    plant(g, &split.cluster_group, s);
+    g.grow(false);
+  };
+  tbb::parallel_invoke([&] { grow_group(growth_, 0); }, [&] { grow_group(other_, 1); });
   for (std::size_t f = 0; f < split.face_group.size(); ++f)
     if (split.face_group[f] != 0) growth_.face_cluster[f] = kInvalidIndex;
   growth_.adopt(other_, split.cluster_group, 1);
@@ -190,10 +192,12 @@ Clustering Driver::run() {
   int settled = 0;
   for (int it = 0; it < options_.max_iterations; ++it) {
     const auto t = Clock::now();
-    // The first iteration regrows the seeds' clusters whole: they have no places yet to keep.
-    // With few clusters most of them would touch the frozen border between the groups (a
-    // 32 × 16 torus without a size cap: 13 clusters instead of 6), so they grow as one.
-    const bool split = options_.split_growth && it > 0 && frames_.size() >= kMinSplitClusters;
+    // The first iteration regrows the seeds' clusters whole (splitting it too cost 0.002–0.006
+    // of mean SE over the shared meshes at three chart sizes). With few clusters most of them
+    // would touch the frozen border between the groups (a 32 × 16 torus without a size cap:
+    // 13 clusters instead of 6), so they grow as one.
+    const bool split = options_.split_growth && it > 0 && frames_.size() >= kMinSplitClusters &&
+                       cache_.mesh.num_faces() >= kMinSplitFaces;
     regrow(split ? (it - 1) % 3 : -1);
     stats_.seconds_growth += since(t);
     realign(0);

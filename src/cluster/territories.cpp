@@ -8,9 +8,10 @@ namespace rectatlas::cluster::detail {
 Territories split_territories(const MeshCache& cache, const std::vector<Index>& face_cluster,
                               const std::vector<Face>& centre_faces, int axis) {
   const std::size_t clusters = centre_faces.size();
-  std::vector<double> area(clusters, 0.0);
-  for (std::size_t f = 0; f < face_cluster.size(); ++f)
-    if (face_cluster[f] < clusters) area[face_cluster[f]] += cache.area[f];
+  // The groups' work follows their face counts.
+  std::vector<std::size_t> faces(clusters, 0);
+  for (Index c : face_cluster)
+    if (c < clusters) ++faces[c];
   std::vector<std::size_t> order(clusters);
   std::iota(order.begin(), order.end(), std::size_t{0});
   const auto coordinate = [&](std::size_t c) {
@@ -18,14 +19,14 @@ Territories split_territories(const MeshCache& cache, const std::vector<Index>& 
   };
   std::stable_sort(order.begin(), order.end(),
                    [&](std::size_t a, std::size_t b) { return coordinate(a) < coordinate(b); });
-  const double total = std::accumulate(area.begin(), area.end(), 0.0);
+  const std::size_t total = std::accumulate(faces.begin(), faces.end(), std::size_t{0});
   Territories t;
   t.cluster_group.assign(clusters, 1);
-  double below = 0.0;
+  std::size_t below = 0;
   for (std::size_t c : order) {
-    if (below >= 0.5 * total) break;
+    if (2 * below >= total) break;
     t.cluster_group[c] = 0;
-    below += area[c];
+    below += faces[c];
   }
 
   // Breadth-first by face steps from every assigned face at once, in face order.

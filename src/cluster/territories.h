@@ -12,7 +12,7 @@ struct Territories {
   std::vector<std::uint8_t> face_group;     //!< per face: the group that may take it
 };
 
-//! Clusters are split at the area-weighted median of their centre faces' coordinate along
+//! Clusters are split at the face-weighted median of their centre faces' coordinate along
 //! `axis` (0–2) of the mesh; an assigned face belongs to its cluster's group, an unassigned one
 //! to the group that reaches it first by face steps (ties: the lower face index first).
 Territories split_territories(const MeshCache& cache, const std::vector<Index>& face_cluster,
