@@ -157,13 +157,17 @@ TEST(Parameterize, ReusedEmbeddingsChangeNothing) {
 }
 
 TEST(Parameterize, SplittingStretchedChartsHelpsTheHorse) {
-  // Measured: one horse chart has SE 0.06 and holds 47% of the excess stretch; without the split
-  // SE is 0.684, with it 0.814.
+  // Measured on the horse's clustering by one growth per iteration: one chart has SE 0.06 and
+  // holds 47% of the excess stretch; without the split SE is 0.684, with it 0.814. (The default
+  // split growth gives other clusters: 0.783 without the split, 0.810 with it.)
   if (RECTATLAS_TEST_ASAN) GTEST_SKIP() << "Release only: a 97K-triangle mesh";
+  cluster::ClusterOptions one_growth;
+  one_growth.split_growth = false;
+  const cluster::Clustering c = cluster::cluster(horse().mesh, one_growth);
   chart::ChartOptions o;
-  const chart::ChartSet split = chart::parameterize(horse().mesh, horse().clustering, o);
+  const chart::ChartSet split = chart::parameterize(horse().mesh, c, o);
   o.split_below_se = 0.0;
-  const chart::ChartSet whole = chart::parameterize(horse().mesh, horse().clustering, o);
+  const chart::ChartSet whole = chart::parameterize(horse().mesh, c, o);
   EXPECT_GT(split.stats.charts_split, whole.stats.charts_split);
   EXPECT_GT(split.stats.stretch_optimized.efficiency,
             whole.stats.stretch_optimized.efficiency + 0.05);
