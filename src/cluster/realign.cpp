@@ -21,16 +21,39 @@ double box_area(const std::vector<Eigen::Vector2d>& points, double angle) {
   return (hi - lo).prod();
 }
 
+double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+}
+
+// Drops the points strictly inside the octagon of the extreme points in eight directions (Akl
+// and Toussaint 1978): none of them is a hull vertex, and nearly all points of a cluster are.
+void drop_interior(std::vector<Eigen::Vector2d>& points) {
+  if (points.size() < 16) return;
+  const Eigen::Vector2d dirs[8] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+  Eigen::Vector2d extreme[8];
+  for (int k = 0; k < 8; ++k) {
+    extreme[k] = points.front();
+    for (const auto& p : points)
+      if (p.dot(dirs[k]) > extreme[k].dot(dirs[k])) extreme[k] = p;
+  }
+  const auto inside = [&](const Eigen::Vector2d& p) {
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector2d& a = extreme[k];
+      const Eigen::Vector2d& b = extreme[(k + 1) % 8];
+      if (a != b && !(cross(a, b, p) > 0.0)) return false;
+    }
+    return true;
+  };
+  points.erase(std::remove_if(points.begin(), points.end(), inside), points.end());
+}
+
 // Angle of the minimum-area bounding rectangle: one of its sides lies along a convex hull edge
 // (Freeman and Shapira 1975), so try each hull edge.
 double min_box_angle(std::vector<Eigen::Vector2d> points) {
+  drop_interior(points);
   std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) {
     return a.x() != b.x() ? a.x() < b.x() : a.y() < b.y();
   });
-  const auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a,
-                        const Eigen::Vector2d& b) {
-    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-  };
   std::vector<Eigen::Vector2d> hull(2 * points.size());
   std::size_t k = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
