@@ -6,6 +6,7 @@
 #include <rectatlas/stretch.h>
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -140,9 +141,11 @@ render::Image render_views(const chart::ChartSet& cs, const render::Shader& shad
                            const PictureOptions& o) {
   render::RenderOptions ro;
   ro.width = ro.height = o.view_size;
-  std::vector<render::Image> views;
-  for (const render::View& v : render::default_views(o.views))
-    views.push_back(render::render(cs.mesh, shader, v, ro));
+  const std::vector<render::View> view = render::default_views(o.views);
+  // The rasterizer is single-threaded; the views are drawn side by side.
+  std::vector<render::Image> views(view.size());
+  tbb::parallel_for(std::size_t{0}, view.size(),
+                    [&](std::size_t i) { views[i] = render::render(cs.mesh, shader, view[i], ro); });
   return render::hconcat(views);
 }
 
