@@ -4,6 +4,8 @@
 
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -21,16 +23,24 @@ struct Chain {
   bool closed = false;
 };
 
+// A straightened border: the faces that join each side, with their new flattenings.
+struct Move {
+  std::size_t moved = 0;  // faces that change cluster; 0: the border stays as it is
+  std::vector<Face> to_a, to_b;
+  std::vector<Uv3> uv_a, uv_b;
+};
+
+// Straightens one border at a time, reading the clusters without changing them. What it finds
+// for the clusters a and b depends on their faces alone (of the others it only asks whether a
+// face is in a or b), so borders of disjoint pairs can be worked on side by side.
 class Straightener {
  public:
-  Straightener(const MeshCache& cache, std::vector<Index>& face_cluster, std::vector<Uv3>& uv,
-               const std::vector<std::uint8_t>& seam, std::vector<std::uint8_t>& by_criteria,
-               double max_distortion)
+  Straightener(const MeshCache& cache, const std::vector<Index>& face_cluster,
+               const std::vector<Uv3>& uv, double max_distortion)
       : cache_(cache),
         mesh_(cache.mesh),
         cluster_(face_cluster),
         uv_(uv),
-        by_criteria_(by_criteria),
         max_distortion_(max_distortion),
         dist_(mesh_.num_vertices(), std::numeric_limits<double>::infinity()),
         via_(mesh_.num_vertices(), kInvalidIndex),
@@ -40,36 +50,12 @@ class Straightener {
         side_(mesh_.num_faces(), kInvalidIndex),
         face_stamp_(mesh_.num_faces(), 0),
         free_index_(mesh_.num_vertices(), kInvalidIndex),
-        face_mark_(mesh_.num_faces(), 0) {
-    for (Edge e : mesh_.edges()) {
-      if (seam[e.idx()] == 0) continue;
-      const Face f = mesh_.face(mesh_.halfedge(e, 0));
-      if (f.is_valid()) has_seam_.push_back(cluster_[f.idx()]);
-    }
-    std::sort(has_seam_.begin(), has_seam_.end());
-  }
+        face_mark_(mesh_.num_faces(), 0) {}
 
-  StraightenResult run() {
-    StraightenResult result;
-    const std::vector<Chain> chains = find_chains();
-    std::map<std::pair<Index, Index>, int> per_pair;
-    for (const Chain& c : chains) ++per_pair[std::minmax(c.a, c.b)];
-    for (const Chain& c : chains) {
-      // Two disks glued along one arc make a disk, which the new path cuts in two again; along
-      // two arcs they make an annulus, where a path between the ends of one arc may not.
-      if (c.closed || per_pair[std::minmax(c.a, c.b)] != 1 || seamed(c.a) || seamed(c.b)) continue;
-      const std::size_t moved = straighten(c);
-      if (moved > 0) {
-        ++result.borders;
-        result.faces += moved;
-      }
-    }
-    return result;
-  }
+  //! The straightened border of `chain` into `move` (move.moved = 0 when it stays).
+  void straighten(const Chain& chain, Move& move);
 
  private:
-  bool seamed(Index c) const { return std::binary_search(has_seam_.begin(), has_seam_.end(), c); }
-
   Index cluster_across(Halfedge h) const {
     const Face g = mesh_.face(h);
     return g.is_valid() ? cluster_[g.idx()] : kInvalidIndex;
@@ -112,6 +98,8 @@ class Straightener {
     return next;
   }
 
+  // The borders between two clusters, junction to junction, in the order of their first edge.
+ public:
   std::vector<Chain> find_chains() const {
     std::vector<Chain> chains;
     std::vector<std::uint8_t> seen(mesh_.num_edges(), 0);
@@ -152,6 +140,7 @@ class Straightener {
     return chains;
   }
 
+ private:
   bool in_pair(Index c, const Chain& chain) const { return c == chain.a || c == chain.b; }
 
   // Whether the path may pass v: every face around it is in one of the two clusters.
@@ -388,26 +377,9 @@ class Straightener {
     return false;
   }
 
-  std::size_t straighten(const Chain& chain) {
-    for (Edge e : chain.edges)
-      if (!is_border(e) || !in_pair(cluster_across(mesh_.halfedge(e, 0)), chain) ||
-          !in_pair(cluster_across(mesh_.halfedge(e, 1)), chain))
-        return 0;
-    if (!is_junction(chain.s) || !is_junction(chain.t)) return 0;
-    double old_length = 0.0;
-    for (Edge e : chain.edges) old_length += mesh::edge_length(mesh_, e);
-    std::vector<Edge> path;
-    const double length = shortest_path(chain, path);
-    if (!(length < old_length * (1.0 - 1e-9))) return 0;
-    for (Edge e : path) on_path_[e.idx()] = 1;
-    const std::size_t moved = relabel(chain);
-    for (Edge e : path) on_path_[e.idx()] = 0;
-    return moved;
-  }
-
   // Gives every face of the two clusters the side of the new path it lies on: the cluster of
   // the outer border its piece reaches. Returns the faces moved; 0 when the result is refused.
-  std::size_t relabel(const Chain& chain) {
+  std::size_t relabel(const Chain& chain, Move& move) {
     const std::vector<Face> faces = region(chain);
     region_ = stamp_;
     for (Face f : faces) side_[f.idx()] = kInvalidIndex;
@@ -447,18 +419,9 @@ class Straightener {
       }
     }
     if (moved == 0 || euler(faces, chain.a) != 1 || euler(faces, chain.b) != 1) return 0;
-    std::vector<Face> to_a, to_b;
-    std::vector<Uv3> uv_a, uv_b;
-    if (!flatten(faces, chain.a, to_a, uv_a) || !flatten(faces, chain.b, to_b, uv_b)) return 0;
-    const auto commit = [&](const std::vector<Face>& to, const std::vector<Uv3>& u, Index k) {
-      for (std::size_t i = 0; i < to.size(); ++i) {
-        uv_[to[i].idx()] = u[i];
-        cluster_[to[i].idx()] = k;
-        by_criteria_[to[i].idx()] = 0;
-      }
-    };
-    commit(to_a, uv_a, chain.a);
-    commit(to_b, uv_b, chain.b);
+    if (!flatten(faces, chain.a, move.to_a, move.uv_a) ||
+        !flatten(faces, chain.b, move.to_b, move.uv_b))
+      return 0;
     return moved;
   }
 
@@ -466,11 +429,9 @@ class Straightener {
 
   const MeshCache& cache_;
   const Mesh& mesh_;
-  std::vector<Index>& cluster_;
-  std::vector<Uv3>& uv_;
-  std::vector<std::uint8_t>& by_criteria_;
+  const std::vector<Index>& cluster_;
+  const std::vector<Uv3>& uv_;
   double max_distortion_;
-  std::vector<Index> has_seam_;  // sorted clusters with a seam
   std::vector<double> dist_;
   std::vector<Index> via_;  // per vertex, the half-edge Dijkstra reached it by
   std::vector<std::uint64_t> vertex_stamp_;
@@ -484,12 +445,87 @@ class Straightener {
   std::uint64_t region_ = 0;  // the stamp of the current region's faces
 };
 
+void Straightener::straighten(const Chain& chain, Move& move) {
+  move = Move{};
+  for (Edge e : chain.edges)
+    if (!is_border(e) || !in_pair(cluster_across(mesh_.halfedge(e, 0)), chain) ||
+        !in_pair(cluster_across(mesh_.halfedge(e, 1)), chain))
+      return;
+  if (!is_junction(chain.s) || !is_junction(chain.t)) return;
+  double old_length = 0.0;
+  for (Edge e : chain.edges) old_length += mesh::edge_length(mesh_, e);
+  std::vector<Edge> path;
+  const double length = shortest_path(chain, path);
+  if (!(length < old_length * (1.0 - 1e-9))) return;
+  for (Edge e : path) on_path_[e.idx()] = 1;
+  move.moved = relabel(chain, move);
+  for (Edge e : path) on_path_[e.idx()] = 0;
+}
+
 }  // namespace
 
 StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& face_cluster,
                                     std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
                                     std::vector<std::uint8_t>& by_criteria, double max_distortion) {
-  return Straightener(cache, face_cluster, uv, seam, by_criteria, max_distortion).run();
+  const Mesh& mesh = cache.mesh;
+  tbb::enumerable_thread_specific<Straightener> workers(
+      [&] { return Straightener(cache, face_cluster, uv, max_distortion); });
+  std::vector<Chain> chains = workers.local().find_chains();
+  const auto clusters = static_cast<std::size_t>(
+      1 + *std::max_element(face_cluster.begin(), face_cluster.end()));
+  std::vector<std::uint8_t> seamed(clusters, 0);
+  for (Edge e : mesh.edges()) {
+    const Face f = mesh.face(mesh.halfedge(e, 0));
+    if (seam[e.idx()] != 0 && f.is_valid()) seamed[face_cluster[f.idx()]] = 1;
+  }
+  std::map<std::pair<Index, Index>, int> per_pair;
+  for (const Chain& c : chains) ++per_pair[std::minmax(c.a, c.b)];
+  // Two disks glued along one arc make a disk, which the new path cuts in two again; along two
+  // arcs they make an annulus, where a path between the ends of one arc may not.
+  std::erase_if(chains, [&](const Chain& c) {
+    return c.closed || per_pair[std::minmax(c.a, c.b)] != 1 || seamed[c.a] != 0 ||
+           seamed[c.b] != 0;
+  });
+
+  // In waves of borders whose pairs share no cluster, each border after every earlier one of
+  // its clusters: the same result as one border after the other, on any number of threads.
+  StraightenResult result;
+  std::vector<std::uint8_t> done(chains.size(), 0), busy(clusters, 0);
+  std::vector<std::size_t> wave;
+  std::vector<Move> moves;
+  for (std::size_t left = chains.size(); left > 0;) {
+    wave.clear();
+    std::fill(busy.begin(), busy.end(), 0);
+    for (std::size_t i = 0; i < chains.size(); ++i) {
+      if (done[i] != 0) continue;
+      const Index a = chains[i].a, b = chains[i].b;
+      if (busy[a] == 0 && busy[b] == 0) wave.push_back(i);
+      busy[a] = busy[b] = 1;  // a later border of a or b waits for this one
+    }
+    moves.assign(wave.size(), Move{});
+    tbb::parallel_for(std::size_t{0}, wave.size(), [&](std::size_t w) {
+      workers.local().straighten(chains[wave[w]], moves[w]);
+    });
+    for (std::size_t w = 0; w < wave.size(); ++w) {
+      const Chain& chain = chains[wave[w]];
+      const Move& m = moves[w];
+      done[wave[w]] = 1;
+      --left;
+      if (m.moved == 0) continue;
+      const auto commit = [&](const std::vector<Face>& to, const std::vector<Uv3>& u, Index k) {
+        for (std::size_t i = 0; i < to.size(); ++i) {
+          uv[to[i].idx()] = u[i];
+          face_cluster[to[i].idx()] = k;
+          by_criteria[to[i].idx()] = 0;
+        }
+      };
+      commit(m.to_a, m.uv_a, chain.a);
+      commit(m.to_b, m.uv_b, chain.b);
+      ++result.borders;
+      result.faces += m.moved;
+    }
+  }
+  return result;
 }
 
 }  // namespace rectatlas::cluster::detail
