@@ -95,6 +95,47 @@ TEST(ChartBorders, TexelLengthsAreEvenAndShared) {
   EXPECT_THROW(chart::assign_texel_lengths(r.borders, -1.0), UsageError);
 }
 
+TEST(ChartBorders, BalancedTexelLengthsCarryOverSettledCharts) {
+  // The cube's six sides, 12 segments of length 2. At γ = 10 each side's perimeter is 80 texels;
+  // side 0 asks for 160, the others for 80.
+  cluster::ClusterOptions o;
+  o.max_chart_radius = 0.0;
+  Result r = borders_of(shapes::cube(6), o);
+  ASSERT_EQ(r.borders.loops.size(), 6U);
+  std::vector<double> target(6, 80.0);
+  target[0] = 160.0;
+  std::vector<double> factor;
+  chart::assign_balanced_texel_lengths(r.borders, 10.0, target, 3.0, &factor);
+  ASSERT_EQ(factor.size(), 6U);
+  const std::vector<std::int64_t> fresh = chart::loop_perimeters(r.borders);
+  EXPECT_GT(fresh[0], 80);
+  EXPECT_GT(factor[0], 1.0);
+  std::vector<std::int64_t> texels;
+  for (const auto& s : r.borders.segments) texels.push_back(s.texels);
+
+  // Side 0 now asks for less; the others are settled and keep their factors, so the segments
+  // between two of them keep their texels, and only side 0's own segments change.
+  const std::vector<double> before = factor;
+  target[0] = 80.0;
+  const std::vector<std::uint8_t> settled = {0, 1, 1, 1, 1, 1};
+  chart::assign_balanced_texel_lengths(r.borders, 10.0, target, 3.0, &factor, &settled);
+  for (std::size_t k = 1; k < 6; ++k) EXPECT_EQ(factor[k], before[k]) << "side " << k;
+  EXPECT_LT(factor[0], before[0]);
+  EXPECT_LT(chart::loop_perimeters(r.borders)[0], fresh[0]);
+  for (std::size_t i = 0; i < r.borders.segments.size(); ++i) {
+    const auto& s = r.borders.segments[i];
+    if (s.chart != 0 && s.other_chart != 0) {
+      EXPECT_EQ(s.texels, texels[i]) << "segment " << i;
+    }
+    EXPECT_EQ(s.texels % 2, 0);
+  }
+  const std::vector<double> wrong(5, 1.0);
+  std::vector<double> short_factor = wrong;
+  EXPECT_THROW(chart::assign_balanced_texel_lengths(r.borders, 10.0, target, 3.0, &short_factor),
+               UsageError);
+  EXPECT_THROW(chart::assign_balanced_texel_lengths(r.borders, 10.0, wrong), UsageError);
+}
+
 TEST(ChartBorders, SelfBorderingChartsWalkTheirSeamTwice) {
   cluster::ClusterOptions o;
   o.seam_fallback = true;

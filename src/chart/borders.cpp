@@ -178,13 +178,18 @@ void assign_texel_lengths(Borders& borders, double gamma) {
 }
 
 void assign_balanced_texel_lengths(Borders& borders, double gamma,
-                                   const std::vector<double>& target_perimeter,
-                                   double max_factor) {
+                                   const std::vector<double>& target_perimeter, double max_factor,
+                                   std::vector<double>* start, const std::vector<std::uint8_t>* settled) {
   check_gamma(gamma);
-  if (target_perimeter.size() != borders.loops.size() || !(max_factor >= 1.0))
-    throw UsageError("assign_balanced_texel_lengths: one target per chart and max_factor >= 1");
   const std::size_t charts = borders.loops.size();
+  if (target_perimeter.size() != charts || !(max_factor >= 1.0))
+    throw UsageError("assign_balanced_texel_lengths: one target per chart and max_factor >= 1");
+  if ((start && !start->empty() && start->size() != charts) ||
+      (settled && !settled->empty() && settled->size() != charts))
+    throw UsageError("assign_balanced_texel_lengths: one starting factor and mark per chart");
   std::vector<double> factor(charts, 1.0), perimeter(charts);
+  if (start && !start->empty()) factor = *start;
+  const auto fixed = [&](std::size_t k) { return settled && !settled->empty() && (*settled)[k]; };
   // Fixed point: each chart scales its factor by target / current perimeter; a segment takes the
   // geometric mean of its two charts' factors, so both sides still agree on its length.
   const auto texels = [&](const Segment& s) {
@@ -197,11 +202,12 @@ void assign_balanced_texel_lengths(Borders& borders, double gamma,
     for (std::size_t k = 0; k < charts; ++k)
       for (const LoopStep& st : borders.loops[k]) perimeter[k] += texels(borders.segments[st.segment]);
     for (std::size_t k = 0; k < charts; ++k)
-      if (perimeter[k] > 0.0 && target_perimeter[k] > 0.0)
+      if (!fixed(k) && perimeter[k] > 0.0 && target_perimeter[k] > 0.0)
         factor[k] = std::clamp(factor[k] * target_perimeter[k] / perimeter[k], 1.0 / max_factor,
                                max_factor);
   }
   round_texel_lengths(borders, texels);
+  if (start) *start = std::move(factor);
 }
 
 std::vector<std::int64_t> loop_perimeters(const Borders& borders) {

@@ -42,9 +42,16 @@ struct Attempt {
   FaceAttribute<Index> source;
 };
 
+// The texel-density balance of the last split round, carried over so that the texel lengths of
+// charts away from the splits stay as they were and their solves can be reused.
+struct Balance {
+  std::vector<double> factor;          // per chart; empty: none yet
+  std::vector<std::uint8_t> settled;   // per chart: 1 keeps its factor
+};
+
 // §5.2's texel lengths; with balancing, scaled per chart so its rectangle w × h ≈ γ² × area.
 void assign_lengths(Borders& borders, const Mesh& mesh, const cluster::Clustering& clustering,
-                    double gamma, const ChartOptions& o) {
+                    double gamma, const ChartOptions& o, Balance* balance = nullptr) {
   if (!o.balance_texel_density) {
     assign_texel_lengths(borders, gamma);
     return;
@@ -58,16 +65,18 @@ void assign_lengths(Borders& borders, const Mesh& mesh, const cluster::Clusterin
     // w = p / (2 + 2α) and h = α w give w h = γ² A for this perimeter.
     target[k] = (2.0 + 2.0 * aspect) * gamma * std::sqrt(area / aspect);
   }
-  assign_balanced_texel_lengths(borders, gamma, target, o.max_density_factor);
+  assign_balanced_texel_lengths(borders, gamma, target, o.max_density_factor,
+                                balance ? &balance->factor : nullptr,
+                                balance ? &balance->settled : nullptr);
 }
 
 Attempt place(const Mesh& mesh, const cluster::Clustering& clustering, double gamma,
-              const ChartOptions& o) {
+              const ChartOptions& o, Balance& balance) {
   Attempt a{mesh, clustering, {}, {}, {}};
   a.source = a.mesh.add_face_attribute<Index>(kInvalidIndex);
   for (Face f : a.mesh.faces()) a.source[f] = f.idx();
   a.borders = find_borders(a.mesh, a.clustering);
-  assign_lengths(a.borders, a.mesh, a.clustering, gamma, o);
+  assign_lengths(a.borders, a.mesh, a.clustering, gamma, o, &balance);
   a.corners = place_corners(a.mesh, a.clustering, a.borders);
   return a;
 }
@@ -119,12 +128,16 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
   if (eo.threads == 0) eo.threads = options.threads;
   cluster::Clustering charts = clustering;
   detail::EmbeddingCache cache;
+  Balance balance;
   for (int round = 0;; ++round) {
     const auto t_borders = Clock::now();
     double gamma = gamma0;
     Attempt a;
     for (int attempt = 1;; ++attempt) {
-      a = place(mesh, charts, gamma, options);
+      // Every attempt starts from the last round's balance.
+      Balance tried = balance;
+      a = place(mesh, charts, gamma, options, tried);
+      if (a.corners.ok) balance = std::move(tried);
       out.stats.gamma_attempts = attempt;
       if (a.corners.ok) break;
       if (attempt >= options.max_gamma_attempts)
@@ -177,10 +190,18 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
           sums[k].summary().efficiency < options.split_below_se)
         collapsed[k] = worst[k];
     bool split = false;
+    // Only the two parts of a split chart balance their texel density again (from the
+    // parent's factor); every other chart keeps its own.
+    balance.settled.assign(n, 1);
     if (round < options.max_split_rounds)
       for (Index k = 0; k < collapsed.size(); ++k)
         if (collapsed[k].is_valid() && charts.face_cluster[collapsed[k].idx()] == k) {
           const bool done = detail::split_chart(mesh, charts, k, collapsed[k]);
+          if (done) {
+            balance.settled[k] = 0;
+            balance.settled.push_back(0);
+            if (!balance.factor.empty()) balance.factor.push_back(balance.factor[k]);
+          }
           progress(fmt::format("chart {} collapses at face {}: {}", k, collapsed[k].idx(),
                                done ? "split in two" : "cannot be split into two disks"));
           split = done || split;
