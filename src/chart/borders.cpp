@@ -179,7 +179,8 @@ void assign_texel_lengths(Borders& borders, double gamma) {
 
 void assign_balanced_texel_lengths(Borders& borders, double gamma,
                                    const std::vector<double>& target_perimeter, double max_factor,
-                                   std::vector<double>* start, const std::vector<std::uint8_t>* settled) {
+                                   std::vector<double>* start,
+                                   const std::vector<std::uint8_t>* settled) {
   check_gamma(gamma);
   const std::size_t charts = borders.loops.size();
   if (target_perimeter.size() != charts || !(max_factor >= 1.0))
@@ -200,7 +201,8 @@ void assign_balanced_texel_lengths(Borders& borders, double gamma,
   for (int it = 0; it < 8; ++it) {
     std::fill(perimeter.begin(), perimeter.end(), 0.0);
     for (std::size_t k = 0; k < charts; ++k)
-      for (const LoopStep& st : borders.loops[k]) perimeter[k] += texels(borders.segments[st.segment]);
+      for (const LoopStep& st : borders.loops[k])
+        perimeter[k] += texels(borders.segments[st.segment]);
     for (std::size_t k = 0; k < charts; ++k)
       if (!fixed(k) && perimeter[k] > 0.0 && target_perimeter[k] > 0.0)
         factor[k] = std::clamp(factor[k] * target_perimeter[k] / perimeter[k], 1.0 / max_factor,

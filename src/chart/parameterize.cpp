@@ -45,8 +45,8 @@ struct Attempt {
 // The texel-density balance of the last split round, carried over so that the texel lengths of
 // charts away from the splits stay as they were and their solves can be reused.
 struct Balance {
-  std::vector<double> factor;          // per chart; empty: none yet
-  std::vector<std::uint8_t> settled;   // per chart: 1 keeps its factor
+  std::vector<double> factor;         // per chart; empty: none yet
+  std::vector<std::uint8_t> settled;  // per chart: 1 keeps its factor
 };
 
 // §5.2's texel lengths; with balancing, scaled per chart so its rectangle w × h ≈ γ² × area.

@@ -140,7 +140,8 @@ void Growth::adopt(const Growth& other, const std::vector<std::uint8_t>& cluster
     by_criteria[i] = other.by_criteria[i];
     added_at_[i] = other.added_at_[i];
     steps_[i] = other.steps_[i];
-    for (Halfedge h : mesh_.halfedges(f)) seam[mesh_.edge(h).idx()] = other.seam[mesh_.edge(h).idx()];
+    for (Halfedge h : mesh_.halfedges(f))
+      seam[mesh_.edge(h).idx()] = other.seam[mesh_.edge(h).idx()];
   }
 }
 

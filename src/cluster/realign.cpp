@@ -29,7 +29,8 @@ double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
 // and Toussaint 1978): none of them is a hull vertex, and nearly all points of a cluster are.
 void drop_interior(std::vector<Eigen::Vector2d>& points) {
   if (points.size() < 16) return;
-  const Eigen::Vector2d dirs[8] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+  const Eigen::Vector2d dirs[8] = {{1, 0},  {1, 1},   {0, 1},  {-1, 1},
+                                   {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
   Eigen::Vector2d extreme[8];
   for (int k = 0; k < 8; ++k) {
     extreme[k] = points.front();

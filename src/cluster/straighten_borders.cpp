@@ -471,8 +471,8 @@ StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& 
   tbb::enumerable_thread_specific<Straightener> workers(
       [&] { return Straightener(cache, face_cluster, uv, max_distortion); });
   std::vector<Chain> chains = workers.local().find_chains();
-  const auto clusters = static_cast<std::size_t>(
-      1 + *std::max_element(face_cluster.begin(), face_cluster.end()));
+  const auto clusters =
+      static_cast<std::size_t>(1 + *std::max_element(face_cluster.begin(), face_cluster.end()));
   std::vector<std::uint8_t> seamed(clusters, 0);
   for (Edge e : mesh.edges()) {
     const Face f = mesh.face(mesh.halfedge(e, 0));
@@ -483,8 +483,7 @@ StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& 
   // Two disks glued along one arc make a disk, which the new path cuts in two again; along two
   // arcs they make an annulus, where a path between the ends of one arc may not.
   std::erase_if(chains, [&](const Chain& c) {
-    return c.closed || per_pair[std::minmax(c.a, c.b)] != 1 || seamed[c.a] != 0 ||
-           seamed[c.b] != 0;
+    return c.closed || per_pair[std::minmax(c.a, c.b)] != 1 || seamed[c.a] != 0 || seamed[c.b] != 0;
   });
 
   // In waves of borders whose pairs share no cluster, each border after every earlier one of
