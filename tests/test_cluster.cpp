@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "cluster/growth.h"
+#include "cluster/territories.h"
 #include "helpers.h"
 
 
@@ -431,6 +432,52 @@ TEST(ClusterShapes, SplitGrowthAgreesWithOneGrowth) {
             0.3 * whole.clusters.size());
   EXPECT_LT(split.stats.unassigned_fraction_before_final,
             1.5 * whole.stats.unassigned_fraction_before_final + 0.005);
+}
+
+TEST(ClusterTerritories, SplitAtTheMedianAndNearestBySteps) {
+  // A 1 × 1 grid in four vertical strips of clusters 0–3, with the faces of 0.45 < x < 0.55
+  // left unassigned: split along x, clusters 0 and 1 form one group, 2 and 3 the other; every
+  // face of the gap goes to the side it is nearer.
+  const Mesh mesh = shapes::grid(40, 10, 1.0, 1.0);
+  const cluster::detail::MeshCache cache(mesh, 80.0, 0.0);
+  std::vector<Index> face_cluster(mesh.num_faces(), kInvalidIndex);
+  std::vector<Face> centres(4);
+  std::vector<double> best(4, 1e9);
+  for (Face f : mesh.faces()) {
+    const Eigen::Vector3d& c = cache.centroid[f.idx()];
+    if (c.x() > 0.45 && c.x() < 0.55) continue;
+    const auto k = static_cast<Index>(std::min(3.0, std::floor(4.0 * c.x())));
+    face_cluster[f.idx()] = k;
+    const double d = std::abs(c.x() - (k + 0.5) / 4.0) + std::abs(c.y() - 0.5);
+    if (d < best[k]) {
+      best[k] = d;
+      centres[k] = f;
+    }
+  }
+  const cluster::detail::Territories t =
+      cluster::detail::split_territories(cache, face_cluster, centres, 0);
+  ASSERT_EQ(t.cluster_group, (std::vector<std::uint8_t>{0, 0, 1, 1}));
+  ASSERT_EQ(t.face_group.size(), mesh.num_faces());
+  std::size_t gap = 0;
+  for (Face f : mesh.faces()) {
+    const double x = cache.centroid[f.idx()].x();
+    const Index k = face_cluster[f.idx()];
+    if (k != kInvalidIndex) {
+      EXPECT_EQ(t.face_group[f.idx()], t.cluster_group[k]) << "face " << f.idx();
+      continue;
+    }
+    ++gap;
+    if (std::abs(x - 0.5) > 0.02) {
+      EXPECT_EQ(t.face_group[f.idx()], x < 0.5 ? 0 : 1) << "x " << x;
+    }
+  }
+  EXPECT_GT(gap, 0U);
+  // Along y every centre has the same coordinate: the groups still split the faces about evenly.
+  const cluster::detail::Territories ty =
+      cluster::detail::split_territories(cache, face_cluster, centres, 1);
+  const auto zeros = std::count(ty.face_group.begin(), ty.face_group.end(), 0);
+  EXPECT_GT(zeros, static_cast<long>(mesh.num_faces() / 4));
+  EXPECT_LT(zeros, static_cast<long>(3 * mesh.num_faces() / 4));
 }
 
 TEST(ClusterShapes, StretchBoundIsHonoured) {
