@@ -21,8 +21,9 @@ struct StraightenResult {
 //! without pinches, would put a crease inside a cluster, or would give a re-flattened face a
 //! distortion above max_distortion (or a flip). Moved faces, and the faces of their new cluster
 //! around them, get a conformal flattening continued from the rest of that cluster's; they are
-//! no longer marked by_criteria. Chains are taken in the order of their first edge, so it is
-//! deterministic.
+//! no longer marked by_criteria. Chains are taken in the order of their first edge; borders of
+//! disjoint cluster pairs are worked on side by side (oneTBB) with the same result, so it is
+//! deterministic on any number of threads.
 StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& face_cluster,
                                     std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
                                     std::vector<std::uint8_t>& by_criteria, double max_distortion);
