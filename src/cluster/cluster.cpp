@@ -243,12 +243,18 @@ Clustering Driver::run() {
   for (Index c : growth_.face_cluster) unassigned_faces += c == kInvalidIndex ? 1 : 0;
   stats_.faces_in_final_growth = unassigned_faces;
   // Seams make self-bordering charts, whose slits Phase II can squash onto one side of the
-  // rectangle: first give every face a cluster it joins without one, and only then the rest.
+  // rectangle, and a seamed cluster keeps its grown borders: first give every face a cluster it
+  // joins without one. The faces left would pinch every cluster they touch; with the paper's
+  // seam fallback they join through seams, otherwise they become clusters of their own below
+  // (the 1M creature: 16 seam edges and 28 charts split off in Phase II, against none and 1).
   growth_.set_final_seams(false);
   growth_.grow(true);
-  growth_.set_final_seams(true);
-  growth_.grow(true);
-  // Pieces no cluster touches (small components, or regions fenced off by creases) get their own.
+  if (options_.seam_fallback) {
+    growth_.set_final_seams(true);
+    growth_.grow(true);
+  }
+  // Pieces no cluster takes (small components, regions fenced off by creases, the faces above)
+  // get their own.
   while (std::find(growth_.face_cluster.begin(), growth_.face_cluster.end(), kInvalidIndex) !=
          growth_.face_cluster.end()) {
     add_seeds(0.0, 0.0, false);
