@@ -220,17 +220,26 @@ TEST(ClusterStraightenBorders, ShorterBordersOnGargoyle) {
 
 class ClusterSeams : public ::testing::TestWithParam<const char*> {};
 
-TEST_P(ClusterSeams, FewSeams) {
+TEST_P(ClusterSeams, NoSeamsWithoutTheSeamFallback) {
   // Seams are slits Phase II opens onto rectangle sides. Before growth stopped pinching and
   // short sharp runs stopped being creases, gargoyle had seams on 2.2% of its edges and dragon
-  // on 4.6%; now at most 0.13% (dragon).
+  // on 4.6%; then the final growth's last pass still cut up to 0.24% (dragon: 238 edges). The
+  // faces it placed now become clusters of their own, so there are none; the paper's seam
+  // fallback still cuts them.
   const std::string path = std::string(RECTATLAS_SHARED_MESHES) + "/" + GetParam();
   ASSERT_TRUE(std::filesystem::exists(path)) << path;
   const Mesh mesh = io::read_mesh(path).mesh;
+  const auto seams = [](const cluster::Clustering& c) {
+    std::size_t n = 0;
+    for (std::uint8_t s : c.edge_seam) n += s;
+    return n;
+  };
   const cluster::Clustering c = cluster::cluster(mesh);
-  std::size_t seams = 0;
-  for (std::uint8_t s : c.edge_seam) seams += s;
-  EXPECT_LT(static_cast<double>(seams), 0.0025 * static_cast<double>(mesh.num_edges()));
+  EXPECT_EQ(seams(c), 0U);
+  EXPECT_EQ(cluster::check_clustering(mesh, c), "");
+  cluster::ClusterOptions fallback;
+  fallback.seam_fallback = true;
+  EXPECT_GT(seams(cluster::cluster(mesh, fallback)), 0U);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, ClusterSeams,
