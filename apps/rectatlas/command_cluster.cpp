@@ -180,7 +180,8 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
       ->capture_default_str();
   cmd.add_flag(
       "--seam-fallback", c.seam_fallback,
-      "Let a face that fails as case 2 join as case 1, cutting a seam (the paper's rule)");
+      "Let faces join through seams: a face that fails as case 2 joins as case 1, and the final "
+      "growth attaches leftovers that way (the paper's rule)");
   cmd.add_flag("!--no-straighten", c.straighten_borders,
                "Keep the borders the growth drew instead of shortest paths between their ends");
   cmd.add_flag("!--no-split-growth", c.split_growth,

@@ -50,8 +50,10 @@ struct ClusterOptions {
   //! of the median cluster area are seeded as well. 0 seeds every region.
   double min_seed_gap_fraction = 0.05;
   //! The paper's fallback (§4.2): a case-2/3 face that fails joins as case 1 about the edge it
-  //! shares with the most recent face, cutting a seam into the cluster. Off by default: the slit
-  //! and its flap cost more rectangularity than the face is worth (the final growth always may).
+  //! shares with the most recent face, cutting a seam into the cluster; and the final growth
+  //! attaches the faces it cannot place otherwise through seams. Off by default: a slit is
+  //! squashed in Phase II and keeps its cluster's grown borders, so those faces become clusters
+  //! of their own instead, and no cluster has a seam.
   bool seam_fallback = false;
   //! After the final growth, replace each border between two clusters by the shortest edge path
   //! between its ends through them, where both stay disks (see docs/cluster.md).
