@@ -95,7 +95,6 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   const auto seconds = [](Clock::time_point t) {
     return std::chrono::duration<double>(Clock::now() - t).count();
   };
-  options.cluster.threads = options.chart.threads;
   const cluster::Clustering clusters =
       clustered != nullptr ? *clustered : checked_clustering(mesh, options.cluster, progress);
   const double t_cluster = clusters.stats.seconds_total;
@@ -213,9 +212,12 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
       ->capture_default_str();
   cmd.add_flag("--per-chart-textures", o.pack.per_chart,
                "One texture per chart instead of one atlas (atlas.json \"textures\")");
-  cmd.add_option("--threads", o.chart.threads, "Worker threads, 0 for all cores")
+  // One thread count for every stage.
+  cmd.add_option_function<int>(
+         "--threads", [&o](int n) { o.chart.threads = o.cluster.threads = n; },
+         "Worker threads, 0 for all cores")
       ->check(CLI::Range(0, 1024))
-      ->capture_default_str();
+      ->default_str("0");
 }
 
 std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& global) {

@@ -52,10 +52,8 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   report["seconds"] = seconds;
   std::fputs(format_report(report).c_str(), stdout);
   std::printf("wrote %s\n", obj.c_str());
-  cluster::ClusterOptions cluster_options = opt.atlas.cluster;
-  cluster_options.threads = opt.atlas.chart.threads;
   const cluster::Clustering clusters =
-      cluster_and_write(mesh, cluster_options, report, obj, out, progress);
+      cluster_and_write(mesh, opt.atlas.cluster, report, obj, out, progress);
   atlas_and_write(mesh, opt.atlas, report, obj, out, progress, &clusters);
   return 0;
 }
