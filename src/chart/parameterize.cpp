@@ -129,6 +129,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
   cluster::Clustering charts = clustering;
   detail::EmbeddingCache cache;
   Balance balance;
+  StretchSums embedded;  // the whole mesh's, of the last round
   for (int round = 0;; ++round) {
     const auto t_borders = Clock::now();
     double gamma = gamma0;
@@ -165,6 +166,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
     std::vector<Face> collapsed(n), worst(n);
     std::vector<double> worst_l2(n, 0.0);
     std::vector<StretchSums> sums(n);
+    embedded = {};
     for (Face f : a.mesh.faces()) {
       const Index k = a.clustering.face_cluster[f.idx()];
       const auto vs = a.mesh.vertices(f);
@@ -172,6 +174,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
           {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
           e.corner_uv[f.idx()]);
       sums[k].add(fs);
+      embedded.add(fs);
       if (fs.l2 > worst_l2[k]) {
         worst_l2[k] = fs.l2;
         worst[k] = Face(a.source[f]);
@@ -223,7 +226,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
   }
   out.stats.charts_split = out.rectangles.size() - clustering.clusters.size();
   out.stats.embeddings_reused = cache.hits;
-  out.stats.stretch_embedded = chart_stretch(out);
+  out.stats.stretch_embedded = embedded.summary();
 
   progress("optimizing stretch");
   const auto t_opt = Clock::now();
