@@ -65,12 +65,12 @@ void assign_texel_lengths(Borders& borders, double gamma);
 //! chart's texel perimeter approaches target_perimeter[k]; factors stay within
 //! [1/max_factor, max_factor]. Rounding and the minimums are those of assign_texel_lengths().
 //! Both sides of a segment still agree, by construction. A balance can go on from an earlier
-//! one: `factor` (per chart, or empty for all 1) is where the fixed point starts and receives
-//! where it ends, and the charts with settled[k] = 1 keep the factor they came with.
+//! one: `start` (per chart, or empty for all 1) is where the fixed point's factors start and
+//! receives where they end, and the charts with settled[k] = 1 keep the factor they came with.
 //! \throws UsageError for bad arguments.
 void assign_balanced_texel_lengths(Borders& borders, double gamma,
                                    const std::vector<double>& target_perimeter,
-                                   double max_factor = 3.0, std::vector<double>* factor = nullptr,
+                                   double max_factor = 3.0, std::vector<double>* start = nullptr,
                                    const std::vector<std::uint8_t>* settled = nullptr);
 
 //! Perimeter of each chart's loop in texels (always even once lengths are assigned).

@@ -141,10 +141,7 @@ void Driver::regrow(int axis) {
     growth_.grow(false);
     return;
   }
-  auto split = detail::split_territories(cache_, growth_.face_cluster, centres, axis);
-  // A cluster grows where its centre face is (its last region may straddle the split).
-  for (std::size_t c = 0; c < clusters; ++c)
-    split.cluster_group[c] = split.face_group[centres[c].idx()];
+  const auto split = detail::split_territories(cache_, growth_.face_cluster, centres, axis);
   // One id no cluster has stands for every face of the other territory.
   const auto others = static_cast<Index>(clusters);
   const auto grow_group = [&](detail::Growth& g, std::uint8_t s) {

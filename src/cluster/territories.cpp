@@ -52,6 +52,10 @@ Territories split_territories(const MeshCache& cache, const std::vector<Index>& 
   // Pieces no cluster reaches (another component): group 0 grows nothing there either.
   for (auto& g : t.face_group)
     if (g == kNone) g = 0;
+  // A cluster grows in the territory of its centre face, which is one of its own faces unless
+  // the cluster lost them all: it is never planted on a face that stands still.
+  for (std::size_t c = 0; c < clusters; ++c)
+    t.cluster_group[c] = t.face_group[centre_faces[c].idx()];
   return t;
 }
 

@@ -14,7 +14,8 @@ struct Territories {
 
 //! Clusters are split at the face-weighted median of their centre faces' coordinate along
 //! `axis` (0–2) of the mesh; an assigned face belongs to its cluster's group, an unassigned one
-//! to the group that reaches it first by face steps (ties: the lower face index first).
+//! to the group that reaches it first by face steps (ties: the lower face index first); a
+//! cluster then takes the group of its centre face's territory.
 Territories split_territories(const MeshCache& cache, const std::vector<Index>& face_cluster,
                               const std::vector<Face>& centre_faces, int axis);
 
