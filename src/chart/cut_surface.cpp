@@ -1,6 +1,9 @@
 #include "chart/cut_surface.h"
 
-#include "mesh/union_find.h"
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
 
 namespace rectatlas::chart::detail {
 
@@ -13,15 +16,40 @@ bool glued(const Mesh& mesh, const cluster::Clustering& c, Edge e) {
 
 CutSurface build_cut_surface(const Mesh& mesh, const cluster::Clustering& c) {
   const std::size_t corners = 3 * mesh.num_faces();
-  rectatlas::detail::UnionFind uf(corners);
-  for (Edge e : mesh.edges()) {
-    if (!glued(mesh, c, e)) continue;
-    const Halfedge h = mesh.halfedge(e, 0);
-    const Face f = mesh.face(h), g = mesh.face(mesh.opposite(h));
-    for (Vertex v : {mesh.from_vertex(h), mesh.to_vertex(h)})
-      uf.unite(3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v)),
-               3 * g.idx() + static_cast<Index>(mesh.corner_index(g, v)));
-  }
+  // Per corner, the lowest corner of its node. A node is a run of faces around one vertex
+  // joined across glued edges, so each vertex's fan is walked on its own (in parallel); a union
+  // over the glued edges of the whole mesh was 5% of dragon's run time, built once a round.
+  std::vector<Index> lowest(corners, kInvalidIndex);
+  tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(mesh.num_vertices()), 2048),
+                    [&](const tbb::blocked_range<Index>& range) {
+    std::vector<Halfedge> fan;
+    for (Index vi = range.begin(); vi != range.end(); ++vi) {
+      const Vertex v(vi);
+      fan.clear();
+      mesh.for_each_outgoing(v, [&](Halfedge h) { fan.push_back(h); });
+      const std::size_t n = fan.size();
+      // face(fan[i - 1]) and face(fan[i]) meet across edge(fan[i]); a run starts where it is
+      // not glued. With every edge glued, the whole fan is one run.
+      std::size_t s = 0;
+      while (s < n && glued(mesh, c, mesh.edge(fan[s]))) ++s;
+      if (s == n) s = 0;
+      for (std::size_t i = 0; i < n;) {
+        std::size_t j = i;
+        Index low = kInvalidIndex;
+        do {
+          const Face f = mesh.face(fan[(s + j) % n]);
+          if (f.is_valid())
+            low = std::min(low, 3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v)));
+          ++j;
+        } while (j < n && glued(mesh, c, mesh.edge(fan[(s + j) % n])));
+        for (; i < j; ++i) {
+          const Face f = mesh.face(fan[(s + i) % n]);
+          if (f.is_valid())
+            lowest[3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v))] = low;
+        }
+      }
+    }
+  });
   CutSurface s;
   s.corner_node.assign(corners, kInvalidIndex);
   std::vector<Index> root_node(corners, kInvalidIndex);
@@ -29,7 +57,7 @@ CutSurface build_cut_surface(const Mesh& mesh, const cluster::Clustering& c) {
     const auto vs = mesh.vertices(f);
     for (Index k = 0; k < 3; ++k) {
       const Index corner = 3 * f.idx() + k;
-      const Index root = uf.find(corner);
+      const Index root = lowest[corner];
       if (root_node[root] == kInvalidIndex) {
         root_node[root] = static_cast<Index>(s.node_chart.size());
         s.node_chart.push_back(c.face_cluster[f.idx()]);

@@ -33,7 +33,8 @@ struct CutSurface {
 // true when e joins two faces of one chart without a seam.
 bool glued(const Mesh& mesh, const cluster::Clustering& clustering, Edge e);
 
-// Nodes numbered in order of their first corner (face order), so deterministic.
+// Nodes numbered in order of their first corner (face order), so deterministic; parallel on the
+// calling task arena's threads.
 CutSurface build_cut_surface(const Mesh& mesh, const cluster::Clustering& clustering);
 
 }  // namespace rectatlas::chart::detail

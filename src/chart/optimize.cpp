@@ -283,7 +283,9 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
   if (!(options.over_relaxation > 0.0 && options.over_relaxation < 2.0))
     throw UsageError("optimize_stretch: over_relaxation must be in (0, 2)");
   StretchOptimizationResult out;
-  const detail::CutSurface cut = detail::build_cut_surface(mesh, clustering);
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  detail::CutSurface cut;
+  arena.execute([&] { cut = detail::build_cut_surface(mesh, clustering); });
   std::vector<Vec2> uv(cut.num_nodes());
   for (Index c = 0; c < cut.corner_node.size(); ++c) uv[cut.corner_node[c]] = corner_uv[c / 3][c % 3];
 
@@ -323,7 +325,6 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
   double energy = out.energy_before;
   std::vector<std::size_t> moved(interior.size());
   const double omega = options.over_relaxation;
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
     std::fill(moved.begin(), moved.end(), 0);
     arena.execute([&] {

@@ -3,6 +3,9 @@
 #include <rectatlas/geometry.h>
 
 #include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 
 #include <chrono>
 #include <cmath>
@@ -130,6 +133,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
   detail::EmbeddingCache cache;
   Balance balance;
   StretchSums embedded;  // the whole mesh's, of the last round
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   for (int round = 0;; ++round) {
     const auto t_borders = Clock::now();
     double gamma = gamma0;
@@ -167,12 +171,22 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
     std::vector<double> worst_l2(n, 0.0);
     std::vector<StretchSums> sums(n);
     embedded = {};
+    std::vector<FaceStretch> stretch(a.mesh.num_faces());
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(stretch.size()), 4096),
+                        [&](const tbb::blocked_range<Index>& range) {
+        for (Index i = range.begin(); i != range.end(); ++i) {
+          const auto vs = a.mesh.vertices(Face(i));
+          stretch[i] = face_stretch(
+              {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
+              e.corner_uv[i]);
+        }
+      });
+    });
+    // Summed in face order, so the sums do not depend on the threads.
     for (Face f : a.mesh.faces()) {
       const Index k = a.clustering.face_cluster[f.idx()];
-      const auto vs = a.mesh.vertices(f);
-      const FaceStretch fs = face_stretch(
-          {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
-          e.corner_uv[f.idx()]);
+      const FaceStretch& fs = stretch[f.idx()];
       sums[k].add(fs);
       embedded.add(fs);
       if (fs.l2 > worst_l2[k]) {

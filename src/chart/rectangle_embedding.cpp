@@ -193,11 +193,13 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
   if (options.threads < 0) throw UsageError("embed_charts: threads must be >= 0");
   RectangleEmbedding out;
   const std::size_t charts = borders.loops.size();
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
 
   // §5.3: split crossing edges, whose two ends would land on one side of the rectangle.
+  detail::CutSurface cut;
+  arena.execute([&] { cut = detail::build_cut_surface(mesh, clustering); });
+  std::vector<double> offset = boundary_offsets(mesh, borders, cut);
   {
-    const detail::CutSurface cut = detail::build_cut_surface(mesh, clustering);
-    const std::vector<double> offset = boundary_offsets(mesh, borders, cut);
     std::vector<Edge> crossing;
     for (Edge e : mesh.edges()) {
       if (!detail::glued(mesh, clustering, e)) continue;
@@ -214,29 +216,35 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
       detail::ClusteringEditor editor(mesh, clustering);
       for (Edge e : crossing) editor.split_edge(e, 0.5);
       editor.commit();
+      arena.execute([&] { cut = detail::build_cut_surface(mesh, clustering); });
+      offset = boundary_offsets(mesh, borders, cut);
     }
     out.crossing_edges_split = crossing.size();
   }
 
-  const detail::CutSurface cut = detail::build_cut_surface(mesh, clustering);
-  const std::vector<double> offset = boundary_offsets(mesh, borders, cut);
   std::vector<ChartDisk> disks(charts);
+  // Disks solved in the previous round are looked up first, before any is solved.
+  std::vector<std::uint64_t> hashes(cache != nullptr ? charts : 0);
+  std::vector<const detail::EmbeddingCache::Solved*> reused(charts, nullptr);
   {
+    // A node is in one chart, so the charts' disks fill disjoint entries of `local`.
     std::vector<Index> local(cut.num_nodes(), kInvalidIndex);
-    for (Index k = 0; k < charts; ++k)
-      disks[k] = make_disk(mesh, clustering, borders, cut, offset, corners.charts[k], k, local);
+    arena.execute([&] {
+      tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(charts), 1),
+                        [&](const tbb::blocked_range<Index>& range) {
+        for (Index k = range.begin(); k != range.end(); ++k) {
+          disks[k] = make_disk(mesh, clustering, borders, cut, offset, corners.charts[k], k, local);
+          if (cache == nullptr) continue;
+          hashes[k] = hash_of(disks[k].in);
+          reused[k] = cache->find(disks[k].in, hashes[k]);
+        }
+      });
+    });
   }
   out.corner_uv.assign(mesh.num_faces(), {});
   std::vector<std::size_t> kept(charts, 0);
   std::vector<std::exception_ptr> errors(charts);
-  // Disks solved in the previous round are looked up first (serially, before the parallel part).
-  std::vector<std::uint64_t> hashes(cache != nullptr ? charts : 0);
-  std::vector<const detail::EmbeddingCache::Solved*> reused(charts, nullptr);
   std::vector<std::vector<Eigen::Vector2d>> solved_uv(hashes.size());
-  for (std::size_t k = 0; k < hashes.size(); ++k) {
-    hashes[k] = hash_of(disks[k].in);
-    reused[k] = cache->find(disks[k].in, hashes[k]);
-  }
   const auto solve = [&](const tbb::blocked_range<std::size_t>& range) {
     for (std::size_t k = range.begin(); k != range.end(); ++k) {
       try {
@@ -268,7 +276,6 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
       }
     }
   };
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, charts, 1), solve); });
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
