@@ -1,8 +1,10 @@
 #pragma once
-// Edits a mesh while its clustering follows: the clustering's arrays are carried as mesh
-// attributes (face → chart, corner coordinates as half-edge corner values, seams per edge), so
-// Mesh::split_edge keeps them (new faces keep their chart, corner coordinates are interpolated
-// along the edge), and are written back by commit().
+// Edits a mesh while its clustering follows: the clustering's values of the faces and edges
+// being split are carried as mesh attributes (face → chart, corner coordinates as half-edge
+// corner values, seams per edge), so Mesh::split_edge keeps them (new faces keep their chart,
+// corner coordinates are interpolated along the edge), and are written back by commit(). Only
+// split faces are copied in and out: a copy of the whole mesh each way was a tenth of dragon's
+// Phase II, which edits the mesh twice a round for a few hundred splits.
 
 #include <rectatlas/cluster.h>
 #include <rectatlas/mesh.h>
@@ -24,18 +26,24 @@ class ClusteringEditor {
   //! The current coordinates of corner k (of vertices(f)) of face f in its chart's flattening,
   //! also for faces made since the last commit().
   const Eigen::Vector2d& corner_uv(Face f, int k) const {
+    if (f.idx() < loaded_.size() && loaded_[f.idx()] == 0) return clustering_.corner_uv[f.idx()][k];
     return corner_uv_[mesh_.halfedges(f)[(k + 2) % 3]];
   }
   //! Mesh::split_edge(e, t) (0 < t < 1 along halfedge(e, 0)).
   Split split_edge(Edge e, double t);
-  //! Writes the attributes back into the clustering (arrays resized, new faces appended to their
-  //! cluster's face list). Call after the splits; O(#faces), so batch the splits before it.
+  //! Writes the split faces back into the clustering (arrays resized, new faces appended to their
+  //! cluster's face list). Call after the splits; O(#splits).
   void commit();
 
  private:
+  // Copies face f's values into the attributes, once, before a split changes it.
+  void load(Face f);
+
   Mesh& mesh_;
   cluster::Clustering& clustering_;
-  std::size_t faces_at_start_;
+  std::size_t faces_at_start_, edges_at_start_;
+  std::vector<std::uint8_t> loaded_;  // per face before the last commit: 1 when in the attributes
+  std::vector<Face> touched_;         // faces of the last commit that splits changed since
   FaceAttribute<Index> chart_;
   FaceAttribute<std::uint8_t> by_criteria_;
   HalfedgeAttribute<Eigen::Vector2d> corner_uv_;

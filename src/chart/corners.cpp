@@ -137,11 +137,17 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
     const Eigen::Vector2d size = hi - lo;
     std::vector<Position> pos = positions(mesh, borders, k);
     const auto wrap = [p](std::int64_t t) { return ((t % p) + p) % p; };
+    // Offsets grow along the loop, so the step holding a target is found by bisection among the
+    // step starts instead of a scan of the loop for each of up to 32 × 14 targets.
+    std::vector<std::size_t> starts;
+    for (std::size_t i = 0; i < pos.size(); ++i)
+      if (pos[i].j == 0) starts.push_back(i);
     // A corner target is placeable at a step start, or inside a segment that has a vertex.
     const auto placeable = [&](std::int64_t target) {
-      std::size_t step_pos = 0;
-      for (std::size_t i = 0; i < pos.size(); ++i)
-        if (pos[i].j == 0 && pos[i].offset <= static_cast<double>(target) + 1e-9) step_pos = i;
+      const auto after = std::upper_bound(
+          starts.begin(), starts.end(), static_cast<double>(target) + 1e-9,
+          [&](double t, std::size_t i) { return t < pos[i].offset; });
+      const std::size_t step_pos = after == starts.begin() ? 0 : *(after - 1);
       return std::llround(pos[step_pos].offset) == target ||
              (step_pos + 1 < pos.size() && pos[step_pos + 1].j != 0);
     };
