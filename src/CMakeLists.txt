@@ -30,6 +30,7 @@ add_library(rectatlas STATIC
   chart/optimize.cpp
   chart/parameterize.cpp
   chart/check_chart_set.cpp
+  chart/loop_fit.cpp
   chart/split_chart.cpp
   chart/embedding_cache.cpp
   chart/border_table.cpp

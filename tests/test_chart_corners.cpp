@@ -1,4 +1,5 @@
 #include <rectatlas/chart_corners.h>
+#include <rectatlas/chart_embed.h>
 #include <rectatlas/cluster.h>
 #include <rectatlas/geometry.h>
 #include <rectatlas/io.h>
@@ -8,6 +9,9 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+
+#include "chart/loop_fit.h"
+#include "chart/loop_walk.h"
 
 namespace rectatlas {
 namespace {
@@ -56,6 +60,79 @@ TEST(ChartCorners, CubeSidesBecomeSquaresCorneredAtTheCubeCorners) {
     EXPECT_EQ(r.height, 8);
     for (Vertex v : r.corners) EXPECT_EQ(p.mesh.position(v).cwiseAbs().minCoeff(), 1.0);
   }
+}
+
+TEST(ChartCorners, SimilarityResidualIsZeroExactlyForSimilarImages) {
+  using Eigen::Vector2d;
+  const std::vector<Vector2d> square = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  const std::vector<double> even(4, 1.0);
+  // Turned by 30°, scaled by 3 and moved: a similarity.
+  const double c = std::cos(0.5235987755982988), s = std::sin(0.5235987755982988);
+  std::vector<Vector2d> moved;
+  for (const Vector2d& p : square)
+    moved.push_back(3.0 * Vector2d(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + Vector2d(5, -2));
+  EXPECT_NEAR(chart::detail::similarity_residual(square, moved, even), 0.0, 1e-12);
+  // A 2 × 1 rectangle is not a similar image of the square; a mirror image is not either.
+  const std::vector<Vector2d> wide = {{0, 0}, {2, 0}, {2, 1}, {0, 1}};
+  const double stretched = chart::detail::similarity_residual(square, wide, even);
+  EXPECT_GT(stretched, 0.05);
+  EXPECT_LT(stretched, 1.0);
+  const std::vector<Vector2d> mirrored = {{0, 0}, {0, 1}, {1, 1}, {1, 0}};
+  EXPECT_NEAR(chart::detail::similarity_residual(square, mirrored, even), 1.0, 1e-12);
+  // The weights choose which points must fit: a wrong point of weight 0 costs nothing.
+  std::vector<Vector2d> one_off = moved;
+  one_off[2] += Vector2d(4, 4);
+  EXPECT_GT(chart::detail::similarity_residual(square, one_off, even), 0.05);
+  EXPECT_NEAR(chart::detail::similarity_residual(square, one_off, {1, 1, 0, 1}), 0.0, 1e-12);
+  EXPECT_TRUE(std::isinf(
+      chart::detail::similarity_residual(square, std::vector<Vector2d>(4, {1, 1}), even)));
+}
+
+TEST(ChartCorners, SearchedCornersFitTheFlatteningAtLeastAsWellAsTheRule) {
+  // On a bumpy shape the search takes another lower-left corner or width for some charts, and
+  // only where the placed loop then fits its Phase I flattening better.
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 5000);
+  const double gamma = 200.0 / std::sqrt(mesh::total_area(mesh));
+  const auto fit = [&](const chart::CornerOptions& o, std::vector<double>& residuals) {
+    Placed p{mesh, cluster::cluster(mesh), {}, {}};
+    p.borders = chart::find_borders(p.mesh, p.clustering);
+    chart::assign_texel_lengths(p.borders, gamma);
+    p.corners = chart::place_corners(p.mesh, p.clustering, p.borders, o);
+    EXPECT_TRUE(p.corners.ok) << p.corners.reason;
+    expect_valid(p, mesh);
+    std::vector<std::int64_t> widths;
+    for (std::size_t k = 0; k < p.corners.charts.size(); ++k) {
+      const auto& r = p.corners.charts[k];
+      widths.push_back(r.width);
+      // Every loop vertex, by its Phase I coordinates in the face its walked half-edge leaves
+      // from, against its place on the rectangle (the loop starts at the lower-left corner now).
+      std::vector<Eigen::Vector2d> from, to;
+      const auto pos = chart::detail::positions(p.mesh, p.borders, static_cast<Index>(k));
+      for (const auto& x : pos) {
+        const Face f = p.mesh.face(x.out);
+        from.push_back(p.clustering.corner_uv[f.idx()][p.mesh.corner_index(f, x.vertex)]);
+        to.push_back(chart::rectangle_point(x.offset, r.width, r.height));
+      }
+      residuals.push_back(
+          chart::detail::similarity_residual(from, to, std::vector<double>(pos.size(), 1.0)));
+    }
+    return widths;
+  };
+  std::vector<double> rule, searched;
+  chart::CornerOptions paper;
+  paper.lower_left_candidates = 0;
+  const auto rule_widths = fit(paper, rule);
+  const auto searched_widths = fit({}, searched);
+  ASSERT_EQ(rule.size(), searched.size());
+  std::size_t changed = 0;
+  double sum_rule = 0.0, sum_searched = 0.0;
+  for (std::size_t k = 0; k < rule.size(); ++k) {
+    changed += rule_widths[k] != searched_widths[k] ? 1 : 0;
+    sum_rule += rule[k];
+    sum_searched += searched[k];
+  }
+  EXPECT_GT(changed, 0U) << "the search changed nothing: the test proves nothing";
+  EXPECT_LT(sum_searched, sum_rule);
 }
 
 TEST(ChartCorners, GridGetsItsOwnRectangleAndCorners) {

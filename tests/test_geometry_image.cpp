@@ -199,8 +199,9 @@ TEST(GeometryImage, FlatGridIsThePiecewiseLinearMapExactly) {
     const Vector3d want = invert_chart_map(b.cs, k, double(i), double(j));
     worst = std::max(worst, (g.positions[at] - want).norm());
     EXPECT_EQ(g.positions[at].z(), 0.0);
-    EXPECT_GE(g.positions[at].x(), 0.0);
-    EXPECT_LE(g.positions[at].x(), 3.0);
+    // Interpolated, a sample on the grid's edge may land an ulp or so outside.
+    EXPECT_GE(g.positions[at].x(), -1e-12);
+    EXPECT_LE(g.positions[at].x(), 3.0 + 1e-12);
     EXPECT_EQ(g.normals[at], Vector3d(0.0, 0.0, 1.0));
   });
   EXPECT_LE(worst, 1e-12 * diagonal);

@@ -157,14 +157,15 @@ TEST(Parameterize, ReusedEmbeddingsChangeNothing) {
 }
 
 TEST(Parameterize, SplittingStretchedChartsHelpsTheHorse) {
-  // Measured on the horse's clustering by one growth per iteration: one chart has SE 0.06 and
-  // holds 47% of the excess stretch; without the split SE is 0.684, with it 0.814. (The default
-  // split growth gives other clusters: 0.783 without the split, 0.810 with it.)
+  // Measured on the horse's clustering by one growth per iteration, with §5.2's corners alone:
+  // one chart has SE 0.06 and holds 47% of the excess stretch; without the split SE is 0.684,
+  // with it 0.814. (The corner search avoids that chart: 0.827 without the split, 0.813 with.)
   if (RECTATLAS_TEST_ASAN) GTEST_SKIP() << "Release only: a 97K-triangle mesh";
   cluster::ClusterOptions one_growth;
   one_growth.split_growth = false;
   const cluster::Clustering c = cluster::cluster(horse().mesh, one_growth);
   chart::ChartOptions o;
+  o.corners.lower_left_candidates = 0;
   const chart::ChartSet split = chart::parameterize(horse().mesh, c, o);
   o.split_below_se = 0.0;
   const chart::ChartSet whole = chart::parameterize(horse().mesh, c, o);
@@ -174,16 +175,18 @@ TEST(Parameterize, SplittingStretchedChartsHelpsTheHorse) {
 }
 
 TEST(Parameterize, SplitsChartsStretchedBelowTheThreshold) {
-  // A sphere in three clusters (no size cap). Each chart's own SE after the embedding is above
-  // 0.6 (measured), so thresholds up to 0.6 split nothing; at 0.9 every chart of 64 faces or
-  // more is split until none is left below it or the rounds run out, and the result is still a
-  // valid chart set. (Splitting these charts makes SE worse, 0.62 → 0.45: the default is 0.05.)
+  // A sphere in three clusters (no size cap), with §5.2's corners alone. Each chart's own SE
+  // after the embedding is above 0.6 (measured), so thresholds up to 0.6 split nothing; at 0.9
+  // every chart of 64 faces or more is split until none is left below it or the rounds run out,
+  // and the result is still a valid chart set. (Splitting these charts makes SE worse,
+  // 0.62 → 0.45: the default is 0.05.)
   const Mesh sphere = shapes::sphere(32, 16);
   cluster::ClusterOptions co;
   co.max_chart_radius = 0.0;
   const cluster::Clustering c = cluster::cluster(sphere, co);
   chart::ChartOptions o;
   o.resolution = 256;
+  o.corners.lower_left_candidates = 0;
   for (const double threshold : {0.0, 0.05, 0.6}) {
     o.split_below_se = threshold;
     const chart::ChartSet cs = chart::parameterize(sphere, c, o);

@@ -61,6 +61,8 @@ struct ChartOptions {
   //! texel positions) is exactly as in the round before, instead of solving it again. The result
   //! is the same either way (a solve depends on its disk alone); false is for checking that.
   bool reuse_embeddings = true;
+  //! §5.2's corner placement and its search.
+  CornerOptions corners;
   //! §5.3 and the Yoshizawa relaxation.
   RectangleEmbeddingOptions embedding;
   //! §5.4 per-vertex stretch optimization.

@@ -10,6 +10,10 @@
 //! it there, at the segment's vertex nearest to the target (by arc length), into two segments of
 //! integer texel lengths: the split shows in the neighbour's loop too, as a fixed vertex the
 //! neighbour visits later ("corners from previously visited patches").
+//!
+//! Beyond the paper, the choice is searched (CornerOptions): a rectangle whose boundary is close
+//! to a similarity image of the chart's flattened boundary gives a shape-preserving embedding
+//! close to that similarity, so low stretch.
 
 #include <rectatlas/chart_borders.h>
 
@@ -38,13 +42,28 @@ struct CornerResult {
   std::string reason;
 };
 
+//! How the lower-left corner and the width are chosen.
+struct CornerOptions {
+  //! The lower-left candidates tried: the boundary vertices nearest the corners of the Phase I
+  //! box, nearest first; each with every width within width_search texels of
+  //! ⌊p / (2 + 2α)⌋ that puts all four corners on vertices. The loop's vertices are placed on
+  //! the rectangle at their texel offsets and compared, by weighted least squares (Procrustes),
+  //! with the best similarity image of their Phase I coordinates; the placement leaving the
+  //! smallest relative residual is taken (§5.2's own unless another is smaller by over 1e-9). 0
+  //! keeps §5.2's rule alone: the nearest candidate whose corners all land on vertices, w within
+  //! three texels of the formula.
+  std::size_t lower_left_candidates = 2;
+  std::int64_t width_search = 6;
+};
+
 //! Places the corners of every chart, splitting segments of `borders` (texel lengths assigned)
 //! in place; afterwards each loop starts at its lower-left corner (corner_step[0] == 0). Where no
 //! vertex lies within a texel of a corner's target, a vertex is inserted on the border edge there
 //! (Mesh::split_edge: the surface is unchanged), and `mesh` and `clustering` grow together: new
 //! faces keep their chart, corner coordinates are interpolated along the edge. `borders` is left
 //! partly split when the result is not ok; rebuild it to retry.
-CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders& borders);
+CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders& borders,
+                           const CornerOptions& options = {});
 
 //! The texel offset, counter-clockwise from the lower-left corner, of each step's start in a
 //! chart's loop; the loop's perimeter is offsets.back() + texels of the last step.

@@ -1,4 +1,5 @@
 #include <rectatlas/chart_corners.h>
+#include <rectatlas/chart_embed.h>
 #include <rectatlas/error.h>
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include <limits>
 
 #include "chart/clustering_editor.h"
+#include "chart/loop_fit.h"
 #include "chart/loop_walk.h"
 
 namespace rectatlas::chart {
@@ -110,7 +112,9 @@ Vertex insert_on_border(Mesh& mesh, detail::ClusteringEditor& editor, Borders& b
 
 }  // namespace
 
-CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders& borders) {
+CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders& borders,
+                           const CornerOptions& options) {
+  if (options.width_search < 0) throw UsageError("place_corners: width_search must be >= 0");
   CornerResult result;
   const std::size_t charts = borders.loops.size();
   result.charts.resize(charts);
@@ -144,9 +148,9 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
       if (pos[i].j == 0) starts.push_back(i);
     // A corner target is placeable at a step start, or inside a segment that has a vertex.
     const auto placeable = [&](std::int64_t target) {
-      const auto after = std::upper_bound(
-          starts.begin(), starts.end(), static_cast<double>(target) + 1e-9,
-          [&](double t, std::size_t i) { return t < pos[i].offset; });
+      const auto after =
+          std::upper_bound(starts.begin(), starts.end(), static_cast<double>(target) + 1e-9,
+                           [&](double t, std::size_t i) { return t < pos[i].offset; });
       const std::size_t step_pos = after == starts.begin() ? 0 : *(after - 1);
       return std::llround(pos[step_pos].offset) == target ||
              (step_pos + 1 < pos.size() && pos[step_pos + 1].j != 0);
@@ -178,14 +182,18 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
     // formula, until all three land where a vertex can take them.
     std::size_t ll = kInvalidIndex;
     std::int64_t w = 0;
+    // w = ⌊p / (2 + 2α)⌋ with α the box's aspect seen from box corner `corner`.
+    const auto formula_width = [&](int corner) {
+      const double side = corner % 2 == 0 ? size.x() : size.y();
+      const double other = corner % 2 == 0 ? size.y() : size.x();
+      const double aspect = side > 0.0 ? other / side : 1.0;
+      return static_cast<std::int64_t>(
+          std::floor(static_cast<double>(p) / (2.0 + 2.0 * aspect) + 1e-9));
+    };
     for (std::size_t n = 0; n < std::min<std::size_t>(candidates.size(), 32) && ll == kInvalidIndex;
          ++n) {
       const Candidate& c = candidates[n];
-      const double side = c.corner % 2 == 0 ? size.x() : size.y();
-      const double other = c.corner % 2 == 0 ? size.y() : size.x();
-      const double aspect = side > 0.0 ? other / side : 1.0;
-      const std::int64_t w0 = static_cast<std::int64_t>(
-          std::floor(static_cast<double>(p) / (2.0 + 2.0 * aspect) + 1e-9));
+      const std::int64_t w0 = formula_width(c.corner);
       const std::int64_t base = wrap(std::llround(pos[c.index].offset));
       if (!placeable(wrap(base + p / 2))) continue;
       for (std::int64_t d = 0; d <= 3 && ll == kInvalidIndex; ++d)
@@ -197,17 +205,55 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
           }
         }
     }
+    if (ll != kInvalidIndex && options.lower_left_candidates > 0 && p / 2 >= 2) {
+      // Each loop vertex weighs half the texels of its two loop edges.
+      std::vector<Eigen::Vector2d> phase1(pos.size()), placed(pos.size());
+      std::vector<double> weight(pos.size());
+      for (std::size_t i = 0; i < pos.size(); ++i) {
+        phase1[i] = uv_at(mesh, editor, pos[i].out);
+        const double next = i + 1 < pos.size() ? pos[i + 1].offset : static_cast<double>(p);
+        const double prev = i > 0 ? pos[i - 1].offset : pos.back().offset - static_cast<double>(p);
+        weight[i] = 0.5 * (next - prev);
+      }
+      const auto residual = [&](double lower_left, std::int64_t width) {
+        for (std::size_t i = 0; i < pos.size(); ++i) {
+          double t = pos[i].offset - lower_left;
+          if (t < 0.0) t += static_cast<double>(p);
+          placed[i] = rectangle_point(t, width, p / 2 - width);
+        }
+        return detail::similarity_residual(phase1, placed, weight);
+      };
+      double best = residual(pos[ll].offset, w);
+      const std::size_t tried = std::min(candidates.size(), options.lower_left_candidates);
+      for (std::size_t n = 0; n < tried; ++n) {
+        const Candidate& c = candidates[n];
+        const double offset = pos[c.index].offset;
+        const std::int64_t base = wrap(std::llround(offset));
+        // Only candidates at a whole texel: one inside a segment moves when it is placed.
+        if (static_cast<double>(std::llround(offset)) != offset || !placeable(wrap(base + p / 2)))
+          continue;
+        const std::int64_t w0 = formula_width(c.corner);
+        for (std::int64_t cand = w0 - options.width_search; cand <= w0 + options.width_search;
+             ++cand) {
+          if (cand < 1 || p / 2 - cand < 1 || !placeable(wrap(base + cand)) ||
+              !placeable(wrap(base + p / 2 + cand)))
+            continue;
+          // §5.2's own choice stays unless another is better by more than rounding.
+          const double r = residual(offset, cand);
+          if (r < best - 1e-9) {
+            best = r;
+            ll = c.index;
+            w = cand;
+          }
+        }
+      }
+    }
     if (p / 2 < 2) return fail(k, fmt::format("a side would get no texel (perimeter {})", p));
     if (ll == kInvalidIndex) {
       // Nowhere without inserting a vertex: take the nearest candidate and insert (below).
       const Candidate& c = candidates.front();
-      const double side = c.corner % 2 == 0 ? size.x() : size.y();
-      const double other = c.corner % 2 == 0 ? size.y() : size.x();
-      const double aspect = side > 0.0 ? other / side : 1.0;
       ll = c.index;
-      w = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(
-                                       static_cast<double>(p) / (2.0 + 2.0 * aspect) + 1e-9)),
-                                   1, p / 2 - 1);
+      w = std::clamp<std::int64_t>(formula_width(c.corner), 1, p / 2 - 1);
     }
 
     if (pos[ll].j > 0) {

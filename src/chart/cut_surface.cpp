@@ -20,36 +20,37 @@ CutSurface build_cut_surface(const Mesh& mesh, const cluster::Clustering& c) {
   // joined across glued edges, so each vertex's fan is walked on its own (in parallel); a union
   // over the glued edges of the whole mesh was 5% of dragon's run time, built once a round.
   std::vector<Index> lowest(corners, kInvalidIndex);
-  tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(mesh.num_vertices()), 2048),
-                    [&](const tbb::blocked_range<Index>& range) {
-    std::vector<Halfedge> fan;
-    for (Index vi = range.begin(); vi != range.end(); ++vi) {
-      const Vertex v(vi);
-      fan.clear();
-      mesh.for_each_outgoing(v, [&](Halfedge h) { fan.push_back(h); });
-      const std::size_t n = fan.size();
-      // face(fan[i - 1]) and face(fan[i]) meet across edge(fan[i]); a run starts where it is
-      // not glued. With every edge glued, the whole fan is one run.
-      std::size_t s = 0;
-      while (s < n && glued(mesh, c, mesh.edge(fan[s]))) ++s;
-      if (s == n) s = 0;
-      for (std::size_t i = 0; i < n;) {
-        std::size_t j = i;
-        Index low = kInvalidIndex;
-        do {
-          const Face f = mesh.face(fan[(s + j) % n]);
-          if (f.is_valid())
-            low = std::min(low, 3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v)));
-          ++j;
-        } while (j < n && glued(mesh, c, mesh.edge(fan[(s + j) % n])));
-        for (; i < j; ++i) {
-          const Face f = mesh.face(fan[(s + i) % n]);
-          if (f.is_valid())
-            lowest[3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v))] = low;
+  tbb::parallel_for(
+      tbb::blocked_range<Index>(0, static_cast<Index>(mesh.num_vertices()), 2048),
+      [&](const tbb::blocked_range<Index>& range) {
+        std::vector<Halfedge> fan;
+        for (Index vi = range.begin(); vi != range.end(); ++vi) {
+          const Vertex v(vi);
+          fan.clear();
+          mesh.for_each_outgoing(v, [&](Halfedge h) { fan.push_back(h); });
+          const std::size_t n = fan.size();
+          // face(fan[i - 1]) and face(fan[i]) meet across edge(fan[i]); a run starts where it is
+          // not glued. With every edge glued, the whole fan is one run.
+          std::size_t s = 0;
+          while (s < n && glued(mesh, c, mesh.edge(fan[s]))) ++s;
+          if (s == n) s = 0;
+          for (std::size_t i = 0; i < n;) {
+            std::size_t j = i;
+            Index low = kInvalidIndex;
+            do {
+              const Face f = mesh.face(fan[(s + j) % n]);
+              if (f.is_valid())
+                low = std::min(low, 3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v)));
+              ++j;
+            } while (j < n && glued(mesh, c, mesh.edge(fan[(s + j) % n])));
+            for (; i < j; ++i) {
+              const Face f = mesh.face(fan[(s + i) % n]);
+              if (f.is_valid())
+                lowest[3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v))] = low;
+            }
+          }
         }
-      }
-    }
-  });
+      });
   CutSurface s;
   s.corner_node.assign(corners, kInvalidIndex);
   std::vector<Index> root_node(corners, kInvalidIndex);

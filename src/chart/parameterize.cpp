@@ -80,7 +80,7 @@ Attempt place(const Mesh& mesh, const cluster::Clustering& clustering, double ga
   for (Face f : a.mesh.faces()) a.source[f] = f.idx();
   a.borders = find_borders(a.mesh, a.clustering);
   assign_lengths(a.borders, a.mesh, a.clustering, gamma, o, &balance);
-  a.corners = place_corners(a.mesh, a.clustering, a.borders);
+  a.corners = place_corners(a.mesh, a.clustering, a.borders, o.corners);
   return a;
 }
 
