@@ -1,6 +1,7 @@
 // End to end: `rectatlas atlas` on built-in and shared meshes, checked by the independent
 // reader of tests/atlas_checker.h against DESIGN.md's invariants 1–5.
 
+#include <rectatlas/chart.h>
 #include <rectatlas/io.h>
 #include <rectatlas/shapes.h>
 
@@ -47,9 +48,8 @@ void check_three_gammas(const std::string& file, const std::string& name,
   for (const int resolution : resolutions) {
     SCOPED_TRACE(name + " at --resolution " + std::to_string(resolution));
     const fs::path out = scratch(name + "_" + std::to_string(resolution));
-    const test::CliRun run =
-        run_cli("-q atlas '" + file + "' -o '" + out.string() + "' --resolution " +
-                std::to_string(resolution) + " " + extra);
+    const test::CliRun run = run_cli("-q atlas '" + file + "' -o '" + out.string() +
+                                     "' --resolution " + std::to_string(resolution) + " " + extra);
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const test::AtlasCheck c = test::check_atlas_output(out.string());
     EXPECT_TRUE(c.violations.empty()) << describe(c);
@@ -75,10 +75,8 @@ TEST(AtlasCli, BuiltInShapesAtThreeGammas) {
 TEST(AtlasCli, TinyAndSimpleMeshesAtThreeGammas) {
   const fs::path dir = scratch("tiny");
   const std::pair<const char*, Mesh> meshes[] = {
-      {"tetrahedron", shapes::tetrahedron()},
-      {"triangle", shapes::single_triangle()},
-      {"grid", shapes::grid(6, 4, 3.0, 2.0)},
-      {"cylinder", shapes::cylinder(24, 12, 1.0, 3.0)},
+      {"tetrahedron", shapes::tetrahedron()}, {"triangle", shapes::single_triangle()},
+      {"grid", shapes::grid(6, 4, 3.0, 2.0)}, {"cylinder", shapes::cylinder(24, 12, 1.0, 3.0)},
       {"torus", shapes::torus(24, 12)},
   };
   for (const auto& [name, mesh] : meshes) {
@@ -120,9 +118,8 @@ TEST(AtlasCli, SharedMeshesAtThreeGammas) {
 TEST(AtlasCli, ReportMatchesTheContract) {
   const fs::path dir = scratch("report");
   write_shape(shapes::make_shape(shapes::Shape::kCreature, 3000), dir / "c.obj");
-  const test::CliRun run =
-      run_cli("-q atlas '" + (dir / "c.obj").string() + "' -o '" + (dir / "out").string() +
-              "' --texels-per-unit 40");
+  const test::CliRun run = run_cli("-q atlas '" + (dir / "c.obj").string() + "' -o '" +
+                                   (dir / "out").string() + "' --texels-per-unit 40");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const nlohmann::json j = read_json(dir / "out" / "atlas.json");
   EXPECT_EQ(j["format"], "rectatlas-atlas");
@@ -136,6 +133,39 @@ TEST(AtlasCli, ReportMatchesTheContract) {
   }
   EXPECT_GE(j["metrics"]["stretch_efficiency"].get<double>(),
             j["metrics"]["stretch_efficiency_before_optimization"].get<double>());
+}
+
+// --corner-candidates 0 is §5.2's rule: the run matches the library with the search off, and
+// differs from the default run, which searches.
+TEST(AtlasCli, CornerSearchCanBeTurnedOff) {
+  const fs::path dir = scratch("corners");
+  const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 3000);
+  write_shape(mesh, dir / "c.obj");
+  const Mesh read = io::read_mesh((dir / "c.obj").string()).mesh;
+  chart::ChartOptions rule;
+  rule.texels_per_unit = 40.0;
+  rule.corners.lower_left_candidates = 0;
+  const chart::ChartSet expected = chart::parameterize(read, cluster::cluster(read), rule);
+  std::vector<double> se;
+  for (const std::string flags : {"--corner-candidates 0", ""}) {
+    SCOPED_TRACE("flags '" + flags + "'");
+    const fs::path out = dir / (flags.empty() ? "searched" : "rule");
+    const test::CliRun run = run_cli("-q atlas '" + (dir / "c.obj").string() + "' -o '" +
+                                     out.string() + "' --texels-per-unit 40 " + flags);
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const test::AtlasCheck c = test::check_atlas_output(out.string());
+    EXPECT_TRUE(c.violations.empty()) << describe(c);
+    const nlohmann::json j = read_json(out / "atlas.json");
+    EXPECT_EQ(j["options"]["corner_candidates"].get<int>(), flags.empty() ? 2 : 0);
+    EXPECT_EQ(j["options"]["width_search"].get<int>(), 6);
+    se.push_back(j["metrics"]["stretch_efficiency"].get<double>());
+  }
+  EXPECT_DOUBLE_EQ(se[0], expected.stats.stretch_optimized.efficiency);
+  EXPECT_NE(se[0], se[1]) << "the search changed no chart of the creature";
+  EXPECT_EQ(run_cli("-q atlas '" + (dir / "c.obj").string() + "' -o '" + (dir / "bad").string() +
+                    "' --width-search -1")
+                .exit_code,
+            2);
 }
 
 // The border table of atlas.json is checked against mesh.obj: a run flipped or pointed at the
@@ -154,8 +184,10 @@ TEST(AtlasCli, CheckerReadsTheBorderTable) {
     for (auto& runs : j["borders"])
       for (auto& r : runs)
         if (!r["neighbour"].is_null() && r["texels"].get<int>() >= 2) {
-          if (std::string(key) == "reversed") r["reversed"] = !r["reversed"].get<bool>();
-          else r["neighbour"] = (r["neighbour"].get<int>() + 1) % j["charts"].size();
+          if (std::string(key) == "reversed")
+            r["reversed"] = !r["reversed"].get<bool>();
+          else
+            r["neighbour"] = (r["neighbour"].get<int>() + 1) % j["charts"].size();
           std::ofstream(out / "atlas.json") << j.dump();
           return describe(test::check_atlas_output(out.string()));
         }
@@ -198,20 +230,18 @@ TEST(AtlasCli, DeterministicFiles) {
 
 TEST(AtlasCli, BadInputsGiveTheirExitCodes) {
   const fs::path dir = scratch("bad");
-  {
-    std::ofstream(dir / "broken.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 7\n";
-  }
-  test::CliRun run = run_cli("atlas '" + (dir / "broken.obj").string() + "' -o '" +
-                                 (dir / "out").string() + "'",
-                             Capture::kStderr);
+  { std::ofstream(dir / "broken.obj") << "v 0 0 0\nv 1 0 0\nf 1 2 7\n"; }
+  test::CliRun run =
+      run_cli("atlas '" + (dir / "broken.obj").string() + "' -o '" + (dir / "out").string() + "'",
+              Capture::kStderr);
   EXPECT_EQ(run.exit_code, 3) << run.output;
   EXPECT_NE(run.output.find("broken.obj"), std::string::npos) << run.output;
   run = run_cli("atlas '" + (dir / "broken.obj").string() + "' -o x --resolution 1",
                 Capture::kStderr);
   EXPECT_EQ(run.exit_code, 2) << run.output;
-  run = run_cli("atlas '" + (dir / "broken.obj").string() +
-                    "' -o x --resolution 64 --texels-per-unit 3",
-                Capture::kStderr);
+  run = run_cli(
+      "atlas '" + (dir / "broken.obj").string() + "' -o x --resolution 64 --texels-per-unit 3",
+      Capture::kStderr);
   EXPECT_EQ(run.exit_code, 2) << run.output;
 }
 

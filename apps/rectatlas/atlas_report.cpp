@@ -41,8 +41,8 @@ double peak_rss_mb() {
 
 }  // namespace
 
-nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
-                          const atlas::Metrics& m, const AtlasOptions& o) {
+nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, const atlas::Metrics& m,
+                          const AtlasOptions& o) {
   nlohmann::json j;
   j["format"] = "rectatlas-atlas";
   j["version"] = 1;
@@ -76,12 +76,12 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
                   {"max_stretch_before_optimization", s.stretch_embedded.max_linf}};
   nlohmann::json segments = nlohmann::json::array();
   for (const chart::Segment& sg : cs.borders.segments)
-    segments.push_back({{"chart", sg.chart},
-                        {"other_chart", sg.other_chart == kInvalidIndex
-                                            ? nlohmann::json(nullptr)
-                                            : nlohmann::json(sg.other_chart)},
-                        {"texels", sg.texels},
-                        {"edges", sg.halfedges.size()}});
+    segments.push_back(
+        {{"chart", sg.chart},
+         {"other_chart", sg.other_chart == kInvalidIndex ? nlohmann::json(nullptr)
+                                                         : nlohmann::json(sg.other_chart)},
+         {"texels", sg.texels},
+         {"edges", sg.halfedges.size()}});
   j["segments"] = segments;
   j["borders"] = borders_json(chart::border_table(cs));
   j["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
@@ -96,6 +96,8 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a,
   j["options"] = {{"resolution", o.chart.resolution},
                   {"texels_per_unit", o.chart.texels_per_unit},
                   {"relaxation_iterations", o.chart.embedding.relaxation_iterations},
+                  {"corner_candidates", o.chart.corners.lower_left_candidates},
+                  {"width_search", o.chart.corners.width_search},
                   {"optimization_sweeps", o.chart.optimization.sweeps},
                   {"gutter", o.pack.gutter},
                   {"square", o.pack.square},

@@ -46,11 +46,10 @@ void report_written(const chart::ChartSet& cs, const atlas::Atlas& packed, const
                     const std::vector<std::string>& written) {
   std::string files;
   for (const std::string& f : written) files += (files.empty() ? "" : ", ") + f;
-  const std::string where =
-      packed.textures.size() > 1
-          ? fmt::format("{} textures of up to {}x{}", packed.textures.size(), packed.width,
-                        packed.height)
-          : fmt::format("a {}x{} atlas", packed.width, packed.height);
+  const std::string where = packed.textures.size() > 1
+                                ? fmt::format("{} textures of up to {}x{}", packed.textures.size(),
+                                              packed.width, packed.height)
+                                : fmt::format("a {}x{} atlas", packed.width, packed.height);
   std::printf(
       "%zu charts in %s (gamma %.6g): SE %.3f (%.3f before optimization), PE "
       "%.3f, TE %.3f, max stretch %.3g, in %.2f s\nwrote %s/%s\n",
@@ -75,8 +74,7 @@ void write_sampled_outputs(const chart::ChartSet& cs, const atlas::Atlas& single
   if (options.geometry_image) {
     io::write_geometry_exr((dir / "positions.exr").string(), geometry,
                            io::GeometryChannel::kPositions);
-    io::write_geometry_exr((dir / "normals.exr").string(), geometry,
-                           io::GeometryChannel::kNormals);
+    io::write_geometry_exr((dir / "normals.exr").string(), geometry, io::GeometryChannel::kNormals);
     written.insert(written.end(), {"positions.exr", "normals.exr"});
   }
   if (options.glb) {
@@ -193,6 +191,14 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
                  "Stretch relaxation re-solves (Yoshizawa et al. 2004), 0 for none")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
+  cmd.add_option("--corner-candidates", o.chart.corners.lower_left_candidates,
+                 "Lower-left corners the corner search tries per chart, 0 for §5.2's rule alone")
+      ->check(CLI::Range(0, 64))
+      ->capture_default_str();
+  cmd.add_option("--width-search", o.chart.corners.width_search,
+                 "Widths the corner search tries either side of §5.2's w, in texels")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
   cmd.add_option("--sweeps", o.chart.optimization.sweeps,
                  "Sweeps of the per-vertex stretch optimization (§5.4), 0 for none")
       ->check(CLI::Range(0, 10000))
@@ -204,8 +210,9 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
   cmd.add_flag("--square", o.pack.square, "Pack into a square atlas (W = H)");
   cmd.add_flag("--power-of-two", o.pack.power_of_two,
                "Atlas sides (or texture sides) are powers of two");
-  cmd.add_flag_callback("--no-rotation", [&o] { o.pack.allow_rotation = false; },
-                        "Never turn a chart a quarter turn");
+  cmd.add_flag_callback(
+      "--no-rotation", [&o] { o.pack.allow_rotation = false; },
+      "Never turn a chart a quarter turn");
   cmd.add_option("--max-aspect", o.pack.max_aspect,
                  "Without --square: the atlas's longer side is at most this times the shorter")
       ->check(CLI::Range(1.0, 1e6))
