@@ -72,6 +72,11 @@ TEST(ChartCorners, SimilarityResidualIsZeroExactlyForSimilarImages) {
   for (const Vector2d& p : square)
     moved.push_back(3.0 * Vector2d(c * p.x() - s * p.y(), s * p.x() + c * p.y()) + Vector2d(5, -2));
   EXPECT_NEAR(chart::detail::similarity_residual(square, moved, even), 0.0, 1e-12);
+  // The preimage undoes the similarity: the image of (0.5, 0.25) goes back to it.
+  const Vector2d image = 3.0 * Vector2d(c * 0.5 - s * 0.25, s * 0.5 + c * 0.25) + Vector2d(5, -2);
+  EXPECT_LT(
+      (chart::detail::similarity_preimage(square, moved, even, image) - Vector2d(0.5, 0.25)).norm(),
+      1e-12);
   // A 2 × 1 rectangle is not a similar image of the square; a mirror image is not either.
   const std::vector<Vector2d> wide = {{0, 0}, {2, 0}, {2, 1}, {0, 1}};
   const double stretched = chart::detail::similarity_residual(square, wide, even);

@@ -98,6 +98,8 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, cons
                   {"relaxation_iterations", o.chart.embedding.relaxation_iterations},
                   {"corner_candidates", o.chart.corners.lower_left_candidates},
                   {"width_search", o.chart.corners.width_search},
+                  {"corner_refine_rounds", o.chart.corners.refine_rounds},
+                  {"corner_refine_width", o.chart.corners.refine_width},
                   {"optimization_sweeps", o.chart.optimization.sweeps},
                   {"gutter", o.pack.gutter},
                   {"square", o.pack.square},

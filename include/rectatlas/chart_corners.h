@@ -54,6 +54,13 @@ struct CornerOptions {
   //! three texels of the formula.
   std::size_t lower_left_candidates = 2;
   std::int64_t width_search = 6;
+  //! Then, up to refine_rounds times while it finds a better placement: the best placement's
+  //! similarity maps the rectangle's four corners onto the flattening, and the loop vertices
+  //! nearest them are tried as the lower-left corner, with widths within refine_width texels of
+  //! the side leaving that corner (which turns the rectangle where the frame of the Phase I box
+  //! does not fit it).
+  int refine_rounds = 4;
+  std::int64_t refine_width = 4;
 };
 
 //! Places the corners of every chart, splitting segments of `borders` (texel lengths assigned)

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include "chart/clustering_editor.h"
@@ -110,11 +111,111 @@ Vertex insert_on_border(Mesh& mesh, detail::ClusteringEditor& editor, Borders& b
   return m;
 }
 
+// The corner search of CornerOptions over one chart's loop `pos` (perimeter p texels), from
+// §5.2's placement: a placement is a loop position for the lower-left corner and a width.
+class CornerSearch {
+ public:
+  using Placeable = std::function<bool(std::int64_t)>;
+  CornerSearch(const std::vector<Position>& pos, std::vector<Eigen::Vector2d> phase1,
+               std::int64_t p, Placeable placeable, std::size_t lower_left, std::int64_t width)
+      : pos_(pos),
+        phase1_(std::move(phase1)),
+        placed_(pos.size()),
+        weight_(pos.size()),
+        p_(p),
+        placeable_(std::move(placeable)),
+        lower_left_(lower_left),
+        width_(width) {
+    // Each loop vertex weighs half the texels of its two loop edges.
+    const auto perimeter = static_cast<double>(p);
+    for (std::size_t i = 0; i < pos.size(); ++i) {
+      const double next = i + 1 < pos.size() ? pos[i + 1].offset : perimeter;
+      const double prev = i > 0 ? pos[i - 1].offset : pos.back().offset - perimeter;
+      weight_[i] = 0.5 * (next - prev);
+    }
+    best_ = residual(pos_[lower_left_].offset, width_);
+  }
+
+  // The seeds (loop position, §5.2's width from there) with widths within
+  // options.width_search; then the loop vertices nearest where the best placement's similarity
+  // puts the rectangle's corners on the flattening, each as the lower-left corner with widths
+  // within options.refine_width of the side leaving it, while that finds a better placement.
+  void run(const std::vector<std::pair<std::size_t, std::int64_t>>& seeds,
+           const CornerOptions& options) {
+    for (const auto& [index, w0] : seeds) try_widths(index, w0, options.width_search);
+    for (int round = 0; round < options.refine_rounds; ++round) {
+      residual(pos_[lower_left_].offset, width_);  // `placed_` of the best placement
+      const std::int64_t h = p_ / 2 - width_;
+      const auto W = static_cast<double>(width_), H = static_cast<double>(h);
+      const Eigen::Vector2d corner[4] = {{0.0, 0.0}, {W, 0.0}, {W, H}, {0.0, H}};
+      bool improved = false;
+      for (int c = 0; c < 4; ++c) {
+        const Eigen::Vector2d target =
+            detail::similarity_preimage(phase1_, placed_, weight_, corner[c]);
+        std::size_t nearest = 0;
+        for (std::size_t i = 1; i < pos_.size(); ++i)
+          if ((phase1_[i] - target).squaredNorm() < (phase1_[nearest] - target).squaredNorm())
+            nearest = i;
+        improved = try_widths(nearest, c % 2 == 0 ? width_ : h, options.refine_width) || improved;
+      }
+      if (!improved) break;
+    }
+  }
+  std::size_t lower_left() const { return lower_left_; }
+  std::int64_t width() const { return width_; }
+
+ private:
+  double residual(double lower_left, std::int64_t width) {
+    for (std::size_t i = 0; i < pos_.size(); ++i) {
+      double t = pos_[i].offset - lower_left;
+      if (t < 0.0) t += static_cast<double>(p_);
+      placed_[i] = rectangle_point(t, width, p_ / 2 - width);
+    }
+    return detail::similarity_residual(phase1_, placed_, weight_);
+  }
+
+  // Widths within `window` of w0 with the lower-left corner at loop position `index`; true when
+  // one became the best.
+  bool try_widths(std::size_t index, std::int64_t w0, std::int64_t window) {
+    const double offset = pos_[index].offset;
+    // Only a lower-left corner at a whole texel: one inside a segment moves when it is placed.
+    if (static_cast<double>(std::llround(offset)) != offset) return false;
+    const auto wrap = [this](std::int64_t t) { return ((t % p_) + p_) % p_; };
+    const std::int64_t base = wrap(std::llround(offset));
+    if (!placeable_(wrap(base + p_ / 2))) return false;
+    bool improved = false;
+    for (std::int64_t w = w0 - window; w <= w0 + window; ++w) {
+      if (w < 1 || p_ / 2 - w < 1 || !placeable_(wrap(base + w)) ||
+          !placeable_(wrap(base + p_ / 2 + w)))
+        continue;
+      // §5.2's own choice stays unless another is better by more than rounding.
+      const double r = residual(offset, w);
+      if (r < best_ - 1e-9) {
+        best_ = r;
+        lower_left_ = index;
+        width_ = w;
+        improved = true;
+      }
+    }
+    return improved;
+  }
+
+  const std::vector<Position>& pos_;
+  std::vector<Eigen::Vector2d> phase1_, placed_;
+  std::vector<double> weight_;
+  std::int64_t p_;
+  Placeable placeable_;
+  std::size_t lower_left_;
+  std::int64_t width_;
+  double best_ = 0.0;
+};
+
 }  // namespace
 
 CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders& borders,
                            const CornerOptions& options) {
-  if (options.width_search < 0) throw UsageError("place_corners: width_search must be >= 0");
+  if (options.width_search < 0 || options.refine_rounds < 0 || options.refine_width < 0)
+    throw UsageError("place_corners: width_search, refine_rounds and refine_width must be >= 0");
   CornerResult result;
   const std::size_t charts = borders.loops.size();
   result.charts.resize(charts);
@@ -206,47 +307,15 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
         }
     }
     if (ll != kInvalidIndex && options.lower_left_candidates > 0 && p / 2 >= 2) {
-      // Each loop vertex weighs half the texels of its two loop edges.
-      std::vector<Eigen::Vector2d> phase1(pos.size()), placed(pos.size());
-      std::vector<double> weight(pos.size());
-      for (std::size_t i = 0; i < pos.size(); ++i) {
-        phase1[i] = uv_at(mesh, editor, pos[i].out);
-        const double next = i + 1 < pos.size() ? pos[i + 1].offset : static_cast<double>(p);
-        const double prev = i > 0 ? pos[i - 1].offset : pos.back().offset - static_cast<double>(p);
-        weight[i] = 0.5 * (next - prev);
-      }
-      const auto residual = [&](double lower_left, std::int64_t width) {
-        for (std::size_t i = 0; i < pos.size(); ++i) {
-          double t = pos[i].offset - lower_left;
-          if (t < 0.0) t += static_cast<double>(p);
-          placed[i] = rectangle_point(t, width, p / 2 - width);
-        }
-        return detail::similarity_residual(phase1, placed, weight);
-      };
-      double best = residual(pos[ll].offset, w);
-      const std::size_t tried = std::min(candidates.size(), options.lower_left_candidates);
-      for (std::size_t n = 0; n < tried; ++n) {
-        const Candidate& c = candidates[n];
-        const double offset = pos[c.index].offset;
-        const std::int64_t base = wrap(std::llround(offset));
-        // Only candidates at a whole texel: one inside a segment moves when it is placed.
-        if (static_cast<double>(std::llround(offset)) != offset || !placeable(wrap(base + p / 2)))
-          continue;
-        const std::int64_t w0 = formula_width(c.corner);
-        for (std::int64_t cand = w0 - options.width_search; cand <= w0 + options.width_search;
-             ++cand) {
-          if (cand < 1 || p / 2 - cand < 1 || !placeable(wrap(base + cand)) ||
-              !placeable(wrap(base + p / 2 + cand)))
-            continue;
-          // §5.2's own choice stays unless another is better by more than rounding.
-          const double r = residual(offset, cand);
-          if (r < best - 1e-9) {
-            best = r;
-            ll = c.index;
-            w = cand;
-          }
-        }
-      }
+      std::vector<Eigen::Vector2d> phase1(pos.size());
+      for (std::size_t i = 0; i < pos.size(); ++i) phase1[i] = uv_at(mesh, editor, pos[i].out);
+      std::vector<std::pair<std::size_t, std::int64_t>> seeds;
+      for (std::size_t n = 0; n < std::min(candidates.size(), options.lower_left_candidates); ++n)
+        seeds.emplace_back(candidates[n].index, formula_width(candidates[n].corner));
+      CornerSearch search(pos, std::move(phase1), p, placeable, ll, w);
+      search.run(seeds, options);
+      ll = search.lower_left();
+      w = search.width();
     }
     if (p / 2 < 2) return fail(k, fmt::format("a side would get no texel (perimeter {})", p));
     if (ll == kInvalidIndex) {

@@ -19,4 +19,10 @@ double similarity_residual(const std::vector<Eigen::Vector2d>& from,
                            const std::vector<Eigen::Vector2d>& to,
                            const std::vector<double>& weight);
 
+// The inverse of that best similarity, applied to a point of `to`'s plane (its preimage in
+// `from`'s plane); the point itself when either set has no spread.
+Eigen::Vector2d similarity_preimage(const std::vector<Eigen::Vector2d>& from,
+                                    const std::vector<Eigen::Vector2d>& to,
+                                    const std::vector<double>& weight, const Eigen::Vector2d& x);
+
 }  // namespace rectatlas::chart::detail
