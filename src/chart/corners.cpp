@@ -144,20 +144,22 @@ class CornerSearch {
            const CornerOptions& options) {
     for (const auto& [index, w0] : seeds) try_widths(index, w0, options.width_search);
     for (int round = 0; round < options.refine_rounds; ++round) {
+      // The loop vertices nearest the best placement's corners, before trying any of them.
       residual(pos_[lower_left_].offset, width_);  // `placed_` of the best placement
-      const std::int64_t h = p_ / 2 - width_;
-      const auto W = static_cast<double>(width_), H = static_cast<double>(h);
+      const std::int64_t w = width_, h = p_ / 2 - width_;
+      const auto W = static_cast<double>(w), H = static_cast<double>(h);
       const Eigen::Vector2d corner[4] = {{0.0, 0.0}, {W, 0.0}, {W, H}, {0.0, H}};
-      bool improved = false;
+      std::size_t nearest[4] = {0, 0, 0, 0};
       for (int c = 0; c < 4; ++c) {
         const Eigen::Vector2d target =
             detail::similarity_preimage(phase1_, placed_, weight_, corner[c]);
-        std::size_t nearest = 0;
         for (std::size_t i = 1; i < pos_.size(); ++i)
-          if ((phase1_[i] - target).squaredNorm() < (phase1_[nearest] - target).squaredNorm())
-            nearest = i;
-        improved = try_widths(nearest, c % 2 == 0 ? width_ : h, options.refine_width) || improved;
+          if ((phase1_[i] - target).squaredNorm() < (phase1_[nearest[c]] - target).squaredNorm())
+            nearest[c] = i;
       }
+      bool improved = false;
+      for (int c = 0; c < 4; ++c)
+        improved = try_widths(nearest[c], c % 2 == 0 ? w : h, options.refine_width) || improved;
       if (!improved) break;
     }
   }
