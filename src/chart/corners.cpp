@@ -268,11 +268,14 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
       std::size_t index;
       int corner;
     };
+    // The loop's vertices in the Phase I flattening, for the candidates and the search.
+    std::vector<Eigen::Vector2d> phase1(pos.size());
+    for (std::size_t i = 0; i < pos.size(); ++i) phase1[i] = uv_at(mesh, editor, pos[i].out);
     std::vector<Candidate> candidates;
     for (std::size_t i = 0; i < pos.size(); ++i) {
       Candidate c{std::numeric_limits<double>::infinity(), i, 0};
       for (int b = 0; b < 4; ++b) {
-        const double d = (uv_at(mesh, editor, pos[i].out) - box[b]).squaredNorm();
+        const double d = (phase1[i] - box[b]).squaredNorm();
         if (d < c.distance) c = {d, i, b};
       }
       candidates.push_back(c);
@@ -309,8 +312,6 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
         }
     }
     if (ll != kInvalidIndex && options.lower_left_candidates > 0 && p / 2 >= 2) {
-      std::vector<Eigen::Vector2d> phase1(pos.size());
-      for (std::size_t i = 0; i < pos.size(); ++i) phase1[i] = uv_at(mesh, editor, pos[i].out);
       std::vector<std::pair<std::size_t, std::int64_t>> seeds;
       for (std::size_t n = 0; n < std::min(candidates.size(), options.lower_left_candidates); ++n)
         seeds.emplace_back(candidates[n].index, formula_width(candidates[n].corner));

@@ -26,7 +26,7 @@ double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Ve
 }
 
 // Drops the points strictly inside the octagon of the extreme points in eight directions (Akl
-// and Toussaint 1978): none of them is a hull vertex, and nearly all points of a cluster are.
+// and Toussaint 1978): none of them is a hull vertex, and most of a cluster's points lie there.
 void drop_interior(std::vector<Eigen::Vector2d>& points) {
   if (points.size() < 16) return;
   const Eigen::Vector2d dirs[8] = {{1, 0},  {1, 1},   {0, 1},  {-1, 1},

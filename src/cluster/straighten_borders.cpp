@@ -2,10 +2,10 @@
 
 #include <rectatlas/geometry.h>
 
-#include <Eigen/SparseCholesky>
-#include <Eigen/SparseCore>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <cmath>
@@ -52,6 +52,8 @@ class Straightener {
         free_index_(mesh_.num_vertices(), kInvalidIndex),
         face_mark_(mesh_.num_faces(), 0) {}
 
+  //! The borders between two clusters, junction to junction, in the order of their first edge.
+  std::vector<Chain> find_chains() const;
   //! The straightened border of `chain` into `move` (move.moved = 0 when it stays).
   void straighten(const Chain& chain, Move& move);
 
@@ -98,49 +100,6 @@ class Straightener {
     return next;
   }
 
-  // The borders between two clusters, junction to junction, in the order of their first edge.
- public:
-  std::vector<Chain> find_chains() const {
-    std::vector<Chain> chains;
-    std::vector<std::uint8_t> seen(mesh_.num_edges(), 0);
-    for (Edge e : mesh_.edges()) {
-      if (seen[e.idx()] != 0 || !is_border(e)) continue;
-      Chain chain;
-      const Halfedge h = mesh_.halfedge(e, 0);
-      chain.a = cluster_across(h);
-      chain.b = cluster_across(mesh_.opposite(h));
-      std::vector<Edge> half[2];
-      Vertex end[2];
-      for (int dir = 0; dir < 2; ++dir) {
-        Vertex v = dir == 0 ? mesh_.to_vertex(h) : mesh_.from_vertex(h);
-        Edge at = e;
-        while (!is_junction(v)) {
-          const Edge next = next_border(v, at);
-          if (!next.is_valid() || next == e) {
-            chain.closed = true;
-            break;
-          }
-          half[dir].push_back(next);
-          at = next;
-          const Halfedge nh = mesh_.halfedge(next, 0);
-          v = mesh_.from_vertex(nh) == v ? mesh_.to_vertex(nh) : mesh_.from_vertex(nh);
-        }
-        end[dir] = v;
-        if (chain.closed) break;
-      }
-      chain.edges.assign(half[1].rbegin(), half[1].rend());
-      chain.edges.push_back(e);
-      chain.edges.insert(chain.edges.end(), half[0].begin(), half[0].end());
-      for (Edge x : chain.edges) seen[x.idx()] = 1;
-      chain.s = end[1];
-      chain.t = end[0];
-      if (chain.s == chain.t) chain.closed = true;
-      chains.push_back(std::move(chain));
-    }
-    return chains;
-  }
-
- private:
   bool in_pair(Index c, const Chain& chain) const { return c == chain.a || c == chain.b; }
 
   // Whether the path may pass v: every face around it is in one of the two clusters.
@@ -226,8 +185,7 @@ class Straightener {
           ++v;
         }
         const Face g = mesh_.face(mesh_.opposite(h));
-        if (g.is_valid() && face_stamp_[g.idx()] == region_ && side_[g.idx()] == k)
-          ++inner;
+        if (g.is_valid() && face_stamp_[g.idx()] == region_ && side_[g.idx()] == k) ++inner;
       }
     }
     // inner counts each edge between two faces of the side twice.
@@ -444,6 +402,46 @@ class Straightener {
   std::uint64_t stamp_ = 0;
   std::uint64_t region_ = 0;  // the stamp of the current region's faces
 };
+
+std::vector<Chain> Straightener::find_chains() const {
+  std::vector<Chain> chains;
+  std::vector<std::uint8_t> seen(mesh_.num_edges(), 0);
+  for (Edge e : mesh_.edges()) {
+    if (seen[e.idx()] != 0 || !is_border(e)) continue;
+    Chain chain;
+    const Halfedge h = mesh_.halfedge(e, 0);
+    chain.a = cluster_across(h);
+    chain.b = cluster_across(mesh_.opposite(h));
+    std::vector<Edge> half[2];
+    Vertex end[2];
+    for (int dir = 0; dir < 2; ++dir) {
+      Vertex v = dir == 0 ? mesh_.to_vertex(h) : mesh_.from_vertex(h);
+      Edge at = e;
+      while (!is_junction(v)) {
+        const Edge next = next_border(v, at);
+        if (!next.is_valid() || next == e) {
+          chain.closed = true;
+          break;
+        }
+        half[dir].push_back(next);
+        at = next;
+        const Halfedge nh = mesh_.halfedge(next, 0);
+        v = mesh_.from_vertex(nh) == v ? mesh_.to_vertex(nh) : mesh_.from_vertex(nh);
+      }
+      end[dir] = v;
+      if (chain.closed) break;
+    }
+    chain.edges.assign(half[1].rbegin(), half[1].rend());
+    chain.edges.push_back(e);
+    chain.edges.insert(chain.edges.end(), half[0].begin(), half[0].end());
+    for (Edge x : chain.edges) seen[x.idx()] = 1;
+    chain.s = end[1];
+    chain.t = end[0];
+    if (chain.s == chain.t) chain.closed = true;
+    chains.push_back(std::move(chain));
+  }
+  return chains;
+}
 
 void Straightener::straighten(const Chain& chain, Move& move) {
   move = Move{};
