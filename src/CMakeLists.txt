@@ -70,6 +70,6 @@ find_package(tinyexr REQUIRED)
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(rectatlas
   PUBLIC Eigen3::Eigen
-  PRIVATE fmt::fmt TBB::tbb tinyexr::tinyexr TinyGLTF::TinyGLTF $<BUILD_INTERFACE:PkgConfig::stb>
+  PRIVATE fmt::fmt TBB::tbb PNG::PNG tinyexr::tinyexr TinyGLTF::TinyGLTF
           $<BUILD_INTERFACE:rectatlas_build_flags>)
 target_compile_features(rectatlas PUBLIC cxx_std_20)

@@ -87,6 +87,35 @@ TEST(Render, HeadOnSquareCoversItsArea) {
   EXPECT_TRUE(is_background(im, 197, 197, o));
 }
 
+TEST(Render, MultisamplingShadesEachFaceOncePerPixelAndBlendsEdges) {
+  // The square's two triangles, one red and one green, meet on the diagonal. With 4 × 4 samples
+  // the shader runs once per face seen in a pixel, not per sample; pixels on the diagonal mix
+  // the two colours, and pixels on the square's outline mix colour and background.
+  RenderOptions o;
+  o.width = o.height = 64;
+  o.supersample = 4;
+  std::size_t calls = 0;
+  const Shader shader = [&calls](Face f, const Eigen::Vector3d& b) {
+    ++calls;
+    EXPECT_NEAR(b.sum(), 1.0, 1e-12);
+    EXPECT_GE(b.minCoeff(), 0.0);
+    return f.idx() == 0 ? Eigen::Vector3f(1.0F, 0.0F, 0.0F) : Eigen::Vector3f(0.0F, 1.0F, 0.0F);
+  };
+  const Image im = render(unit_square(), shader, kFront, o);
+  std::size_t mixed = 0, edge = 0;
+  for (int y = 0; y < im.height; ++y)
+    for (int x = 0; x < im.width; ++x) {
+      const auto p = im.at(x, y);
+      if (p[0] > 0 && p[1] > 0 && p[2] == 0) ++mixed;
+      if (p[2] > 0 && p[2] < 255) ++edge;
+    }
+  const std::size_t covered = count_foreground(im, o);
+  EXPECT_GE(calls, covered);
+  EXPECT_LE(calls, covered + mixed + 64);  // only diagonal pixels see both faces
+  EXPECT_GT(mixed, 20U);
+  EXPECT_GT(edge, 100U);
+}
+
 TEST(Render, BackOfOpenSurfaceIsLit) {
   RenderOptions o;
   o.width = o.height = 64;

@@ -85,7 +85,8 @@ struct RenderOptions {
 
 //! The albedo at a point of a face: linear RGB, nominally in [0, 1] (clamped after lighting).
 //! `barycentric` holds the weights of mesh.vertices(face) in that order, each in [0, 1],
-//! summing to 1. Called once per covered sample, in a fixed order, from the calling thread.
+//! summing to 1. Called once per face seen in a pixel (at the centroid of the samples it covers
+//! there), in a fixed order, from the calling thread.
 using Shader = std::function<Eigen::Vector3f(Face face, const Eigen::Vector3d& barycentric)>;
 
 //! Renders the mesh from `view`: orthographic projection framing the bounding sphere of the
@@ -93,7 +94,8 @@ using Shader = std::function<Eigen::Vector3f(Face face, const Eigen::Vector3d& b
 //! z-buffered (on equal depth the lower face index wins), lit by a headlight (light along the
 //! view direction) with Lambert shading, two-sided so back faces of open meshes are lit too.
 //! A mesh with no faces gives a background-only image. Alpha is 255 everywhere.
-//! Cost: O(#faces + width · height · supersample²), memory 8 bytes per sample.
+//! Cost: O(#faces + width · height · supersample²) with about one shader call per pixel, memory
+//! 8 bytes per sample.
 //! \throws UsageError when an option is out of range, the view direction is zero or not finite,
 //! the shader is empty, or a face has a vertex with a non-finite position.
 Image render(const Mesh& mesh, const Shader& shader, const View& view,

@@ -5,6 +5,7 @@
 #include <rectatlas/geometry.h>
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -49,12 +50,13 @@ Color decode(const std::uint8_t* p) {
 // mean, computed from the previous round only, so the result does not depend on the scan order.
 void dilate_once(render::Image& image) {
   // The new pixels are set after the scan: only the frontier changes, so no copy of the image.
+  // Rows are scanned in parallel, each collecting its own writes.
   struct Write {
-    int x, y;
+    int x;
     Color c;
   };
-  std::vector<Write> writes;
-  for (int y = 0; y < image.height; ++y)
+  std::vector<std::vector<Write>> writes(static_cast<std::size_t>(image.height));
+  tbb::parallel_for(0, image.height, [&](int y) {
     for (int x = 0; x < image.width; ++x) {
       if (image.pixel(x, y)[3] != 0) continue;
       Color sum = Color::Zero();
@@ -68,9 +70,12 @@ void dilate_once(render::Image& image) {
           sum += decode(p);
           ++n;
         }
-      if (n > 0) writes.push_back({x, y, sum / static_cast<float>(n)});
+      if (n > 0) writes[static_cast<std::size_t>(y)].push_back({x, sum / static_cast<float>(n)});
     }
-  for (const Write& w : writes) image.set(w.x, w.y, render::opaque_srgb8(w.c));
+  });
+  for (int y = 0; y < image.height; ++y)
+    for (const Write& w : writes[static_cast<std::size_t>(y)])
+      image.set(w.x, y, render::opaque_srgb8(w.c));
 }
 
 // The solid checker at p: 1 in light cells, 0 in dark ones (odd sum of cell coordinates), and
@@ -102,7 +107,9 @@ render::Image bake_checker_texture(const chart::ChartSet& cs, const Atlas& atlas
   const std::vector<Color> palette = render::distinct_colors(cs.rectangles.size());
   const float tint = static_cast<float>(o.tint), dark = static_cast<float>(o.dark);
 
-  for (std::size_t k = 0; k < cs.rectangles.size(); ++k) {
+  // Each chart writes only its own sample block (blocks do not overlap), so the charts are baked
+  // in parallel with the same result for any number of threads.
+  tbb::parallel_for(std::size_t{0}, cs.rectangles.size(), [&](std::size_t k) {
     const chart::ChartRectangle& r = cs.rectangles[k];
     const Color chart_tint = Color::Constant(1.0F - tint) + tint * palette[k];
     for (std::int64_t j = 0; j <= r.height; ++j)
@@ -118,7 +125,7 @@ render::Image bake_checker_texture(const chart::ChartSet& cs, const Atlas& atlas
         image.set(static_cast<int>(x), height - 1 - static_cast<int>(y),
                   render::opaque_srgb8(base * (dark + (1.0F - dark) * light)));
       }
-  }
+  });
   for (int round = 0; round < o.dilate; ++round) dilate_once(image);
   return image;
 }

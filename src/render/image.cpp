@@ -13,13 +13,10 @@
 #include <cstring>
 #include <limits>
 #include <numbers>
+#include <string>
 #include <string_view>
 
-// Static linkage keeps stb's symbols private to this file, so another translation unit (or a
-// library such as tinygltf) that also carries the implementation does not clash at link time.
-#define STB_IMAGE_WRITE_STATIC
-#define STB_IMAGE_WRITE_IMPLEMENTATION
-#include <stb/stb_image_write.h>
+#include <png.h>
 
 namespace rectatlas::render {
 namespace {
@@ -61,12 +58,6 @@ Eigen::Vector3f hsv_to_rgb(double h, double s, double v) {
     return static_cast<float>(v - v * s * std::clamp(std::min(k, 4.0 - k), 0.0, 1.0));
   };
   return {channel(5.0), channel(3.0), channel(1.0)};
-}
-
-void append_bytes(void* context, void* data, int size) {
-  auto* out = static_cast<std::vector<std::uint8_t>*>(context);
-  const auto* bytes = static_cast<const std::uint8_t*>(data);
-  out->insert(out->end(), bytes, bytes + size);
 }
 
 }  // namespace
@@ -176,10 +167,24 @@ std::vector<std::uint8_t> encode(const Image& image, std::string_view who) {
   if (image.rgba.size() != expected)
     throw UsageError(fmt::format("{}: image holds {} bytes, {}x{} RGBA needs {}", who,
                                  image.rgba.size(), image.width, image.height, expected));
-  std::vector<std::uint8_t> bytes;
-  const int ok = stbi_write_png_to_func(append_bytes, &bytes, image.width, image.height, 4,
-                                        image.rgba.data(), 4 * image.width);
-  if (ok == 0 || bytes.empty()) throw Error(fmt::format("{}: PNG encoding failed", who));
+  // libpng's simplified API reports errors through its return value and message (no longjmp
+  // through our frames). Its fast mode (zlib level 3, no row filters) encodes the pictures 4–6×
+  // faster than stb_image_write's default (level 8, every filter tried per row) at about the
+  // same size; one pass into a buffer of the worst-case size avoids encoding twice.
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  png.width = static_cast<png_uint_32>(image.width);
+  png.height = static_cast<png_uint_32>(image.height);
+  png.format = PNG_FORMAT_RGBA;
+  png.flags = PNG_IMAGE_FLAG_FAST;
+  png_alloc_size_t size = PNG_IMAGE_PNG_SIZE_MAX(png);
+  std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
+  const int ok = png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgba.data(),
+                                           4 * image.width, nullptr);
+  const std::string message = png.message;
+  png_image_free(&png);
+  if (ok == 0 || size == 0) throw Error(fmt::format("{}: PNG encoding failed: {}", who, message));
+  bytes.resize(static_cast<std::size_t>(size));
   return bytes;
 }
 

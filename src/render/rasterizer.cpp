@@ -3,10 +3,10 @@
 // Pass 1 scan-converts every face into a supersampled buffer of (depth, face) with integer edge
 // functions on 8-bit sub-sample fixed-point coordinates and a top-left fill rule, so faces sharing
 // an edge cover each sample exactly once (no cracks, no double hits) and the result does not
-// depend on rounding. Pass 2 walks the output pixels, shades each of their covered samples once
-// (barycentrics recomputed from the same fixed-point coordinates; under an orthographic camera
-// they equal the 3D barycentrics), and averages the s × s samples in linear RGB before the sRGB
-// encoding.
+// depend on rounding. Pass 2 walks the output pixels and shades each face seen in a pixel once,
+// at the centroid of its samples there (barycentrics from the same fixed-point coordinates;
+// under an orthographic camera they equal the 3D barycentrics), and averages the s × s samples
+// (weighted by those counts, background included) in linear RGB before the sRGB encoding.
 
 #include <rectatlas/error.h>
 #include <rectatlas/geometry.h>
@@ -233,17 +233,19 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
   const Eigen::Vector3f bg(srgb8_to_linear(bg8[0]), srgb8_to_linear(bg8[1]),
                            srgb8_to_linear(bg8[2]));
 
-  auto shade = [&](std::size_t s, int si, int sj) -> Eigen::Vector3f {
-    const Face f(buf.face[s]);
+  // (px, py): a point in fixed-point sample coordinates inside face f.
+  auto shade = [&](Face f, double px, double py) -> Eigen::Vector3f {
     const auto v = mesh.vertices(f);
-    const std::int64_t px = si * kSubOne + kSubHalf, py = sj * kSubOne + kSubHalf;
     const std::int64_t x0 = sx[v[0].idx()], y0 = sy[v[0].idx()];
     const std::int64_t x1 = sx[v[1].idx()], y1 = sy[v[1].idx()];
     const std::int64_t x2 = sx[v[2].idx()], y2 = sy[v[2].idx()];
     const double area2 = static_cast<double>(edge(x0, y0, x1, y1, x2, y2));
-    Eigen::Vector3d bary(static_cast<double>(edge(x1, y1, x2, y2, px, py)) / area2,
-                         static_cast<double>(edge(x2, y2, x0, y0, px, py)) / area2, 0.0);
-    bary = bary.cwiseMax(0.0).cwiseMin(1.0);  // exact ints: only guards against rounding
+    auto edge_at = [&](std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by) {
+      return static_cast<double>(bx - ax) * (py - static_cast<double>(ay)) -
+             static_cast<double>(by - ay) * (px - static_cast<double>(ax));
+    };
+    Eigen::Vector3d bary(edge_at(x1, y1, x2, y2) / area2, edge_at(x2, y2, x0, y0) / area2, 0.0);
+    bary = bary.cwiseMax(0.0).cwiseMin(1.0);  // inside by construction: only guards rounding
     bary.z() = std::max(0.0, 1.0 - bary.x() - bary.y());
 
     const Eigen::Vector3f& nf_dir = face_normals[f.idx()];
@@ -280,26 +282,50 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
     return c.cwiseMin(1.0F);
   };
 
+  // Multisampling: the coverage and depth test run per sample, but each face seen in a pixel is
+  // shaded once, at the centroid of its samples there (inside the face: a convex combination of
+  // inside points), and weighted by their count. Most pixels see one face, so the shader runs
+  // about once per pixel instead of ss² times.
   const float inv_count = 1.0F / static_cast<float>(ss * ss);
+  struct Hit {
+    Index face;
+    int count;
+    std::int64_t sum_x, sum_y;
+  };
+  std::vector<Hit> hits;
+  hits.reserve(static_cast<std::size_t>(ss * ss));
   for (int y = 0; y < options.height; ++y) {
     for (int x = 0; x < options.width; ++x) {
-      Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-      bool any = false;
+      hits.clear();
+      int background = 0;
       for (int dj = 0; dj < ss; ++dj) {
         const int sj = y * ss + dj;
         for (int di = 0; di < ss; ++di) {
           const int si = x * ss + di;
-          const std::size_t s = static_cast<std::size_t>(sj) * static_cast<std::size_t>(buf.w) +
-                                static_cast<std::size_t>(si);
-          if (buf.face[s] == kInvalidIndex) {
-            sum += bg;
-          } else {
-            sum += shade(s, si, sj);
-            any = true;
+          const Index f = buf.face[static_cast<std::size_t>(sj) * static_cast<std::size_t>(buf.w) +
+                                   static_cast<std::size_t>(si)];
+          if (f == kInvalidIndex) {
+            ++background;
+            continue;
           }
+          auto it =
+              std::find_if(hits.begin(), hits.end(), [f](const Hit& h) { return h.face == f; });
+          if (it == hits.end()) it = hits.insert(hits.end(), Hit{f, 0, 0, 0});
+          ++it->count;
+          it->sum_x += si;
+          it->sum_y += sj;
         }
       }
-      if (!any) continue;  // already the background
+      if (hits.empty()) continue;  // already the background
+      Eigen::Vector3f sum = static_cast<float>(background) * bg;
+      for (const Hit& h : hits) {
+        const double n = static_cast<double>(h.count);
+        const double px = (static_cast<double>(h.sum_x) / n) * static_cast<double>(kSubOne) +
+                          static_cast<double>(kSubHalf);
+        const double py = (static_cast<double>(h.sum_y) / n) * static_cast<double>(kSubOne) +
+                          static_cast<double>(kSubHalf);
+        sum += static_cast<float>(h.count) * shade(Face(h.face), px, py);
+      }
       sum *= inv_count;
       std::uint8_t* p = image.pixel(x, y);
       for (int c = 0; c < 3; ++c) p[c] = linear_to_srgb8(sum[c]);
