@@ -9,10 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <string>
 #include <numbers>
+#include <string>
 #include <vector>
 
+#include "chart/embedding_system.h"
 #include "helpers.h"
 
 namespace rectatlas {
@@ -23,9 +24,8 @@ using chart::EmbeddingOptions;
 using chart::EmbeddingResult;
 using chart::EmbeddingWeights;
 
-constexpr EmbeddingWeights kAllWeights[] = {EmbeddingWeights::kShapePreserving,
-                                            EmbeddingWeights::kMeanValue,
-                                            EmbeddingWeights::kUniform};
+constexpr EmbeddingWeights kAllWeights[] = {
+    EmbeddingWeights::kShapePreserving, EmbeddingWeights::kMeanValue, EmbeddingWeights::kUniform};
 
 // The boundary vertices of a one-loop mesh in face (counter-clockwise) order. boundary_loops()
 // follows the boundary half-edges, which run against the faces, so the order is reversed.
@@ -112,7 +112,8 @@ TEST(Embedding, LinearPrecisionOnAnIrregularPlanarMesh) {
   }
   const EmbeddingResult u = embed_disk(m, b, uv, with(EmbeddingWeights::kUniform));
   double err = 0.0;
-  for (Vertex v : m.vertices()) err = std::max(err, (u.uv[v.idx()] - m.position(v).head<2>()).norm());
+  for (Vertex v : m.vertices())
+    err = std::max(err, (u.uv[v.idx()] - m.position(v).head<2>()).norm());
   EXPECT_GT(err, 1e-3) << "uniform weights ignore the geometry";
 }
 
@@ -226,6 +227,37 @@ TEST(Embedding, IsDeterministic) {
   }
 }
 
+TEST(Embedding, ReusedSystemSolvesAsEmbedDiskDoes) {
+  // One system solved with several divisor sets (the relaxation's pattern: none first, then
+  // others, then none again) gives embed_disk's result bit for bit each time, for every weight.
+  const Mesh m = shapes::make_shape(shapes::Shape::kTerrain, 2000);
+  const std::vector<Vertex> b = ccw_boundary(m);
+  const std::vector<Eigen::Vector2d> uv = circle_by_arc_length(m, b, 1.5);
+  std::vector<std::vector<double>> divisors(3);
+  divisors[1].resize(m.num_vertices());
+  for (Vertex v : m.vertices()) divisors[1][v.idx()] = 1.0 + (v.idx() % 5);
+  divisors[2] = divisors[1];
+  std::reverse(divisors[2].begin(), divisors[2].end());
+  for (EmbeddingWeights w : kAllWeights) {
+    chart::detail::EmbeddingSystem system(m, b, uv, with(w));
+    for (int pass = 0; pass < 2; ++pass)
+      for (const std::vector<double>& d : divisors) {
+        EmbeddingOptions o = with(w);
+        o.neighbor_divisor = d;
+        const EmbeddingResult fresh = embed_disk(m, b, uv, o);
+        const EmbeddingResult reused = system.solve(d);
+        ASSERT_EQ(fresh.uv.size(), reused.uv.size());
+        for (std::size_t i = 0; i < fresh.uv.size(); ++i) ASSERT_EQ(fresh.uv[i], reused.uv[i]) << i;
+        EXPECT_EQ(fresh.cholesky, reused.cholesky);
+        EXPECT_EQ(fresh.fallback_vertices, reused.fallback_vertices);
+        EXPECT_EQ(fresh.degenerate, reused.degenerate);
+      }
+    std::vector<double> bad = divisors[1];
+    bad[7] = -1.0;
+    EXPECT_THROW(system.solve(bad), UsageError);
+  }
+}
+
 TEST(Embedding, ScaleInvariant) {
   // Positions and boundary scaled by 1e-4 give the same UV up to that scale.
   Mesh m = shapes::make_shape(shapes::Shape::kTerrain, 2000);
@@ -321,7 +353,8 @@ TEST(Embedding, NonDisksThrowUsageError) {
   std::reverse(b.begin(), b.end());
   std::vector<Eigen::Vector2d> uv;
   for (std::size_t i = 0; i < b.size(); ++i) {
-    const double a = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(b.size());
+    const double a =
+        2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(b.size());
     uv.emplace_back(std::cos(a), std::sin(a));
   }
   EXPECT_THROW(embed_disk(cyl, b, uv), UsageError);

@@ -23,30 +23,54 @@ CutSurface build_cut_surface(const Mesh& mesh, const cluster::Clustering& c) {
   tbb::parallel_for(
       tbb::blocked_range<Index>(0, static_cast<Index>(mesh.num_vertices()), 2048),
       [&](const tbb::blocked_range<Index>& range) {
-        std::vector<Halfedge> fan;
+        // Per fan entry i (outgoing half-edge fan[i], counter-clockwise): its corner 3f + k, or
+        // invalid at a boundary gap, and whether edge(fan[i]) glues its face to the one before
+        // (the face of opposite(fan[i]) is that of fan[i - 1]: ccw_rotated is opposite ∘ prev).
+        std::vector<Index> corner;
+        std::vector<char> joined;
         for (Index vi = range.begin(); vi != range.end(); ++vi) {
           const Vertex v(vi);
-          fan.clear();
-          mesh.for_each_outgoing(v, [&](Halfedge h) { fan.push_back(h); });
-          const std::size_t n = fan.size();
-          // face(fan[i - 1]) and face(fan[i]) meet across edge(fan[i]); a run starts where it is
-          // not glued. With every edge glued, the whole fan is one run.
+          corner.clear();
+          joined.clear();
+          Index previous_chart = kInvalidIndex;
+          mesh.for_each_outgoing(v, [&](Halfedge h) {
+            const Face f = mesh.face(h);
+            if (!f.is_valid()) {
+              corner.push_back(kInvalidIndex);
+              joined.push_back(0);
+              previous_chart = kInvalidIndex;
+              return;
+            }
+            // v is the tail of h, so its index in vertices(f) follows from h's place in f.
+            const Halfedge first = mesh.halfedge(f);
+            const Index k = h == first ? 0 : h == mesh.next(first) ? 1 : 2;
+            corner.push_back(3 * f.idx() + k);
+            const Index chart = c.face_cluster[f.idx()];
+            joined.push_back(chart == previous_chart && c.edge_seam[mesh.edge(h).idx()] == 0);
+            previous_chart = chart;
+          });
+          const std::size_t n = corner.size();
+          if (n == 0) continue;
+          // The first entry's edge joins it to the last face of the fan.
+          const Index last_chart =
+              corner[n - 1] == kInvalidIndex ? kInvalidIndex : c.face_cluster[corner[n - 1] / 3];
+          joined[0] = corner[0] != kInvalidIndex && last_chart != kInvalidIndex &&
+                      c.face_cluster[corner[0] / 3] == last_chart &&
+                      c.edge_seam[mesh.edge(mesh.halfedge(v)).idx()] == 0;
+          // A run starts where the edge is not glued. With every edge glued, the whole fan is one.
           std::size_t s = 0;
-          while (s < n && glued(mesh, c, mesh.edge(fan[s]))) ++s;
+          while (s < n && joined[s] != 0) ++s;
           if (s == n) s = 0;
           for (std::size_t i = 0; i < n;) {
             std::size_t j = i;
             Index low = kInvalidIndex;
             do {
-              const Face f = mesh.face(fan[(s + j) % n]);
-              if (f.is_valid())
-                low = std::min(low, 3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v)));
+              low = std::min(low, corner[(s + j) % n]);
               ++j;
-            } while (j < n && glued(mesh, c, mesh.edge(fan[(s + j) % n])));
+            } while (j < n && joined[(s + j) % n] != 0);
             for (; i < j; ++i) {
-              const Face f = mesh.face(fan[(s + i) % n]);
-              if (f.is_valid())
-                lowest[3 * f.idx() + static_cast<Index>(mesh.corner_index(f, v))] = low;
+              const Index at = corner[(s + i) % n];
+              if (at != kInvalidIndex) lowest[at] = low;
             }
           }
         }

@@ -1,6 +1,8 @@
 #include <rectatlas/embedding.h>
 #include <rectatlas/error.h>
 
+#include "chart/embedding_system.h"
+
 #include <Eigen/Geometry>
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
@@ -241,9 +243,9 @@ bool shape_preserving_weights(Ring& ring) {
 
 void uniform_weights(Ring& ring) { std::fill(ring.weight.begin(), ring.weight.end(), 1.0); }
 
-// Fills ring.weight for v (normalized to sum 1). Returns false when it had to fall back.
-bool compute_weights(const Mesh& disk, Vertex v, EmbeddingWeights kind,
-                     std::span<const double> divisor, Ring& ring) {
+// Fills ring.weight for v, before any divisor and normalization. Returns false when it had to
+// fall back.
+bool compute_weights(const Mesh& disk, Vertex v, EmbeddingWeights kind, Ring& ring) {
   gather_ring(disk, v, ring);
   bool ok = true;
   switch (kind) {
@@ -259,14 +261,6 @@ bool compute_weights(const Mesh& disk, Vertex v, EmbeddingWeights kind,
       uniform_weights(ring);
       break;
   }
-  if (!divisor.empty()) {
-    for (std::size_t j = 0; j < ring.vertex.size(); ++j) {
-      ring.weight[j] /= divisor[ring.vertex[j].idx()];
-    }
-  }
-  double sum = 0.0;
-  for (double w : ring.weight) sum += w;
-  for (double& w : ring.weight) w /= sum;
   return ok;
 }
 
@@ -286,10 +280,14 @@ Eigen::MatrixX2d solve_with(Solver& solver, const Eigen::SparseMatrix<double>& a
 
 }  // namespace
 
-EmbeddingResult embed_disk(const Mesh& disk, std::span<const Vertex> boundary,
-                           std::span<const Eigen::Vector2d> boundary_uv,
-                           const EmbeddingOptions& options) {
+namespace detail {
+
+EmbeddingSystem::EmbeddingSystem(const Mesh& disk, std::span<const Vertex> boundary,
+                                 std::span<const Eigen::Vector2d> boundary_uv,
+                                 const EmbeddingOptions& options)
+    : disk_(disk), options_(options) {
   const auto start = std::chrono::steady_clock::now();
+  options_.neighbor_divisor.clear();
   if (boundary.size() != boundary_uv.size()) {
     throw UsageError("embed_disk: " + std::to_string(boundary.size()) + " boundary vertices but " +
                      std::to_string(boundary_uv.size()) + " boundary positions");
@@ -308,7 +306,45 @@ EmbeddingResult embed_disk(const Mesh& disk, std::span<const Vertex> boundary,
     }
   }
   if (options.require_convex_boundary) check_convex(boundary_uv, options.convexity_tolerance);
-  const std::span<const double> divisor(options.neighbor_divisor);
+
+  boundary_uv_.assign(nv, Eigen::Vector2d::Zero());
+  Eigen::Vector2d lo = boundary_uv[0], hi = boundary_uv[0];
+  for (std::size_t i = 0; i < boundary.size(); ++i) {
+    boundary_uv_[boundary[i].idx()] = boundary_uv[i];
+    polygon_area_ += 0.5 * cross2(boundary_uv[i], boundary_uv[(i + 1) % boundary.size()]);
+    lo = lo.cwiseMin(boundary_uv[i]);
+    hi = hi.cwiseMax(boundary_uv[i]);
+  }
+  extent_ = (hi - lo).norm();
+
+  // Unknown k is the k-th interior vertex in index order (deterministic numbering).
+  unknown_.assign(nv, kInvalidIndex);
+  for (Vertex v : disk.vertices()) {
+    if (slot[v.idx()] == kInvalidIndex) {
+      unknown_[v.idx()] = static_cast<Index>(interior_.size());
+      interior_.push_back(v);
+    }
+  }
+  // The weights from the 3D one-rings, before divisors and normalization: the same for every
+  // solve, so computed once.
+  offset_.assign(interior_.size() + 1, 0);
+  nbr_.reserve(6 * interior_.size());
+  weight_.reserve(6 * interior_.size());
+  Ring ring;
+  for (std::size_t k = 0; k < interior_.size(); ++k) {
+    if (!compute_weights(disk, interior_[k], options.weights, ring)) ++fallback_vertices_;
+    for (std::size_t j = 0; j < ring.vertex.size(); ++j) {
+      nbr_.push_back(ring.vertex[j].idx());
+      weight_.push_back(ring.weight[j]);
+    }
+    offset_[k + 1] = nbr_.size();
+  }
+  setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+EmbeddingResult EmbeddingSystem::solve(std::span<const double> divisor) {
+  const auto start = std::chrono::steady_clock::now();
+  const std::size_t nv = disk_.num_vertices();
   if (!divisor.empty()) {
     if (divisor.size() != nv) {
       throw UsageError("embed_disk: neighbor_divisor has " + std::to_string(divisor.size()) +
@@ -323,63 +359,40 @@ EmbeddingResult embed_disk(const Mesh& disk, std::span<const Vertex> boundary,
   }
 
   EmbeddingResult result;
-  result.uv.assign(nv, Eigen::Vector2d::Zero());
-  double polygon_area = 0.0;
-  Eigen::Vector2d lo = boundary_uv[0], hi = boundary_uv[0];
-  for (std::size_t i = 0; i < boundary.size(); ++i) {
-    result.uv[boundary[i].idx()] = boundary_uv[i];
-    polygon_area += 0.5 * cross2(boundary_uv[i], boundary_uv[(i + 1) % boundary.size()]);
-    lo = lo.cwiseMin(boundary_uv[i]);
-    hi = hi.cwiseMax(boundary_uv[i]);
-  }
-  const double extent = (hi - lo).norm();
-
-  // Unknown k is the k-th interior vertex in index order (deterministic numbering).
-  std::vector<Index> unknown(nv, kInvalidIndex);
-  std::vector<Vertex> interior;
-  for (Vertex v : disk.vertices()) {
-    if (slot[v.idx()] == kInvalidIndex) {
-      unknown[v.idx()] = static_cast<Index>(interior.size());
-      interior.push_back(v);
-    }
-  }
-  const std::size_t m = interior.size();
+  result.uv = boundary_uv_;
+  const std::size_t m = interior_.size();
   result.interior_vertices = m;
+  result.fallback_vertices = fallback_vertices_;
 
   if (m > 0) {
-    // Row k: u_k − Σ_{j interior} λ_kj u_j = Σ_{j boundary} λ_kj uv_j. Weights are kept (in CSR
-    // form) for the residual check.
-    const bool symmetric = options.weights == EmbeddingWeights::kUniform && divisor.empty();
-    std::vector<std::size_t> offset(m + 1, 0);
-    std::vector<Index> nbr;
-    std::vector<double> lambda;
+    // Row k: u_k − Σ_{j interior} λ_kj u_j = Σ_{j boundary} λ_kj uv_j, with λ the weights
+    // divided by the neighbours' divisors and normalized to sum 1.
+    const bool symmetric = options_.weights == EmbeddingWeights::kUniform && divisor.empty();
+    std::vector<double> lambda(weight_.size());
     std::vector<Eigen::Triplet<double>> triplets;
-    triplets.reserve(7 * m);
-    nbr.reserve(6 * m);
-    lambda.reserve(6 * m);
+    triplets.reserve(m + nbr_.size());
     Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(m), 2);
-    Ring ring;
     for (std::size_t k = 0; k < m; ++k) {
-      if (!compute_weights(disk, interior[k], options.weights, divisor, ring)) {
-        ++result.fallback_vertices;
+      double sum = 0.0;
+      for (std::size_t e = offset_[k]; e < offset_[k + 1]; ++e) {
+        lambda[e] = divisor.empty() ? weight_[e] : weight_[e] / divisor[nbr_[e]];
+        sum += lambda[e];
       }
+      for (std::size_t e = offset_[k]; e < offset_[k + 1]; ++e) lambda[e] /= sum;
       // The uniform system is multiplied by the valence so that it is the symmetric graph
       // Laplacian (row scaling does not change the solution).
-      const double row_scale = symmetric ? static_cast<double>(ring.vertex.size()) : 1.0;
+      const double row_scale = symmetric ? static_cast<double>(offset_[k + 1] - offset_[k]) : 1.0;
       const auto row = static_cast<Eigen::Index>(k);
       triplets.emplace_back(row, row, row_scale);
-      for (std::size_t j = 0; j < ring.vertex.size(); ++j) {
-        const Vertex w = ring.vertex[j];
-        nbr.push_back(w.idx());
-        lambda.push_back(ring.weight[j]);
-        const double entry = ring.weight[j] * row_scale;
-        if (unknown[w.idx()] != kInvalidIndex) {
-          triplets.emplace_back(row, static_cast<Eigen::Index>(unknown[w.idx()]), -entry);
+      for (std::size_t e = offset_[k]; e < offset_[k + 1]; ++e) {
+        const double entry = lambda[e] * row_scale;
+        const Index w = nbr_[e];
+        if (unknown_[w] != kInvalidIndex) {
+          triplets.emplace_back(row, static_cast<Eigen::Index>(unknown_[w]), -entry);
         } else {
-          rhs.row(row) += entry * result.uv[w.idx()].transpose();
+          rhs.row(row) += entry * result.uv[w].transpose();
         }
       }
-      offset[k + 1] = nbr.size();
     }
     Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
     a.setFromTriplets(triplets.begin(), triplets.end());
@@ -398,39 +411,38 @@ EmbeddingResult embed_disk(const Mesh& disk, std::span<const Vertex> boundary,
       // AMD on the symmetric pattern ourselves and let SparseLU keep that order, taking the
       // diagonal pivot unless it is 100× smaller than the column's largest entry: ~2.5× faster
       // than its default COLAMD with partial pivoting on 100K vertices. The residual check
-      // below still guards the result.
-      Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> perm;
-      Eigen::AMDOrdering<int>()(a, perm);
-      const Eigen::SparseMatrix<double> b = perm.transpose() * a * perm;
+      // below still guards the result. The pattern is the same for every solve: one ordering.
+      if (order_.size() == 0) Eigen::AMDOrdering<int>()(a, order_);
+      const Eigen::SparseMatrix<double> b = order_.transpose() * a * order_;
       Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::NaturalOrdering<int>> solver;
       solver.isSymmetric(true);
       solver.setPivotThreshold(0.01);
-      const Eigen::MatrixX2d y = solve_with(solver, b, perm.transpose() * rhs, "SparseLU");
-      x = perm * y;
+      const Eigen::MatrixX2d y = solve_with(solver, b, order_.transpose() * rhs, "SparseLU");
+      x = order_ * y;
     }
     for (std::size_t k = 0; k < m; ++k) {
-      result.uv[interior[k].idx()] = x.row(static_cast<Eigen::Index>(k)).transpose();
+      result.uv[interior_[k].idx()] = x.row(static_cast<Eigen::Index>(k)).transpose();
     }
 
     double worst = 0.0;
     for (std::size_t k = 0; k < m; ++k) {
       Eigen::Vector2d combo = Eigen::Vector2d::Zero();
-      for (std::size_t e = offset[k]; e < offset[k + 1]; ++e)
-        combo += lambda[e] * result.uv[nbr[e]];
-      const double r = (result.uv[interior[k].idx()] - combo).lpNorm<Eigen::Infinity>();
+      for (std::size_t e = offset_[k]; e < offset_[k + 1]; ++e)
+        combo += lambda[e] * result.uv[nbr_[e]];
+      const double r = (result.uv[interior_[k].idx()] - combo).lpNorm<Eigen::Infinity>();
       worst = std::isfinite(r) ? std::max(worst, r) : std::numeric_limits<double>::infinity();
     }
-    result.residual = worst / extent;
-    if (options.max_relative_residual > 0.0 &&
-        !(result.residual <= options.max_relative_residual)) {
+    result.residual = worst / extent_;
+    if (options_.max_relative_residual > 0.0 &&
+        !(result.residual <= options_.max_relative_residual)) {
       throw MethodError("embed_disk: the linear solve is inaccurate (relative residual " +
                         std::to_string(result.residual) + ")");
     }
   }
 
-  const double min_area = options.degenerate_area_ratio * std::abs(polygon_area);
-  for (Face f : disk.faces()) {
-    const auto v = disk.vertices(f);
+  const double min_area = options_.degenerate_area_ratio * std::abs(polygon_area_);
+  for (Face f : disk_.faces()) {
+    const auto v = disk_.vertices(f);
     const Eigen::Vector2d& a = result.uv[v[0].idx()];
     const double area = 0.5 * cross2(result.uv[v[1].idx()] - a, result.uv[v[2].idx()] - a);
     if (area <= min_area) {
@@ -438,8 +450,19 @@ EmbeddingResult embed_disk(const Mesh& disk, std::span<const Vertex> boundary,
       if (area < -min_area) ++result.flipped;
     }
   }
-  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = setup_seconds_ +
+                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  setup_seconds_ = 0.0;
   return result;
+}
+
+}  // namespace detail
+
+EmbeddingResult embed_disk(const Mesh& disk, std::span<const Vertex> boundary,
+                           std::span<const Eigen::Vector2d> boundary_uv,
+                           const EmbeddingOptions& options) {
+  detail::EmbeddingSystem system(disk, boundary, boundary_uv, options);
+  return system.solve(options.neighbor_divisor);
 }
 
 }  // namespace rectatlas::chart

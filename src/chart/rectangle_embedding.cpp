@@ -14,8 +14,9 @@
 #include <utility>
 
 #include "chart/clustering_editor.h"
-#include "chart/embedding_cache.h"
 #include "chart/cut_surface.h"
+#include "chart/embedding_cache.h"
+#include "chart/embedding_system.h"
 #include "chart/loop_walk.h"
 
 namespace rectatlas::chart {
@@ -91,8 +92,7 @@ void build_disk_mesh(ChartDisk& d) {
   try {
     d.disk = Mesh::from_triangles(d.in.points, d.in.tris);
   } catch (const InputError& e) {
-    throw MethodError(
-        fmt::format("its cut surface is not a manifold disk ({})", e.what()));
+    throw MethodError(fmt::format("its cut surface is not a manifold disk ({})", e.what()));
   }
 }
 
@@ -113,7 +113,8 @@ StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2
 // divided by its local stretch, so under-sampled regions pull harder and grow; keep the best.
 EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOptions& o,
                               const EmbeddingOptions& base, std::size_t& kept) {
-  EmbeddingResult best = embed_disk(d.disk, d.in.boundary, d.in.boundary_uv, base);
+  detail::EmbeddingSystem system(d.disk, d.in.boundary, d.in.boundary_uv, base);
+  EmbeddingResult best = system.solve({});
   std::vector<std::array<Eigen::Vector3d, 3>> p;
   std::vector<std::array<Eigen::Vector2d, 3>> q;
   // Solves compare by collapsed faces first (a region squeezed into a thin bay of the boundary
@@ -123,8 +124,7 @@ EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOption
   };
   auto best_score = score(best);
   if (o.relaxation_iterations <= 0 || best.interior_vertices == 0) return best;
-  EmbeddingOptions eo = base;
-  eo.neighbor_divisor.assign(d.disk.num_vertices(), 1.0);
+  std::vector<double> divisor(d.disk.num_vertices(), 1.0);
   std::vector<double> num(d.disk.num_vertices()), den(d.disk.num_vertices());
   const EmbeddingResult* current = &best;
   EmbeddingResult trial;
@@ -147,15 +147,14 @@ EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOption
     }
     for (std::size_t v = 0; v < num.size(); ++v) {
       const double sigma = den[v] > 0.0 ? std::sqrt(num[v] / den[v]) : 1.0;
-      if (std::isfinite(sigma) && sigma > 0.0)
-        eo.neighbor_divisor[v] *= std::pow(sigma, o.relaxation_power);
+      if (std::isfinite(sigma) && sigma > 0.0) divisor[v] *= std::pow(sigma, o.relaxation_power);
     }
     // Divisors only matter relative to each other; keep them in a safe floating range.
-    double lo = eo.neighbor_divisor[0], hi = lo;
-    for (double x : eo.neighbor_divisor) lo = std::min(lo, x), hi = std::max(hi, x);
+    double lo = divisor[0], hi = lo;
+    for (double x : divisor) lo = std::min(lo, x), hi = std::max(hi, x);
     const double mid = std::sqrt(lo * hi);
-    for (double& x : eo.neighbor_divisor) x = std::clamp(x / mid, 1e-150, 1e150);
-    trial = embed_disk(d.disk, d.in.boundary, d.in.boundary_uv, eo);
+    for (double& x : divisor) x = std::clamp(x / mid, 1e-150, 1e150);
+    trial = system.solve(divisor);
     const auto trial_score = score(trial);
     if (!(trial_score < best_score)) break;
     best_score = trial_score;
@@ -232,13 +231,14 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(charts), 1),
                         [&](const tbb::blocked_range<Index>& range) {
-        for (Index k = range.begin(); k != range.end(); ++k) {
-          disks[k] = make_disk(mesh, clustering, borders, cut, offset, corners.charts[k], k, local);
-          if (cache == nullptr) continue;
-          hashes[k] = hash_of(disks[k].in);
-          reused[k] = cache->find(disks[k].in, hashes[k]);
-        }
-      });
+                          for (Index k = range.begin(); k != range.end(); ++k) {
+                            disks[k] = make_disk(mesh, clustering, borders, cut, offset,
+                                                 corners.charts[k], k, local);
+                            if (cache == nullptr) continue;
+                            hashes[k] = hash_of(disks[k].in);
+                            reused[k] = cache->find(disks[k].in, hashes[k]);
+                          }
+                        });
     });
   }
   out.corner_uv.assign(mesh.num_faces(), {});
@@ -267,7 +267,8 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
           if (u.degenerate.size() < e.degenerate.size()) e = std::move(u);
         }
         for (std::size_t i = 0; i < faces.size(); ++i)
-          for (int j = 0; j < 3; ++j) out.corner_uv[faces[i].idx()][j] = e.uv[disks[k].in.tris[i][j]];
+          for (int j = 0; j < 3; ++j)
+            out.corner_uv[faces[i].idx()][j] = e.uv[disks[k].in.tris[i][j]];
         if (cache != nullptr) solved_uv[k] = std::move(e.uv);
       } catch (const Error& e) {
         errors[k] = std::make_exception_ptr(MethodError(fmt::format("chart {}: {}", k, e.what())));
