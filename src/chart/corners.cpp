@@ -85,30 +85,30 @@ Eigen::Vector2d uv_at(const Mesh& mesh, const detail::ClusteringEditor& editor, 
 
 // Splits the border edge of walked half-edge `hw` at fraction t (0 < t < 1) along it through the
 // editor (a corner's UV is interpolated along the edge, new faces keep their chart), and puts the
-// new half-edge into its segment.
+// new half-edge into its segment, `segment` (the one whose step walks hw).
 // Returns the new vertex. The surface is unchanged: the vertex lies on the edge.
-Vertex insert_on_border(Mesh& mesh, detail::ClusteringEditor& editor, Borders& b, Halfedge hw,
-                        double t) {
+Vertex insert_on_border(Mesh& mesh, detail::ClusteringEditor& editor, Borders& b, Index segment,
+                        Halfedge hw, double t) {
   const Edge e = mesh.edge(hw);
   const Halfedge h0 = mesh.halfedge(e, 0), h1 = mesh.opposite(h0);
   // After the split h0 runs a → m, then the tail m → b; h1 runs m → a, after b → m.
   const auto [m, h2] = editor.split_edge(e, hw == h0 ? t : 1.0 - t);
   const Halfedge h3 = mesh.opposite(h2);
   b.fixed.resize(mesh.num_vertices(), 0);
-
-  // The segment holding the edge gains the new half-edge next to the old one.
-  for (Segment& s : b.segments)
-    for (std::size_t i = 0; i < s.halfedges.size(); ++i) {
-      if (s.halfedges[i] == h0) {
-        s.halfedges.insert(s.halfedges.begin() + static_cast<std::ptrdiff_t>(i) + 1, h2);
-        return m;
-      }
-      if (s.halfedges[i] == h1) {
-        s.halfedges.insert(s.halfedges.begin() + static_cast<std::ptrdiff_t>(i), h3);
-        return m;
-      }
+  // The segment gains the new half-edge next to the old one.
+  std::vector<Halfedge>& hs = b.segments[segment].halfedges;
+  for (std::size_t i = 0; i < hs.size(); ++i) {
+    if (hs[i] == h0) {
+      hs.insert(hs.begin() + static_cast<std::ptrdiff_t>(i) + 1, h2);
+      return m;
     }
-  return m;
+    if (hs[i] == h1) {
+      hs.insert(hs.begin() + static_cast<std::ptrdiff_t>(i), h3);
+      return m;
+    }
+  }
+  throw MethodError(fmt::format("place_corners: border edge {} is not in segment {}", e.idx(),
+                                segment));
 }
 
 // The corner search of CornerOptions over one chart's loop `pos` (perimeter p texels), from
@@ -382,7 +382,8 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
                                       borders.segments[loop[pos[step_pos].step].segment].texels);
         const double t = std::clamp((static_cast<double>(target) - a) / (z - a), 0.05, 0.95);
         const std::size_t target_step = pos[step_pos].step;
-        const Vertex m = insert_on_border(mesh, editor, borders, pos[edge_pos].out, t);
+        const Vertex m = insert_on_border(mesh, editor, borders, loop[pos[edge_pos].step].segment,
+                                          pos[edge_pos].out, t);
         pos = positions(mesh, borders, k);
         // On a seam the chart walks the split edge twice; the corner is the copy in this step.
         pick = kInvalidIndex;
