@@ -125,6 +125,26 @@ TEST_F(CliCluster, NoStraightenKeepsTheGrownBorders) {
   }
 }
 
+TEST_F(CliCluster, RetrySmoothnessAngleReachesTheRetry) {
+  // --retry-smoothness-angle 80 (the iterations' angle) leaves more of spot to the final growth
+  // than the default 30; clusters.json says which was asked; out of range exits 2.
+  ASSERT_TRUE(fs::exists(kSpot)) << kSpot;
+  std::size_t final_faces[2] = {0, 0};
+  for (int i = 0; i < 2; ++i) {
+    const fs::path out = dir_ / (i == 0 ? "default" : "strict");
+    const CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " + shell_quote(out) +
+                               (i == 0 ? "" : " --retry-smoothness-angle 80"));
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json j = nlohmann::json::parse(read_all(out / "clusters.json"));
+    EXPECT_EQ(j.at("options").at("retry_smoothness_angle").get<double>(), i == 0 ? 30.0 : 80.0);
+    final_faces[i] = j.at("totals").at("faces_in_final_growth").get<std::size_t>();
+  }
+  EXPECT_LT(final_faces[0], final_faces[1]);
+  const CliRun bad = run_cli("-q cluster " + shell_quote(kSpot) + " -o " +
+                             shell_quote(dir_ / "bad") + " --retry-smoothness-angle 200");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+}
+
 TEST_F(CliCluster, SplitGrowthIsTheSameOnAnyThreadCount) {
   // The bunny (69K faces) reaches 32 clusters, so its iterations grow in two halves: one thread
   // or two, the same clusters.obj; --no-split-growth gives other clusters, and clusters.json

@@ -29,7 +29,6 @@
 #include "cluster/territories.h"
 #include "helpers.h"
 
-
 namespace rectatlas {
 namespace {
 
@@ -432,6 +431,29 @@ TEST(ClusterShapes, SplitGrowthAgreesWithOneGrowth) {
             0.3 * whole.clusters.size());
   EXPECT_LT(split.stats.unassigned_fraction_before_final,
             1.5 * whole.stats.unassigned_fraction_before_final + 0.005);
+}
+
+TEST(ClusterShapes, LooserRetryLeavesLessToTheFinalGrowth) {
+  // The retry before the final growth tests boundary smoothness at retry_smoothness_angle: at
+  // 30° (the default) it places faces that the 80° of the iterations would leave to the final
+  // growth, which tests nothing; every cluster stays valid (the stretch bound included).
+  const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj").mesh;
+  ClusterOptions o;
+  o.retry_smoothness_angle = o.smoothness_angle;
+  const Clustering strict = cluster_and_check("spot, retry at 80°", mesh, o);
+  o.retry_smoothness_angle = 30.0;
+  const Clustering loose = cluster_and_check("spot, retry at 30°", mesh, o);
+  EXPECT_LT(loose.stats.faces_in_final_growth, strict.stats.faces_in_final_growth);
+  EXPECT_LT(loose.stats.unassigned_fraction_before_final,
+            0.5 * strict.stats.unassigned_fraction_before_final);
+  o.retry_smoothness_angle = 181.0;
+  try {
+    cluster::cluster(mesh, o);
+    ADD_FAILURE() << "retry_smoothness_angle 181 was accepted";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("retry_smoothness_angle 181"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(ClusterTerritories, SplitAtTheMedianAndNearestBySteps) {

@@ -111,7 +111,8 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, cons
                   {"stretch_bound", o.cluster.stretch_bound},
                   {"feature_angle", o.cluster.feature_angle},
                   {"min_crease_length", o.cluster.min_crease_length},
-                  {"smoothness_angle", o.cluster.smoothness_angle}};
+                  {"smoothness_angle", o.cluster.smoothness_angle},
+                  {"retry_smoothness_angle", o.cluster.retry_smoothness_angle}};
   return j;
 }
 

@@ -67,6 +67,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                   {"total", s.seconds_total}};
   j["options"] = {{"stretch_bound", o.stretch_bound},
                   {"smoothness_angle", o.smoothness_angle},
+                  {"retry_smoothness_angle", o.retry_smoothness_angle},
                   {"feature_angle", o.feature_angle},
                   {"min_crease_length", o.min_crease_length},
                   {"max_chart_radius", o.max_chart_radius},
@@ -154,25 +155,29 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
 
 void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
   cmd.add_option("--stretch-bound", c.stretch_bound,
-                  "Largest distortion max(Γ, 1/γ) a face may have when it joins a cluster")
+                 "Largest distortion max(Γ, 1/γ) a face may have when it joins a cluster")
       ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
   cmd.add_option("--smoothness-angle", c.smoothness_angle,
-                  "Boundary smoothness angle α of §4.3, degrees")
+                 "Boundary smoothness angle α of §4.3, degrees")
+      ->check(CLI::Range(0.0, 180.0))
+      ->capture_default_str();
+  cmd.add_option("--retry-smoothness-angle", c.retry_smoothness_angle,
+                 "The same angle in the retry of the frontier before the final growth")
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
   cmd.add_option("--feature-angle", c.feature_angle,
-                  "Dihedral angle (degrees) above which an edge is a crease clusters never cross")
+                 "Dihedral angle (degrees) above which an edge is a crease clusters never cross")
       ->check(CLI::Range(1.0, 180.0))
       ->capture_default_str();
   cmd.add_option("--min-crease", c.min_crease_length,
-                  "Shortest crease line that counts, as a multiple of the chart radius; 0 keeps "
-                  "every sharp edge")
+                 "Shortest crease line that counts, as a multiple of the chart radius; 0 keeps "
+                 "every sharp edge")
       ->check(CLI::Range(0.0, 1000.0))
       ->capture_default_str();
   cmd.add_option("--chart-size", c.max_chart_radius,
-                  "Chart-size hint: largest cluster radius as a fraction of sqrt(area); smaller "
-                  "gives more charts, 0 lets distortion alone decide")
+                 "Chart-size hint: largest cluster radius as a fraction of sqrt(area); smaller "
+                 "gives more charts, 0 lets distortion alone decide")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
   cmd.add_option("--max-iterations", c.max_iterations, "Cap on growth iterations")
@@ -184,8 +189,9 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
       "growth attaches leftovers that way (the paper's rule)");
   cmd.add_flag("!--no-straighten", c.straighten_borders,
                "Keep the borders the growth drew instead of shortest paths between their ends");
-  cmd.add_flag("!--no-split-growth", c.split_growth,
-               "Regrow all clusters in one growth per iteration instead of two halves side by side");
+  cmd.add_flag(
+      "!--no-split-growth", c.split_growth,
+      "Regrow all clusters in one growth per iteration instead of two halves side by side");
 }
 
 std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& global) {

@@ -30,6 +30,13 @@ struct ClusterOptions {
   //! Boundary smoothness angle α of §4.3, degrees: a frontier face whose centroid lies within α
   //! of the outward quantized normal of a nearby final-boundary edge is not admitted.
   double smoothness_angle = 80.0;
+  //! The same test, in degrees, in the retry after the last iteration, which offers every
+  //! frontier face to its clusters once more under the criteria (§4.6). A face the retry turns
+  //! down goes to the final growth, which tests no criterion at all; a looser angle here places
+  //! more of them under the stretch and fold-over tests instead. 30°: the unassigned area before
+  //! the final growth falls by 30–75% on the shared meshes (gargoyle 2.7% → 1.8%, dragon 3.3% →
+  //! 1.6%) at the same mean SE (docs/cluster.md).
+  double retry_smoothness_angle = 30.0;
   //! Edges whose dihedral angle exceeds this (degrees) are features: growth never crosses them,
   //! and seeds keep away from them. 180 disables.
   double feature_angle = 80.0;

@@ -3,16 +3,17 @@
 #include <rectatlas/geometry.h>
 
 #include <fmt/format.h>
-#include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "cluster/growth.h"
 #include "cluster/realign.h"
@@ -29,12 +30,17 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
+double cos_degrees(double degrees) { return std::cos(degrees * std::numbers::pi / 180.0); }
+
 void check_options(const ClusterOptions& o) {
   const auto fail = [](const std::string& what) { throw UsageError("cluster options: " + what); };
   if (!(o.stretch_bound >= 1.0))
     fail(fmt::format("stretch_bound {} must be >= 1", o.stretch_bound));
   if (!(o.smoothness_angle >= 0.0 && o.smoothness_angle <= 180.0))
     fail(fmt::format("smoothness_angle {} must be in [0, 180] degrees", o.smoothness_angle));
+  if (!(o.retry_smoothness_angle >= 0.0 && o.retry_smoothness_angle <= 180.0))
+    fail(fmt::format("retry_smoothness_angle {} must be in [0, 180] degrees",
+                     o.retry_smoothness_angle));
   if (!(o.feature_angle > 0.0 && o.feature_angle <= 180.0))
     fail(fmt::format("feature_angle {} must be in (0, 180] degrees", o.feature_angle));
   if (!(o.max_chart_radius >= 0.0)) fail("max_chart_radius must be >= 0");
@@ -82,7 +88,7 @@ class Driver {
   detail::GrowthOptions growth_options() const {
     detail::GrowthOptions g;
     g.stretch_bound = options_.stretch_bound;
-    g.cos_smoothness = std::cos(options_.smoothness_angle * 3.141592653589793 / 180.0);
+    g.cos_smoothness = cos_degrees(options_.smoothness_angle);
     g.max_radius = options_.max_chart_radius * std::sqrt(cache_.total_area);
     g.seam_fallback = options_.seam_fallback;
     return g;
@@ -225,12 +231,16 @@ Clustering Driver::run() {
 
   {
     const auto t = Clock::now();
-    // Each retry admits faces the last one made reachable; a few rounds take nearly all.
+    // Each retry admits faces the last one made reachable; a few rounds take nearly all. The
+    // faces it turns down go to the final growth, which tests nothing: its smoothness test is
+    // looser, so that more of them join under the stretch and fold-over tests.
+    growth_.set_cos_smoothness(cos_degrees(options_.retry_smoothness_angle));
     for (int round = 0; round < 4; ++round) {
       const std::size_t before = growth_.faces_added();
       growth_.retry_frontier();
       if (growth_.faces_added() == before) break;
     }
+    growth_.set_cos_smoothness(cos_degrees(options_.smoothness_angle));
     stats_.seconds_growth += since(t);
   }
   const detail::Gaps before = detail::measure_gaps(cache_, growth_.face_cluster);

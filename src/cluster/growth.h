@@ -36,8 +36,7 @@ Eigen::Vector2d unfold(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                        const Eigen::Vector3d& pc);
 
 //! Whether a face of cluster c other than f has vertex v.
-bool touches(const Mesh& mesh, const std::vector<Index>& face_cluster, Index c, Face f,
-             Vertex v);
+bool touches(const Mesh& mesh, const std::vector<Index>& face_cluster, Index c, Face f, Vertex v);
 
 //! Rigid flattening of a face: centroid at the origin, its first edge along +u.
 Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p);
@@ -69,6 +68,8 @@ class Growth {
   //! Whether the final growth may attach a face by one edge where it touches its cluster along
   //! another too, cutting a seam (the cluster then borders itself). Default true.
   void set_final_seams(bool allowed) { final_seams_ = allowed; }
+  //! The cosine of the boundary smoothness angle for the growths that follow.
+  void set_cos_smoothness(double c) { options_.cos_smoothness = c; }
   //! Offers every frontier face to its clusters once more, under the criteria, in the clusters'
   //! current frames.
   void retry_frontier();
