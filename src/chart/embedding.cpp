@@ -1,8 +1,6 @@
 #include <rectatlas/embedding.h>
 #include <rectatlas/error.h>
 
-#include "chart/embedding_system.h"
-
 #include <Eigen/Geometry>
 #include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
@@ -15,6 +13,8 @@
 #include <limits>
 #include <numbers>
 #include <string>
+
+#include "chart/embedding_system.h"
 
 namespace rectatlas::chart {
 namespace {
