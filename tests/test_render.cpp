@@ -2,6 +2,7 @@
 #include <rectatlas/render.h>
 
 #include <gtest/gtest.h>
+#include <png.h>
 
 #include "render/text.h"
 
@@ -344,6 +345,41 @@ TEST(Render, WritePngHeader) {
   std::filesystem::remove(path);
   EXPECT_THROW(write_png(path, Image()), UsageError);
   EXPECT_THROW(write_png("/nonexistent-dir/x.png", im), Error);
+}
+
+// The PNG decoded by libpng's simplified API, as RGBA8 rows top to bottom.
+std::vector<std::uint8_t> decode_png(const std::vector<std::uint8_t>& bytes, int& w, int& h) {
+  png_image png{};
+  png.version = PNG_IMAGE_VERSION;
+  if (png_image_begin_read_from_memory(&png, bytes.data(), bytes.size()) == 0) return {};
+  png.format = PNG_FORMAT_RGBA;
+  w = static_cast<int>(png.width);
+  h = static_cast<int>(png.height);
+  std::vector<std::uint8_t> out(PNG_IMAGE_SIZE(png));
+  if (png_image_finish_read(&png, nullptr, out.data(), 0, nullptr) == 0) out.clear();
+  png_image_free(&png);
+  return out;
+}
+
+TEST(Render, PngRoundTripsSmallAndLargeImages) {
+  // 37 × 21 is encoded in one pass; 4100 × 4100 (67 MB of RGBA) is first measured, then
+  // encoded. Both decode to the same bytes, alpha included.
+  for (const int side : {0, 4100}) {
+    const int w = side == 0 ? 37 : side, h = side == 0 ? 21 : side;
+    Image im(w, h, {0, 0, 0, 0});
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x)
+        im.set(x, y,
+               {static_cast<std::uint8_t>(x), static_cast<std::uint8_t>(y),
+                static_cast<std::uint8_t>((x * 7) ^ (y * 3)), static_cast<std::uint8_t>(x + y)});
+    const std::vector<std::uint8_t> bytes = encode_png(im);
+    int dw = 0, dh = 0;
+    const std::vector<std::uint8_t> back = decode_png(bytes, dw, dh);
+    EXPECT_EQ(dw, w);
+    EXPECT_EQ(dh, h);
+    EXPECT_TRUE(back == im.rgba) << w << "x" << h;
+    EXPECT_LT(bytes.size(), im.rgba.size()) << w << "x" << h;
+  }
 }
 
 int count_colour(const Image& im, std::array<std::uint8_t, 4> c) {

@@ -170,20 +170,27 @@ std::vector<std::uint8_t> encode(const Image& image, std::string_view who) {
   // libpng's simplified API reports errors through its return value and message (no longjmp
   // through our frames). Its fast mode (zlib level 3, no row filters) encodes the pictures 4–6×
   // faster than stb_image_write's default (level 8, every filter tried per row) at about the
-  // same size; one pass into a buffer of the worst-case size avoids encoding twice.
+  // same size. One pass into a buffer of the worst-case size avoids encoding twice; beyond
+  // kOnePassBytes (a 4096² atlas) a first pass measures instead, so a 16384² texture does not
+  // hold a second gigabyte.
+  constexpr png_alloc_size_t kOnePassBytes = png_alloc_size_t{64} << 20;
   png_image png{};
   png.version = PNG_IMAGE_VERSION;
   png.width = static_cast<png_uint_32>(image.width);
   png.height = static_cast<png_uint_32>(image.height);
   png.format = PNG_FORMAT_RGBA;
   png.flags = PNG_IMAGE_FLAG_FAST;
+  const auto write = [&](void* memory, png_alloc_size_t& size) {
+    const int ok = png_image_write_to_memory(&png, memory, &size, 0, image.rgba.data(),
+                                             4 * image.width, nullptr);
+    const std::string message = png.message;
+    png_image_free(&png);
+    if (ok == 0 || size == 0) throw Error(fmt::format("{}: PNG encoding failed: {}", who, message));
+  };
   png_alloc_size_t size = PNG_IMAGE_PNG_SIZE_MAX(png);
+  if (size > kOnePassBytes) write(nullptr, size);
   std::vector<std::uint8_t> bytes(static_cast<std::size_t>(size));
-  const int ok = png_image_write_to_memory(&png, bytes.data(), &size, 0, image.rgba.data(),
-                                           4 * image.width, nullptr);
-  const std::string message = png.message;
-  png_image_free(&png);
-  if (ok == 0 || size == 0) throw Error(fmt::format("{}: PNG encoding failed: {}", who, message));
+  write(bytes.data(), size);
   bytes.resize(static_cast<std::size_t>(size));
   return bytes;
 }
