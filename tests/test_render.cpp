@@ -13,6 +13,7 @@
 #include <fstream>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace rectatlas::render {
@@ -364,8 +365,7 @@ std::vector<std::uint8_t> decode_png(const std::vector<std::uint8_t>& bytes, int
 TEST(Render, PngRoundTripsSmallAndLargeImages) {
   // 37 × 21 is encoded in one pass; 4100 × 4100 (67 MB of RGBA) is first measured, then
   // encoded. Both decode to the same bytes, alpha included.
-  for (const int side : {0, 4100}) {
-    const int w = side == 0 ? 37 : side, h = side == 0 ? 21 : side;
+  for (const auto& [w, h] : {std::pair{37, 21}, std::pair{4100, 4100}}) {
     Image im(w, h, {0, 0, 0, 0});
     for (int y = 0; y < h; ++y)
       for (int x = 0; x < w; ++x)

@@ -52,11 +52,7 @@ CutSurface build_cut_surface(const Mesh& mesh, const cluster::Clustering& c) {
           const std::size_t n = corner.size();
           if (n == 0) continue;
           // The first entry's edge joins it to the last face of the fan.
-          const Index last_chart =
-              corner[n - 1] == kInvalidIndex ? kInvalidIndex : c.face_cluster[corner[n - 1] / 3];
-          joined[0] = corner[0] != kInvalidIndex && last_chart != kInvalidIndex &&
-                      c.face_cluster[corner[0] / 3] == last_chart &&
-                      c.edge_seam[mesh.edge(mesh.halfedge(v)).idx()] == 0;
+          joined[0] = glued(mesh, c, mesh.edge(mesh.halfedge(v)));
           // A run starts where the edge is not glued. With every edge glued, the whole fan is one.
           std::size_t s = 0;
           while (s < n && joined[s] != 0) ++s;

@@ -285,9 +285,11 @@ namespace detail {
 EmbeddingSystem::EmbeddingSystem(const Mesh& disk, std::span<const Vertex> boundary,
                                  std::span<const Eigen::Vector2d> boundary_uv,
                                  const EmbeddingOptions& options)
-    : disk_(disk), options_(options) {
+    : disk_(disk),
+      weights_(options.weights),
+      degenerate_area_ratio_(options.degenerate_area_ratio),
+      max_relative_residual_(options.max_relative_residual) {
   const auto start = std::chrono::steady_clock::now();
-  options_.neighbor_divisor.clear();
   if (boundary.size() != boundary_uv.size()) {
     throw UsageError("embed_disk: " + std::to_string(boundary.size()) + " boundary vertices but " +
                      std::to_string(boundary_uv.size()) + " boundary positions");
@@ -367,7 +369,7 @@ EmbeddingResult EmbeddingSystem::solve(std::span<const double> divisor) {
   if (m > 0) {
     // Row k: u_k − Σ_{j interior} λ_kj u_j = Σ_{j boundary} λ_kj uv_j, with λ the weights
     // divided by the neighbours' divisors and normalized to sum 1.
-    const bool symmetric = options_.weights == EmbeddingWeights::kUniform && divisor.empty();
+    const bool symmetric = weights_ == EmbeddingWeights::kUniform && divisor.empty();
     std::vector<double> lambda(weight_.size());
     std::vector<Eigen::Triplet<double>> triplets;
     triplets.reserve(m + nbr_.size());
@@ -433,14 +435,13 @@ EmbeddingResult EmbeddingSystem::solve(std::span<const double> divisor) {
       worst = std::isfinite(r) ? std::max(worst, r) : std::numeric_limits<double>::infinity();
     }
     result.residual = worst / extent_;
-    if (options_.max_relative_residual > 0.0 &&
-        !(result.residual <= options_.max_relative_residual)) {
+    if (max_relative_residual_ > 0.0 && !(result.residual <= max_relative_residual_)) {
       throw MethodError("embed_disk: the linear solve is inaccurate (relative residual " +
                         std::to_string(result.residual) + ")");
     }
   }
 
-  const double min_area = options_.degenerate_area_ratio * std::abs(polygon_area_);
+  const double min_area = degenerate_area_ratio_ * std::abs(polygon_area_);
   for (Face f : disk_.faces()) {
     const auto v = disk_.vertices(f);
     const Eigen::Vector2d& a = result.uv[v[0].idx()];

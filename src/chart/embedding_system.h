@@ -27,7 +27,9 @@ class EmbeddingSystem {
 
  private:
   const Mesh& disk_;
-  EmbeddingOptions options_;
+  EmbeddingWeights weights_;
+  double degenerate_area_ratio_;
+  double max_relative_residual_;
   std::vector<Eigen::Vector2d> boundary_uv_;  // per disk vertex; zero inside
   double polygon_area_ = 0.0;
   double extent_ = 0.0;  // the boundary's bounding-box diagonal

@@ -234,13 +234,12 @@ Clustering Driver::run() {
     // Each retry admits faces the last one made reachable; a few rounds take nearly all. The
     // faces it turns down go to the final growth, which tests nothing: its smoothness test is
     // looser, so that more of them join under the stretch and fold-over tests.
-    growth_.set_cos_smoothness(cos_degrees(options_.retry_smoothness_angle));
+    const double cos_retry = cos_degrees(options_.retry_smoothness_angle);
     for (int round = 0; round < 4; ++round) {
       const std::size_t before = growth_.faces_added();
-      growth_.retry_frontier();
+      growth_.retry_frontier(cos_retry);
       if (growth_.faces_added() == before) break;
     }
-    growth_.set_cos_smoothness(cos_degrees(options_.smoothness_angle));
     stats_.seconds_growth += since(t);
   }
   const detail::Gaps before = detail::measure_gaps(cache_, growth_.face_cluster);

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "mesh/union_find.h"
 
@@ -86,8 +87,7 @@ std::array<Eigen::Vector3d, 3> MeshCache::points(Face f) const {
   return {mesh.position(v[0]), mesh.position(v[1]), mesh.position(v[2])};
 }
 
-bool touches(const Mesh& mesh, const std::vector<Index>& face_cluster, Index c, Face f,
-             Vertex v) {
+bool touches(const Mesh& mesh, const std::vector<Index>& face_cluster, Index c, Face f, Vertex v) {
   bool found = false;
   mesh.for_each_outgoing(v, [&](Halfedge h) {
     const Face g = mesh.face(h);
@@ -501,14 +501,16 @@ void Growth::rebuild_grid() {
   }
 }
 
-void Growth::retry_frontier() {
+void Growth::retry_frontier(double cos_smoothness) {
   // A face turned down early, when its cluster looked different, may pass now. The clusters
   // were re-aligned since they grew: their edges go back into the grid in their new frames.
   rebuild_grid();
   clear_failed();
   for (Face f : mesh_.faces())
     if (face_cluster[f.idx()] != kInvalidIndex) schedule_neighbours(face_cluster[f.idx()], f);
+  const double kept = std::exchange(options_.cos_smoothness, cos_smoothness);
   grow(false);
+  options_.cos_smoothness = kept;
 }
 
 void Growth::grow(bool ignore_criteria) {

@@ -68,11 +68,9 @@ class Growth {
   //! Whether the final growth may attach a face by one edge where it touches its cluster along
   //! another too, cutting a seam (the cluster then borders itself). Default true.
   void set_final_seams(bool allowed) { final_seams_ = allowed; }
-  //! The cosine of the boundary smoothness angle for the growths that follow.
-  void set_cos_smoothness(double c) { options_.cos_smoothness = c; }
   //! Offers every frontier face to its clusters once more, under the criteria, in the clusters'
-  //! current frames.
-  void retry_frontier();
+  //! current frames, with cos_smoothness for the smoothness test of this retry alone.
+  void retry_frontier(double cos_smoothness);
   std::size_t faces_added() const { return clock_; }
   //! Marks f as taken by a cluster this growth does not grow (`others`, an id no planted
   //! cluster has): f stands still, and borders with it are final like any neighbour's.
