@@ -275,6 +275,33 @@ TEST(GeometryImage, SameBitsForAnyThreadCount) {
   EXPECT_EQ(a.mask, c.mask);
 }
 
+TEST(GeometryImage, PositionsOnlyKeepsThePositionsBitForBit) {
+  const Built& b = creature();
+  atlas::GeometryImageOptions positions_only;
+  positions_only.normals = false;
+  const atlas::GeometryImage full = atlas::sample_geometry(b.cs, b.atlas);
+  const atlas::GeometryImage lean = atlas::sample_geometry(b.cs, b.atlas, positions_only);
+  EXPECT_TRUE(lean.normals.empty());
+  ASSERT_EQ(lean.positions.size(), full.positions.size());
+  EXPECT_EQ(std::memcmp(lean.positions.data(), full.positions.data(),
+                        full.positions.size() * sizeof(Vector3d)),
+            0);
+  EXPECT_EQ(lean.mask, full.mask);
+  EXPECT_EQ(lean.samples, full.samples);
+  // The checker bake reads positions only: the same texture either way.
+  EXPECT_EQ(atlas::bake_checker_texture(b.cs, b.atlas, lean).rgba,
+            atlas::bake_checker_texture(b.cs, b.atlas, full).rgba);
+  // Writing normals it does not hold is refused, not written as zeros.
+  const std::string path = (std::filesystem::temp_directory_path() / "ra_no_normals.exr").string();
+  try {
+    io::write_geometry_exr(path, lean, io::GeometryChannel::kNormals);
+    ADD_FAILURE() << "normals written from an image without normals";
+  } catch (const UsageError& e) {
+    EXPECT_NE(std::string(e.what()).find("no normals"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(path));
+}
+
 TEST(GeometryImage, RejectsBadInputs) {
   const Built& b = creature();
   atlas::GeometryImageOptions bad;

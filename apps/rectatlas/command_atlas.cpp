@@ -66,6 +66,7 @@ void write_sampled_outputs(const chart::ChartSet& cs, const atlas::Atlas& single
   progress.stage("sampling");
   atlas::GeometryImageOptions sampling;
   sampling.threads = options.chart.threads;
+  sampling.normals = options.geometry_image;
   const atlas::GeometryImage geometry = atlas::sample_geometry(cs, single, sampling);
   const render::Image texture = atlas::bake_checker_texture(cs, single, geometry);
   progress.stage("drawing");

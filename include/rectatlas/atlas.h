@@ -64,6 +64,13 @@ inline Eigen::Vector2d atlas_position(const Placement& p, const chart::ChartRect
   return {x + static_cast<double>(r.height) - t.y(), y + t.x()};
 }
 
+//! atlas_position() of sample (i, j), 0 ≤ i ≤ w, 0 ≤ j ≤ h, in integers: its atlas pixel.
+inline std::array<std::int64_t, 2> atlas_pixel(const Placement& p, const chart::ChartRectangle& r,
+                                               std::int64_t i, std::int64_t j) {
+  if (!p.rotated) return {p.x + i, p.y + j};
+  return {p.x + r.height - j, p.y + i};
+}
+
 //! The block's size in atlas pixels: (w+1) × (h+1), or (h+1) × (w+1) rotated.
 inline std::array<std::int64_t, 2> block_size(const Placement& p, const chart::ChartRectangle& r) {
   return p.rotated ? std::array<std::int64_t, 2>{r.height + 1, r.width + 1}

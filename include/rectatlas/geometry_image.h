@@ -27,6 +27,9 @@ namespace rectatlas::atlas {
 struct GeometryImageOptions {
   //! Worker threads (0: all cores). The result never depends on it.
   int threads = 0;
+  //! Sample the normals too; false leaves GeometryImage::normals empty (a checker bake reads
+  //! only the positions, and skips a second W × H image of doubles).
+  bool normals = true;
 };
 
 //! W × H images over the atlas, pixel (x, y) at index y · W + x with y = 0 the BOTTOM row
@@ -38,7 +41,8 @@ struct GeometryImage {
   std::vector<Eigen::Vector3d> positions;
   //! Unit normal per pixel, interpolated from area-and-angle weighted vertex normals
   //! (mesh::vertex_normals) and normalized; zero where mask is 0 (and where the interpolated
-  //! normal vanishes, which only opposite vertex normals across a fold can cause).
+  //! normal vanishes, which only opposite vertex normals across a fold can cause). Empty when
+  //! GeometryImageOptions::normals is false.
   std::vector<Eigen::Vector3d> normals;
   //! 1 at chart samples, 0 at unused pixels.
   std::vector<std::uint8_t> mask;

@@ -11,6 +11,7 @@
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -89,15 +90,16 @@ std::vector<Sample> segment_samples(const chart::ChartSet& cs, const std::vector
     while (j + 1 < n && offset[j + 1] < x) ++j;
     Sample& o = out[static_cast<std::size_t>(t)];
     const Vertex a = vertex[j], b = vertex[j + 1];
+    const bool normals = !vn.empty();
     if (std::abs(x - offset[j]) <= kSnap) {
-      o = {mesh.position(a), vn[a.idx()]};
+      o = {mesh.position(a), normals ? vn[a.idx()] : Vector3d::Zero()};
     } else if (std::abs(offset[j + 1] - x) <= kSnap) {
-      o = {mesh.position(b), vn[b.idx()]};
+      o = {mesh.position(b), normals ? vn[b.idx()] : Vector3d::Zero()};
     } else {
       const double span = offset[j + 1] - offset[j];
       const double l = span > 0.0 ? std::clamp((x - offset[j]) / span, 0.0, 1.0) : 0.0;
       o.position = (1.0 - l) * mesh.position(a) + l * mesh.position(b);
-      o.normal = unit_or_zero((1.0 - l) * vn[a.idx()] + l * vn[b.idx()]);
+      if (normals) o.normal = unit_or_zero((1.0 - l) * vn[a.idx()] + l * vn[b.idx()]);
     }
   }
   return out;
@@ -139,12 +141,14 @@ struct ChartSampler {
   const std::vector<std::vector<Sample>>& segment;
   GeometryImage& out;
 
-  void put(Index k, std::int64_t i, std::int64_t j, const Sample& s) const {
-    const Vector2d q = atlas_position(atlas.charts[k], cs.rectangles[k],
-                                      Vector2d(static_cast<double>(i), static_cast<double>(j)));
-    const std::size_t at = out.index(std::llround(q.x()), std::llround(q.y()));
+  std::size_t slot(Index k, std::int64_t i, std::int64_t j) const {
+    const auto [x, y] = atlas_pixel(atlas.charts[k], cs.rectangles[k], i, j);
+    return out.index(x, y);
+  }
+
+  void put(std::size_t at, const Sample& s) const {
     out.positions[at] = s.position;
-    out.normals[at] = s.normal;
+    if (!out.normals.empty()) out.normals[at] = s.normal;
     out.mask[at] = 1;
   }
 
@@ -155,8 +159,9 @@ struct ChartSampler {
     Sample s;
     s.position = w.x() * cs.mesh.position(v[0]) + w.y() * cs.mesh.position(v[1]) +
                  w.z() * cs.mesh.position(v[2]);
-    s.normal =
-        unit_or_zero(w.x() * vn[v[0].idx()] + w.y() * vn[v[1].idx()] + w.z() * vn[v[2].idx()]);
+    if (!vn.empty())
+      s.normal =
+          unit_or_zero(w.x() * vn[v[0].idx()] + w.y() * vn[v[1].idx()] + w.z() * vn[v[2].idx()]);
     return s;
   }
 
@@ -170,7 +175,6 @@ struct ChartSampler {
     const std::size_t nx = static_cast<std::size_t>(w - 1), ny = static_cast<std::size_t>(h - 1);
     std::vector<double> best(nx * ny, -std::numeric_limits<double>::infinity());
     std::vector<Index> face(nx * ny, kInvalidIndex);
-    std::vector<Vector3d> bary(nx * ny);
     const double eps = 1e-9 * static_cast<double>(std::max(w, h));
     const std::vector<Face>& faces = cs.clustering.clusters[k].faces;
     for (Face f : faces) {
@@ -186,20 +190,30 @@ struct ChartSampler {
                                   std::max({u[0].x(), u[1].x(), u[2].x()}), w);
       const auto [j0, j1] = range(std::min({u[0].y(), u[1].y(), u[2].y()}),
                                   std::max({u[0].y(), u[1].y(), u[2].y()}), h);
-      for (std::int64_t j = j0; j <= j1; ++j)
+      // The weights of vertices 0 and 1 as planes c + x·(i) + y·(j): the scan only ranks the
+      // faces, so the weights of the face that wins are computed again exactly below.
+      const double inv = 1.0 / area2;
+      const auto plane = [inv](const Vector2d& a, const Vector2d& b) {
+        const Vector2d d = b - a;
+        return std::array<double, 3>{(d.y() * a.x() - d.x() * a.y()) * inv, -d.y() * inv,
+                                     d.x() * inv};
+      };
+      const std::array<double, 3> w0 = plane(u[1], u[2]), w1 = plane(u[2], u[0]);
+      for (std::int64_t j = j0; j <= j1; ++j) {
+        const double y = static_cast<double>(j);
+        const double c0 = w0[0] + w0[2] * y, c1 = w1[0] + w1[2] * y;
+        const std::size_t row = static_cast<std::size_t>(j - 1) * nx;
         for (std::int64_t i = i0; i <= i1; ++i) {
-          const Vector2d p(static_cast<double>(i), static_cast<double>(j));
-          const double l0 = cross(u[1], u[2], p) / area2, l1 = cross(u[2], u[0], p) / area2;
-          const double l2 = 1.0 - l0 - l1;
-          const double score = std::min({l0, l1, l2});
-          const std::size_t at =
-              static_cast<std::size_t>(j - 1) * nx + static_cast<std::size_t>(i - 1);
+          const double x = static_cast<double>(i);
+          const double l0 = c0 + w0[1] * x, l1 = c1 + w1[1] * x;
+          const double score = std::min({l0, l1, 1.0 - l0 - l1});
+          const std::size_t at = row + static_cast<std::size_t>(i - 1);
           if (score > best[at]) {
             best[at] = score;
             face[at] = f.idx();
-            bary[at] = {l0, l1, l2};
           }
         }
+      }
     }
     // A sample farther than this (in texels) from every triangle fell into a gap of the
     // embedding's round-off; closer, clamping its weights moves it onto the triangle.
@@ -209,8 +223,15 @@ struct ChartSampler {
       const std::int64_t i = static_cast<std::int64_t>(at % nx) + 1;
       const std::int64_t j = static_cast<std::int64_t>(at / nx) + 1;
       const Vector2d p(static_cast<double>(i), static_cast<double>(j));
-      const bool held = face[at] != kInvalidIndex &&
-                        (best[at] >= 0.0 || distance_to_triangle(cs.corner_uv[face[at]], p) <= gap);
+      Vector3d bary;
+      bool held = false;
+      if (face[at] != kInvalidIndex) {
+        const auto& u = cs.corner_uv[face[at]];
+        const double area2 = cross(u[0], u[1], u[2]);
+        bary = {cross(u[1], u[2], p) / area2, cross(u[2], u[0], p) / area2, 0.0};
+        bary.z() = 1.0 - bary.x() - bary.y();
+        held = bary.minCoeff() >= 0.0 || distance_to_triangle(u, p) <= gap;
+      }
       if (!held) {
         double best_d = std::numeric_limits<double>::infinity();
         for (Face f : faces) {
@@ -222,10 +243,10 @@ struct ChartSampler {
         }
         if (face[at] == kInvalidIndex)
           throw MethodError(fmt::format("geometry image: chart {} has no faces", k));
-        bary[at] = nearest_barycentric(cs.corner_uv[face[at]], p);
+        bary = nearest_barycentric(cs.corner_uv[face[at]], p);
         ++fallbacks;
       }
-      put(k, i, j, interpolate(Face(face[at]), bary[at]));
+      put(slot(k, i, j), interpolate(Face(face[at]), bary));
     }
     return fallbacks;
   }
@@ -257,7 +278,7 @@ struct ChartSampler {
             k, st.segment, start[q], start[q] + t));
       for (std::int64_t o = 0; o <= t; ++o) {
         const Vector2d c = at(o);
-        put(k, std::llround(c.x()), std::llround(c.y()),
+        put(slot(k, std::llround(c.x()), std::llround(c.y())),
             samples[static_cast<std::size_t>(st.reversed ? t - o : o)]);
       }
     }
@@ -292,18 +313,35 @@ GeometryImage sample_geometry(const chart::ChartSet& cs, const Atlas& atlas,
   out.height = atlas.height;
   const std::size_t pixels =
       static_cast<std::size_t>(atlas.width) * static_cast<std::size_t>(atlas.height);
-  out.positions.assign(pixels, Vector3d::Zero());
-  out.normals.assign(pixels, Vector3d::Zero());
+  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  // Eigen's vectors start uninitialized: the images are zeroed in parallel, which spreads the
+  // first touch of their pages (a 1024² atlas holds 48 MB) over the threads.
+  out.positions.resize(pixels);
+  if (options.normals) out.normals.resize(pixels);
   out.mask.assign(pixels, 0);
+  std::vector<Vector3d> vn;
+  arena.execute([&] {
+    tbb::parallel_invoke(
+        [&] {
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 1 << 16),
+                            [&](const auto& r) {
+                              for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                                out.positions[i].setZero();
+                                if (options.normals) out.normals[i].setZero();
+                              }
+                            });
+        },
+        [&] {
+          if (options.normals) vn = mesh::vertex_normals(cs.mesh);
+        });
+  });
 
-  const std::vector<Vector3d> vn = mesh::vertex_normals(cs.mesh);
   const std::size_t n_segments = cs.borders.segments.size();
   std::vector<std::vector<Sample>> segment(n_segments);
   std::vector<std::size_t> fallbacks(cs.rectangles.size(), 0);
   const ChartSampler sampler{cs, atlas, vn, segment, out};
   // Every segment and every chart is written by one task into its own slots (blocks do not
   // overlap), so the result is the same for any number of threads.
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_segments, 16), [&](const auto& r) {
       for (std::size_t si = r.begin(); si != r.end(); ++si)

@@ -241,7 +241,10 @@ render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a, const P
     return render_views(cs, texel_checker(cs, o), o);
   TextureOptions to;
   to.checker_texels = o.checker_texels;
-  const render::Image texture = bake_checker_texture(cs, single, sample_geometry(cs, single), to);
+  GeometryImageOptions positions_only;
+  positions_only.normals = false;
+  const render::Image texture =
+      bake_checker_texture(cs, single, sample_geometry(cs, single, positions_only), to);
   return preview_picture(cs, single, texture, o);
 }
 

@@ -88,7 +88,10 @@ float checker(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, double ce
     const double u = (p[a] - origin[a]) / cell;
     const double n = std::floor(u), f = u - n;
     const double texels_to_plane = std::min(f, 1.0 - f) * cell_texels;
-    const double sign = std::fmod(n, 2.0) == 0.0 ? 1.0 : -1.0;
+    // The cell's parity; fmod only for cells beyond what an int64 holds exactly.
+    const bool even = std::abs(n) < 0x1p52 ? (static_cast<std::int64_t>(n) & 1) == 0
+                                            : std::fmod(n, 2.0) == 0.0;
+    const double sign = even ? 1.0 : -1.0;
     s *= sign * std::min(1.0, 2.0 * texels_to_plane);
   }
   return static_cast<float>(0.5 + 0.5 * s);
@@ -114,9 +117,7 @@ render::Image bake_checker_texture(const chart::ChartSet& cs, const Atlas& atlas
     const Color chart_tint = Color::Constant(1.0F - tint) + tint * palette[k];
     for (std::int64_t j = 0; j <= r.height; ++j)
       for (std::int64_t i = 0; i <= r.width; ++i) {
-        const Eigen::Vector2d q = atlas_position(
-            atlas.charts[k], r, Eigen::Vector2d(static_cast<double>(i), static_cast<double>(j)));
-        const std::int64_t x = std::llround(q.x()), y = std::llround(q.y());
+        const auto [x, y] = atlas_pixel(atlas.charts[k], r, i, j);
         const std::size_t at = g.index(x, y);
         if (g.mask[at] == 0) continue;
         const float light = checker(g.positions[at], origin, cell, o.checker_texels);

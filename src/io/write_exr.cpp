@@ -73,6 +73,8 @@ const std::vector<Eigen::Vector3d>& checked_values(const atlas::GeometryImage& g
   const std::size_t pixels = static_cast<std::size_t>(g.width) * static_cast<std::size_t>(g.height);
   const std::vector<Eigen::Vector3d>& values =
       channel == GeometryChannel::kPositions ? g.positions : g.normals;
+  if (channel == GeometryChannel::kNormals && g.normals.empty())
+    throw UsageError("geometry image: it holds no normals (sampled with normals = false)");
   if (values.size() != pixels || g.mask.size() != pixels)
     throw UsageError(fmt::format("geometry image: {}x{} pixels but {} values and {} mask entries",
                                  g.width, g.height, values.size(), g.mask.size()));

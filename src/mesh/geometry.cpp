@@ -1,8 +1,11 @@
 #include <rectatlas/geometry.h>
 
 #include <Eigen/Geometry>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -53,17 +56,27 @@ double edge_length(const Mesh& mesh, Edge e) {
 }
 
 std::vector<Eigen::Vector3d> vertex_normals(const Mesh& mesh) {
+  // The corner angles (an atan2 each, most of the cost) in parallel; the sums in face order, so
+  // the normals do not depend on the threads.
+  std::vector<std::array<double, 3>> angle(mesh.num_faces());
+  tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(mesh.num_faces()), 4096),
+                    [&](const tbb::blocked_range<Index>& r) {
+                      for (Index fi = r.begin(); fi != r.end(); ++fi) {
+                        const auto v = mesh.vertices(Face(fi));
+                        for (int k = 0; k < 3; ++k)
+                          angle[fi][static_cast<std::size_t>(k)] = corner_angle(
+                              mesh.position(v[k]), mesh.position(v[(k + 1) % 3]),
+                              mesh.position(v[(k + 2) % 3]));
+                      }
+                    });
   std::vector<Eigen::Vector3d> normals(mesh.num_vertices(), Eigen::Vector3d::Zero());
   for (Face f : mesh.faces()) {
     const auto v = mesh.vertices(f);
     // The cross product carries twice the area; weighting it by the corner angle too keeps the
     // normal stable under re-triangulation (Max 1999 discusses the alternatives).
     const Eigen::Vector3d n = face_cross(mesh, f);
-    for (int k = 0; k < 3; ++k) {
-      const double angle = corner_angle(mesh.position(v[k]), mesh.position(v[(k + 1) % 3]),
-                                        mesh.position(v[(k + 2) % 3]));
-      normals[v[k].idx()] += angle * n;
-    }
+    for (int k = 0; k < 3; ++k)
+      normals[v[k].idx()] += angle[f.idx()][static_cast<std::size_t>(k)] * n;
   }
   for (Eigen::Vector3d& n : normals) {
     const double len = n.norm();

@@ -1,12 +1,13 @@
 // Orthographic z-buffer rasterizer with deferred shading.
 //
-// Pass 1 scan-converts every face into a supersampled buffer of (depth, face) with integer edge
-// functions on 8-bit sub-sample fixed-point coordinates and a top-left fill rule, so faces sharing
-// an edge cover each sample exactly once (no cracks, no double hits) and the result does not
-// depend on rounding. Pass 2 walks the output pixels and shades each face seen in a pixel once,
-// at the centroid of its samples there (barycentrics from the same fixed-point coordinates;
-// under an orthographic camera they equal the 3D barycentrics), and averages the s × s samples
-// (weighted by those counts, background included) in linear RGB before the sRGB encoding.
+// The frame is drawn in bands of rows. Pass 1 scan-converts every face that reaches a band into
+// its supersampled buffer of (depth, face) with integer edge functions on 8-bit sub-sample
+// fixed-point coordinates and a top-left fill rule, so faces sharing an edge cover each sample
+// exactly once (no cracks, no double hits) and the result does not depend on rounding. Pass 2
+// walks the band's output pixels and shades each face seen in a pixel once, at the centroid of
+// its samples there (barycentrics from the same fixed-point coordinates; under an orthographic
+// camera they equal the 3D barycentrics), and averages the s × s samples (weighted by those
+// counts, background included) in linear RGB before the sRGB encoding.
 
 #include <rectatlas/error.h>
 #include <rectatlas/geometry.h>
@@ -81,8 +82,16 @@ inline bool owns_boundary(std::int64_t dx, std::int64_t dy) {
   return dy > 0 || (dy == 0 && dx < 0);
 }
 
+// The first and last sample index at or after / at or before fixed-point coordinate v.
+inline std::int64_t first_sample(std::int64_t v) {
+  return (v - kSubHalf + kSubOne - 1) >> kSubBits;
+}
+inline std::int64_t last_sample(std::int64_t v) { return (v - kSubHalf) >> kSubBits; }
+
+// Sample rows row0 .. row0 + h - 1 of the supersampled frame (a band of it).
 struct Buffers {
-  int w = 0, h = 0;          // in samples
+  int w = 0, h = 0;  // in samples
+  int row0 = 0;
   std::vector<float> depth;  // larger = farther
   std::vector<Index> face;   // kInvalidIndex where nothing was drawn
 };
@@ -100,12 +109,10 @@ void rasterize_face(Buffers& buf, Index f, std::array<std::int64_t, 3> x,
   // Sample (i, j) sits at fixed-point (i * kSubOne + kSubHalf, j * kSubOne + kSubHalf).
   const std::int64_t min_x = std::min({x[0], x[1], x[2]}), max_x = std::max({x[0], x[1], x[2]});
   const std::int64_t min_y = std::min({y[0], y[1], y[2]}), max_y = std::max({y[0], y[1], y[2]});
-  auto first_sample = [](std::int64_t v) { return (v - kSubHalf + kSubOne - 1) >> kSubBits; };
-  auto last_sample = [](std::int64_t v) { return (v - kSubHalf) >> kSubBits; };
   const std::int64_t i0 = std::max<std::int64_t>(0, first_sample(min_x));
   const std::int64_t i1 = std::min<std::int64_t>(buf.w - 1, last_sample(max_x));
-  const std::int64_t j0 = std::max<std::int64_t>(0, first_sample(min_y));
-  const std::int64_t j1 = std::min<std::int64_t>(buf.h - 1, last_sample(max_y));
+  const std::int64_t j0 = std::max<std::int64_t>(buf.row0, first_sample(min_y));
+  const std::int64_t j1 = std::min<std::int64_t>(buf.row0 + buf.h - 1, last_sample(max_y));
   if (i0 > i1 || j0 > j1) return;
 
   // Edge k is opposite vertex k: e0 = (1→2), e1 = (2→0), e2 = (0→1). e_k / area2 is the weight of
@@ -129,7 +136,8 @@ void rasterize_face(Buffers& buf, Index f, std::array<std::int64_t, 3> x,
 
   for (std::int64_t j = j0; j <= j1; ++j) {
     std::int64_t e0 = row[0] + bias[0], e1 = row[1] + bias[1], e2 = row[2] + bias[2];
-    const std::size_t base = static_cast<std::size_t>(j) * static_cast<std::size_t>(buf.w);
+    const std::size_t base =
+        static_cast<std::size_t>(j - buf.row0) * static_cast<std::size_t>(buf.w);
     for (std::int64_t i = i0; i <= i1; ++i) {
       if ((e0 | e1 | e2) >= 0) {
         const double w1 = static_cast<double>(e1 - bias[1]), w2 = static_cast<double>(e2 - bias[2]);
@@ -182,11 +190,8 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
   // Project the vertices to fixed-point sample coordinates (y down) and normalized depth.
   Buffers buf;
   buf.w = options.width * ss;
-  buf.h = options.height * ss;
-  const double scale = 0.5 * std::min(buf.w, buf.h) / (radius * (1.0 + options.margin));
-  const std::size_t n_samples = static_cast<std::size_t>(buf.w) * static_cast<std::size_t>(buf.h);
-  buf.depth.assign(n_samples, std::numeric_limits<float>::infinity());
-  buf.face.assign(n_samples, kInvalidIndex);
+  const int frame_h = options.height * ss;
+  const double scale = 0.5 * std::min(buf.w, frame_h) / (radius * (1.0 + options.margin));
   const std::size_t nv = mesh.num_vertices();
   std::vector<std::int64_t> sx(nv), sy(nv);
   std::vector<float> sz(nv);
@@ -194,18 +199,45 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
     if (!used[v.idx()]) continue;
     const Eigen::Vector3d d = mesh.position(v) - centre;
     const double x = 0.5 * buf.w + scale * d.dot(frame.right);
-    const double y = 0.5 * buf.h - scale * d.dot(frame.up);
+    const double y = 0.5 * frame_h - scale * d.dot(frame.up);
     sx[v.idx()] = static_cast<std::int64_t>(std::llround(x * static_cast<double>(kSubOne)));
     sy[v.idx()] = static_cast<std::int64_t>(std::llround(y * static_cast<double>(kSubOne)));
     sz[v.idx()] = static_cast<float>(d.dot(frame.forward) / radius);
   }
 
-  for (Face f : mesh.faces()) {
+  // The frame is drawn in bands of kBandPixels pixel rows whose buffers stay in cache and are
+  // reused, instead of one W·H·ss² buffer per view (13 MB at 640² and 2 × 2 samples, most of
+  // whose cost was its first touch). Each band draws the faces that reach its rows in face
+  // order, so depth ties resolve as in one pass over the whole frame.
+  constexpr int kBandPixels = 16;
+  const int band_rows = kBandPixels * ss;
+  const auto bands = static_cast<std::size_t>((frame_h + band_rows - 1) / band_rows);
+  const auto face_bands = [&](Face f) {
     const auto v = mesh.vertices(f);
-    rasterize_face(buf, f.idx(), {sx[v[0].idx()], sx[v[1].idx()], sx[v[2].idx()]},
-                   {sy[v[0].idx()], sy[v[1].idx()], sy[v[2].idx()]},
-                   {sz[v[0].idx()], sz[v[1].idx()], sz[v[2].idx()]});
+    const std::int64_t lo = std::max<std::int64_t>(
+        0, first_sample(std::min({sy[v[0].idx()], sy[v[1].idx()], sy[v[2].idx()]})));
+    const std::int64_t hi = std::min<std::int64_t>(
+        frame_h - 1, last_sample(std::max({sy[v[0].idx()], sy[v[1].idx()], sy[v[2].idx()]})));
+    return lo > hi ? std::pair<std::size_t, std::size_t>(1, 0)
+                   : std::pair<std::size_t, std::size_t>(static_cast<std::size_t>(lo / band_rows),
+                                                         static_cast<std::size_t>(hi / band_rows));
+  };
+  std::vector<std::size_t> band_start(bands + 1, 0);
+  for (Face f : mesh.faces()) {
+    const auto [b0, b1] = face_bands(f);
+    for (std::size_t b = b0; b <= b1; ++b) ++band_start[b + 1];
   }
+  for (std::size_t b = 0; b < bands; ++b) band_start[b + 1] += band_start[b];
+  std::vector<Index> band_faces(band_start[bands]);
+  {
+    std::vector<std::size_t> fill(band_start.begin(), band_start.end() - 1);
+    for (Face f : mesh.faces()) {
+      const auto [b0, b1] = face_bands(f);
+      for (std::size_t b = b0; b <= b1; ++b) band_faces[fill[b]++] = f.idx();
+    }
+  }
+  buf.depth.resize(static_cast<std::size_t>(buf.w) * static_cast<std::size_t>(band_rows));
+  buf.face.resize(buf.depth.size());
 
   // Lighting: headlight along the view direction, two-sided (the normal is turned to face the
   // camera using the face normal's side).
@@ -294,41 +326,55 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
   };
   std::vector<Hit> hits;
   hits.reserve(static_cast<std::size_t>(ss * ss));
-  for (int y = 0; y < options.height; ++y) {
-    for (int x = 0; x < options.width; ++x) {
-      hits.clear();
-      int background = 0;
-      for (int dj = 0; dj < ss; ++dj) {
-        const int sj = y * ss + dj;
-        for (int di = 0; di < ss; ++di) {
-          const int si = x * ss + di;
-          const Index f = buf.face[static_cast<std::size_t>(sj) * static_cast<std::size_t>(buf.w) +
-                                   static_cast<std::size_t>(si)];
-          if (f == kInvalidIndex) {
-            ++background;
-            continue;
+  for (std::size_t b = 0; b < bands; ++b) {
+    buf.row0 = static_cast<int>(b) * band_rows;
+    buf.h = std::min(band_rows, frame_h - buf.row0);
+    const std::size_t used = static_cast<std::size_t>(buf.w) * static_cast<std::size_t>(buf.h);
+    std::fill_n(buf.depth.begin(), used, std::numeric_limits<float>::infinity());
+    std::fill_n(buf.face.begin(), used, kInvalidIndex);
+    for (std::size_t i = band_start[b]; i < band_start[b + 1]; ++i) {
+      const auto v = mesh.vertices(Face(band_faces[i]));
+      rasterize_face(buf, band_faces[i], {sx[v[0].idx()], sx[v[1].idx()], sx[v[2].idx()]},
+                     {sy[v[0].idx()], sy[v[1].idx()], sy[v[2].idx()]},
+                     {sz[v[0].idx()], sz[v[1].idx()], sz[v[2].idx()]});
+    }
+    for (int y = buf.row0 / ss; y < (buf.row0 + buf.h) / ss; ++y) {
+      for (int x = 0; x < options.width; ++x) {
+        hits.clear();
+        int background = 0;
+        for (int dj = 0; dj < ss; ++dj) {
+          const int sj = y * ss + dj;
+          for (int di = 0; di < ss; ++di) {
+            const int si = x * ss + di;
+            const Index f =
+                buf.face[static_cast<std::size_t>(sj - buf.row0) * static_cast<std::size_t>(buf.w) +
+                         static_cast<std::size_t>(si)];
+            if (f == kInvalidIndex) {
+              ++background;
+              continue;
+            }
+            auto it =
+                std::find_if(hits.begin(), hits.end(), [f](const Hit& h) { return h.face == f; });
+            if (it == hits.end()) it = hits.insert(hits.end(), Hit{f, 0, 0, 0});
+            ++it->count;
+            it->sum_x += si;
+            it->sum_y += sj;
           }
-          auto it =
-              std::find_if(hits.begin(), hits.end(), [f](const Hit& h) { return h.face == f; });
-          if (it == hits.end()) it = hits.insert(hits.end(), Hit{f, 0, 0, 0});
-          ++it->count;
-          it->sum_x += si;
-          it->sum_y += sj;
         }
+        if (hits.empty()) continue;  // already the background
+        Eigen::Vector3f sum = static_cast<float>(background) * bg;
+        for (const Hit& h : hits) {
+          const double n = static_cast<double>(h.count);
+          const double px = (static_cast<double>(h.sum_x) / n) * static_cast<double>(kSubOne) +
+                            static_cast<double>(kSubHalf);
+          const double py = (static_cast<double>(h.sum_y) / n) * static_cast<double>(kSubOne) +
+                            static_cast<double>(kSubHalf);
+          sum += static_cast<float>(h.count) * shade(Face(h.face), px, py);
+        }
+        sum *= inv_count;
+        std::uint8_t* p = image.pixel(x, y);
+        for (int c = 0; c < 3; ++c) p[c] = linear_to_srgb8(sum[c]);
       }
-      if (hits.empty()) continue;  // already the background
-      Eigen::Vector3f sum = static_cast<float>(background) * bg;
-      for (const Hit& h : hits) {
-        const double n = static_cast<double>(h.count);
-        const double px = (static_cast<double>(h.sum_x) / n) * static_cast<double>(kSubOne) +
-                          static_cast<double>(kSubHalf);
-        const double py = (static_cast<double>(h.sum_y) / n) * static_cast<double>(kSubOne) +
-                          static_cast<double>(kSubHalf);
-        sum += static_cast<float>(h.count) * shade(Face(h.face), px, py);
-      }
-      sum *= inv_count;
-      std::uint8_t* p = image.pixel(x, y);
-      for (int c = 0; c < 3; ++c) p[c] = linear_to_srgb8(sum[c]);
     }
   }
   return image;
