@@ -89,8 +89,8 @@ float checker(const Eigen::Vector3d& p, const Eigen::Vector3d& origin, double ce
     const double n = std::floor(u), f = u - n;
     const double texels_to_plane = std::min(f, 1.0 - f) * cell_texels;
     // The cell's parity; fmod only for cells beyond what an int64 holds exactly.
-    const bool even = std::abs(n) < 0x1p52 ? (static_cast<std::int64_t>(n) & 1) == 0
-                                            : std::fmod(n, 2.0) == 0.0;
+    const bool even =
+        std::abs(n) < 0x1p52 ? (static_cast<std::int64_t>(n) & 1) == 0 : std::fmod(n, 2.0) == 0.0;
     const double sign = even ? 1.0 : -1.0;
     s *= sign * std::min(1.0, 2.0 * texels_to_plane);
   }

@@ -1,8 +1,8 @@
 #include <rectatlas/geometry.h>
 
-#include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
@@ -64,9 +64,9 @@ std::vector<Eigen::Vector3d> vertex_normals(const Mesh& mesh) {
                       for (Index fi = r.begin(); fi != r.end(); ++fi) {
                         const auto v = mesh.vertices(Face(fi));
                         for (int k = 0; k < 3; ++k)
-                          angle[fi][static_cast<std::size_t>(k)] = corner_angle(
-                              mesh.position(v[k]), mesh.position(v[(k + 1) % 3]),
-                              mesh.position(v[(k + 2) % 3]));
+                          angle[fi][static_cast<std::size_t>(k)] =
+                              corner_angle(mesh.position(v[k]), mesh.position(v[(k + 1) % 3]),
+                                           mesh.position(v[(k + 2) % 3]));
                       }
                     });
   std::vector<Eigen::Vector3d> normals(mesh.num_vertices(), Eigen::Vector3d::Zero());
