@@ -278,6 +278,20 @@ TEST(ClusterSmall, FlatGridIsOneRectangle) {
   for (auto s : c.edge_seam) EXPECT_EQ(s, 0);
 }
 
+TEST(ClusterSmall, OneQuadWideStripIsSeededAlongItsLength) {
+  // Every face of a strip one quad wide touches the mesh boundary, so the front from the
+  // features reaches all of them at once. Farthest-point sampling used to stop there at one seed
+  // per call: 13 clusters, 93% of the area unassigned before the final growth, which has no size
+  // cap and made one cluster 18.7 of the strip's 20 units long (a 20 × 37326 texel chart).
+  const Mesh mesh = shapes::grid(2000, 1, 20.0, 0.01);
+  const Clustering c = cluster_and_check("strip 2000x1", mesh, {});
+  EXPECT_LT(c.stats.unassigned_fraction_before_final, 0.02);
+  EXPECT_GT(c.clusters.size(), 50U);
+  double longest = 0.0;
+  for (const cluster::Cluster& k : c.clusters) longest = std::max(longest, k.extent.maxCoeff());
+  EXPECT_LT(longest, 1.0);
+}
+
 //! Every cluster lies on one side of the cube: all its faces have the same normal.
 void expect_clusters_on_one_side(const Mesh& mesh, const Clustering& c) {
   for (std::size_t k = 0; k < c.clusters.size(); ++k) {

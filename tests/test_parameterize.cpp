@@ -88,6 +88,16 @@ TEST(Parameterize, ResolutionSetsTheTexelBudget) {
   }
 }
 
+TEST(Parameterize, OneQuadWideStripGetsChartsThatFitTheResolution) {
+  // Phase I used to leave this strip to one 18.7-unit cluster: a 20 × 37326 texel chart, which
+  // no atlas of about 1024² holds (max_aspect 2 made it 18664 × 37327, PE 0.001).
+  const Mesh mesh = shapes::grid(2000, 1, 20.0, 0.01);
+  const chart::ChartSet cs = run(mesh, 0.09);
+  EXPECT_EQ(chart::check_chart_set(cs), "");
+  for (const chart::ChartRectangle& r : cs.rectangles)
+    EXPECT_LE(std::max(r.width, r.height), 1024) << r.width << " x " << r.height;
+}
+
 TEST(Parameterize, DeterministicWhateverTheThreadCount) {
   const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 4000);
   const cluster::Clustering c = cluster::cluster(mesh);

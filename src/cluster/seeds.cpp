@@ -122,11 +122,39 @@ std::vector<Face> find_seeds(const MeshCache& cache, const std::vector<Index>& f
         spacing_area > 0.0
             ? std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(area[r] / spacing_area)))
             : 1;
+    const std::size_t first_seed = seeds.size();
+    bool from_seeds = false;
     for (std::size_t s = 0; s < wanted; ++s) {
       // Farthest-point sampling: the face the front reaches last, then restart from it.
-      Index best = kInvalidIndex;
-      for (Index f : faces_of[r])
-        if (best == kInvalidIndex || dist[f] > dist[best]) best = f;
+      const auto farthest = [&] {
+        Index best = kInvalidIndex;
+        for (Index f : faces_of[r])
+          if (best == kInvalidIndex || dist[f] > dist[best]) best = f;
+        return best;
+      };
+      Index best = farthest();
+      if (best != kInvalidIndex && s > 0 && !(dist[best] > 0.0) && !from_seeds) {
+        // Every face of the region touches a mesh boundary or a crease (a strip one or two faces
+        // wide), so the front from the features reaches all of them at once and would give the
+        // region one seed however long it is: measure from its seeds and the clusters instead.
+        from_seeds = true;
+        for (Index f : faces_of[r]) {
+          bool next_to_cluster = false;
+          for (Halfedge h : mesh.halfedges(Face(f))) {
+            const Face g = mesh.face(mesh.opposite(h));
+            next_to_cluster =
+                next_to_cluster || (g.is_valid() && face_cluster[g.idx()] != kInvalidIndex);
+          }
+          dist[f] = next_to_cluster ? 0.0 : kInf;
+          if (next_to_cluster) queue.emplace(0.0, f);
+        }
+        for (std::size_t i = first_seed; i < seeds.size(); ++i) {
+          dist[seeds[i].idx()] = 0.0;
+          queue.emplace(0.0, seeds[i].idx());
+        }
+        propagate(cache, face_cluster, dist, queue);
+        best = farthest();
+      }
       if (best == kInvalidIndex || (s > 0 && !(dist[best] > 0.0))) break;
       seeds.push_back(Face(best));
       dist[best] = 0.0;
