@@ -36,6 +36,19 @@ TEST(Parameterize, CubeGivesSixSquareChartsWithStretchEfficiencyOne) {
   EXPECT_DOUBLE_EQ(cs.gamma, 16.0);
 }
 
+TEST(Parameterize, LowPolyBoxWithTheDefaultsGetsOneChartPerSide) {
+  // A 10 × 1 × 1 box of 12 triangles. Its faces are larger than the default size cap: every
+  // face got a seed and each cluster was held to its centre face, and a single triangle maps to
+  // a rectangle only through inserted vertices (10 charts, SE 0.02 before).
+  Mesh box = shapes::cube(1);
+  for (Vertex v : box.vertices())
+    box.position(v) = box.position(v).cwiseProduct(Eigen::Vector3d(5.0, 0.5, 0.5));
+  const chart::ChartSet cs = chart::parameterize(box, cluster::cluster(box, {}), {});
+  EXPECT_EQ(chart::check_chart_set(cs), "");
+  EXPECT_EQ(cs.rectangles.size(), 6U);
+  EXPECT_GT(cs.stats.stretch_optimized.efficiency, 0.99);
+}
+
 // A quarter of a cylinder: developable, so a rectangle holds it almost without stretch.
 Mesh cylinder_strip(int n_around, int n_along) {
   std::vector<Eigen::Vector3d> p;

@@ -148,6 +148,15 @@ void Growth::adopt(const Growth& other, const std::vector<std::uint8_t>& cluster
 void Growth::plant(Index c, Face f, const Uv3& flattening, const Eigen::Vector2d& aspect) {
   if (aspect_.size() <= c) aspect_.resize(c + 1, Eigen::Vector2d::Ones());
   aspect_[c] = aspect;
+  if (radius_.size() <= c) radius_.resize(c + 1, 0.0);
+  // Faces larger than the cap (a low-poly mesh: each side of a 10 × 1 × 1 box is two triangles)
+  // would keep every cluster to its centre face alone, and a single triangle maps to a rectangle
+  // only with a vertex inserted and much stretch: the cap is at least twice that face's longest
+  // edge. On meshes whose faces are small against the cap it does not change.
+  const auto p = cache_.points(f);
+  const double longest =
+      std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
+  radius_[c] = options_.max_radius > 0.0 ? std::max(options_.max_radius, 2.0 * longest) : 0.0;
   Candidate cand;
   cand.uv = flattening;
   add(c, f, cand, false);
@@ -307,8 +316,7 @@ bool Growth::passes(Index c, Face f, const Candidate& cand, bool ignore_criteria
   const double d = distortion(cache_.points(f), cand.uv);
   if (ignore_criteria) return std::isfinite(d);
   if (!(d <= options_.stretch_bound)) return false;
-  if (!cand.inherits_all && options_.max_radius > 0.0 && cand.distance > options_.max_radius)
-    return false;
+  if (!cand.inherits_all && radius_[c] > 0.0 && cand.distance > radius_[c]) return false;
   if (folds_over(c, f, cand)) return false;
   // A case-2 face fills a notch: it can only make the border smoother.
   if (!cand.inherits_all && breaks_smoothness(c, f, cand)) {

@@ -132,6 +132,7 @@ class Growth {
   const Mesh& mesh_;
   GrowthOptions options_;
   std::vector<Eigen::Vector2d> aspect_;  // per cluster
+  std::vector<double> radius_;           // per cluster: its size cap (0: none)
   std::vector<std::uint64_t> added_at_;  // per face: the clock when it was added
   std::vector<std::uint32_t> steps_;     // per face: face steps from where the final growth began
   double distance_scale_ = 1.0;          // above any chessboard distance on the mesh

@@ -9,6 +9,7 @@ namespace rectatlas::cluster::detail {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr std::size_t kFacesPerSeed = 16;
 
 // Connected regions of unassigned faces (through edges), numbered in face order.
 std::vector<Index> unassigned_regions(const Mesh& mesh, const std::vector<Index>& face_cluster,
@@ -118,9 +119,13 @@ std::vector<Face> find_seeds(const MeshCache& cache, const std::vector<Index>& f
   std::vector<Face> seeds;
   for (std::size_t r = 0; r < count; ++r) {
     if (area[r] < min_region_area) continue;
+    // A region of few large faces (a low-poly mesh: a 10 × 1 × 1 box is 12 triangles) would
+    // get a seed on every face, and clusters never merge: at least kFacesPerSeed faces a seed.
     const std::size_t wanted =
         spacing_area > 0.0
-            ? std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(area[r] / spacing_area)))
+            ? std::max<std::size_t>(
+                  1, std::min(static_cast<std::size_t>(std::floor(area[r] / spacing_area)),
+                              faces_of[r].size() / kFacesPerSeed))
             : 1;
     const std::size_t first_seed = seeds.size();
     bool from_seeds = false;
