@@ -16,6 +16,10 @@
 namespace rectatlas::chart {
 namespace {
 
+// What a corner costs the corner search when no loop vertex within a texel can take it, in units
+// of the relative similarity residual (loop_fit.h): enough to break near-ties, no more.
+constexpr double kInsertionCost = 1e-3;
+
 using detail::edge_length;
 using detail::Position;
 using detail::positions;
@@ -107,8 +111,8 @@ Vertex insert_on_border(Mesh& mesh, detail::ClusteringEditor& editor, Borders& b
       return m;
     }
   }
-  throw MethodError(fmt::format("place_corners: border edge {} is not in segment {}", e.idx(),
-                                segment));
+  throw MethodError(
+      fmt::format("place_corners: border edge {} is not in segment {}", e.idx(), segment));
 }
 
 // The corner search of CornerOptions over one chart's loop `pos` (perimeter p texels), from
@@ -117,13 +121,15 @@ class CornerSearch {
  public:
   using Placeable = std::function<bool(std::int64_t)>;
   CornerSearch(const std::vector<Position>& pos, std::vector<Eigen::Vector2d> phase1,
-               std::int64_t p, Placeable placeable, std::size_t lower_left, std::int64_t width)
+               std::int64_t p, Placeable placeable, Placeable on_vertex, std::size_t lower_left,
+               std::int64_t width)
       : pos_(pos),
         phase1_(std::move(phase1)),
         placed_(pos.size()),
         weight_(pos.size()),
         p_(p),
         placeable_(std::move(placeable)),
+        on_vertex_(std::move(on_vertex)),
         lower_left_(lower_left),
         width_(width) {
     // Each loop vertex weighs half the texels of its two loop edges.
@@ -133,7 +139,7 @@ class CornerSearch {
       const double prev = i > 0 ? pos[i - 1].offset : pos.back().offset - perimeter;
       weight_[i] = 0.5 * (next - prev);
     }
-    best_ = residual(pos_[lower_left_].offset, width_);
+    best_ = score(pos_[lower_left_].offset, width_);
   }
 
   // The seeds (loop position, §5.2's width from there) with widths within
@@ -145,7 +151,7 @@ class CornerSearch {
     for (const auto& [index, w0] : seeds) try_widths(index, w0, options.width_search);
     for (int round = 0; round < options.refine_rounds; ++round) {
       // The loop vertices nearest the best placement's corners, before trying any of them.
-      residual(pos_[lower_left_].offset, width_);  // `placed_` of the best placement
+      score(pos_[lower_left_].offset, width_);  // `placed_` of the best placement
       const std::int64_t w = width_, h = p_ / 2 - width_;
       const auto W = static_cast<double>(w), H = static_cast<double>(h);
       const Eigen::Vector2d corner[4] = {{0.0, 0.0}, {W, 0.0}, {W, H}, {0.0, H}};
@@ -176,6 +182,21 @@ class CornerSearch {
     return detail::similarity_residual(phase1_, placed_, weight_);
   }
 
+  // The residual, plus kInsertionCost for each of the three other corners that no loop vertex
+  // within a texel can take. On a coarse mesh such a corner splits a large triangle: a placement
+  // one texel off an exact one (a 106 × 546 strip of a 64-sided cylinder placed as 105 × 547)
+  // won on the residual by rounding while inserting two vertices. On the shared meshes the cost
+  // leaves SE as it was and inserts fewer corners (dragon 471 → 318, bunny 110 → 63).
+  double score(double lower_left, std::int64_t width) {
+    const double r = residual(lower_left, width);
+    const auto wrap = [this](std::int64_t t) { return ((t % p_) + p_) % p_; };
+    const std::int64_t base = std::llround(lower_left);
+    int inserted = 0;
+    for (std::int64_t t : {base + width, base + p_ / 2, base + p_ / 2 + width})
+      inserted += on_vertex_(wrap(t)) ? 0 : 1;
+    return r + kInsertionCost * inserted;
+  }
+
   // Widths within `window` of w0 with the lower-left corner at loop position `index`; true when
   // one became the best.
   bool try_widths(std::size_t index, std::int64_t w0, std::int64_t window) {
@@ -191,7 +212,7 @@ class CornerSearch {
           !placeable_(wrap(base + p_ / 2 + w)))
         continue;
       // §5.2's own choice stays unless another is better by more than rounding.
-      const double r = residual(offset, w);
+      const double r = score(offset, w);
       if (r < best_ - 1e-9) {
         best_ = r;
         lower_left_ = index;
@@ -207,6 +228,7 @@ class CornerSearch {
   std::vector<double> weight_;
   std::int64_t p_;
   Placeable placeable_;
+  Placeable on_vertex_;
   std::size_t lower_left_;
   std::int64_t width_;
   double best_ = 0.0;
@@ -315,7 +337,23 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
       std::vector<std::pair<std::size_t, std::int64_t>> seeds;
       for (std::size_t n = 0; n < std::min(candidates.size(), options.lower_left_candidates); ++n)
         seeds.emplace_back(candidates[n].index, formula_width(candidates[n].corner));
-      CornerSearch search(pos, std::move(phase1), p, placeable, ll, w);
+      // Whether a corner at `target` lands on a loop vertex: the start of its step, or one
+      // inside the step within a texel of it (the placement below moves that one there).
+      const auto on_vertex = [&](std::int64_t target) {
+        const double t = static_cast<double>(target);
+        const auto after =
+            std::upper_bound(starts.begin(), starts.end(), t + 1e-9,
+                             [&](double x, std::size_t i) { return x < pos[i].offset; });
+        const std::size_t step_pos = after == starts.begin() ? 0 : *(after - 1);
+        if (std::llround(pos[step_pos].offset) == target) return true;
+        auto i =
+            std::lower_bound(pos.begin() + static_cast<std::ptrdiff_t>(step_pos) + 1, pos.end(),
+                             t - 1.0, [](const Position& q, double x) { return q.offset < x; });
+        for (; i != pos.end() && i->j != 0 && i->offset <= t + 1.0; ++i)
+          if (i->step == pos[step_pos].step) return true;
+        return false;
+      };
+      CornerSearch search(pos, std::move(phase1), p, placeable, on_vertex, ll, w);
       search.run(seeds, options);
       ll = search.lower_left();
       w = search.width();
