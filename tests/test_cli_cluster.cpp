@@ -145,6 +145,43 @@ TEST_F(CliCluster, RetrySmoothnessAngleReachesTheRetry) {
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
 }
 
+TEST_F(CliCluster, TriangleSoupIsFlaggedAndWeldJoinsIt) {
+  // A 4 x 4 grid written as a soup: every triangle has its own three vertices, so without
+  // welding each face is a component (and a chart). The run says so; --weld 0 merges them.
+  const fs::path soup = dir_ / "soup.obj";
+  {
+    std::ofstream f(soup);
+    int v = 0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = 0; j < 4; ++j) {
+        const auto corner = [&](int a, int b) { f << "v " << i + a << ' ' << j + b << " 0\n"; };
+        corner(0, 0), corner(1, 0), corner(1, 1);
+        f << "f " << v + 1 << ' ' << v + 2 << ' ' << v + 3 << '\n';
+        corner(0, 0), corner(1, 1), corner(0, 1);
+        f << "f " << v + 4 << ' ' << v + 5 << ' ' << v + 6 << '\n';
+        v += 6;
+      }
+  }
+  const CliRun loose =
+      run_cli("-q cluster " + shell_quote(soup) + " -o " + shell_quote(dir_ / "a"));
+  ASSERT_EQ(loose.exit_code, 0) << loose.output;
+  EXPECT_NE(loose.output.find("32 components for 32 faces"), std::string::npos) << loose.output;
+  const nlohmann::json a = nlohmann::json::parse(read_all(dir_ / "a" / "clusters.json"));
+  EXPECT_EQ(a.at("input").at("components").get<std::size_t>(), 32U);
+  const CliRun welded =
+      run_cli("-q cluster " + shell_quote(soup) + " -o " + shell_quote(dir_ / "b") + " --weld 0");
+  ASSERT_EQ(welded.exit_code, 0) << welded.output;
+  EXPECT_EQ(welded.output.find("components for"), std::string::npos) << welded.output;
+  const nlohmann::json b = nlohmann::json::parse(read_all(dir_ / "b" / "clusters.json"));
+  EXPECT_EQ(b.at("input").at("components").get<std::size_t>(), 1U);
+  EXPECT_EQ(b.at("input").at("repairs").at("vertices_welded").get<std::size_t>(), 96U - 25U);
+  EXPECT_EQ(a.at("totals").at("clusters").get<std::size_t>(), 32U);
+  EXPECT_LE(b.at("totals").at("clusters").get<std::size_t>(), 2U);
+  const CliRun bad =
+      run_cli("-q cluster " + shell_quote(soup) + " -o " + shell_quote(dir_ / "c") + " --weld 2");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+}
+
 TEST_F(CliCluster, SplitGrowthIsTheSameOnAnyThreadCount) {
   // The bunny (69K faces) reaches 32 clusters, so its iterations grow in two halves: one thread
   // or two, the same clusters.obj; --no-split-growth gives other clusters, and clusters.json

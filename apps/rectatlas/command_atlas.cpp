@@ -235,7 +235,7 @@ std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& globa
   cmd->add_option("file", opt->file, "Mesh file (OBJ, PLY, OFF, STL)")->required();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   add_atlas_options(*cmd, opt->atlas);
-  cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
+  add_repair_options(*cmd, opt->repair);
   add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_atlas(*opt, global); };
 }

@@ -99,7 +99,31 @@ LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repai
   LoadedInput in{io::read_mesh(file, {}, repair), {}};
   in.report = mesh_report(in.repaired.mesh, &in.repaired.report);
   in.report["file"] = file;
+  const std::size_t faces = in.repaired.mesh.num_faces();
+  const auto components = in.report["components"].get<std::size_t>();
+  if (!repair.weld_vertices && faces >= 16 && 4 * components >= faces) {
+    const std::string warning = fmt::format(
+        "{} components for {} faces: if this is an unwelded triangle soup, --weld 0 merges "
+        "identical positions",
+        components, faces);
+    in.report["warnings"].push_back(warning);
+    std::fprintf(stderr, "rectatlas: warning: %s: %s\n", file.c_str(), warning.c_str());
+  }
   return in;
+}
+
+void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair) {
+  cmd.add_flag("--strict", repair.strict,
+               "Reject non-manifold edges and vertices (exit 3) instead of splitting them");
+  cmd.add_option_function<double>(
+         "--weld",
+         [&repair](double tolerance) {
+           repair.weld_vertices = true;
+           repair.weld_tolerance = tolerance;
+         },
+         "Weld vertices closer than this fraction of the bounding-box diagonal (0: identical "
+         "positions only)")
+      ->check(CLI::Range(0.0, 1.0));
 }
 
 cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
@@ -204,7 +228,7 @@ std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& glo
   cmd->add_option("--threads", opt->cluster.threads, "Worker threads, 0 for all cores")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
-  cmd->add_flag("--strict", opt->repair.strict, "Reject non-manifold input instead of repairing");
+  add_repair_options(*cmd, opt->repair);
   add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_cluster(*opt, global); };
 }

@@ -15,8 +15,7 @@ namespace {
 struct InfoOptions {
   std::string file;
   bool json = false;
-  bool strict = false;
-  double weld = -1.0;  // < 0: no welding
+  mesh::RepairOptions repair;
 };
 
 const char* format_name(io::Format f) {
@@ -41,11 +40,8 @@ int run_info(const InfoOptions& opt, const GlobalOptions& global) {
   progress.stage("reading " + opt.file);
   const PolygonSoup soup = io::read_soup(opt.file);
   seconds["read"] = progress.stage("repairing");
-  mesh::RepairOptions repair;
+  mesh::RepairOptions repair = opt.repair;
   repair.source = opt.file;
-  repair.strict = opt.strict;
-  repair.weld_vertices = opt.weld >= 0.0;
-  repair.weld_tolerance = std::max(opt.weld, 0.0);
   const mesh::RepairResult result = mesh::repair(soup, repair);
   seconds["repair"] = progress.stage("measuring");
   nlohmann::json report = mesh_report(result.mesh, &result.report);
@@ -68,12 +64,7 @@ std::function<int()> add_info_command(CLI::App& app, const GlobalOptions& global
       "info", "Read, validate and repair a mesh (OBJ, PLY, OFF, STL) and print its statistics");
   cmd->add_option("file", opt->file, "Mesh file")->required();
   cmd->add_flag("--json", opt->json, "Print the report as JSON");
-  cmd->add_flag("--strict", opt->strict,
-                "Reject non-manifold edges and vertices (exit 3) instead of splitting them");
-  cmd->add_option("--weld", opt->weld,
-                  "Weld vertices closer than this fraction of the bounding-box diagonal "
-                  "(0: identical positions only)")
-      ->check(CLI::Range(0.0, 1.0));
+  add_repair_options(*cmd, opt->repair);
   return [opt, &global] { return run_info(*opt, global); };
 }
 

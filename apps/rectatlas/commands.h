@@ -33,8 +33,13 @@ struct LoadedInput {
   mesh::RepairResult repaired;
   nlohmann::json report;
 };
+//! Reads and repairs `file`. A mesh of many components for its faces (at least a quarter as
+//! many, 16 faces or more) and no welding asked for gets a warning on stderr and in the report:
+//! an unwelded triangle soup (every face its own vertices) makes every face a chart.
 LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repair,
                        Progress& progress);
+//! Adds --strict and --weld TOL (fills repair.strict, weld_vertices, weld_tolerance).
+void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair);
 //! Phase I with progress on stderr. \throws MethodError when check_clustering() fails.
 cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
                                        Progress& progress);
