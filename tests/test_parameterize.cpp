@@ -49,6 +49,26 @@ TEST(Parameterize, LowPolyBoxWithTheDefaultsGetsOneChartPerSide) {
   EXPECT_GT(cs.stats.stretch_optimized.efficiency, 0.99);
 }
 
+TEST(Parameterize, FannedDiscIsOneChart) {
+  // A flat disc of 256 triangles fanned from its centre. Seeded like any other region, its
+  // clusters were wedges with their apex at the centre, which Phase II squashed, split and
+  // squashed again: 16 charts at SE 0.17 (215 charts at SE 0.000 with 1000 spokes). The centre's
+  // fan now gets a seed of its own and becomes one chart.
+  std::vector<Eigen::Vector3d> p = {Eigen::Vector3d::Zero()};
+  std::vector<std::array<Index, 3>> t;
+  const int n = 256;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2.0 * 3.141592653589793 * i / n;
+    p.emplace_back(std::cos(a), std::sin(a), 0.0);
+    t.push_back({0, static_cast<Index>(1 + i), static_cast<Index>(1 + (i + 1) % n)});
+  }
+  const Mesh disc = Mesh::from_triangles(p, t);
+  const chart::ChartSet cs = chart::parameterize(disc, cluster::cluster(disc, {}), {});
+  EXPECT_EQ(chart::check_chart_set(cs), "");
+  EXPECT_EQ(cs.rectangles.size(), 1U);
+  EXPECT_GT(cs.stats.stretch_optimized.efficiency, 0.8);
+}
+
 // A quarter of a cylinder: developable, so a rectangle holds it almost without stretch.
 Mesh cylinder_strip(int n_around, int n_along) {
   std::vector<Eigen::Vector3d> p;
@@ -198,11 +218,11 @@ TEST(Parameterize, SplittingStretchedChartsHelpsTheHorse) {
 }
 
 TEST(Parameterize, SplitsChartsStretchedBelowTheThreshold) {
-  // A sphere in three clusters (no size cap), with §5.2's corners alone. Each chart's own SE
-  // after the embedding is above 0.6 (measured), so thresholds up to 0.6 split nothing; at 0.9
-  // every chart of 64 faces or more is split until none is left below it or the rounds run out,
-  // and the result is still a valid chart set. (Splitting these charts makes SE worse,
-  // 0.62 → 0.45: the default is 0.05.)
+  // A sphere in three clusters (no size cap; its poles seeded first), with §5.2's corners
+  // alone. Each chart's own SE after the embedding is above 0.4 (measured), so thresholds up to
+  // 0.4 split nothing; at 0.9 every chart of 64 faces or more is split until none is left below
+  // it or the rounds run out, and the result is still a valid chart set. (Splitting these
+  // charts makes SE worse, 0.72 → 0.49: the default is 0.05.)
   const Mesh sphere = shapes::sphere(32, 16);
   cluster::ClusterOptions co;
   co.max_chart_radius = 0.0;
@@ -210,7 +230,7 @@ TEST(Parameterize, SplitsChartsStretchedBelowTheThreshold) {
   chart::ChartOptions o;
   o.resolution = 256;
   o.corners.lower_left_candidates = 0;
-  for (const double threshold : {0.0, 0.05, 0.6}) {
+  for (const double threshold : {0.0, 0.05, 0.4}) {
     o.split_below_se = threshold;
     const chart::ChartSet cs = chart::parameterize(sphere, c, o);
     EXPECT_EQ(cs.stats.charts_split, 0U) << threshold;

@@ -10,6 +10,7 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kFacesPerSeed = 16;
+constexpr std::size_t kPoleValence = 20;
 
 // Connected regions of unassigned faces (through edges), numbered in face order.
 std::vector<Index> unassigned_regions(const Mesh& mesh, const std::vector<Index>& face_cluster,
@@ -116,9 +117,53 @@ std::vector<Face> find_seeds(const MeshCache& cache, const std::vector<Index>& f
   std::vector<std::vector<Index>> faces_of(count);
   for (std::size_t f = 0; f < region.size(); ++f)
     if (region[f] != kInvalidIndex) faces_of[region[f]].push_back(static_cast<Index>(f));
+  // Vertices where many faces meet (the poles of a UV sphere, the centre of a fanned disc): a
+  // border through one cuts its fan into thin wedges whose apex Phase II opens onto a side or a
+  // corner of a rectangle, and the wedges collapse and are split again and again (the poles of
+  // a 40 × 80 UV sphere: 27 charts of own SE 0.04–0.14). Each such fan lying in one region
+  // gets a seed first, on its lowest face, and the fan's faces count as sources of the front,
+  // so that no other seed lands on it and one cluster can take it whole.
+  std::vector<std::vector<Vertex>> poles_of(count);
+  for (Vertex v : mesh.vertices()) {
+    std::size_t valence = 0;
+    Index in = kInvalidIndex;
+    bool one_region = true;
+    mesh.for_each_outgoing(v, [&](Halfedge h) {
+      ++valence;
+      const Face f = mesh.face(h);
+      if (!f.is_valid()) return;
+      const Index r = region[f.idx()];
+      one_region = one_region && r != kInvalidIndex && (in == kInvalidIndex || r == in);
+      in = r;
+    });
+    if (valence >= kPoleValence && one_region && in != kInvalidIndex) poles_of[in].push_back(v);
+  }
   std::vector<Face> seeds;
   for (std::size_t r = 0; r < count; ++r) {
     if (area[r] < min_region_area) continue;
+    const std::size_t first_seed = seeds.size();
+    std::vector<Index> fans, fan;
+    for (Vertex v : poles_of[r]) {
+      fan.clear();
+      mesh.for_each_outgoing(v, [&](Halfedge h) {
+        if (mesh.face(h).is_valid()) fan.push_back(mesh.face(h).idx());
+      });
+      // A pole next to another one already seeded shares faces with its fan: one seed for both.
+      if (std::any_of(fan.begin(), fan.end(), [&](Index f) {
+            return std::find(fans.begin(), fans.end(), f) != fans.end();
+          }))
+        continue;
+      seeds.push_back(Face(*std::min_element(fan.begin(), fan.end())));
+      fans.insert(fans.end(), fan.begin(), fan.end());
+    }
+    const auto fans_as_sources = [&] {
+      for (Index f : fans) {
+        dist[f] = 0.0;
+        queue.emplace(0.0, f);
+      }
+      propagate(cache, face_cluster, dist, queue);
+    };
+    if (!fans.empty()) fans_as_sources();
     // A region of few large faces (a low-poly mesh: a 10 × 1 × 1 box is 12 triangles) would
     // get a seed on every face, and clusters never merge: at least kFacesPerSeed faces a seed.
     const std::size_t wanted =
@@ -127,9 +172,10 @@ std::vector<Face> find_seeds(const MeshCache& cache, const std::vector<Index>& f
                   1, std::min(static_cast<std::size_t>(std::floor(area[r] / spacing_area)),
                               faces_of[r].size() / kFacesPerSeed))
             : 1;
-    const std::size_t first_seed = seeds.size();
     bool from_seeds = false;
-    for (std::size_t s = 0; s < wanted; ++s) {
+    // With a pole's seed placed, every further seed must lie off the fans.
+    const std::size_t s0 = fans.empty() ? 0 : 1;
+    for (std::size_t s = s0; s < wanted + s0; ++s) {
       // Farthest-point sampling: the face the front reaches last, then restart from it.
       const auto farthest = [&] {
         Index best = kInvalidIndex;
@@ -157,7 +203,7 @@ std::vector<Face> find_seeds(const MeshCache& cache, const std::vector<Index>& f
           dist[seeds[i].idx()] = 0.0;
           queue.emplace(0.0, seeds[i].idx());
         }
-        propagate(cache, face_cluster, dist, queue);
+        fans_as_sources();
         best = farthest();
       }
       if (best == kInvalidIndex || (s > 0 && !(dist[best] > 0.0))) break;
