@@ -52,8 +52,8 @@ TEST(Parameterize, LowPolyBoxWithTheDefaultsGetsOneChartPerSide) {
 TEST(Parameterize, FannedDiscIsOneChart) {
   // A flat disc of 256 triangles fanned from its centre. Seeded like any other region, its
   // clusters were wedges with their apex at the centre, which Phase II squashed, split and
-  // squashed again: 16 charts at SE 0.17 (215 charts at SE 0.000 with 1000 spokes). The centre's
-  // fan now gets a seed of its own and becomes one chart.
+  // squashed again: 13 charts at SE 0.03 (16 at SE 0.17 with the low-poly seed rules alone). The
+  // centre's fan now gets a seed of its own and becomes one chart.
   std::vector<Eigen::Vector3d> p = {Eigen::Vector3d::Zero()};
   std::vector<std::array<Index, 3>> t;
   const int n = 256;

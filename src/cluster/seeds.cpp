@@ -120,7 +120,7 @@ std::vector<Face> find_seeds(const MeshCache& cache, const std::vector<Index>& f
   // Vertices where many faces meet (the poles of a UV sphere, the centre of a fanned disc): a
   // border through one cuts its fan into thin wedges whose apex Phase II opens onto a side or a
   // corner of a rectangle, and the wedges collapse and are split again and again (a flat disc
-  // fanned from its centre: 16 charts at SE 0.17 with 256 spokes, 215 at SE 0.000 with 1000;
+  // fanned from its centre: 13 charts at SE 0.03 with 256 spokes, 215 at SE 0.000 with 1000;
   // one chart at 0.87 with the seed). Each such fan lying in one region
   // gets a seed first, on its lowest face, and the fan's faces count as sources of the front,
   // so that no other seed lands on it and one cluster can take it whole.
