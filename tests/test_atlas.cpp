@@ -85,6 +85,40 @@ TEST(AtlasCli, TinyAndSimpleMeshesAtThreeGammas) {
   }
 }
 
+TEST(AtlasCli, CoarseMeshGetsAWarningDenseOneDoesNot) {
+  // A 64-sided cylinder of one row of tall quads with fanned caps, as CAD exports it: SE near 0
+  // (docs/chart.md), and stderr says why and what helps. Spot, dense, gets no such line.
+  const fs::path dir = scratch("coarse");
+  std::vector<Eigen::Vector3d> p;
+  std::vector<std::array<Index, 3>> t;
+  const Index n = 64;
+  for (const double z : {0.0, 3.0})
+    for (Index i = 0; i < n; ++i) {
+      const double a = 2.0 * 3.141592653589793 * i / n;
+      p.emplace_back(std::cos(a), std::sin(a), z);
+    }
+  p.emplace_back(0.0, 0.0, 0.0);
+  p.emplace_back(0.0, 0.0, 3.0);
+  for (Index i = 0; i < n; ++i) {
+    const Index j = (i + 1) % n;
+    t.push_back({i, j, n + j});
+    t.push_back({i, n + j, n + i});
+    t.push_back({2 * n, j, i});
+    t.push_back({2 * n + 1, n + i, n + j});
+  }
+  write_shape(Mesh::from_triangles(p, t), dir / "cylinder.obj");
+  const test::CliRun coarse = run_cli("-q atlas '" + (dir / "cylinder.obj").string() + "' -o '" +
+                                      (dir / "a").string() + "'");
+  ASSERT_EQ(coarse.exit_code, 0) << coarse.output;
+  EXPECT_NE(coarse.output.find("the triangles are large against the charts"), std::string::npos)
+      << coarse.output;
+  const std::string spot = std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj";
+  const test::CliRun dense = run_cli("-q atlas '" + spot + "' -o '" + (dir / "b").string() + "'");
+  ASSERT_EQ(dense.exit_code, 0) << dense.output;
+  EXPECT_EQ(dense.output.find("warning"), std::string::npos) << dense.output;
+  fs::remove_all(dir);
+}
+
 TEST(AtlasCli, SeveralComponents) {
   const fs::path dir = scratch("components");
   Mesh a = shapes::cube(3), b = shapes::torus(16, 8);

@@ -3,6 +3,7 @@
 #include <rectatlas/atlas_texture.h>
 #include <rectatlas/chart.h>
 #include <rectatlas/error.h>
+#include <rectatlas/geometry.h>
 #include <rectatlas/geometry_image.h>
 #include <rectatlas/image_io.h>
 #include <rectatlas/io.h>
@@ -11,7 +12,9 @@
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 
@@ -84,6 +87,29 @@ void write_sampled_outputs(const chart::ChartSet& cs, const atlas::Atlas& single
   }
 }
 
+// Triangles large against the charts are Phase II's weakest case (docs/chart.md): a 64-sided
+// cylinder of one row of tall quads gets SE 0.02, its copy with every edge bisected below 0.1
+// units 0.54. When SE is poor and the mesh is that coarse, stderr says so and what helps.
+void warn_if_coarse(const Mesh& mesh, const cluster::ClusterOptions& options,
+                    const atlas::Metrics& m, const std::string& name) {
+  if (!(m.stretch_efficiency < 0.5) || !(options.max_chart_radius > 0.0) || mesh.empty()) return;
+  double longest = 0.0;
+  for (Face f : mesh.faces()) {
+    const auto v = mesh.vertices(f);
+    longest += std::max({(mesh.position(v[1]) - mesh.position(v[0])).norm(),
+                         (mesh.position(v[2]) - mesh.position(v[1])).norm(),
+                         (mesh.position(v[0]) - mesh.position(v[2])).norm()});
+  }
+  longest /= static_cast<double>(mesh.num_faces());
+  const double radius = options.max_chart_radius * std::sqrt(mesh::total_area(mesh));
+  if (longest > 0.5 * radius)
+    std::fprintf(stderr,
+                 "rectatlas: warning: %s: SE %.3f: the triangles are large against the charts "
+                 "(mean longest edge %.3g, chart radius %.3g); a subdivided copy of the mesh "
+                 "maps better\n",
+                 name.c_str(), m.stretch_efficiency, longest, radius);
+}
+
 }  // namespace
 
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
@@ -108,6 +134,7 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   if (const std::string problem = atlas::check_atlas(cs.rectangles, packed); !problem.empty())
     throw MethodError(name + ": the packing breaks an invariant: " + problem);
   const atlas::Metrics m = atlas::metrics(cs, packed);
+  warn_if_coarse(mesh, options.cluster, m, name);
   // The preview, the geometry images and the GLB share one texture over one atlas: a per-chart
   // packing is laid out side by side for them.
   const atlas::Atlas single = atlas::side_by_side(packed);
