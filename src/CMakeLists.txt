@@ -12,6 +12,7 @@ add_library(rectatlas STATIC
   mesh/triangulate.cpp
   mesh/topology.cpp
   mesh/geometry.cpp
+  mesh/refine.cpp
   mesh/shapes.cpp
   mesh/shapes_small.cpp
   cluster/cluster.cpp

@@ -112,6 +112,20 @@ TEST(AtlasCli, CoarseMeshGetsAWarningDenseOneDoesNot) {
   ASSERT_EQ(coarse.exit_code, 0) << coarse.output;
   EXPECT_NE(coarse.output.find("the triangles are large against the charts"), std::string::npos)
       << coarse.output;
+  // With the long edges bisected first, SE comes up and the warning goes.
+  const test::CliRun refined = run_cli("-q atlas '" + (dir / "cylinder.obj").string() + "' -o '" +
+                                       (dir / "r").string() + "' --refine 0.5");
+  ASSERT_EQ(refined.exit_code, 0) << refined.output;
+  EXPECT_EQ(refined.output.find("warning"), std::string::npos) << refined.output;
+  const nlohmann::json before = read_json(dir / "a" / "atlas.json");
+  const nlohmann::json after = read_json(dir / "r" / "atlas.json");
+  EXPECT_GT(after.at("input").at("refined").at("edges_split").get<std::size_t>(), 0U);
+  EXPECT_GT(after.at("metrics").at("stretch_efficiency").get<double>(),
+            before.at("metrics").at("stretch_efficiency").get<double>() + 0.2);
+  EXPECT_EQ(run_cli("-q atlas '" + (dir / "cylinder.obj").string() + "' -o '" +
+                    (dir / "bad").string() + "' --refine -1")
+                .exit_code,
+            2);
   const std::string spot = std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj";
   const test::CliRun dense = run_cli("-q atlas '" + spot + "' -o '" + (dir / "b").string() + "'");
   ASSERT_EQ(dense.exit_code, 0) << dense.output;

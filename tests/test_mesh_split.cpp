@@ -1,6 +1,8 @@
 #include <rectatlas/error.h>
 #include <rectatlas/geometry.h>
 #include <rectatlas/mesh.h>
+#include <rectatlas/refine.h>
+#include <rectatlas/shapes.h>
 #include <rectatlas/topology.h>
 
 #include <gtest/gtest.h>
@@ -123,6 +125,39 @@ TEST(MeshSplit, InvalidArgumentsAreRejected) {
   EXPECT_THROW(m.split_face(Face(0), {0.5, 0.5, 0.0}), UsageError);
   EXPECT_THROW(m.split_face(Face(9), {0.2, 0.3, 0.5}), UsageError);
   EXPECT_EQ(m.num_vertices(), 4U) << "a rejected split changes nothing";
+}
+
+TEST(MeshRefine, LongEdgesAreBisectedAndTheSurfaceStays) {
+  // A 10 x 1 x 1 box of 12 triangles: every edge ends at most 0.5 long, the area and the
+  // bounding box stay, the mesh stays closed and valid, and the same call gives the same mesh.
+  Mesh box = shapes::cube(1);
+  for (Vertex v : box.vertices())
+    box.position(v) = box.position(v).cwiseProduct(Eigen::Vector3d(5.0, 0.5, 0.5));
+  const double area = mesh::total_area(box);
+  Mesh a = box, b = box;
+  const mesh::RefineResult r = mesh::bisect_long_edges(a, 0.5);
+  mesh::bisect_long_edges(b, 0.5);
+  EXPECT_GT(r.edges_split, 0U);
+  EXPECT_EQ(a.check_invariants(), "");
+  EXPECT_NEAR(mesh::total_area(a), area, 1e-9 * area);
+  EXPECT_LE(mesh::edge_length_stats(a).max, 0.5);
+  EXPECT_EQ(mesh::topology(a).boundary_loops, 0U);
+  ASSERT_EQ(a.num_vertices(), b.num_vertices());
+  for (Vertex v : a.vertices()) EXPECT_EQ(a.position(v), b.position(v));
+  // Longest first keeps angles: no face ends thinner than the thinnest face of the input.
+  double thinnest = 1.0;
+  for (Face f : a.faces()) {
+    const auto v = a.vertices(f);
+    const double longest = std::max({(a.position(v[1]) - a.position(v[0])).norm(),
+                                     (a.position(v[2]) - a.position(v[1])).norm(),
+                                     (a.position(v[0]) - a.position(v[2])).norm()});
+    thinnest = std::min(thinnest, 2.0 * mesh::face_area(a, f) / (longest * longest));
+  }
+  EXPECT_GT(thinnest, 0.09);  // the input's faces: 2 * 5 / (10.05^2) = 0.099 on the long sides
+  Mesh untouched = box;
+  EXPECT_EQ(mesh::bisect_long_edges(untouched, 100.0).edges_split, 0U);
+  EXPECT_THROW(mesh::bisect_long_edges(untouched, 0.0), UsageError);
+  EXPECT_THROW(mesh::bisect_long_edges(untouched, 0.001, 1000), UsageError);
 }
 
 }  // namespace

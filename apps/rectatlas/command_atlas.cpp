@@ -32,13 +32,15 @@ struct AtlasCommandOptions {
   std::string out_dir;
   AtlasOptions atlas;
   mesh::RepairOptions repair;
+  double refine = 0.0;
   bool overwrite = false;
 };
 
 int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
-  const LoadedInput in = load_input(opt.file, opt.repair, progress);
+  LoadedInput in = load_input(opt.file, opt.repair, progress);
+  refine_input(in, opt.refine, opt.atlas.cluster);
   atlas_and_write(in.repaired.mesh, opt.atlas, in.report, opt.file, out, progress);
   return 0;
 }
@@ -88,11 +90,11 @@ void write_sampled_outputs(const chart::ChartSet& cs, const atlas::Atlas& single
 }
 
 // Triangles large against the charts are Phase II's weakest case (docs/chart.md): a 64-sided
-// cylinder of one row of tall quads gets SE 0.02, its copy with every edge bisected below 0.1
-// units 0.54. When SE is poor and the mesh is that coarse, stderr says so and what helps.
+// cylinder of one row of tall quads gets SE 0.006, 0.44 with --refine 0.25; a 32 × 16 UV sphere
+// 0.61, 0.91. When SE is poor and the mesh is that coarse, stderr says so and what helps.
 void warn_if_coarse(const Mesh& mesh, const cluster::ClusterOptions& options,
                     const atlas::Metrics& m, const std::string& name) {
-  if (!(m.stretch_efficiency < 0.5) || !(options.max_chart_radius > 0.0) || mesh.empty()) return;
+  if (!(m.stretch_efficiency < 0.7) || !(options.max_chart_radius > 0.0) || mesh.empty()) return;
   double longest = 0.0;
   for (Face f : mesh.faces()) {
     const auto v = mesh.vertices(f);
@@ -105,8 +107,8 @@ void warn_if_coarse(const Mesh& mesh, const cluster::ClusterOptions& options,
   if (longest > 0.5 * radius)
     std::fprintf(stderr,
                  "rectatlas: warning: %s: SE %.3f: the triangles are large against the charts "
-                 "(mean longest edge %.3g, chart radius %.3g); a subdivided copy of the mesh "
-                 "maps better\n",
+                 "(mean longest edge %.3g, chart radius %.3g); --refine 0.25 bisects the long "
+                 "edges first\n",
                  name.c_str(), m.stretch_efficiency, longest, radius);
 }
 
@@ -262,6 +264,7 @@ std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& globa
   cmd->add_option("file", opt->file, "Mesh file (OBJ, PLY, OFF, STL)")->required();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   add_atlas_options(*cmd, opt->atlas);
+  add_refine_option(*cmd, opt->refine);
   add_repair_options(*cmd, opt->repair);
   add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_atlas(*opt, global); };

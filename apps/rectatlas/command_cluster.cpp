@@ -1,11 +1,14 @@
 #include <rectatlas/cluster.h>
 #include <rectatlas/error.h>
+#include <rectatlas/geometry.h>
 #include <rectatlas/io.h>
+#include <rectatlas/refine.h>
 #include <rectatlas/render.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -22,6 +25,7 @@ struct ClusterCommandOptions {
   std::string out_dir;
   cluster::ClusterOptions cluster;
   mesh::RepairOptions repair;
+  double refine = 0.0;
   bool overwrite = false;
 };
 
@@ -85,7 +89,8 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
 int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
-  const LoadedInput in = load_input(opt.file, opt.repair, progress);
+  LoadedInput in = load_input(opt.file, opt.repair, progress);
+  refine_input(in, opt.refine, opt.cluster);
   cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, out, progress);
   out.finish();
   return 0;
@@ -110,6 +115,29 @@ LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repai
     std::fprintf(stderr, "rectatlas: warning: %s: %s\n", file.c_str(), warning.c_str());
   }
   return in;
+}
+
+void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options) {
+  if (!(refine > 0.0)) return;
+  Mesh& mesh = in.repaired.mesh;
+  const double fraction = options.max_chart_radius > 0.0
+                              ? options.max_chart_radius
+                              : cluster::ClusterOptions{}.max_chart_radius;
+  const double max_edge = refine * fraction * std::sqrt(mesh::total_area(mesh));
+  const std::size_t faces = mesh.num_faces();
+  const mesh::RefineResult r = mesh::bisect_long_edges(mesh, max_edge);
+  in.report["refined"] = {{"max_edge", max_edge},
+                          {"edges_split", r.edges_split},
+                          {"faces_before", faces},
+                          {"faces", mesh.num_faces()}};
+}
+
+void add_refine_option(CLI::App& cmd, double& refine) {
+  cmd.add_option("--refine", refine,
+                 "Before clustering, bisect every edge longer than R x the chart radius, longest "
+                 "first (for coarse meshes: 0.25 is a good start); 0 keeps the mesh")
+      ->check(CLI::Range(0.0, 100.0))
+      ->capture_default_str();
 }
 
 void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair) {
@@ -228,6 +256,7 @@ std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& glo
   cmd->add_option("--threads", opt->cluster.threads, "Worker threads, 0 for all cores")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
+  add_refine_option(*cmd, opt->refine);
   add_repair_options(*cmd, opt->repair);
   add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_cluster(*opt, global); };

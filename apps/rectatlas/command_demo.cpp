@@ -63,7 +63,8 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<DemoOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "demo", "Run cluster and atlas on a built-in procedural mesh, writing everything to a folder");
+      "demo",
+      "Run cluster and atlas on a built-in procedural mesh, writing everything to a folder");
   cmd->add_option("--shape", opt->shape, "Built-in shape: creature, torus or terrain")
       ->capture_default_str();
   cmd->add_option("--triangles", opt->triangles, "About this many triangles (1000 to 2000000)")

@@ -40,6 +40,12 @@ LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repai
                        Progress& progress);
 //! Adds --strict and --weld TOL (fills repair.strict, weld_vertices, weld_tolerance).
 void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair);
+//! With refine > 0, bisects every edge of the input longer than refine × the chart radius
+//! (options.max_chart_radius × sqrt(area), or the default fraction without a cap) and records
+//! it in the report under "refined". \throws UsageError as mesh::bisect_long_edges().
+void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options);
+//! Adds --refine R (see refine_input()).
+void add_refine_option(CLI::App& cmd, double& refine);
 //! Phase I with progress on stderr. \throws MethodError when check_clustering() fails.
 cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
                                        Progress& progress);

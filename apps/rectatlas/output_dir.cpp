@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <string_view>
 
@@ -25,9 +25,8 @@ namespace fs = std::filesystem;
 // Every file name a rectatlas command writes into its output folder.
 bool is_output_name(const std::string& name) {
   static constexpr const char* kNames[] = {
-      "clusters.obj", "clusters.json", "charts.png",    "mesh.obj",    "atlas.json",
-      "atlas.png",    "stretch.png",   "preview.png",   "mesh.glb",    "positions.exr",
-      "normals.exr"};
+      "clusters.obj", "clusters.json", "charts.png", "mesh.obj",      "atlas.json", "atlas.png",
+      "stretch.png",  "preview.png",   "mesh.glb",   "positions.exr", "normals.exr"};
   for (const char* n : kNames)
     if (name == n) return true;
   // `demo` writes its built-in shape as SHAPE.obj.
@@ -49,14 +48,16 @@ OutputDir::OutputDir(const std::string& dir, const std::string& input, bool over
   for (; it != fs::directory_iterator(); it.increment(ec)) {
     const std::string name = it->path().filename().string();
     if (!overwrite)
-      throw UsageError(fmt::format("the output folder {} is not empty (it holds {}); pass "
-                                   "--overwrite to replace rectatlas's files there",
-                                   dir, name));
+      throw UsageError(
+          fmt::format("the output folder {} is not empty (it holds {}); pass "
+                      "--overwrite to replace rectatlas's files there",
+                      dir, name));
     // Replacing the outputs there would replace (or remove) the input itself.
     if (!input.empty() && is_output_name(name) && fs::equivalent(it->path(), input, ec))
-      throw UsageError(fmt::format("the input {} is one of the files rectatlas writes in {}; "
-                                   "choose another output folder",
-                                   input, dir));
+      throw UsageError(
+          fmt::format("the input {} is one of the files rectatlas writes in {}; "
+                      "choose another output folder",
+                      input, dir));
   }
 }
 
@@ -69,7 +70,8 @@ const fs::path& OutputDir::path() {
   if (!stage_.empty()) return stage_;
   std::error_code ec;
   fs::create_directories(path_, ec);
-  if (ec) throw Error(fmt::format("{}: cannot create the folder: {}", path_.string(), ec.message()));
+  if (ec)
+    throw Error(fmt::format("{}: cannot create the folder: {}", path_.string(), ec.message()));
   // A hidden folder inside the output folder: renames from it stay on one filesystem.
   std::string pattern = (path_ / ".rectatlas-run-XXXXXX").string();
   if (mkdtemp(pattern.data()) == nullptr)
@@ -102,8 +104,8 @@ void OutputDir::finish() {
   for (const std::string& name : written) {
     fs::rename(stage_ / name, path_ / name, ec);
     if (ec)
-      throw Error(fmt::format("{}: cannot move {} into place: {}", path_.string(), name,
-                              ec.message()));
+      throw Error(
+          fmt::format("{}: cannot move {} into place: {}", path_.string(), name, ec.message()));
   }
   fs::remove_all(stage_, ec);
   stage_.clear();
