@@ -147,10 +147,7 @@ TEST(MeshRefine, LongEdgesAreBisectedAndTheSurfaceStays) {
   // Longest first keeps angles: no face ends thinner than the thinnest face of the input.
   double thinnest = 1.0;
   for (Face f : a.faces()) {
-    const auto v = a.vertices(f);
-    const double longest = std::max({(a.position(v[1]) - a.position(v[0])).norm(),
-                                     (a.position(v[2]) - a.position(v[1])).norm(),
-                                     (a.position(v[0]) - a.position(v[2])).norm()});
+    const double longest = mesh::longest_edge(a, f);
     thinnest = std::min(thinnest, 2.0 * mesh::face_area(a, f) / (longest * longest));
   }
   EXPECT_GT(thinnest, 0.09);  // the input's faces: 2 * 5 / (10.05^2) = 0.099 on the long sides

@@ -96,14 +96,9 @@ void warn_if_coarse(const Mesh& mesh, const cluster::ClusterOptions& options,
                     const atlas::Metrics& m, const std::string& name) {
   if (!(m.stretch_efficiency < 0.7) || !(options.max_chart_radius > 0.0) || mesh.empty()) return;
   double longest = 0.0;
-  for (Face f : mesh.faces()) {
-    const auto v = mesh.vertices(f);
-    longest += std::max({(mesh.position(v[1]) - mesh.position(v[0])).norm(),
-                         (mesh.position(v[2]) - mesh.position(v[1])).norm(),
-                         (mesh.position(v[0]) - mesh.position(v[2])).norm()});
-  }
+  for (Face f : mesh.faces()) longest += mesh::longest_edge(mesh, f);
   longest /= static_cast<double>(mesh.num_faces());
-  const double radius = options.max_chart_radius * std::sqrt(mesh::total_area(mesh));
+  const double radius = cluster::chart_radius(mesh, options);
   if (longest > 0.5 * radius)
     std::fprintf(stderr,
                  "rectatlas: warning: %s: SE %.3f: the triangles are large against the charts "

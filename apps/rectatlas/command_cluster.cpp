@@ -120,10 +120,7 @@ LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repai
 void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options) {
   if (!(refine > 0.0)) return;
   Mesh& mesh = in.repaired.mesh;
-  const double fraction = options.max_chart_radius > 0.0
-                              ? options.max_chart_radius
-                              : cluster::ClusterOptions{}.max_chart_radius;
-  const double max_edge = refine * fraction * std::sqrt(mesh::total_area(mesh));
+  const double max_edge = refine * cluster::chart_radius(mesh, options);
   const std::size_t faces = mesh.num_faces();
   const mesh::RefineResult r = mesh::bisect_long_edges(mesh, max_edge);
   in.report["refined"] = {{"max_edge", max_edge},

@@ -137,6 +137,10 @@ struct Clustering {
 //! \throws UsageError for invalid options.
 Clustering cluster(const Mesh& mesh, const ClusterOptions& options = {});
 
+//! The chart radius in surface units: max_chart_radius × sqrt(surface area), with the default
+//! fraction when max_chart_radius is 0 (the unit of min_crease_length and of `--refine`).
+double chart_radius(const Mesh& mesh, const ClusterOptions& options);
+
 //! Distortion max(Γ, 1/γ) of the map from a 3D triangle to its flattening; +infinity when the
 //! flattening is degenerate or flipped.
 double distortion(const std::array<Eigen::Vector3d, 3>& p, const std::array<Eigen::Vector2d, 3>& u);

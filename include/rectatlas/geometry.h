@@ -15,6 +15,8 @@ double face_area(const Mesh& mesh, Face f);
 Eigen::Vector3d face_normal(const Mesh& mesh, Face f);
 double total_area(const Mesh& mesh);
 double edge_length(const Mesh& mesh, Edge e);
+//! The longest of a face's three edges.
+double longest_edge(const Mesh& mesh, Face f);
 
 //! Area-and-angle weighted unit vertex normals (zero for isolated vertices), one per vertex.
 std::vector<Eigen::Vector3d> vertex_normals(const Mesh& mesh);

@@ -83,6 +83,7 @@ std::vector<Sample> segment_samples(const chart::ChartSet& cs, const std::vector
 
   // A sample this close to a vertex's offset is that vertex (its exact position and normal).
   constexpr double kSnap = 1e-9;
+  const bool normals = !vn.empty();
   std::vector<Sample> out(static_cast<std::size_t>(texels) + 1);
   std::size_t j = 0;
   for (std::int64_t t = 0; t <= texels; ++t) {
@@ -90,7 +91,6 @@ std::vector<Sample> segment_samples(const chart::ChartSet& cs, const std::vector
     while (j + 1 < n && offset[j + 1] < x) ++j;
     Sample& o = out[static_cast<std::size_t>(t)];
     const Vertex a = vertex[j], b = vertex[j + 1];
-    const bool normals = !vn.empty();
     if (std::abs(x - offset[j]) <= kSnap) {
       o = {mesh.position(a), normals ? vn[a.idx()] : Vector3d::Zero()};
     } else if (std::abs(offset[j + 1] - x) <= kSnap) {

@@ -271,12 +271,16 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
     std::vector<std::size_t> starts;
     for (std::size_t i = 0; i < pos.size(); ++i)
       if (pos[i].j == 0) starts.push_back(i);
-    // A corner target is placeable at a step start, or inside a segment that has a vertex.
-    const auto placeable = [&](std::int64_t target) {
+    // The loop position of the start of the step that holds texel offset `target`.
+    const auto step_holding = [&](std::int64_t target) {
       const auto after =
           std::upper_bound(starts.begin(), starts.end(), static_cast<double>(target) + 1e-9,
                            [&](double t, std::size_t i) { return t < pos[i].offset; });
-      const std::size_t step_pos = after == starts.begin() ? 0 : *(after - 1);
+      return after == starts.begin() ? std::size_t{0} : *(after - 1);
+    };
+    // A corner target is placeable at a step start, or inside a segment that has a vertex.
+    const auto placeable = [&](std::int64_t target) {
+      const std::size_t step_pos = step_holding(target);
       return std::llround(pos[step_pos].offset) == target ||
              (step_pos + 1 < pos.size() && pos[step_pos + 1].j != 0);
     };
@@ -341,10 +345,7 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
       // inside the step within a texel of it (the placement below moves that one there).
       const auto on_vertex = [&](std::int64_t target) {
         const double t = static_cast<double>(target);
-        const auto after =
-            std::upper_bound(starts.begin(), starts.end(), t + 1e-9,
-                             [&](double x, std::size_t i) { return x < pos[i].offset; });
-        const std::size_t step_pos = after == starts.begin() ? 0 : *(after - 1);
+        const std::size_t step_pos = step_holding(target);
         if (std::llround(pos[step_pos].offset) == target) return true;
         auto i =
             std::lower_bound(pos.begin() + static_cast<std::ptrdiff_t>(step_pos) + 1, pos.end(),

@@ -57,9 +57,7 @@ void check_options(const ClusterOptions& o) {
 
 // The crease length, in surface units, below which sharp edges are not features.
 double min_crease_length(const Mesh& mesh, const ClusterOptions& o) {
-  const double radius =
-      o.max_chart_radius > 0.0 ? o.max_chart_radius : ClusterOptions{}.max_chart_radius;
-  return o.min_crease_length * radius * std::sqrt(mesh::total_area(mesh));
+  return o.min_crease_length * chart_radius(mesh, o);
 }
 
 // Fewest clusters and faces for which an iteration's growth is split in two
@@ -339,6 +337,12 @@ double distortion(const std::array<Eigen::Vector3d, 3>& p,
   const double small = std::sqrt(std::max(0.0, 0.5 * (a + c - root)));
   if (!(small > 0.0)) return std::numeric_limits<double>::infinity();
   return std::max(big, 1.0 / small);
+}
+
+double chart_radius(const Mesh& mesh, const ClusterOptions& options) {
+  const double fraction =
+      options.max_chart_radius > 0.0 ? options.max_chart_radius : ClusterOptions{}.max_chart_radius;
+  return fraction * std::sqrt(mesh::total_area(mesh));
 }
 
 Clustering cluster(const Mesh& mesh, const ClusterOptions& options) {

@@ -57,6 +57,8 @@ MeshCache::MeshCache(const Mesh& m, double feature_angle_degrees, double min_cre
         ((p[1] - p[0]).norm() + (p[2] - p[1]).norm() + (p[0] - p[2]).norm()) / 3.0;
     total_area += area[f.idx()];
   }
+  for (Vertex v : m.vertices())
+    if (m.valence(v) >= kPoleValence) poles.push_back(v);
   feature.assign(m.num_edges(), 0);
   const double limit = feature_angle_degrees * 3.141592653589793 / 180.0;
   double length = 0.0;
@@ -153,10 +155,9 @@ void Growth::plant(Index c, Face f, const Uv3& flattening, const Eigen::Vector2d
   // would keep every cluster to its centre face alone, and a single triangle maps to a rectangle
   // only with a vertex inserted and much stretch: the cap is at least twice that face's longest
   // edge. On meshes whose faces are small against the cap it does not change.
-  const auto p = cache_.points(f);
-  const double longest =
-      std::max({(p[1] - p[0]).norm(), (p[2] - p[1]).norm(), (p[0] - p[2]).norm()});
-  radius_[c] = options_.max_radius > 0.0 ? std::max(options_.max_radius, 2.0 * longest) : 0.0;
+  radius_[c] = options_.max_radius > 0.0
+                   ? std::max(options_.max_radius, 2.0 * mesh::longest_edge(mesh_, f))
+                   : 0.0;
   Candidate cand;
   cand.uv = flattening;
   add(c, f, cand, false);

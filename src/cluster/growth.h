@@ -21,6 +21,10 @@ struct MeshCache {
   std::vector<double> area;               //!< per face
   std::vector<double> edge_scale;         //!< per face, its mean edge length
   std::vector<std::uint8_t> feature;      //!< per edge: a crease growth never crosses
+  //! Vertices where kPoleValence faces or more meet (a UV sphere's poles, a fanned disc's
+  //! centre), in index order: find_seeds() seeds their fans first.
+  std::vector<Vertex> poles;
+  static constexpr std::size_t kPoleValence = 20;
   double mean_edge = 0.0;
   double total_area = 0.0;
 

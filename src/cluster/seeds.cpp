@@ -10,7 +10,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr std::size_t kFacesPerSeed = 16;
-constexpr std::size_t kPoleValence = 20;
 
 // Connected regions of unassigned faces (through edges), numbered in face order.
 std::vector<Index> unassigned_regions(const Mesh& mesh, const std::vector<Index>& face_cluster,
@@ -125,19 +124,17 @@ std::vector<Face> find_seeds(const MeshCache& cache, const std::vector<Index>& f
   // gets a seed first, on its lowest face, and the fan's faces count as sources of the front,
   // so that no other seed lands on it and one cluster can take it whole.
   std::vector<std::vector<Vertex>> poles_of(count);
-  for (Vertex v : mesh.vertices()) {
-    std::size_t valence = 0;
+  for (Vertex v : cache.poles) {
     Index in = kInvalidIndex;
     bool one_region = true;
     mesh.for_each_outgoing(v, [&](Halfedge h) {
-      ++valence;
       const Face f = mesh.face(h);
       if (!f.is_valid()) return;
       const Index r = region[f.idx()];
       one_region = one_region && r != kInvalidIndex && (in == kInvalidIndex || r == in);
       in = r;
     });
-    if (valence >= kPoleValence && one_region && in != kInvalidIndex) poles_of[in].push_back(v);
+    if (one_region && in != kInvalidIndex) poles_of[in].push_back(v);
   }
   std::vector<Face> seeds;
   for (std::size_t r = 0; r < count; ++r) {

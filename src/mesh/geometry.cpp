@@ -55,6 +55,13 @@ double edge_length(const Mesh& mesh, Edge e) {
   return (mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h))).norm();
 }
 
+double longest_edge(const Mesh& mesh, Face f) {
+  const auto v = mesh.vertices(f);
+  const Eigen::Vector3d &a = mesh.position(v[0]), &b = mesh.position(v[1]),
+                        &c = mesh.position(v[2]);
+  return std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
+}
+
 std::vector<Eigen::Vector3d> vertex_normals(const Mesh& mesh) {
   // The corner angles (an atan2 each, most of the cost) in parallel; the sums in face order, so
   // the normals do not depend on the threads.
