@@ -34,6 +34,7 @@ add_library(rectatlas STATIC
   chart/loop_fit.cpp
   chart/split_chart.cpp
   chart/embedding_cache.cpp
+  chart/fair_borders.cpp
   chart/border_table.cpp
   chart/embedding.cpp
   chart/stretch.cpp

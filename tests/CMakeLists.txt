@@ -25,6 +25,7 @@ add_executable(rectatlas_tests
   test_stretch.cpp
   test_chart_optimize.cpp
   test_parameterize.cpp
+  test_fair_borders.cpp
   test_atlas.cpp
   test_pack.cpp
   test_border_table.cpp

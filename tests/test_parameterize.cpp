@@ -203,12 +203,15 @@ TEST(Parameterize, SplittingStretchedChartsHelpsTheHorse) {
   // Measured on the horse's clustering by one growth per iteration, with §5.2's corners alone:
   // one chart has SE 0.06 and holds 47% of the excess stretch; without the split SE is 0.684,
   // with it 0.814. (The corner search avoids that chart: 0.827 without the split, 0.813 with.)
+  // Border fairing mends that chart as well (0.871 without the split, 0.827 with), so the
+  // split is tested on the grown borders.
   if (RECTATLAS_TEST_ASAN) GTEST_SKIP() << "Release only: a 97K-triangle mesh";
   cluster::ClusterOptions one_growth;
   one_growth.split_growth = false;
   const cluster::Clustering c = cluster::cluster(horse().mesh, one_growth);
   chart::ChartOptions o;
   o.corners.lower_left_candidates = 0;
+  o.fair_borders = false;
   const chart::ChartSet split = chart::parameterize(horse().mesh, c, o);
   o.split_below_se = 0.0;
   const chart::ChartSet whole = chart::parameterize(horse().mesh, c, o);
@@ -271,6 +274,9 @@ TEST(Parameterize, RejectsBadOptions) {
   EXPECT_THROW(chart::parameterize(mesh, c, o), UsageError);
   o = {};
   o.resolution = 1;
+  EXPECT_THROW(chart::parameterize(mesh, c, o), UsageError);
+  o = {};
+  o.fair_min_turn_degrees = 180.0;
   EXPECT_THROW(chart::parameterize(mesh, c, o), UsageError);
   EXPECT_THROW(chart::parameterize(shapes::cube(3), c, {}), UsageError);
 }

@@ -86,6 +86,7 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, cons
   j["borders"] = borders_json(chart::border_table(cs));
   j["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   j["parameterization"] = {{"gamma_attempts", s.gamma_attempts},
+                           {"vertices_faired", s.vertices_faired},
                            {"vertices_inserted", s.vertices_inserted},
                            {"crossing_edges_split", s.crossing_edges_split},
                            {"split_rounds", s.split_rounds},
@@ -97,6 +98,8 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, cons
                   {"texels_per_unit", o.chart.texels_per_unit},
                   {"relaxation_iterations", o.chart.embedding.relaxation_iterations},
                   {"corner_candidates", o.chart.corners.lower_left_candidates},
+                  {"fair_borders", o.chart.fair_borders},
+                  {"fair_turn", o.chart.fair_min_turn_degrees},
                   {"width_search", o.chart.corners.width_search},
                   {"corner_refine_rounds", o.chart.corners.refine_rounds},
                   {"corner_refine_width", o.chart.corners.refine_width},

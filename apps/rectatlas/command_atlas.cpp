@@ -212,6 +212,13 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
                  "γ: texels per unit of 3D arc length (overrides --resolution)")
       ->check(CLI::PositiveNumber)
       ->excludes(res);
+  cmd.add_option("--fair-turn", o.chart.fair_min_turn_degrees,
+                 "Cut a zigzag border vertex whose chart wedge spans less than 180 minus this "
+                 "(degrees) off along the chord between its border edges' midpoints")
+      ->check(CLI::Range(0.0, 179.0))
+      ->capture_default_str();
+  cmd.add_flag("!--no-fair-borders", o.chart.fair_borders,
+               "Keep the Phase I borders as they are (no border fairing before §5)");
   cmd.add_option("--relaxation", o.chart.embedding.relaxation_iterations,
                  "Stretch relaxation re-solves (Yoshizawa et al. 2004), 0 for none")
       ->check(CLI::Range(0, 100))

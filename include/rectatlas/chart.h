@@ -61,6 +61,13 @@ struct ChartOptions {
   //! texel positions) is exactly as in the round before, instead of solving it again. The result
   //! is the same either way (a solve depends on its disk alone); false is for checking that.
   bool reuse_embeddings = true;
+  //! Border fairing before §5: where a border between two charts zigzags along mesh edges, a
+  //! border vertex whose chart wedge spans less than 180° − fair_min_turn_degrees (3D angles) is
+  //! cut off along the chord between the midpoints of its two border edges and goes to the chart
+  //! across, so that the border runs straighter and §5.3's straight rectangle sides stretch the
+  //! faces along it less. Vertices are inserted on edges only; the surface stays the same.
+  bool fair_borders = true;
+  double fair_min_turn_degrees = 30.0;
   //! §5.2's corner placement and its search.
   CornerOptions corners;
   //! §5.3 and the Yoshizawa relaxation.
@@ -75,7 +82,8 @@ struct ChartOptions {
 
 struct ChartStats {
   int gamma_attempts = 0;             //!< 1 when the first γ worked
-  std::size_t vertices_inserted = 0;  //!< corners and crossing-edge splits
+  std::size_t vertices_inserted = 0;  //!< border fairing, corners and crossing-edge splits
+  std::size_t vertices_faired = 0;    //!< border vertices whose wedge the fairing cut off
   std::size_t crossing_edges_split = 0;
   int split_rounds = 0;          //!< rounds that split collapsed charts
   std::size_t charts_split = 0;  //!< charts added by those splits

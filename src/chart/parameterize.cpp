@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "chart/embedding_cache.h"
+#include "chart/fair_borders.h"
 #include "chart/split_chart.h"
 
 namespace rectatlas::chart {
@@ -31,6 +32,8 @@ void validate(const ChartOptions& o) {
   if (o.threads < 0) throw UsageError("parameterize: threads must be >= 0");
   if (o.max_split_rounds < 0 || !(o.collapse_ratio >= 0.0 && o.collapse_ratio < 1.0))
     throw UsageError("parameterize: max_split_rounds must be >= 0 and collapse_ratio in [0, 1)");
+  if (!(o.fair_min_turn_degrees >= 0.0 && o.fair_min_turn_degrees < 180.0))
+    throw UsageError("parameterize: fair_min_turn_degrees must be in [0, 180)");
   if (!(o.split_below_se >= 0.0 && o.split_below_se <= 1.0))
     throw UsageError("parameterize: split_below_se must be in [0, 1]");
 }
@@ -113,23 +116,35 @@ double gamma_for_resolution(const Mesh& mesh, const cluster::Clustering& cluster
 
 }  // namespace
 
-ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
+ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
                       const ChartOptions& options) {
   const auto start = Clock::now();
   validate(options);
-  if (clustering.face_cluster.size() != mesh.num_faces())
+  if (clustering.face_cluster.size() != input.num_faces())
     throw UsageError("parameterize: the clustering is not of this mesh");
   const auto progress = [&](const std::string& s) {
     if (options.progress) options.progress(s);
   };
   ChartSet out;
+  // From here on `mesh` is the input with its borders faired, and input_face maps its faces back.
+  Mesh mesh = input;
+  cluster::Clustering charts = clustering;
+  std::vector<Face> input_face;
+  if (options.fair_borders) {
+    progress("fairing borders");
+    detail::FairBordersResult fair = detail::fair_borders(
+        mesh, charts, {.min_turn_degrees = options.fair_min_turn_degrees});
+    out.stats.vertices_faired = fair.vertices_cut;
+    input_face = std::move(fair.source);
+  } else {
+    for (Face f : mesh.faces()) input_face.push_back(f);
+  }
   progress("placing corners");
   const double gamma0 = options.texels_per_unit > 0.0
                             ? options.texels_per_unit
-                            : gamma_for_resolution(mesh, clustering, options);
+                            : gamma_for_resolution(mesh, charts, options);
   RectangleEmbeddingOptions eo = options.embedding;
   if (eo.threads == 0) eo.threads = options.threads;
-  cluster::Clustering charts = clustering;
   detail::EmbeddingCache cache;
   Balance balance;
   StretchSums embedded;  // the whole mesh's, of the last round
@@ -161,7 +176,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
         detail::embed_charts_cached(a.mesh, a.clustering, a.borders, a.corners, eo,
                                     options.reuse_embeddings ? &cache : nullptr);
     out.stats.crossing_edges_split = e.crossing_edges_split;
-    out.stats.vertices_inserted = a.mesh.num_vertices() - mesh.num_vertices();
+    out.stats.vertices_inserted = a.mesh.num_vertices() - input.num_vertices();
     out.stats.seconds_embedding += since(t_embed);
 
     // A chart whose embedding collapsed somewhere is split in two and everything is redone
@@ -229,7 +244,7 @@ ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
     }
 
     out.source_face.reserve(a.mesh.num_faces());
-    for (Face f : a.mesh.faces()) out.source_face.push_back(Face(a.source[f]));
+    for (Face f : a.mesh.faces()) out.source_face.push_back(input_face[a.source[f]]);
     out.mesh = std::move(a.mesh);
     out.clustering = std::move(a.clustering);
     out.borders = std::move(a.borders);
