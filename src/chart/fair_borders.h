@@ -21,7 +21,7 @@ struct FairBordersOptions {
   //! (3D angles, degrees).
   double min_turn_degrees = 30.0;
   //! Border edges sharper than this dihedral angle (degrees) are creases and stay.
-  double max_dihedral_degrees = 60.0;
+  double max_dihedral_degrees = 40.0;
 };
 
 struct FairBordersResult {
