@@ -175,7 +175,6 @@ FairBordersResult fair_borders(Mesh& mesh, cluster::Clustering& c,
     halved.push_back(mesh.edge(first));
     halved.push_back(mesh.edge(last));
   }
-  result.vertices_cut = cuts.size();
   result.source.resize(mesh.num_faces());
   for (Face f : mesh.faces()) result.source[f.idx()] = f;
   if (cuts.empty()) return result;
@@ -245,6 +244,7 @@ FairBordersResult fair_borders(Mesh& mesh, cluster::Clustering& c,
         uv[h] = at == v ? yv : at == m0 ? y0 : at == mk ? yk : yv + map(uv[h] - xv);
       }
     }
+    ++result.vertices_cut;
   }
 
   // Back into the clustering, in face order.
