@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "chart/fair_borders.h"
+#include "two_charts.h"
 
 namespace rectatlas {
 namespace {
@@ -42,8 +43,8 @@ Mesh triangle_lattice(int nx, int ny) {
     const std::vector<Index>& b = rows[j + 1];
     std::size_t i = 0, k = 0;
     while (i + 1 < a.size() || k + 1 < b.size()) {
-      const bool lower = k + 1 >= b.size() ||
-                         (i + 1 < a.size() && p[a[i + 1]].x() <= p[b[k + 1]].x());
+      const bool lower =
+          k + 1 >= b.size() || (i + 1 < a.size() && p[a[i + 1]].x() <= p[b[k + 1]].x());
       if (lower) {
         t.push_back({a[i], a[i + 1], b[k]});
         ++i;
@@ -56,40 +57,6 @@ Mesh triangle_lattice(int nx, int ny) {
   return Mesh::from_triangles(p, t);
 }
 
-// Two charts of a flat mesh split at x = split, each flattened as the plane itself.
-cluster::Clustering split_at(const Mesh& mesh, double split) {
-  cluster::Clustering c;
-  c.clusters.resize(2);
-  c.edge_seam.assign(mesh.num_edges(), 0);
-  c.by_criteria.assign(mesh.num_faces(), 1);
-  for (Face f : mesh.faces()) {
-    const auto v = mesh.vertices(f);
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-    std::array<Eigen::Vector2d, 3> uv;
-    for (int j = 0; j < 3; ++j) {
-      centroid += mesh.position(v[j]) / 3.0;
-      uv[j] = mesh.position(v[j]).head<2>();
-    }
-    const Index k = centroid.x() < split ? 0 : 1;
-    c.face_cluster.push_back(k);
-    c.corner_uv.push_back(uv);
-    c.clusters[k].faces.push_back(f);
-    c.clusters[k].area += mesh::face_area(mesh, f);
-  }
-  for (cluster::Cluster& k : c.clusters) {
-    Eigen::Vector2d lo = Eigen::Vector2d::Constant(1e300), hi = -lo;
-    for (Face f : k.faces)
-      for (const Eigen::Vector2d& u : c.corner_uv[f.idx()]) {
-        lo = lo.cwiseMin(u);
-        hi = hi.cwiseMax(u);
-      }
-    k.frame.centre_face = k.faces[k.faces.size() / 2];
-    k.extent = hi - lo;
-    k.rectangularity = k.area / (k.extent.x() * k.extent.y());
-  }
-  return c;
-}
-
 // Whether point q lies in triangle abc (within a relative tolerance).
 bool in_triangle(const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                  const Eigen::Vector3d& c) {
@@ -97,8 +64,8 @@ bool in_triangle(const Eigen::Vector3d& q, const Eigen::Vector3d& a, const Eigen
   const double area2 = n.norm();
   const double tol = 1e-9 * area2;
   if (std::abs(n.normalized().dot(q - a)) > 1e-9 * std::sqrt(area2)) return false;
-  return (b - a).cross(q - a).dot(n) / area2 >= -tol && (c - b).cross(q - b).dot(n) / area2 >= -tol &&
-         (a - c).cross(q - c).dot(n) / area2 >= -tol;
+  return (b - a).cross(q - a).dot(n) / area2 >= -tol &&
+         (c - b).cross(q - b).dot(n) / area2 >= -tol && (a - c).cross(q - c).dot(n) / area2 >= -tol;
 }
 
 TEST(FairBorders, KeepsTheSurfaceAndEveryChartADisk) {
@@ -147,7 +114,11 @@ TEST(FairBorders, StraightensAZigzagBorderAndLowersTheStretch) {
   // triangles, where the border vertices alternate between wedges of 120° and 240°: a
   // rectangle side opens them all to 180°. Fairing cuts the 120° wedges off.
   const Mesh lattice = triangle_lattice(40, 24);
-  const cluster::Clustering cl = split_at(lattice, 20.25);
+  // Two charts split at x = 20.25, each flattened as the plane itself.
+  const cluster::Clustering cl = test::two_charts(
+      lattice,
+      [](const Eigen::Vector3d& centroid) -> Index { return centroid.x() < 20.25 ? 0 : 1; },
+      [](const Eigen::Vector3d& p, Index) -> Eigen::Vector2d { return p.head<2>(); });
   ASSERT_EQ(cluster::check_clustering(lattice, cl), "");
   chart::ChartOptions off;
   off.fair_borders = false;

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "helpers.h"
+#include "two_charts.h"
 
 namespace rectatlas {
 namespace {
@@ -146,25 +147,11 @@ TEST(Parameterize, DeterministicWhateverTheThreadCount) {
 
 // A sphere as two hemispheres, flattened by projection: each chart's loop is one segment.
 cluster::Clustering hemispheres(const Mesh& sphere) {
-  cluster::Clustering c;
-  c.clusters.resize(2);
-  c.edge_seam.assign(sphere.num_edges(), 0);
-  c.by_criteria.assign(sphere.num_faces(), 1);
-  for (Face f : sphere.faces()) {
-    const auto vs = sphere.vertices(f);
-    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-    for (Vertex v : vs) centre += sphere.position(v) / 3.0;
-    const Index k = centre.z() > 0.0 ? 0 : 1;
-    c.face_cluster.push_back(k);
-    c.clusters[k].faces.push_back(f);
-    std::array<Eigen::Vector2d, 3> uv;
-    for (int j = 0; j < 3; ++j) {
-      const Eigen::Vector3d& p = sphere.position(vs[j]);
-      uv[j] = {p.x(), k == 0 ? p.y() : -p.y()};
-    }
-    c.corner_uv.push_back(uv);
-  }
-  return c;
+  return test::two_charts(
+      sphere, [](const Eigen::Vector3d& centre) -> Index { return centre.z() > 0.0 ? 0 : 1; },
+      [](const Eigen::Vector3d& p, Index k) -> Eigen::Vector2d {
+        return {p.x(), k == 0 ? p.y() : -p.y()};
+      });
 }
 
 // The horse and its default clustering, made once for the tests below.

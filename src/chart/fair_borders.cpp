@@ -86,7 +86,8 @@ double chord_crossing(double p, double q, double total, double phi) {
 class PolarMap {
  public:
   PolarMap(const Vec2& x0, const Vec2& xk, const Vec2& y0, const Vec2& yk)
-      : x0_(x0), y0_(y0),
+      : x0_(x0),
+        y0_(y0),
         angle_x_(ccw_angle(x0, xk)),
         angle_y_(ccw_angle(y0, yk)),
         scale0_(y0.norm() / x0.norm()),
