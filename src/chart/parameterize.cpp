@@ -127,18 +127,20 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
   };
   ChartSet out;
   // From here on `mesh` is the input with its borders faired, and input_face maps its faces back.
-  Mesh mesh = input;
   cluster::Clustering charts = clustering;
+  Mesh faired;
   std::vector<Face> input_face;
   if (options.fair_borders) {
     progress("fairing borders");
+    faired = input;
     detail::FairBordersResult fair = detail::fair_borders(
-        mesh, charts, {.min_turn_degrees = options.fair_min_turn_degrees});
+        faired, charts, {.min_turn_degrees = options.fair_min_turn_degrees});
     out.stats.vertices_faired = fair.vertices_cut;
     input_face = std::move(fair.source);
   } else {
-    for (Face f : mesh.faces()) input_face.push_back(f);
+    for (Face f : input.faces()) input_face.push_back(f);
   }
+  const Mesh& mesh = options.fair_borders ? faired : input;
   progress("placing corners");
   const double gamma0 = options.texels_per_unit > 0.0
                             ? options.texels_per_unit
