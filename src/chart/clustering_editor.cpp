@@ -36,6 +36,13 @@ ClusteringEditor::Split ClusteringEditor::split_edge(Edge e, double t) {
   return {m, mesh_.halfedge(Edge(first_new_edge), 0)};
 }
 
+void ClusteringEditor::reassign(Face f, Index k, const std::array<Eigen::Vector2d, 3>& uv) {
+  load(f);
+  chart_[f] = k;
+  const auto hs = mesh_.halfedges(f);  // towards corners 1, 2, 0 of vertices(f)
+  for (int j = 0; j < 3; ++j) corner_uv_[hs[(j + 2) % 3]] = uv[j];
+}
+
 void ClusteringEditor::commit() {
   cluster::Clustering& c = clustering_;
   c.face_cluster.resize(mesh_.num_faces());

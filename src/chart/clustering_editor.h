@@ -29,8 +29,20 @@ class ClusteringEditor {
     if (f.idx() < loaded_.size() && loaded_[f.idx()] == 0) return clustering_.corner_uv[f.idx()][k];
     return corner_uv_[mesh_.halfedges(f)[(k + 2) % 3]];
   }
+  //! The current chart of face f and seam flag of edge e, also for those made since the last
+  //! commit().
+  Index chart(Face f) const {
+    if (f.idx() < loaded_.size() && loaded_[f.idx()] == 0) return clustering_.face_cluster[f.idx()];
+    return chart_[f];
+  }
+  bool seam(Edge e) const {
+    return e.idx() < edges_at_start_ ? clustering_.edge_seam[e.idx()] != 0 : seam_[e] != 0;
+  }
   //! Mesh::split_edge(e, t) (0 < t < 1 along halfedge(e, 0)).
   Split split_edge(Edge e, double t);
+  //! Moves face f to chart k with the coordinates uv[j] for vertices(f)[j] in k's flattening.
+  //! commit() writes it back but leaves the clusters' face lists to the caller.
+  void reassign(Face f, Index k, const std::array<Eigen::Vector2d, 3>& uv);
   //! Writes the split faces back into the clustering (arrays resized, new faces appended to their
   //! cluster's face list). Call after the splits; O(#splits).
   void commit();

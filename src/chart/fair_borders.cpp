@@ -5,7 +5,10 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+
+#include "chart/clustering_editor.h"
 
 namespace rectatlas::chart::detail {
 namespace {
@@ -119,13 +122,6 @@ class PolarMap {
   double angle_x_, angle_y_, scale0_, scalek_;
 };
 
-// The half-edge of face f that ends at w (whose corner value is w's coordinate in f).
-Halfedge corner_halfedge(const Mesh& mesh, Face f, Vertex w) {
-  for (Halfedge h : mesh.halfedges(f))
-    if (mesh.to_vertex(h) == w) return h;
-  return Halfedge();
-}
-
 }  // namespace
 
 FairBordersResult fair_borders(Mesh& mesh, cluster::Clustering& c,
@@ -176,34 +172,26 @@ FairBordersResult fair_borders(Mesh& mesh, cluster::Clustering& c,
     halved.push_back(mesh.edge(first));
     halved.push_back(mesh.edge(last));
   }
-  result.source.resize(mesh.num_faces());
-  for (Face f : mesh.faces()) result.source[f.idx()] = f;
-  if (cuts.empty()) return result;
-
-  // The clustering rides along as attributes, which Mesh::split_edge carries to the new faces
-  // (chart, source face) and interpolates (corner coordinates).
-  FaceAttribute<Index> chart = mesh.add_face_attribute<Index>(kInvalidIndex);
-  FaceAttribute<Index> source = mesh.add_face_attribute<Index>(kInvalidIndex);
-  FaceAttribute<std::uint8_t> by_criteria = mesh.add_face_attribute<std::uint8_t>(0);
-  HalfedgeAttribute<Vec2> uv = mesh.add_halfedge_attribute<Vec2>(Vec2::Zero());
-  EdgeAttribute<std::uint8_t> seam = mesh.add_edge_attribute<std::uint8_t>(0);
-  for (Face f : mesh.faces()) {
-    chart[f] = c.face_cluster[f.idx()];
-    source[f] = f.idx();
-    by_criteria[f] = c.by_criteria[f.idx()];
-    const auto hs = mesh.halfedges(f);  // towards corners 1, 2, 0 of vertices(f)
-    for (int j = 0; j < 3; ++j) uv[hs[(j + 2) % 3]] = c.corner_uv[f.idx()][j];
+  if (cuts.empty()) {
+    for (Face f : mesh.faces()) result.source.push_back(f);
+    return result;
   }
-  for (Edge e : mesh.edges()) seam[e] = c.edge_seam[e.idx()];
+
+  // The clustering follows the splits through a ClusteringEditor; which input face each face
+  // lies in rides along as a face attribute, which Mesh::split_edge copies to the new faces.
+  FaceAttribute<Index> source = mesh.add_face_attribute<Index>(kInvalidIndex);
+  for (Face f : mesh.faces()) source[f] = f.idx();
+  ClusteringEditor editor(mesh, c);
 
   // The chords run through the midpoints of the border edges at the cut vertices; an edge
   // between two cut vertices has one midpoint for both.
   std::sort(halved.begin(), halved.end());
   halved.erase(std::unique(halved.begin(), halved.end()), halved.end());
-  for (Edge e : halved) mesh.split_edge(e, 0.5);
+  for (Edge e : halved) editor.split_edge(e, 0.5);
 
-  const auto chart_of = [&](Face f) { return chart[f]; };
-  const auto seam_of = [&](Edge e) { return seam[e] != 0; };
+  const auto chart_of = [&](Face f) { return editor.chart(f); };
+  const auto seam_of = [&](Edge e) { return editor.seam(e); };
+  const auto uv_of = [&](Face f, Vertex w) { return editor.corner_uv(f, mesh.corner_index(f, w)); };
   std::vector<std::pair<Edge, double>> splits;
   for (const auto& [v, x] : cuts) {
     if (!find_wedge(mesh, v, chart_of, seam_of, w) || w.x != x) continue;
@@ -223,7 +211,7 @@ FairBordersResult fair_borders(Mesh& mesh, cluster::Clustering& c,
       const Edge e = mesh.edge(h);
       splits.emplace_back(e, mesh.halfedge(e, 0) == h ? t : 1.0 - t);
     }
-    for (const auto& [e, t] : splits) mesh.split_edge(e, t);
+    for (const auto& [e, t] : splits) editor.split_edge(e, t);
 
     // The faces at v in x are now the piece cut off; carry their flattening into y's frame.
     if (!find_wedge(mesh, v, chart_of, seam_of, w) || w.x != x) continue;
@@ -231,43 +219,36 @@ FairBordersResult fair_borders(Mesh& mesh, cluster::Clustering& c,
     const Vertex m0 = mesh.to_vertex(first), mk = mesh.to_vertex(last);
     const Face fx0 = mesh.face(first), fxk = mesh.face(w.out[w.k - 1]);
     const Face fy0 = mesh.face(mesh.opposite(first)), fyk = mesh.face(last);
-    const Vec2 xv = uv[corner_halfedge(mesh, fx0, v)];
-    const Vec2 yv = uv[corner_halfedge(mesh, fy0, v)];
-    const Vec2 y0 = uv[corner_halfedge(mesh, fy0, m0)], yk = uv[corner_halfedge(mesh, fyk, mk)];
-    const PolarMap map(uv[corner_halfedge(mesh, fx0, m0)] - xv,
-                       uv[corner_halfedge(mesh, fxk, mk)] - xv, y0 - yv, yk - yv);
+    const Vec2 xv = uv_of(fx0, v), yv = uv_of(fy0, v);
+    const Vec2 y0 = uv_of(fy0, m0), yk = uv_of(fyk, mk);
+    const PolarMap map(uv_of(fx0, m0) - xv, uv_of(fxk, mk) - xv, y0 - yv, yk - yv);
     for (std::size_t j = 0; j < w.k; ++j) {
       const Face f = mesh.face(w.out[j]);
-      chart[f] = w.y;
+      const auto vs = mesh.vertices(f);
       // The corners on the old border take the new chart's values exactly: they are glued.
-      for (Halfedge h : mesh.halfedges(f)) {
-        const Vertex at = mesh.to_vertex(h);
-        uv[h] = at == v ? yv : at == m0 ? y0 : at == mk ? yk : yv + map(uv[h] - xv);
-      }
+      std::array<Vec2, 3> uv;
+      for (int i = 0; i < 3; ++i)
+        uv[i] = vs[i] == v    ? yv
+                : vs[i] == m0 ? y0
+                : vs[i] == mk ? yk
+                              : yv + map(editor.corner_uv(f, i) - xv);
+      editor.reassign(f, w.y, uv);
     }
     ++result.vertices_cut;
   }
 
-  // Back into the clustering, in face order.
-  c.face_cluster.resize(mesh.num_faces());
-  c.by_criteria.resize(mesh.num_faces());
-  c.corner_uv.resize(mesh.num_faces());
-  c.edge_seam.resize(mesh.num_edges());
+  editor.commit();
+  // The moved pieces change clusters, so the face lists and areas are made again, in face order.
   for (cluster::Cluster& k : c.clusters) {
     k.faces.clear();
     k.area = 0.0;
   }
-  result.source.resize(mesh.num_faces());
   for (Face f : mesh.faces()) {
-    c.face_cluster[f.idx()] = chart[f];
-    c.by_criteria[f.idx()] = by_criteria[f];
-    const auto hs = mesh.halfedges(f);
-    for (int j = 0; j < 3; ++j) c.corner_uv[f.idx()][j] = uv[hs[(j + 2) % 3]];
-    c.clusters[chart[f]].faces.push_back(f);
-    c.clusters[chart[f]].area += mesh::face_area(mesh, f);
-    result.source[f.idx()] = Face(source[f]);
+    cluster::Cluster& k = c.clusters[c.face_cluster[f.idx()]];
+    k.faces.push_back(f);
+    k.area += mesh::face_area(mesh, f);
+    result.source.push_back(Face(source[f]));
   }
-  for (Edge e : mesh.edges()) c.edge_seam[e.idx()] = seam[e];
   return result;
 }
 
