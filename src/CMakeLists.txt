@@ -35,6 +35,7 @@ add_library(rectatlas STATIC
   chart/split_chart.cpp
   chart/embedding_cache.cpp
   chart/fair_borders.cpp
+  chart/order_by_chart.cpp
   chart/border_table.cpp
   chart/embedding.cpp
   chart/stretch.cpp

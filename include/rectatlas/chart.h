@@ -97,7 +97,9 @@ struct ChartStats {
 };
 
 struct ChartSet {
-  //! The refined mesh: the input with vertices inserted on edges (same surface).
+  //! The refined mesh: the input with vertices inserted on edges (same surface). Its vertices
+  //! keep the input's indices (inserted ones follow); its faces are numbered chart by chart, for
+  //! memory locality, and source_face maps them back.
   Mesh mesh;
   //! Per face of `mesh`, the input face it lies in.
   std::vector<Face> source_face;

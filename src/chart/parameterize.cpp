@@ -12,6 +12,7 @@
 
 #include "chart/embedding_cache.h"
 #include "chart/fair_borders.h"
+#include "chart/order_by_chart.h"
 #include "chart/split_chart.h"
 
 namespace rectatlas::chart {
@@ -126,21 +127,20 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
     if (options.progress) options.progress(s);
   };
   ChartSet out;
-  // From here on `mesh` is the input with its borders faired, and input_face maps its faces back.
-  cluster::Clustering charts = clustering;
-  Mesh faired;
-  std::vector<Face> input_face;
+  // From here on `mesh` is the input with its faces in chart order and its borders faired, and
+  // input_face maps its faces back.
+  detail::ChartOrderedMesh ordered = detail::order_by_chart(input, clustering);
+  cluster::Clustering& charts = ordered.clustering;
+  std::vector<Face>& input_face = ordered.source;
   if (options.fair_borders) {
     progress("fairing borders");
-    faired = input;
     detail::FairBordersResult fair = detail::fair_borders(
-        faired, charts, {.min_turn_degrees = options.fair_min_turn_degrees});
+        ordered.mesh, charts, {.min_turn_degrees = options.fair_min_turn_degrees});
     out.stats.vertices_faired = fair.vertices_cut;
+    for (Face& f : fair.source) f = input_face[f.idx()];
     input_face = std::move(fair.source);
-  } else {
-    for (Face f : input.faces()) input_face.push_back(f);
   }
-  const Mesh& mesh = options.fair_borders ? faired : input;
+  const Mesh& mesh = ordered.mesh;
   progress("placing corners");
   const double gamma0 = options.texels_per_unit > 0.0
                             ? options.texels_per_unit
