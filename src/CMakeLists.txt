@@ -13,6 +13,7 @@ add_library(rectatlas STATIC
   mesh/topology.cpp
   mesh/geometry.cpp
   mesh/refine.cpp
+  mesh/renumber.cpp
   mesh/shapes.cpp
   mesh/shapes_small.cpp
   cluster/cluster.cpp
@@ -23,6 +24,7 @@ add_library(rectatlas STATIC
   cluster/straighten_borders.cpp
   cluster/territories.cpp
   cluster/check.cpp
+  cluster/carry.cpp
   chart/borders.cpp
   chart/corners.cpp
   chart/clustering_editor.cpp

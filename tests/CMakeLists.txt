@@ -27,6 +27,7 @@ add_executable(rectatlas_tests
   test_parameterize.cpp
   test_fair_borders.cpp
   test_order_by_chart.cpp
+  test_renumber.cpp
   test_atlas.cpp
   test_pack.cpp
   test_border_table.cpp

@@ -6,9 +6,11 @@
 #include <rectatlas/shapes.h>
 
 #include <gtest/gtest.h>
+
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <utility>
 
 #include "chart/loop_fit.h"
 #include "chart/loop_walk.h"
@@ -141,34 +143,38 @@ TEST(ChartCorners, SearchedCornersFitTheFlatteningAtLeastAsWellAsTheRule) {
 }
 
 TEST(ChartCorners, CoarseStripsKeepTheirFixedVerticesAsCorners) {
-  // A 64-sided open cylinder, one quad along: the charts are strips of long thin triangles.
-  // Where a strip's four segments already make a rectangle (opposite sides of equal texels),
-  // its corners are its four fixed vertices; a placement one texel off won on the residual by
-  // rounding and split the long triangles with inserted corners.
-  const Mesh input = shapes::cylinder(64, 1, 1.0, 3.0);
-  const Placed p = place(input, 181.6);
-  ASSERT_TRUE(p.corners.ok) << p.corners.reason;
-  expect_valid(p, input);
-  // The loops as they were before any corner was placed.
-  chart::Borders before = chart::find_borders(input, cluster::cluster(input, {}));
-  chart::assign_texel_lengths(before, 181.6);
+  // Open cylinders one quad along: the charts are strips of long thin triangles. Where a
+  // strip's four segments already make a rectangle (opposite sides of equal texels), its
+  // corners are its four fixed vertices; a placement one texel off won on the residual by
+  // rounding and split the long triangles with inserted corners. Which strips are exact
+  // depends on where Phase I cuts them, so three cylinders are tried.
   int exact = 0;
-  for (Index k = 0; k < p.corners.charts.size(); ++k) {
-    const auto& loop = before.loops[k];
-    if (loop.size() != 4) continue;
-    const auto texels = [&](int i) { return before.segments[loop[i].segment].texels; };
-    if (texels(0) != texels(2) || texels(1) != texels(3)) continue;
-    ++exact;
-    for (const Vertex c : p.corners.charts[k].corners) {
-      bool fixed = false;
-      for (const chart::LoopStep& st : loop) {
-        const chart::Segment& s = before.segments[st.segment];
-        fixed = fixed || c == (st.reversed ? s.end : s.start);
+  for (const auto& [sides, length] : {std::pair{64, 2.0}, {96, 3.0}, {128, 4.0}}) {
+    const Mesh input = shapes::cylinder(sides, 1, 1.0, length);
+    const Placed p = place(input, 181.6);
+    ASSERT_TRUE(p.corners.ok) << p.corners.reason;
+    expect_valid(p, input);
+    // The loops as they were before any corner was placed.
+    chart::Borders before = chart::find_borders(input, cluster::cluster(input, {}));
+    chart::assign_texel_lengths(before, 181.6);
+    for (Index k = 0; k < p.corners.charts.size(); ++k) {
+      const auto& loop = before.loops[k];
+      if (loop.size() != 4) continue;
+      const auto texels = [&](int i) { return before.segments[loop[i].segment].texels; };
+      if (texels(0) != texels(2) || texels(1) != texels(3)) continue;
+      ++exact;
+      for (const Vertex c : p.corners.charts[k].corners) {
+        bool fixed = false;
+        for (const chart::LoopStep& st : loop) {
+          const chart::Segment& s = before.segments[st.segment];
+          fixed = fixed || c == (st.reversed ? s.end : s.start);
+        }
+        EXPECT_TRUE(fixed) << sides << " sides, chart " << k << ": corner vertex " << c.idx()
+                           << " is not fixed";
       }
-      EXPECT_TRUE(fixed) << "chart " << k << ": corner vertex " << c.idx() << " is not fixed";
     }
   }
-  EXPECT_GT(exact, 0);
+  EXPECT_GT(exact, 0) << "no strip is exact: the test proves nothing";
 }
 
 TEST(ChartCorners, GridGetsItsOwnRectangleAndCorners) {

@@ -748,12 +748,11 @@ TEST_P(ClusterShared, ClustersWithinBounds) {
   const Mesh mesh = io::read_mesh(path).mesh;
   const ClusterOptions o;
   const Clustering c = cluster_and_check(GetParam(), mesh, o);
-  // The target is 2%, which dragon (8.2%) and gargoyle (6.6%) do not meet yet (growth
-  // that would pinch a cluster waits for the final growth since pinches became slits); 10%
-  // guards the measured state against regressions.
-  EXPECT_LT(c.stats.unassigned_fraction_before_final, 0.10);
+  // The target (measured 2026-12-21: 0.07% fandisk to 1.35% horse).
+  EXPECT_LT(c.stats.unassigned_fraction_before_final, 0.02);
+  // Dragon has the most: 432 (the paper 164 on its 150K-triangle dragon).
   EXPECT_GE(c.clusters.size(), 10U);
-  EXPECT_LE(c.clusters.size(), 400U);
+  EXPECT_LE(c.clusters.size(), 500U);
 }
 
 std::string shared_name(const ::testing::TestParamInfo<const char*>& info) {

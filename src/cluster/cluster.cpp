@@ -15,12 +15,14 @@
 #include <limits>
 #include <numbers>
 
+#include "cluster/carry.h"
 #include "cluster/growth.h"
 #include "cluster/realign.h"
 #include "cluster/seeds.h"
 #include "cluster/smooth_borders.h"
 #include "cluster/straighten_borders.h"
 #include "cluster/territories.h"
+#include "mesh/renumber.h"
 
 namespace rectatlas::cluster {
 namespace {
@@ -350,8 +352,13 @@ Clustering cluster(const Mesh& mesh, const ClusterOptions& options) {
   if (mesh.num_faces() == 0) return {};
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   return arena.execute([&] {
-    Driver driver(mesh, options);
-    return driver.run();
+    // The growth walks faces by adjacency: on a copy in spatial order it reads nearby memory
+    // whatever the file's order (a shuffled horse took 1.8 times as long), and the result no
+    // longer depends on that order. It is carried back to the input's numbering.
+    const mesh::detail::Renumbered r =
+        mesh::detail::renumber(mesh, mesh::detail::spatial_order(mesh), true);
+    Driver driver(r.mesh, options);
+    return detail::carry(r.mesh, driver.run(), mesh, r.face_source, r.vertex_source);
   });
 }
 
