@@ -67,8 +67,10 @@ std::vector<Index> spatial_order(const Mesh& mesh) {
   for (Index f = 0; f < nf; ++f) {
     std::uint64_t k = 0;
     for (int a = 0; a < 3; ++a) {
-      const double t = std::clamp((c[f][a] - lo[a]) / extent[a], 0.0, 1.0);
-      k |= spread(static_cast<std::uint64_t>(t * kCells)) << a;
+      // Written so that a NaN coordinate lands at 0 rather than in an undefined conversion.
+      const double t = (c[f][a] - lo[a]) / extent[a];
+      const double u = t > 0.0 ? std::min(t, 1.0) : 0.0;
+      k |= spread(static_cast<std::uint64_t>(u * kCells)) << a;
     }
     key[f] = k;
   }
