@@ -39,8 +39,9 @@ struct StretchOptimizationOptions {
   bool move_border = true;
   //! No move may leave a face with a UV area below this, in texels².
   double min_area = 1e-9;
-  //! Worker threads for the per-chart interior sweeps (0: all cores). The result is the same for
-  //! every value: charts are independent and each is swept in a fixed order.
+  //! Worker threads (0: all cores). The result is the same for every value: charts are swept
+  //! in parallel, each in a fixed order, and the border vertices in fixed groups of vertices
+  //! that share no face.
   int threads = 0;
 };
 

@@ -138,9 +138,17 @@ class Problem {
     }
     return s;
   }
+  // Summed in blocks of a fixed size, and the blocks in order: the same sum for every thread
+  // count.
   double total_energy() const {
+    constexpr std::size_t kBlock = 4096;
+    std::vector<double> block((p_.size() + kBlock - 1) / kBlock, 0.0);
+    tbb::parallel_for(std::size_t{0}, block.size(), [&](std::size_t b) {
+      const std::size_t end = std::min(p_.size(), (b + 1) * kBlock);
+      for (std::size_t f = b * kBlock; f < end; ++f) block[b] += face_energy(static_cast<Index>(f));
+    });
     double e = 0.0;
-    for (Index f = 0; f < p_.size(); ++f) e += face_energy(f);
+    for (double x : block) e += x;
     return e;
   }
   Vec2& uv(Index n) { return uv_[n]; }
@@ -267,6 +275,42 @@ class BorderMover {
   double omega_;
 };
 
+// Groups the sliders so that no two in a group share a face: their moves then read and write
+// disjoint one-rings, and a group runs in parallel with the result of running it in order.
+// Greedy colouring in slider order, so the groups do not depend on the threads.
+std::vector<std::vector<std::size_t>> independent_groups(const detail::CutSurface& cut,
+                                                         const std::vector<Slider>& sliders) {
+  std::vector<std::size_t> node_slider(cut.num_nodes(), sliders.size());
+  for (std::size_t i = 0; i < sliders.size(); ++i) {
+    node_slider[sliders[i].a] = i;
+    if (sliders[i].b != kInvalidIndex) node_slider[sliders[i].b] = i;
+  }
+  std::vector<std::size_t> group_of(sliders.size(), 0);
+  std::vector<std::vector<std::size_t>> groups;
+  std::vector<std::size_t> taken_for;  // per group, the last slider that found it taken
+  for (std::size_t i = 0; i < sliders.size(); ++i) {
+    for (const Index n : {sliders[i].a, sliders[i].b}) {
+      if (n == kInvalidIndex) continue;
+      for (Index c = cut.node_start[n]; c < cut.node_start[n + 1]; ++c) {
+        const Index f = cut.node_corners[c] / 3;
+        for (Index k = 0; k < 3; ++k) {
+          const std::size_t j = node_slider[cut.corner_node[3 * f + k]];
+          if (j < i) taken_for[group_of[j]] = i;
+        }
+      }
+    }
+    std::size_t g = 0;
+    while (g < groups.size() && taken_for[g] == i) ++g;
+    if (g == groups.size()) {
+      groups.emplace_back();
+      taken_for.push_back(sliders.size());
+    }
+    group_of[i] = g;
+    groups[g].push_back(i);
+  }
+  return groups;
+}
+
 }  // namespace
 
 StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clustering& clustering,
@@ -321,7 +365,9 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
   // Copies across a border take the exact mirrored offset from the start.
   for (const Slider& sl : sliders) border.place(sl, sl.offset_a);
 
-  out.energy_before = pb.total_energy();
+  const std::vector<std::vector<std::size_t>> groups = independent_groups(cut, sliders);
+  std::vector<std::uint8_t> slid(sliders.size(), 0);
+  out.energy_before = arena.execute([&] { return pb.total_energy(); });
   double energy = out.energy_before;
   std::vector<std::size_t> moved(interior.size());
   const double omega = options.over_relaxation;
@@ -337,9 +383,17 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
     });
     for (std::size_t m : moved) out.moves += m;
     if (options.move_border)
-      for (Slider& sl : sliders) out.moves += border.slide(sl) ? 1 : 0;
+      arena.execute([&] {
+        for (const std::vector<std::size_t>& group : groups)
+          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, group.size(), 64),
+                            [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i != r.end(); ++i)
+                                slid[group[i]] = border.slide(sliders[group[i]]) ? 1 : 0;
+                            });
+      });
+    for (std::uint8_t s : slid) out.moves += s;
     ++out.sweeps;
-    const double now = pb.total_energy();
+    const double now = arena.execute([&] { return pb.total_energy(); });
     const bool done = !(energy - now > options.min_relative_gain * energy);
     energy = now;
     if (done) break;
