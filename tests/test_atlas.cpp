@@ -87,7 +87,8 @@ TEST(AtlasCli, TinyAndSimpleMeshesAtThreeGammas) {
 
 TEST(AtlasCli, CoarseMeshGetsAWarningDenseOneDoesNot) {
   // A 64-sided cylinder of one row of tall quads with fanned caps, as CAD exports it: SE near 0
-  // (docs/chart.md), and stderr says why and what helps. Spot, dense, gets no such line.
+  // (docs/chart.md), and with its mesh kept (--refine 0) stderr says why and what helps. Spot,
+  // denser, gets no such line.
   const fs::path dir = scratch("coarse");
   std::vector<Eigen::Vector3d> p;
   std::vector<std::array<Index, 3>> t;
@@ -108,7 +109,7 @@ TEST(AtlasCli, CoarseMeshGetsAWarningDenseOneDoesNot) {
   }
   write_shape(Mesh::from_triangles(p, t), dir / "cylinder.obj");
   const test::CliRun coarse = run_cli("-q atlas '" + (dir / "cylinder.obj").string() + "' -o '" +
-                                      (dir / "a").string() + "'");
+                                      (dir / "a").string() + "' --refine 0");
   ASSERT_EQ(coarse.exit_code, 0) << coarse.output;
   EXPECT_NE(coarse.output.find("the triangles are large against the charts"), std::string::npos)
       << coarse.output;
@@ -122,14 +123,53 @@ TEST(AtlasCli, CoarseMeshGetsAWarningDenseOneDoesNot) {
   EXPECT_GT(after.at("input").at("refined").at("edges_split").get<std::size_t>(), 0U);
   EXPECT_GT(after.at("metrics").at("stretch_efficiency").get<double>(),
             before.at("metrics").at("stretch_efficiency").get<double>() + 0.2);
-  EXPECT_EQ(run_cli("-q atlas '" + (dir / "cylinder.obj").string() + "' -o '" +
-                    (dir / "bad").string() + "' --refine -1")
-                .exit_code,
-            2);
+  for (const char* bad : {"-1", "abc", "0.5x"}) {
+    const test::CliRun r = run_cli("-q atlas '" + (dir / "cylinder.obj").string() + "' -o '" +
+                                   (dir / "bad").string() + "' --refine " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad;
+    EXPECT_NE(r.output.find("expected auto or a number in [0, 100], got " + std::string(bad)),
+              std::string::npos)
+        << r.output;
+  }
   const std::string spot = std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj";
   const test::CliRun dense = run_cli("-q atlas '" + spot + "' -o '" + (dir / "b").string() + "'");
   ASSERT_EQ(dense.exit_code, 0) << dense.output;
   EXPECT_EQ(dense.output.find("warning"), std::string::npos) << dense.output;
+  fs::remove_all(dir);
+}
+
+TEST(AtlasCli, AutoRefineKeepsTheBetterAtlas) {
+  // --refine auto (the default) makes a coarse mesh into an atlas with its long edges bisected
+  // and without, and keeps the higher TE: a 32 x 16 UV sphere gains from the bisection (SE 0.56
+  // without), a 12-triangle box would lose its six exact squares.
+  const fs::path dir = scratch("auto_refine");
+  write_shape(shapes::sphere(32, 16), dir / "sphere.obj");
+  write_shape(shapes::cube(1), dir / "box.obj");
+  const auto atlas = [&](const std::string& name, const std::string& refine) {
+    const fs::path out = dir / (name + "_" + refine);
+    const test::CliRun r = run_cli("atlas '" + (dir / (name + ".obj")).string() + "' -o '" +
+                                   out.string() + "' --refine " + refine);
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    EXPECT_NE(r.output.find(refine == "auto" ? "note" : "wrote"), std::string::npos) << r.output;
+    return read_json(out / "atlas.json");
+  };
+  const auto te = [](const nlohmann::json& j) {
+    return j.at("metrics").at("texture_efficiency").get<double>();
+  };
+  const nlohmann::json sphere_kept = atlas("sphere", "0"), sphere = atlas("sphere", "auto");
+  const nlohmann::json& choice = sphere.at("input").at("auto_refine");
+  EXPECT_EQ(choice.at("kept"), "refined");
+  EXPECT_GT(sphere.at("input").at("refined").at("edges_split").get<std::size_t>(), 0U);
+  EXPECT_DOUBLE_EQ(choice.at("texture_efficiency_unrefined").get<double>(), te(sphere_kept));
+  EXPECT_DOUBLE_EQ(choice.at("texture_efficiency_refined").get<double>(), te(sphere));
+  EXPECT_GT(sphere.at("metrics").at("stretch_efficiency").get<double>(),
+            sphere_kept.at("metrics").at("stretch_efficiency").get<double>() + 0.2);
+
+  const nlohmann::json box = atlas("box", "auto");
+  EXPECT_EQ(box.at("input").at("auto_refine").at("kept"), "unrefined");
+  EXPECT_FALSE(box.at("input").contains("refined"));
+  EXPECT_EQ(box.at("charts").size(), 6U);
+  EXPECT_DOUBLE_EQ(box.at("metrics").at("stretch_efficiency").get<double>(), 1.0);
   fs::remove_all(dir);
 }
 
@@ -199,7 +239,7 @@ TEST(AtlasCli, CornerSearchCanBeTurnedOff) {
     SCOPED_TRACE("flags '" + flags + "'");
     const fs::path out = dir / (flags.empty() ? "searched" : "rule");
     const test::CliRun run = run_cli("-q atlas '" + (dir / "c.obj").string() + "' -o '" +
-                                     out.string() + "' --texels-per-unit 40 " + flags);
+                                     out.string() + "' --refine 0 --texels-per-unit 40 " + flags);
     ASSERT_EQ(run.exit_code, 0) << run.output;
     const test::AtlasCheck c = test::check_atlas_output(out.string());
     EXPECT_TRUE(c.violations.empty()) << describe(c);

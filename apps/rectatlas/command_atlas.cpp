@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <optional>
 
 #include "atlas_report.h"
 #include "commands.h"
@@ -26,19 +27,126 @@
 namespace rectatlas::cli {
 namespace {
 
+// --refine auto: coarse meshes get both atlases (see auto_refined()).
+constexpr double kAutoRefine = -1.0;
+// Coarse: the faces' mean longest edge is above this × the chart radius (spot 0.27; the other
+// shared meshes 0.06–0.19).
+constexpr double kCoarse = 0.2;
+// --refine R that auto tries on a coarse mesh.
+constexpr double kAutoRefineRatio = 0.25;
+
 struct AtlasCommandOptions {
   std::string file;
   std::string out_dir;
   AtlasOptions atlas;
   mesh::RepairOptions repair;
-  double refine = 0.0;
+  double refine = kAutoRefine;
   bool overwrite = false;
 };
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+// An atlas made and checked, not yet written.
+struct MadeAtlas {
+  chart::ChartSet cs;
+  atlas::Atlas packed;
+  atlas::Metrics m;
+  double seconds_cluster = 0.0;
+};
+
+MadeAtlas make_atlas(const Mesh& mesh, const AtlasOptions& options, const std::string& name,
+                     Progress& progress, const cluster::Clustering* clustered) {
+  const cluster::Clustering clusters =
+      clustered != nullptr ? *clustered : checked_clustering(mesh, options.cluster, progress);
+  MadeAtlas made;
+  made.seconds_cluster = clusters.stats.seconds_total;
+  chart::ChartOptions chart = options.chart;
+  chart.progress = [&](const std::string& stage) { progress.stage(stage); };
+  made.cs = chart::parameterize(mesh, clusters, chart);
+  progress.stage("packing");
+  made.packed = atlas::pack(made.cs.rectangles, options.pack);
+  // Never write a broken atlas: invariants 1–4 of DESIGN.md are checked first.
+  if (const std::string problem = chart::check_chart_set(made.cs); !problem.empty())
+    throw MethodError(name + ": the charts break an invariant: " + problem);
+  if (const std::string problem = atlas::check_atlas(made.cs.rectangles, made.packed);
+      !problem.empty())
+    throw MethodError(name + ": the packing breaks an invariant: " + problem);
+  made.m = atlas::metrics(made.cs, made.packed);
+  return made;
+}
+
+void write_atlas(const Mesh& mesh, const MadeAtlas& made, const AtlasOptions& options,
+                 const nlohmann::json& input_report, const std::string& name, OutputDir& out,
+                 Progress& progress, Clock::time_point start, bool refine_tried);
+
+// Triangles large against the charts are Phase II's weakest case, and bisecting their long
+// edges helps most such meshes (spot SE 0.795 -> 0.840, a UV sphere 0.61 -> 0.91) but not all
+// (a fanned disc 0.875 -> 0.10; a 12-triangle box gets 57 charts instead of 6; docs/chart.md).
+// So a coarse mesh is made into an atlas both ways, and the one of higher TE is kept.
+void auto_refined(LoadedInput& in, const AtlasCommandOptions& opt, OutputDir& out,
+                  Progress& progress, bool quiet) {
+  const auto start = Clock::now();
+  const Mesh& mesh = in.repaired.mesh;
+  const double radius = cluster::chart_radius(mesh, opt.atlas.cluster);
+  const double longest = mesh::mean_longest_edge(mesh);
+  if (!(longest > kCoarse * radius) || !(opt.atlas.cluster.max_chart_radius > 0.0)) {
+    write_atlas(mesh, make_atlas(mesh, opt.atlas, opt.file, progress, nullptr), opt.atlas,
+                in.report, opt.file, out, progress, start, false);
+    return;
+  }
+  // Either attempt may fail on its own (exit 4); only both failing fails the run.
+  std::optional<MadeAtlas> plain, refined;
+  std::exception_ptr failure;
+  try {
+    plain = make_atlas(mesh, opt.atlas, opt.file, progress, nullptr);
+  } catch (const MethodError&) {
+    failure = std::current_exception();
+  }
+  LoadedInput fine = in;
+  refine_input(fine, kAutoRefineRatio, opt.atlas.cluster);
+  try {
+    refined = make_atlas(fine.repaired.mesh, opt.atlas, opt.file, progress, nullptr);
+  } catch (const MethodError&) {
+    if (!plain) std::rethrow_exception(failure);
+  }
+  const bool keep =
+      refined && (!plain || refined->m.texture_efficiency > plain->m.texture_efficiency);
+  const auto te = [](const std::optional<MadeAtlas>& a) {
+    return a ? nlohmann::json(a->m.texture_efficiency) : nlohmann::json(nullptr);
+  };
+  LoadedInput& kept = keep ? fine : in;
+  kept.report["auto_refine"] = {{"mean_longest_edge", longest},
+                                {"chart_radius", radius},
+                                {"texture_efficiency_unrefined", te(plain)},
+                                {"texture_efficiency_refined", te(refined)},
+                                {"kept", keep ? "refined" : "unrefined"}};
+  if (!quiet) {
+    const std::string what =
+        keep
+            ? fmt::format("bisecting the edges longer than {} x it raised TE from {:.3f} to {:.3f}",
+                          kAutoRefineRatio, plain ? plain->m.texture_efficiency : 0.0,
+                          refined->m.texture_efficiency)
+            : std::string("bisecting the long edges did not raise TE, so they were kept");
+    std::fprintf(stderr,
+                 "rectatlas: note: %s: the triangles are large against the charts (mean longest "
+                 "edge %.3g x the chart radius): %s (--refine 0 keeps the mesh)\n",
+                 opt.file.c_str(), longest / radius, what.c_str());
+  }
+  write_atlas(kept.repaired.mesh, keep ? *refined : *plain, opt.atlas, kept.report, opt.file, out,
+              progress, start, true);
+}
 
 int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
   LoadedInput in = load_input(opt.file, opt.repair, progress);
+  if (opt.refine == kAutoRefine) {
+    auto_refined(in, opt, out, progress, global.quiet);
+    return 0;
+  }
   refine_input(in, opt.refine, opt.atlas.cluster);
   atlas_and_write(in.repaired.mesh, opt.atlas, in.report, opt.file, out, progress);
   return 0;
@@ -92,45 +200,26 @@ void write_sampled_outputs(const chart::ChartSet& cs, const atlas::Atlas& single
 // cylinder of one row of tall quads gets SE 0.006, 0.44 with --refine 0.25; a 32 × 16 UV sphere
 // 0.61, 0.91. When SE is poor and the mesh is that coarse, stderr says so and what helps.
 void warn_if_coarse(const Mesh& mesh, const cluster::ClusterOptions& options,
-                    const atlas::Metrics& m, const std::string& name) {
+                    const atlas::Metrics& m, const std::string& name, bool refine_tried) {
   if (!(m.stretch_efficiency < 0.7) || !(options.max_chart_radius > 0.0) || mesh.empty()) return;
-  double longest = 0.0;
-  for (Face f : mesh.faces()) longest += mesh::longest_edge(mesh, f);
-  longest /= static_cast<double>(mesh.num_faces());
+  const double longest = mesh::mean_longest_edge(mesh);
   const double radius = cluster::chart_radius(mesh, options);
   if (longest > 0.5 * radius)
     std::fprintf(stderr,
                  "rectatlas: warning: %s: SE %.3f: the triangles are large against the charts "
-                 "(mean longest edge %.3g, chart radius %.3g); --refine 0.25 bisects the long "
-                 "edges first\n",
-                 name.c_str(), m.stretch_efficiency, longest, radius);
+                 "(mean longest edge %.3g, chart radius %.3g); %s\n",
+                 name.c_str(), m.stretch_efficiency, longest, radius,
+                 refine_tried ? "bisecting their long edges did not help, a remeshing may"
+                              : "--refine 0.25 bisects the long edges first");
 }
 
-}  // namespace
-
-void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
-                     const std::string& name, OutputDir& out, Progress& progress,
-                     const cluster::Clustering* clustered) {
-  using Clock = std::chrono::steady_clock;
-  const auto start = Clock::now();
-  const auto seconds = [](Clock::time_point t) {
-    return std::chrono::duration<double>(Clock::now() - t).count();
-  };
-  const cluster::Clustering clusters =
-      clustered != nullptr ? *clustered : checked_clustering(mesh, options.cluster, progress);
-  const double t_cluster = clusters.stats.seconds_total;
-
-  options.chart.progress = [&](const std::string& stage) { progress.stage(stage); };
-  const chart::ChartSet cs = chart::parameterize(mesh, clusters, options.chart);
-  progress.stage("packing");
-  const atlas::Atlas packed = atlas::pack(cs.rectangles, options.pack);
-  // Never write a broken atlas: invariants 1–4 of DESIGN.md are checked first.
-  if (const std::string problem = chart::check_chart_set(cs); !problem.empty())
-    throw MethodError(name + ": the charts break an invariant: " + problem);
-  if (const std::string problem = atlas::check_atlas(cs.rectangles, packed); !problem.empty())
-    throw MethodError(name + ": the packing breaks an invariant: " + problem);
-  const atlas::Metrics m = atlas::metrics(cs, packed);
-  warn_if_coarse(mesh, options.cluster, m, name);
+void write_atlas(const Mesh& mesh, const MadeAtlas& made, const AtlasOptions& options,
+                 const nlohmann::json& input_report, const std::string& name, OutputDir& out,
+                 Progress& progress, Clock::time_point start, bool refine_tried) {
+  const chart::ChartSet& cs = made.cs;
+  const atlas::Atlas& packed = made.packed;
+  const atlas::Metrics& m = made.m;
+  warn_if_coarse(mesh, options.cluster, m, name, refine_tried);
   // The preview, the geometry images and the GLB share one texture over one atlas: a per-chart
   // packing is laid out side by side for them.
   const atlas::Atlas single = atlas::side_by_side(packed);
@@ -173,13 +262,13 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
     std::exception_ptr failure;
     try {
       nlohmann::json report = atlas_json(cs, packed, m, options);
-      report["seconds"] = {{"cluster", t_cluster},
+      report["seconds"] = {{"cluster", made.seconds_cluster},
                            {"parameterize", cs.stats.seconds_total},
                            {"parameterize_borders", cs.stats.seconds_borders},
                            {"parameterize_embedding", cs.stats.seconds_embedding},
                            {"parameterize_optimization", cs.stats.seconds_optimization},
                            {"pack", packed.seconds},
-                           {"total", seconds(start)}};
+                           {"total", since(start)}};
       report["input"] = input_report;
       write_text_file((dir / "atlas.json").string(), report.dump(2) + "\n");
       progress.stage("drawing");
@@ -195,7 +284,17 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
   });
   out.finish();
   progress.done();
-  report_written(cs, packed, m, seconds(start), out.folder(), written);
+  report_written(cs, packed, m, since(start), out.folder(), written);
+}
+
+}  // namespace
+
+void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
+                     const std::string& name, OutputDir& out, Progress& progress,
+                     const cluster::Clustering* clustered) {
+  const auto start = Clock::now();
+  write_atlas(mesh, make_atlas(mesh, options, name, progress, clustered), options, input_report,
+              name, out, progress, start, false);
 }
 
 void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
@@ -265,7 +364,23 @@ std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& globa
   cmd->add_option("file", opt->file, "Mesh file (OBJ, PLY, OFF, STL)")->required();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   add_atlas_options(*cmd, opt->atlas);
-  add_refine_option(*cmd, opt->refine);
+  cmd->add_option_function<std::string>(
+         "--refine",
+         [opt](const std::string& r) { opt->refine = r == "auto" ? kAutoRefine : std::stod(r); },
+         fmt::format("Before clustering, bisect every edge longer than R x the chart radius, "
+                     "longest first; 0 keeps the mesh. auto: when the faces' mean longest edge "
+                     "is above {} x the chart radius, make the atlas both with R = {} and without, "
+                     "and keep the one of higher TE",
+                     kCoarse, kAutoRefineRatio))
+      ->check(CLI::Validator(
+          [](const std::string& r) {
+            double x = 0.0;
+            if (r == "auto" || (CLI::detail::lexical_cast(r, x) && x >= 0.0 && x <= 100.0))
+              return std::string();
+            return "expected auto or a number in [0, 100], got " + r;
+          },
+          "auto|R", "auto or R"))
+      ->default_str("auto");
   add_repair_options(*cmd, opt->repair);
   add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_atlas(*opt, global); };

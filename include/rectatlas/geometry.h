@@ -17,6 +17,8 @@ double total_area(const Mesh& mesh);
 double edge_length(const Mesh& mesh, Edge e);
 //! The longest of a face's three edges.
 double longest_edge(const Mesh& mesh, Face f);
+//! The mean over the faces of longest_edge(); 0 for a mesh without faces.
+double mean_longest_edge(const Mesh& mesh);
 
 //! Area-and-angle weighted unit vertex normals (zero for isolated vertices), one per vertex.
 std::vector<Eigen::Vector3d> vertex_normals(const Mesh& mesh);

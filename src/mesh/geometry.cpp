@@ -62,6 +62,13 @@ double longest_edge(const Mesh& mesh, Face f) {
   return std::max({(b - a).norm(), (c - b).norm(), (a - c).norm()});
 }
 
+double mean_longest_edge(const Mesh& mesh) {
+  if (mesh.num_faces() == 0) return 0.0;
+  double sum = 0.0;
+  for (Face f : mesh.faces()) sum += longest_edge(mesh, f);
+  return sum / static_cast<double>(mesh.num_faces());
+}
+
 std::vector<Eigen::Vector3d> vertex_normals(const Mesh& mesh) {
   // The corner angles (an atan2 each, most of the cost) in parallel; the sums in face order, so
   // the normals do not depend on the threads.
