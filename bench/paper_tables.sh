@@ -3,6 +3,8 @@
 # (tris, charts, SE, PE, TE, seconds and rates per stage, wall time and peak memory) into
 # BENCHMARKS.md, between the paper-tables markers, beside the paper's figures.
 #   bench/paper_tables.sh [extra rectatlas atlas options, e.g. --resolution 2048]
+# Each mesh runs RUNS times (default 3) and the fastest run is reported: the outputs do not
+# change between runs, and on a shared machine the slower runs measure the neighbours.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh release >/dev/null
@@ -10,16 +12,27 @@ cli=build/release/apps/rectatlas/rectatlas
 out=build/paper-tables
 meshes=(stanford-bunny horse gargoyle feline dragon demosthenes-low-res fandisk spot)
 args=()
+runs=${RUNS:-3}
 for m in "${meshes[@]}"; do
   file=../shared/meshes/$m.obj
-  start=$(date +%s.%N)
-  "$cli" -q atlas "$file" -o "$out/$m" --overwrite "$@" >/dev/null || echo "paper_tables: $m failed" >&2
-  end=$(date +%s.%N)
-  args+=("$file" "$out/$m" "$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')")
+  best=
+  for ((i = 0; i < runs; ++i)); do
+    start=$(date +%s.%N)
+    "$cli" -q atlas "$file" -o "$out/$m.run" --overwrite "$@" >/dev/null || echo "paper_tables: $m failed" >&2
+    end=$(date +%s.%N)
+    wall=$(awk -v a="$start" -v b="$end" 'BEGIN { print b - a }')
+    if [[ -z $best ]] || awk -v w="$wall" -v b="$best" 'BEGIN { exit !(w < b) }'; then
+      best=$wall
+      rm -rf "$out/$m"
+      mv "$out/$m.run" "$out/$m"
+    fi
+  done
+  rm -rf "$out/$m.run"
+  args+=("$file" "$out/$m" "$best")
   echo "paper_tables: $m done" >&2
 done
 table=$(build/release/bench/paper_tables "${args[@]}")
-header="Measured $(date -u +%Y-%m-%d) on $(nproc) cores with \`bench/paper_tables.sh${*:+ $*}\` (default options: \`--resolution 1024\`); paper rows from its Tables 1–2 (2.0 GHz Athlon, its own gargoyle, feline and dragon). End to end is the wall time of \`rectatlas atlas\`, reading the file to writing the pictures; peak memory is the process's peak RSS when atlas.json is written."
+header="Measured $(date -u +%Y-%m-%d) on $(nproc) cores with \`bench/paper_tables.sh${*:+ $*}\` (default options: \`--resolution 1024\`); paper rows from its Tables 1–2 (2.0 GHz Athlon, its own gargoyle, feline and dragon). Every figure is from the fastest of $runs runs (the outputs are the same in each). End to end is the wall time of \`rectatlas atlas\`, reading the file to writing the pictures; peak memory is the process's peak RSS when atlas.json is written."
 begin='<!-- paper-tables:begin -->'
 finish='<!-- paper-tables:end -->'
 if ! grep -q "$begin" BENCHMARKS.md; then

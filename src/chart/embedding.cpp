@@ -396,10 +396,14 @@ EmbeddingResult EmbeddingSystem::solve(std::span<const double> divisor) {
         }
       }
     }
-    Eigen::SparseMatrix<double> a(static_cast<Eigen::Index>(m), static_cast<Eigen::Index>(m));
-    a.setFromTriplets(triplets.begin(), triplets.end());
-    a.makeCompressed();
-    result.nonzeros = static_cast<std::size_t>(a.nonZeros());
+    const auto size = static_cast<Eigen::Index>(m);
+    Eigen::SparseMatrix<double> a(size, size);
+    const auto assemble = [&](Eigen::SparseMatrix<double>& s) {
+      s.setFromTriplets(triplets.begin(), triplets.end());
+      s.makeCompressed();
+      result.nonzeros = static_cast<std::size_t>(s.nonZeros());
+    };
+    if (symmetric || order_.size() == 0) assemble(a);
 
     Eigen::MatrixX2d x;
     if (symmetric) {
@@ -414,8 +418,17 @@ EmbeddingResult EmbeddingSystem::solve(std::span<const double> divisor) {
       // diagonal pivot unless it is 100× smaller than the column's largest entry: ~2.5× faster
       // than its default COLAMD with partial pivoting on 100K vertices. The residual check
       // below still guards the result. The pattern is the same for every solve: one ordering.
-      if (order_.size() == 0) Eigen::AMDOrdering<int>()(a, order_);
-      const Eigen::SparseMatrix<double> b = order_.transpose() * a * order_;
+      if (order_.size() == 0) {
+        Eigen::AMDOrdering<int>()(a, order_);
+        position_.resize(m);
+        for (std::size_t i = 0; i < m; ++i) position_[order_.indices()[i]] = static_cast<int>(i);
+      }
+      // B = Pᵀ A P has B(i, j) = A(p(i), p(j)), so the triplets go straight to their places
+      // (the sparse product P ᵀ A P took 3% of dragon's instructions).
+      for (Eigen::Triplet<double>& t : triplets)
+        t = Eigen::Triplet<double>(position_[t.row()], position_[t.col()], t.value());
+      Eigen::SparseMatrix<double> b(size, size);
+      assemble(b);
       Eigen::SparseLU<Eigen::SparseMatrix<double>, Eigen::NaturalOrdering<int>> solver;
       solver.isSymmetric(true);
       solver.setPivotThreshold(0.01);

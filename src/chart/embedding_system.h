@@ -42,6 +42,7 @@ class EmbeddingSystem {
   std::vector<double> weight_;
   std::size_t fallback_vertices_ = 0;
   Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> order_;  // empty until used
+  std::vector<int> position_;  // the inverse of order_: interior unknown → its row in order_
   double setup_seconds_ = 0.0;
 };
 
