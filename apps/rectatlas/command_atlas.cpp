@@ -124,12 +124,14 @@ void auto_refined(LoadedInput& in, const AtlasCommandOptions& opt, OutputDir& ou
                                 {"texture_efficiency_refined", te(refined)},
                                 {"kept", keep ? "refined" : "unrefined"}};
   if (!quiet) {
+    const std::string bisected =
+        fmt::format("bisecting the edges longer than {} x it", kAutoRefineRatio);
     const std::string what =
-        keep
-            ? fmt::format("bisecting the edges longer than {} x it raised TE from {:.3f} to {:.3f}",
-                          kAutoRefineRatio, plain ? plain->m.texture_efficiency : 0.0,
-                          refined->m.texture_efficiency)
-            : std::string("bisecting the long edges did not raise TE, so they were kept");
+        !keep   ? std::string("bisecting the long edges did not raise TE, so they were kept")
+        : plain ? fmt::format("{} raised TE from {:.3f} to {:.3f}", bisected,
+                              plain->m.texture_efficiency, refined->m.texture_efficiency)
+                : fmt::format("the mesh as it is failed, {} gave TE {:.3f}", bisected,
+                              refined->m.texture_efficiency);
     std::fprintf(stderr,
                  "rectatlas: note: %s: the triangles are large against the charts (mean longest "
                  "edge %.3g x the chart radius): %s (--refine 0 keeps the mesh)\n",

@@ -424,7 +424,7 @@ EmbeddingResult EmbeddingSystem::solve(std::span<const double> divisor) {
         for (std::size_t i = 0; i < m; ++i) position_[order_.indices()[i]] = static_cast<int>(i);
       }
       // B = Pᵀ A P has B(i, j) = A(p(i), p(j)), so the triplets go straight to their places
-      // (the sparse product P ᵀ A P took 3% of dragon's instructions).
+      // (the sparse product Pᵀ A P took 3% of dragon's instructions).
       for (Eigen::Triplet<double>& t : triplets)
         t = Eigen::Triplet<double>(position_[t.row()], position_[t.col()], t.value());
       Eigen::SparseMatrix<double> b(size, size);
