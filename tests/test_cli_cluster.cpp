@@ -223,6 +223,20 @@ TEST_F(CliCluster, MissingOutputFolderExitsTwo) {
   EXPECT_EQ(run.exit_code, 2) << run.output;
 }
 
+TEST_F(CliCluster, RefineTakesANumberOnly) {
+  // `auto` is atlas's default: cluster cannot compare two atlases, so it asks for R.
+  for (const char* bad : {"auto", "-1", "abc"}) {
+    const CliRun run = run_cli("-q cluster " + shell_quote(kSpot) + " -o " +
+                               shell_quote(dir_ / "out") + " --refine " + bad);
+    EXPECT_EQ(run.exit_code, 2) << run.output;
+    EXPECT_NE(
+        run.output.find("expected a number in [0, 100] (auto is atlas's), got " + std::string(bad)),
+        std::string::npos)
+        << run.output;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
 TEST_F(CliCluster, OutputFolderIsAFileExitsTwo) {
   const fs::path file = dir_ / "a-file";
   std::ofstream(file) << "not a folder\n";

@@ -132,7 +132,13 @@ void add_refine_option(CLI::App& cmd, double& refine) {
   cmd.add_option("--refine", refine,
                  "Before clustering, bisect every edge longer than R x the chart radius, longest "
                  "first (for coarse meshes: 0.25 is a good start); 0 keeps the mesh")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(CLI::Validator(
+          [](const std::string& r) {
+            double x = 0.0;
+            if (CLI::detail::lexical_cast(r, x) && x >= 0.0 && x <= 100.0) return std::string();
+            return "expected a number in [0, 100] (auto is atlas's), got " + r;
+          },
+          "R", "R"))
       ->capture_default_str();
 }
 
