@@ -27,8 +27,6 @@
 namespace rectatlas::cli {
 namespace {
 
-// --refine auto: coarse meshes get both atlases (see auto_refined()).
-constexpr double kAutoRefine = -1.0;
 // Coarse: the faces' mean longest edge is above this × the chart radius (spot 0.27; the other
 // shared meshes 0.06–0.19).
 constexpr double kCoarse = 0.2;
@@ -88,15 +86,14 @@ void write_atlas(const Mesh& mesh, const MadeAtlas& made, const AtlasOptions& op
 // So a coarse mesh is made into an atlas both ways, and the one of higher TE is kept.
 void auto_refined(LoadedInput& in, const AtlasCommandOptions& opt, OutputDir& out,
                   Progress& progress, bool quiet) {
-  const auto start = Clock::now();
   const Mesh& mesh = in.repaired.mesh;
   const double radius = cluster::chart_radius(mesh, opt.atlas.cluster);
   const double longest = mesh::mean_longest_edge(mesh);
   if (!(longest > kCoarse * radius) || !(opt.atlas.cluster.max_chart_radius > 0.0)) {
-    write_atlas(mesh, make_atlas(mesh, opt.atlas, opt.file, progress, nullptr), opt.atlas,
-                in.report, opt.file, out, progress, start, false);
+    atlas_and_write(mesh, opt.atlas, in.report, opt.file, out, progress);
     return;
   }
+  const auto start = Clock::now();
   // Either attempt may fail on its own (exit 4); only both failing fails the run.
   std::optional<MadeAtlas> plain, refined;
   std::exception_ptr failure;
@@ -366,23 +363,11 @@ std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& globa
   cmd->add_option("file", opt->file, "Mesh file (OBJ, PLY, OFF, STL)")->required();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   add_atlas_options(*cmd, opt->atlas);
-  cmd->add_option_function<std::string>(
-         "--refine",
-         [opt](const std::string& r) { opt->refine = r == "auto" ? kAutoRefine : std::stod(r); },
-         fmt::format("Before clustering, bisect every edge longer than R x the chart radius, "
-                     "longest first; 0 keeps the mesh. auto: when the faces' mean longest edge "
-                     "is above {} x the chart radius, make the atlas both with R = {} and without, "
-                     "and keep the one of higher TE",
-                     kCoarse, kAutoRefineRatio))
-      ->check(CLI::Validator(
-          [](const std::string& r) {
-            double x = 0.0;
-            if (r == "auto" || (CLI::detail::lexical_cast(r, x) && x >= 0.0 && x <= 100.0))
-              return std::string();
-            return "expected auto or a number in [0, 100], got " + r;
-          },
-          "auto|R", "auto or R"))
-      ->default_str("auto");
+  add_refine_option(
+      *cmd, opt->refine,
+      fmt::format("auto: when the faces' mean longest edge is above {} x the chart radius, make "
+                  "the atlas both with R = {} and without, and keep the one of higher TE",
+                  kCoarse, kAutoRefineRatio));
   add_repair_options(*cmd, opt->repair);
   add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_atlas(*opt, global); };

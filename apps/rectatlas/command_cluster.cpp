@@ -128,18 +128,30 @@ void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions&
                           {"faces", mesh.num_faces()}};
 }
 
-void add_refine_option(CLI::App& cmd, double& refine) {
-  cmd.add_option("--refine", refine,
-                 "Before clustering, bisect every edge longer than R x the chart radius, longest "
-                 "first (for coarse meshes: 0.25 is a good start); 0 keeps the mesh")
+void add_refine_option(CLI::App& cmd, double& refine, const std::string& auto_help) {
+  const bool with_auto = !auto_help.empty();
+  const auto ratio = [with_auto](const std::string& r, double& x) {
+    if (with_auto && r == "auto") {
+      x = kAutoRefine;
+      return true;
+    }
+    return CLI::detail::lexical_cast(r, x) && x >= 0.0 && x <= 100.0;
+  };
+  cmd.add_option_function<std::string>(
+         "--refine", [&refine, ratio](const std::string& r) { ratio(r, refine); },
+         "Before clustering, bisect every edge longer than R x the chart radius, longest first "
+         "(for coarse meshes: 0.25 is a good start); 0 keeps the mesh" +
+             (with_auto ? ". " + auto_help : std::string()))
       ->check(CLI::Validator(
-          [](const std::string& r) {
+          [ratio, with_auto](const std::string& r) {
             double x = 0.0;
-            if (CLI::detail::lexical_cast(r, x) && x >= 0.0 && x <= 100.0) return std::string();
-            return "expected a number in [0, 100] (auto is atlas's), got " + r;
+            if (ratio(r, x)) return std::string();
+            return (with_auto ? "expected auto or a number in [0, 100], got "
+                              : "expected a number in [0, 100] (auto is atlas's), got ") +
+                   r;
           },
-          "R", "R"))
-      ->capture_default_str();
+          with_auto ? "auto|R" : "R", with_auto ? "auto or R" : "R"))
+      ->default_str(refine == kAutoRefine ? "auto" : fmt::format("{}", refine));
 }
 
 void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair) {

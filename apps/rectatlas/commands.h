@@ -44,8 +44,11 @@ void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair);
 //! (options.max_chart_radius × sqrt(area), or the default fraction without a cap) and records
 //! it in the report under "refined". \throws UsageError as mesh::bisect_long_edges().
 void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options);
-//! Adds --refine R (see refine_input()).
-void add_refine_option(CLI::App& cmd, double& refine);
+//! `--refine auto`: a value no ratio R can take.
+constexpr double kAutoRefine = -1.0;
+//! Adds --refine R (see refine_input()); with `auto_help`, also --refine auto, which sets
+//! kAutoRefine and is explained by that text.
+void add_refine_option(CLI::App& cmd, double& refine, const std::string& auto_help = {});
 //! Phase I with progress on stderr. \throws MethodError when check_clustering() fails.
 cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
                                        Progress& progress);
