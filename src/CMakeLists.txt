@@ -21,6 +21,7 @@ add_library(rectatlas STATIC
   cluster/realign.cpp
   cluster/seeds.cpp
   cluster/smooth_borders.cpp
+  cluster/border_editor.cpp
   cluster/straighten_borders.cpp
   cluster/territories.cpp
   cluster/check.cpp

@@ -1,0 +1,105 @@
+#pragma once
+// Redrawing the borders between two or three clusters after the final growth: shortest edge
+// paths through the clusters, the faces on either side of the new paths, and flattenings for
+// the faces that change cluster. Shared by the border straightening and the junction moves.
+
+#include <rectatlas/cluster.h>
+
+#include <array>
+#include <span>
+
+#include "cluster/growth.h"
+
+namespace rectatlas::cluster::detail {
+
+//! Two or three clusters whose common borders are redrawn (c is kInvalidIndex for two).
+struct ClusterGroup {
+  Index a = kInvalidIndex, b = kInvalidIndex, c = kInvalidIndex;
+  bool has(Index k) const { return k == a || k == b || (k == c && k != kInvalidIndex); }
+  int size() const { return c == kInvalidIndex ? 2 : 3; }
+  Index operator[](int i) const { return i == 0 ? a : i == 1 ? b : c; }
+};
+
+//! A redrawn group: per member (in the group's order) the faces that join it or whose
+//! flattening changed, with their new flattenings.
+struct Redrawn {
+  std::size_t moved = 0;  //!< faces that change cluster; 0: nothing to commit
+  std::array<std::vector<Face>, 3> faces;
+  std::array<std::vector<Uv3>, 3> uv;
+};
+
+//! Works on one group at a time, reading the clusters without changing them. What it finds for
+//! a group depends on the group's faces alone (of the others it only asks whether a face is in
+//! the group), so disjoint groups can be worked on side by side, one editor per thread.
+class BorderEditor {
+ public:
+  //! max_distortion bounds the distortion of a re-flattened face.
+  BorderEditor(const MeshCache& cache, const std::vector<Index>& face_cluster,
+               const std::vector<Uv3>& uv, double max_distortion);
+
+  const Mesh& mesh() const { return mesh_; }
+  Index cluster_across(Halfedge h) const {
+    const Face g = mesh_.face(h);
+    return g.is_valid() ? cluster_[g.idx()] : kInvalidIndex;
+  }
+  bool is_border(Edge e) const {
+    const Halfedge h = mesh_.halfedge(e, 0);
+    const Index p = cluster_across(h), q = cluster_across(mesh_.opposite(h));
+    return p != kInvalidIndex && q != kInvalidIndex && p != q;
+  }
+  //! Where a border chain must end: a third cluster, a crease, the mesh boundary, or a vertex
+  //! the two clusters meet at more than once.
+  bool is_junction(Vertex v) const;
+  //! The border edge at v other than e, on a vertex that is no junction.
+  Edge next_border(Vertex v, Edge e) const;
+
+  //! Makes g the current group; its faces are found by a flood from `start`.
+  const std::vector<Face>& select(const ClusterGroup& g, Face start);
+  const ClusterGroup& group() const { return group_; }
+  //! The shortest edge path (Dijkstra) from `source` to each of `targets` through the inside of
+  //! the group, appended to `path`; its total length, or infinity when a target is unreachable.
+  //! The targets are ends only: no path passes through one.
+  double shortest_paths(Vertex source, std::span<const Vertex> targets, std::vector<Edge>& path);
+  //! Gives every face of the group the side of `path` it lies on: the member whose part of the
+  //! group's outer border its piece reaches. Returns the faces that change cluster; 0 when none
+  //! do or the result is refused (a piece reaches two members or none, a crease would lie inside
+  //! a cluster, or a member would not be a disk that touches itself nowhere).
+  std::size_t label(const std::vector<Edge>& path);
+  //! The side label() gave f, a face of the group.
+  Index side(Face f) const { return side_[f.idx()]; }
+  //! New flattenings for every member after label(); false when one would flip a face or
+  //! distort it beyond the bound.
+  bool flatten(Redrawn& out);
+
+ private:
+  bool inside(Vertex v);
+  long euler(Index k);
+  bool flatten_side(Index k, int rings, std::vector<Face>& solved, std::vector<Uv3>& out);
+  void pin_two(const std::vector<Face>& faces);
+  bool solve_conformal(const std::vector<Face>& faces, const std::vector<Vertex>& free);
+
+  static constexpr Index kNone = kInvalidIndex - 1;
+
+  const MeshCache& cache_;
+  const Mesh& mesh_;
+  const std::vector<Index>& cluster_;
+  const std::vector<Uv3>& uv_;
+  double max_distortion_;
+  ClusterGroup group_;
+  std::vector<Face> faces_;  // the group's faces
+  std::vector<double> dist_;
+  std::vector<Index> via_;  // per vertex, the half-edge Dijkstra reached it by
+  std::vector<std::uint64_t> vertex_stamp_;
+  std::vector<Eigen::Vector2d> vertex_uv_;
+  std::vector<std::uint8_t> on_path_;
+  std::vector<Index> side_;
+  std::vector<std::uint64_t> face_stamp_;
+  std::vector<Index> free_index_;            // per vertex, its unknown in the conformal solve
+  std::vector<std::uint64_t> face_mark_;     // the stamp of the faces in the current solve
+  std::vector<std::uint64_t> inside_stamp_;  // per vertex, the group its inside_ is for
+  std::vector<std::uint8_t> inside_;
+  std::uint64_t stamp_ = 0;
+  std::uint64_t region_ = 0;  // the stamp of the current group's faces
+};
+
+}  // namespace rectatlas::cluster::detail
