@@ -61,6 +61,8 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                  {"faces_in_final_growth", s.faces_in_final_growth},
                  {"borders_straightened", s.borders_straightened},
                  {"faces_straightened", s.faces_straightened},
+                 {"junctions_moved", s.junctions_moved},
+                 {"faces_moved_at_junctions", s.faces_moved_at_junctions},
                  {"faces_smoothed", s.faces_smoothed},
                  {"median_rectangularity", rect.empty() ? 0.0 : rect[rect.size() / 2]}};
   j["seconds"] = {{"seeding", s.seconds_seeding},
@@ -76,6 +78,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                   {"max_chart_radius", o.max_chart_radius},
                   {"seam_fallback", o.seam_fallback},
                   {"straighten_borders", o.straighten_borders},
+                  {"junction_passes", o.junction_passes},
                   {"split_growth", o.split_growth},
                   {"max_unassigned_fraction", o.max_unassigned_fraction},
                   {"max_gap_fraction", o.max_gap_fraction},
@@ -255,6 +258,11 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
       "growth attaches leftovers that way (the paper's rule)");
   cmd.add_flag("!--no-straighten", c.straighten_borders,
                "Keep the borders the growth drew instead of shortest paths between their ends");
+  cmd.add_option("--junction-passes", c.junction_passes,
+                 "Passes that move junctions of three clusters to where the three are closer to "
+                 "rectangles; 0 for none")
+      ->check(CLI::Range(0, 100))
+      ->capture_default_str();
   cmd.add_flag(
       "!--no-split-growth", c.split_growth,
       "Regrow all clusters in one growth per iteration instead of two halves side by side");

@@ -65,6 +65,10 @@ struct ClusterOptions {
   //! After the final growth, replace each border between two clusters by the shortest edge path
   //! between its ends through them, where both stay disks (see docs/cluster.md).
   bool straighten_borders = true;
+  //! Passes of junction moves after that: each vertex where three clusters meet may move to
+  //! where the three are closer to rectangles, its three borders redrawn as shortest paths
+  //! (see docs/cluster.md). 0: none.
+  int junction_passes = 2;
   //! Each k-means iteration after the first, on meshes of 20K faces or more with 32 clusters or
   //! more, splits the clusters into two groups by where their centre faces lie (along the mesh's
   //! x, y, z axes in turn) and regrows the groups side by side, each in its own territory: the
@@ -111,6 +115,9 @@ struct ClusterStats {
   //! Borders replaced by shortest paths after the final growth, and the faces that moved.
   std::size_t borders_straightened = 0;
   std::size_t faces_straightened = 0;
+  //! Junctions of three clusters moved, and the faces that changed cluster with them.
+  std::size_t junctions_moved = 0;
+  std::size_t faces_moved_at_junctions = 0;
   //! Faces moved to a neighbour after the final growth to straighten a border.
   std::size_t faces_smoothed = 0;
   double seconds_seeding = 0.0;

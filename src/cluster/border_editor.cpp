@@ -75,9 +75,7 @@ const std::vector<Face>& BorderEditor::select(const ClusterGroup& g, Face start)
   return faces_;
 }
 
-// Whether a path may pass v: every face around it is in the group. Remembered per group, since
-// the junction moves ask it of the same vertices for every candidate.
-bool BorderEditor::inside(Vertex v) {
+bool BorderEditor::passable(Vertex v) {
   if (inside_stamp_[v.idx()] == region_) return inside_[v.idx()] != 0;
   bool ok = true;
   mesh_.for_each_outgoing(v, [&](Halfedge h) { ok = ok && group_.has(cluster_across(h)); });
@@ -86,54 +84,82 @@ bool BorderEditor::inside(Vertex v) {
   return ok;
 }
 
-double BorderEditor::shortest_paths(Vertex source, std::span<const Vertex> targets,
-                                    std::vector<Edge>& path) {
+std::size_t BorderEditor::dijkstra(Vertex source, std::span<const Vertex> ends, bool all,
+                                   std::vector<Index>& via) {
   using Item = std::pair<double, Index>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  std::vector<Index> touched;
-  const auto is_target = [&](Index v) {
-    return std::find_if(targets.begin(), targets.end(), [&](Vertex t) { return t.idx() == v; }) !=
-           targets.end();
+  const auto is_end = [&](Index v) {
+    return std::find_if(ends.begin(), ends.end(), [&](Vertex t) { return t.idx() == v; }) !=
+           ends.end();
   };
+  touched_.clear();
   dist_[source.idx()] = 0.0;
-  touched.push_back(source.idx());
+  touched_.push_back(source.idx());
   queue.push({0.0, source.idx()});
   std::size_t reached = 0;
-  while (!queue.empty() && reached < targets.size()) {
+  while (!queue.empty() && (all || reached < ends.size())) {
     // Named, not a structured binding: the lambda below captures them.
     const double d = queue.top().first;
     const Index vi = queue.top().second;
     queue.pop();
     if (d > dist_[vi]) continue;
-    if (is_target(vi)) {
+    if (is_end(vi)) {
       ++reached;
       continue;
     }
     mesh_.for_each_outgoing(Vertex(vi), [&](Halfedge h) {
       const Vertex w = mesh_.to_vertex(h);
       if (!group_.has(cluster_across(h)) || !group_.has(cluster_across(mesh_.opposite(h))) ||
-          !(is_target(w.idx()) || inside(w)))
+          !(is_end(w.idx()) || passable(w)))
         return;
       const double nd = d + (mesh_.position(w) - mesh_.position(Vertex(vi))).norm();
       if (nd < dist_[w.idx()]) {
-        if (std::isinf(dist_[w.idx()])) touched.push_back(w.idx());
+        if (std::isinf(dist_[w.idx()])) touched_.push_back(w.idx());
         dist_[w.idx()] = nd;
-        via_[w.idx()] = h.idx();
+        via[w.idx()] = h.idx();
         queue.push({nd, w.idx()});
       }
     });
   }
+  return reached;
+}
+
+void BorderEditor::trace_back(Vertex v, Vertex source, const std::vector<Index>& via,
+                              std::vector<Edge>& path) const {
+  while (v != source) {
+    const Halfedge h(via[v.idx()]);
+    path.push_back(mesh_.edge(h));
+    v = mesh_.from_vertex(h);
+  }
+}
+
+double BorderEditor::shortest_paths(Vertex source, std::span<const Vertex> targets,
+                                    std::vector<Edge>& path) {
+  dijkstra(source, targets, false, via_);
   double length = 0.0;
   for (Vertex t : targets) length += dist_[t.idx()];
   if (std::isfinite(length))
-    for (Vertex t : targets)
-      for (Vertex v = t; v != source;) {
-        const Halfedge h(via_[v.idx()]);
-        path.push_back(mesh_.edge(h));
-        v = mesh_.from_vertex(h);
-      }
-  for (Index v : touched) dist_[v] = std::numeric_limits<double>::infinity();
+    for (Vertex t : targets) trace_back(t, source, via_, path);
+  for (Index v : touched_) dist_[v] = std::numeric_limits<double>::infinity();
   return length;
+}
+
+void BorderEditor::grow_tree(Vertex root, std::span<const Vertex> ends, PathTree& tree) {
+  tree.root = root;
+  tree.via.resize(mesh_.num_vertices());
+  tree.reached.resize(mesh_.num_vertices());
+  ++tree.stamp;
+  dijkstra(root, ends, true, tree.via);
+  for (Index v : touched_) {
+    tree.reached[v] = tree.stamp;
+    dist_[v] = std::numeric_limits<double>::infinity();
+  }
+}
+
+bool BorderEditor::path_to_root(const PathTree& tree, Vertex v, std::vector<Edge>& path) const {
+  if (tree.reached[v.idx()] != tree.stamp) return false;
+  trace_back(v, tree.root, tree.via, path);
+  return true;
 }
 
 std::size_t BorderEditor::label(const std::vector<Edge>& path) {

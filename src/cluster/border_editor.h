@@ -28,6 +28,14 @@ struct Redrawn {
   std::array<std::vector<Uv3>, 3> uv;
 };
 
+//! The shortest paths from one vertex to every vertex of a group (BorderEditor::grow_tree).
+struct PathTree {
+  Vertex root;
+  std::vector<Index> via;              //!< per vertex, the half-edge it was reached by
+  std::vector<std::uint64_t> reached;  //!< per vertex, == stamp when reached
+  std::uint64_t stamp = 0;
+};
+
 //! Works on one group at a time, reading the clusters without changing them. What it finds for
 //! a group depends on the group's faces alone (of the others it only asks whether a face is in
 //! the group), so disjoint groups can be worked on side by side, one editor per thread.
@@ -56,10 +64,18 @@ class BorderEditor {
   //! Makes g the current group; its faces are found by a flood from `start`.
   const std::vector<Face>& select(const ClusterGroup& g, Face start);
   const ClusterGroup& group() const { return group_; }
+  //! Whether a path may pass v: every face around it is in the current group. Remembered per
+  //! group, since the junction moves ask it of the same vertices for every candidate.
+  bool passable(Vertex v);
   //! The shortest edge path (Dijkstra) from `source` to each of `targets` through the inside of
   //! the group, appended to `path`; its total length, or infinity when a target is unreachable.
   //! The targets are ends only: no path passes through one.
   double shortest_paths(Vertex source, std::span<const Vertex> targets, std::vector<Edge>& path);
+  //! The shortest paths from root to every vertex it reaches through the inside of the group;
+  //! the vertices in `ends` are reached but not passed through.
+  void grow_tree(Vertex root, std::span<const Vertex> ends, PathTree& tree);
+  //! Appends the tree's path from v to its root; false when the tree does not reach v.
+  bool path_to_root(const PathTree& tree, Vertex v, std::vector<Edge>& path) const;
   //! Gives every face of the group the side of `path` it lies on: the member whose part of the
   //! group's outer border its piece reaches. Returns the faces that change cluster; 0 when none
   //! do or the result is refused (a piece reaches two members or none, a crease would lie inside
@@ -72,8 +88,13 @@ class BorderEditor {
   bool flatten(Redrawn& out);
 
  private:
-  bool inside(Vertex v);
   long euler(Index k);
+  // Dijkstra from source; the ends are reached but not passed through. Stops when every end is
+  // reached unless `all`. Leaves the reached vertices in touched_ and their distances in dist_.
+  std::size_t dijkstra(Vertex source, std::span<const Vertex> ends, bool all,
+                       std::vector<Index>& via);
+  void trace_back(Vertex v, Vertex source, const std::vector<Index>& via,
+                  std::vector<Edge>& path) const;
   bool flatten_side(Index k, int rings, std::vector<Face>& solved, std::vector<Uv3>& out);
   void pin_two(const std::vector<Face>& faces);
   bool solve_conformal(const std::vector<Face>& faces, const std::vector<Vertex>& free);
@@ -89,6 +110,7 @@ class BorderEditor {
   std::vector<Face> faces_;  // the group's faces
   std::vector<double> dist_;
   std::vector<Index> via_;  // per vertex, the half-edge Dijkstra reached it by
+  std::vector<Index> touched_;
   std::vector<std::uint64_t> vertex_stamp_;
   std::vector<Eigen::Vector2d> vertex_uv_;
   std::vector<std::uint8_t> on_path_;

@@ -17,6 +17,7 @@
 
 #include "cluster/carry.h"
 #include "cluster/growth.h"
+#include "cluster/move_junctions.h"
 #include "cluster/realign.h"
 #include "cluster/seeds.h"
 #include "cluster/smooth_borders.h"
@@ -55,6 +56,8 @@ void check_options(const ClusterOptions& o) {
   if (o.threads < 0) fail("threads must be >= 0");
   if (o.settle_iterations < 0 || o.max_iterations < 1)
     fail("settle_iterations must be >= 0 and max_iterations >= 1");
+  if (o.junction_passes < 0)
+    fail(fmt::format("junction_passes {} must be >= 0", o.junction_passes));
 }
 
 // The crease length, in surface units, below which sharp edges are not features.
@@ -274,6 +277,16 @@ Clustering Driver::run() {
                                    growth_.by_criteria, 3.0 * options_.stretch_bound);
     stats_.borders_straightened = straightened.borders;
     stats_.faces_straightened = straightened.faces;
+  }
+  for (int pass = 0; pass < options_.junction_passes; ++pass) {
+    // The moves are judged by each cluster's box in its frame: bring the frames up to date.
+    realign(0);
+    const auto moved =
+        detail::move_junctions(cache_, growth_.face_cluster, growth_.uv, growth_.seam,
+                               growth_.by_criteria, 3.0 * options_.stretch_bound);
+    stats_.junctions_moved += moved.junctions;
+    stats_.faces_moved_at_junctions += moved.faces;
+    if (moved.junctions == 0) break;
   }
   stats_.faces_smoothed = detail::smooth_borders(cache_, growth_.face_cluster, growth_.uv,
                                                  growth_.seam, growth_.by_criteria);
