@@ -17,6 +17,7 @@ add_executable(rectatlas_tests
   test_render.cpp
   test_cluster.cpp
   test_cluster_borders.cpp
+  test_cluster_junctions.cpp
   test_cli_cluster.cpp
   test_chart_borders.cpp
   test_chart_corners.cpp

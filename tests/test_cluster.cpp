@@ -665,8 +665,9 @@ TEST(ClusterShape, ChessboardDriverGivesSquarishClusters) {
   o.max_chart_radius = 0.2;  // sqrt(area) = 1: R = 0.2
   o.max_iterations = 1;
   o.settle_iterations = 0;
-  // The shape the growth gives, before shortest paths replace its borders.
+  // The shape the growth gives, before shortest paths replace its borders and junctions move.
   o.straighten_borders = false;
+  o.junction_passes = 0;
   const Clustering c = cluster_and_check("grid 120x120, radius 0.2", mesh, o);
   ASSERT_GE(c.clusters.size(), 2U);
   std::size_t largest = 0;

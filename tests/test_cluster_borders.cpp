@@ -207,10 +207,12 @@ TEST(ClusterStraightenBorders, SeamedClustersAreLeftAlone) {
 TEST(ClusterStraightenBorders, ShorterBordersOnGargoyle) {
   // Measured: 7056 before, 5407 after (0.77).
   const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/gargoyle.obj").mesh;
+  // Junction moves lengthen the borders again (they trade length for rectangularity).
   cluster::ClusterOptions o;
+  o.junction_passes = 0;
+  const cluster::Clustering straight = cluster::cluster(mesh, o);
   o.straighten_borders = false;
   const cluster::Clustering grown = cluster::cluster(mesh, o);
-  const cluster::Clustering straight = cluster::cluster(mesh);
   EXPECT_EQ(cluster::check_clustering(mesh, straight), "");
   EXPECT_GT(straight.stats.borders_straightened, 100U);
   const double before = border_length(mesh, grown.face_cluster);
