@@ -68,8 +68,8 @@ struct ClusterOptions {
   //! Passes of junction moves after that: each vertex where three clusters meet may move to
   //! where the three are closer to rectangles, its three borders redrawn as shortest paths.
   //! One pass raises the median rectangularity by 0.01–0.03 and the SE after Phase II by 0.01
-  //! on average over the shared meshes; a second adds 0.007 to the first and nothing to the
-  //! second, for the same time again (docs/cluster.md). 0: none.
+  //! on average over the shared meshes; a second pass adds about 0.007 of rectangularity but no
+  //! SE, for the same time again (docs/cluster.md). 0: none.
   int junction_passes = 1;
   //! Each k-means iteration after the first, on meshes of 20K faces or more with 32 clusters or
   //! more, splits the clusters into two groups by where their centre faces lie (along the mesh's

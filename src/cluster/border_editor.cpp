@@ -10,6 +10,20 @@
 
 namespace rectatlas::cluster::detail {
 
+std::vector<std::uint8_t> seamed_clusters(const Mesh& mesh, const std::vector<Index>& face_cluster,
+                                          const std::vector<std::uint8_t>& seam) {
+  const std::size_t clusters = face_cluster.empty()
+                                   ? 0
+                                   : 1 + static_cast<std::size_t>(*std::max_element(
+                                             face_cluster.begin(), face_cluster.end()));
+  std::vector<std::uint8_t> seamed(clusters, 0);
+  for (Edge e : mesh.edges()) {
+    const Face f = mesh.face(mesh.halfedge(e, 0));
+    if (seam[e.idx()] != 0 && f.is_valid()) seamed[face_cluster[f.idx()]] = 1;
+  }
+  return seamed;
+}
+
 BorderEditor::BorderEditor(const MeshCache& cache, const std::vector<Index>& face_cluster,
                            const std::vector<Uv3>& uv, double max_distortion)
     : cache_(cache),

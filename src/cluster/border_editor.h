@@ -12,6 +12,11 @@
 
 namespace rectatlas::cluster::detail {
 
+//! Per cluster (ids 0 to the largest in face_cluster), 1 when one of its edges is a seam: the
+//! border edits leave such clusters alone.
+std::vector<std::uint8_t> seamed_clusters(const Mesh& mesh, const std::vector<Index>& face_cluster,
+                                          const std::vector<std::uint8_t>& seam);
+
 //! Two or three clusters whose common borders are redrawn (c is kInvalidIndex for two).
 struct ClusterGroup {
   Index a = kInvalidIndex, b = kInvalidIndex, c = kInvalidIndex;

@@ -352,13 +352,8 @@ JunctionResult move_junctions(const MeshCache& cache, std::vector<Index>& face_c
   if (face_cluster.empty()) return result;
   tbb::enumerable_thread_specific<JunctionMover> workers(
       [&] { return JunctionMover(cache, face_cluster, uv, max_distortion); });
-  const auto clusters =
-      static_cast<std::size_t>(1 + *std::max_element(face_cluster.begin(), face_cluster.end()));
-  std::vector<std::uint8_t> seamed(clusters, 0);
-  for (Edge e : mesh.edges()) {
-    const Face f = mesh.face(mesh.halfedge(e, 0));
-    if (seam[e.idx()] != 0 && f.is_valid()) seamed[face_cluster[f.idx()]] = 1;
-  }
+  const std::vector<std::uint8_t> seamed = seamed_clusters(mesh, face_cluster, seam);
+  const std::size_t clusters = seamed.size();
   JunctionMover& first = workers.local();
   std::vector<Vertex> pending;
   for (Vertex v : mesh.vertices())

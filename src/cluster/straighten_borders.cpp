@@ -106,13 +106,8 @@ StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& 
   tbb::enumerable_thread_specific<Straightener> workers(
       [&] { return Straightener(cache, face_cluster, uv, max_distortion); });
   std::vector<Chain> chains = workers.local().find_chains();
-  const auto clusters =
-      static_cast<std::size_t>(1 + *std::max_element(face_cluster.begin(), face_cluster.end()));
-  std::vector<std::uint8_t> seamed(clusters, 0);
-  for (Edge e : mesh.edges()) {
-    const Face f = mesh.face(mesh.halfedge(e, 0));
-    if (seam[e.idx()] != 0 && f.is_valid()) seamed[face_cluster[f.idx()]] = 1;
-  }
+  const std::vector<std::uint8_t> seamed = seamed_clusters(mesh, face_cluster, seam);
+  const std::size_t clusters = seamed.size();
   std::map<std::pair<Index, Index>, int> per_pair;
   for (const Chain& c : chains) ++per_pair[std::minmax(c.a, c.b)];
   // Two disks glued along one arc make a disk, which the new path cuts in two again; along two
