@@ -22,6 +22,7 @@ add_library(rectatlas STATIC
   cluster/seeds.cpp
   cluster/smooth_borders.cpp
   cluster/border_editor.cpp
+  cluster/merge_small.cpp
   cluster/move_junctions.cpp
   cluster/straighten_borders.cpp
   cluster/territories.cpp

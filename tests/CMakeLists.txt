@@ -18,6 +18,7 @@ add_executable(rectatlas_tests
   test_cluster.cpp
   test_cluster_borders.cpp
   test_cluster_junctions.cpp
+  test_cluster_merge.cpp
   test_cli_cluster.cpp
   test_chart_borders.cpp
   test_chart_corners.cpp

@@ -147,9 +147,10 @@ TEST(ClusterJunctions, RaiseRectangularityOnSpot) {
   // one pass (29 junctions moved).
   const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj").mesh;
   cluster::ClusterOptions o;
+  o.merge_below = 0.0;  // the same clusters either way
+  const cluster::Clustering moved = cluster::cluster(mesh, o);
   o.junction_passes = 0;
   const cluster::Clustering still = cluster::cluster(mesh, o);
-  const cluster::Clustering moved = cluster::cluster(mesh);
   EXPECT_EQ(cluster::check_clustering(mesh, moved), "");
   EXPECT_EQ(still.stats.junctions_moved, 0U);
   EXPECT_GT(moved.stats.junctions_moved, 20U);

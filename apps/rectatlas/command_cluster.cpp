@@ -63,6 +63,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                  {"faces_straightened", s.faces_straightened},
                  {"junctions_moved", s.junctions_moved},
                  {"faces_moved_at_junctions", s.faces_moved_at_junctions},
+                 {"clusters_merged", s.clusters_merged},
                  {"faces_smoothed", s.faces_smoothed},
                  {"median_rectangularity", rect.empty() ? 0.0 : rect[rect.size() / 2]}};
   j["seconds"] = {{"seeding", s.seconds_seeding},
@@ -79,6 +80,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                   {"seam_fallback", o.seam_fallback},
                   {"straighten_borders", o.straighten_borders},
                   {"junction_passes", o.junction_passes},
+                  {"merge_below", o.merge_below},
                   {"split_growth", o.split_growth},
                   {"max_unassigned_fraction", o.max_unassigned_fraction},
                   {"max_gap_fraction", o.max_gap_fraction},
@@ -262,6 +264,11 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
                  "Passes that move junctions of three clusters to where the three are closer to "
                  "rectangles; 0 for none")
       ->check(CLI::Range(0, 100))
+      ->capture_default_str();
+  cmd.add_option("--merge-below", c.merge_below,
+                 "Merge clusters smaller than this fraction of the median cluster into a "
+                 "neighbour; 0 for none")
+      ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd.add_flag(
       "!--no-split-growth", c.split_growth,

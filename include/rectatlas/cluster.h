@@ -71,6 +71,13 @@ struct ClusterOptions {
   //! on average over the shared meshes; a second pass adds about 0.007 of rectangularity but no
   //! SE, for the same time again (docs/cluster.md). 0: none.
   int junction_passes = 1;
+  //! Then every cluster whose area is below this fraction of the median cluster's joins the
+  //! neighbour it shares the longest border with, where the union is a disk that touches itself
+  //! nowhere: a chart of a few faces gets a rectangle of a few texels and stretches badly.
+  //! 0.1 merges 48 of dragon's 432 clusters (SE after Phase II 0.757 → 0.766 averaged over
+  //! three chart sizes and two resolutions) and at most two on the other shared meshes
+  //! (docs/cluster.md). 0: none.
+  double merge_below = 0.1;
   //! Each k-means iteration after the first, on meshes of 20K faces or more with 32 clusters or
   //! more, splits the clusters into two groups by where their centre faces lie (along the mesh's
   //! x, y, z axes in turn) and regrows the groups side by side, each in its own territory: the
@@ -120,6 +127,8 @@ struct ClusterStats {
   //! Junctions of three clusters moved, and the faces that changed cluster with them.
   std::size_t junctions_moved = 0;
   std::size_t faces_moved_at_junctions = 0;
+  //! Small clusters merged into a neighbour (merge_below).
+  std::size_t clusters_merged = 0;
   //! Faces moved to a neighbour after the final growth to straighten a border.
   std::size_t faces_smoothed = 0;
   double seconds_seeding = 0.0;

@@ -207,6 +207,15 @@ std::size_t BorderEditor::label(const std::vector<Edge>& path) {
     for (Face f : piece) side_[f.idx()] = vote;
   }
   for (Edge e : path) on_path_[e.idx()] = 0;
+  return check_sides(kInvalidIndex);
+}
+
+std::size_t BorderEditor::merge(Index from, Index into) {
+  for (Face f : faces_) side_[f.idx()] = into;
+  return check_sides(from);
+}
+
+std::size_t BorderEditor::check_sides(Index emptied) {
   std::size_t moved = 0;
   for (Face f : faces_) {
     if (side_[f.idx()] == cluster_[f.idx()]) continue;
@@ -220,7 +229,7 @@ std::size_t BorderEditor::label(const std::vector<Edge>& path) {
     }
   }
   for (int i = 0; i < group_.size() && moved > 0; ++i)
-    if (euler(group_[i]) != 1) return 0;
+    if (group_[i] != emptied && euler(group_[i]) != 1) return 0;
   return moved;
 }
 

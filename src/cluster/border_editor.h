@@ -86,13 +86,20 @@ class BorderEditor {
   //! do or the result is refused (a piece reaches two members or none, a crease would lie inside
   //! a cluster, or a member would not be a disk that touches itself nowhere).
   std::size_t label(const std::vector<Edge>& path);
-  //! The side label() gave f, a face of the group.
+  //! Gives every face of the group to `into`, emptying `from` (the group's other member);
+  //! the faces that change cluster, 0 when refused (a crease would lie inside, or the union is
+  //! no disk that touches itself nowhere).
+  std::size_t merge(Index from, Index into);
+  //! The side label() or merge() gave f, a face of the group.
   Index side(Face f) const { return side_[f.idx()]; }
   //! New flattenings for every member after label(); false when one would flip a face or
   //! distort it beyond the bound.
   bool flatten(Redrawn& out);
 
  private:
+  // The faces that change cluster under side_, 0 when a crease would lie inside a cluster or a
+  // member other than `emptied` would not be a disk that touches itself nowhere.
+  std::size_t check_sides(Index emptied);
   long euler(Index k);
   // Dijkstra from source; the ends are reached but not passed through. Stops when every end is
   // reached unless `all`. Leaves the reached vertices in touched_ and their distances in dist_.

@@ -17,6 +17,7 @@
 
 #include "cluster/carry.h"
 #include "cluster/growth.h"
+#include "cluster/merge_small.h"
 #include "cluster/move_junctions.h"
 #include "cluster/realign.h"
 #include "cluster/seeds.h"
@@ -58,6 +59,8 @@ void check_options(const ClusterOptions& o) {
     fail("settle_iterations must be >= 0 and max_iterations >= 1");
   if (o.junction_passes < 0)
     fail(fmt::format("junction_passes {} must be >= 0", o.junction_passes));
+  if (!(o.merge_below >= 0.0 && o.merge_below <= 1.0))
+    fail(fmt::format("merge_below {} must be in [0, 1]", o.merge_below));
 }
 
 // The crease length, in surface units, below which sharp edges are not features.
@@ -103,6 +106,8 @@ class Driver {
   //! split along `axis` (0–2) into two growths side by side, or as one when axis < 0.
   void regrow(int axis);
   double median_cluster_area() const;
+  //! Drops the clusters that have no face left, renumbering the others in order.
+  void drop_empty_clusters();
 
   ClusterOptions options_;
   detail::MeshCache cache_;
@@ -117,6 +122,19 @@ double Driver::median_cluster_area() const {
   for (std::size_t f = 0; f < growth_.face_cluster.size(); ++f)
     if (growth_.face_cluster[f] != kInvalidIndex) area[growth_.face_cluster[f]] += cache_.area[f];
   return median(area);
+}
+
+void Driver::drop_empty_clusters() {
+  std::vector<Index> renumbered(frames_.size(), kInvalidIndex);
+  for (Index c : growth_.face_cluster) renumbered[c] = 0;
+  std::vector<ClusterFrame> kept;
+  for (std::size_t c = 0; c < frames_.size(); ++c)
+    if (renumbered[c] == 0) {
+      renumbered[c] = static_cast<Index>(kept.size());
+      kept.push_back(frames_[c]);
+    }
+  for (Index& c : growth_.face_cluster) c = renumbered[c];
+  frames_ = std::move(kept);
 }
 
 void Driver::realign(std::size_t first) {
@@ -287,6 +305,14 @@ Clustering Driver::run() {
     stats_.junctions_moved += moved.junctions;
     stats_.faces_moved_at_junctions += moved.faces;
     if (moved.junctions == 0) break;
+  }
+  if (options_.merge_below > 0.0) {
+    // A chart of a few faces gets a rectangle of a few texels and stretches badly; the border
+    // edits above leave fewer pinches, so most such clusters can now join a neighbour.
+    stats_.clusters_merged = detail::merge_small_clusters(
+        cache_, growth_.face_cluster, growth_.uv, growth_.seam, growth_.by_criteria,
+        3.0 * options_.stretch_bound, options_.merge_below * median_cluster_area());
+    if (stats_.clusters_merged > 0) drop_empty_clusters();
   }
   stats_.faces_smoothed = detail::smooth_borders(cache_, growth_.face_cluster, growth_.uv,
                                                  growth_.seam, growth_.by_criteria);

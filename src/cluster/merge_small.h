@@ -1,0 +1,21 @@
+#pragma once
+// Small clusters merged into a neighbour after the border edits: a chart of a few faces gets a
+// rectangle of a few texels, which stretches it badly (dragon's charts of under 100 faces hold
+// 2.5% of its area and 11% of its excess stretch).
+
+#include <rectatlas/cluster.h>
+
+#include "cluster/growth.h"
+
+namespace rectatlas::cluster::detail {
+
+//! Every cluster whose area is below min_area (in id order) joins the neighbour it shares the
+//! longest border with among those that can take it: the union a disk that touches itself
+//! nowhere, no crease inside, no seam in either, its re-flattened faces within max_distortion.
+//! Merged clusters are left empty (the caller renumbers); returns how many.
+std::size_t merge_small_clusters(const MeshCache& cache, std::vector<Index>& face_cluster,
+                                 std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
+                                 std::vector<std::uint8_t>& by_criteria, double max_distortion,
+                                 double min_area);
+
+}  // namespace rectatlas::cluster::detail
