@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <optional>
 
 #include "cluster/border_editor.h"
@@ -24,10 +25,10 @@ struct Junction {
   std::array<std::array<Index, 2>, 3> pairs;
 };
 
-// Candidate places around a junction: kDirections directions at each of kSteps distances, in
-// units of the side of the smallest of its clusters taken as a square.
-constexpr int kDirections = 8;
-constexpr std::array<double, 1> kSteps = {0.12};
+// Candidate places around a junction: kDirections directions at kStep × the side of the
+// smallest of its clusters taken as a square (0.24 as well was no better, docs/cluster.md).
+constexpr std::size_t kDirections = 8;
+constexpr double kStep = 0.12;
 // The candidates whose estimated gain is highest are redrawn for real, this many of them.
 constexpr std::size_t kRedrawn = 2;
 // A move must raise the sum of the three rectangularities by this much.
@@ -79,7 +80,7 @@ class JunctionMover {
     bool ok = true;
     mesh_.for_each_outgoing(v, [&](Halfedge h) {
       const Index c = editor_.cluster_across(h);
-      if (c == kInvalidIndex || count > 3) {
+      if (c == kInvalidIndex || (count == 3 && !g.has(c))) {
         ok = false;
       } else if (!g.has(c)) {
         (count == 0 ? g.a : count == 1 ? g.b : g.c) = c;
@@ -264,14 +265,13 @@ std::vector<Vertex> JunctionMover::candidates(const Junction& j,
   normal.normalize();
   const Eigen::Vector3d t1 = normal.unitOrthogonal(), t2 = normal.cross(t1);
   const Eigen::Vector3d pj = mesh_.position(j.at);
-  constexpr std::size_t kSpots = kSteps.size() * kDirections;
-  std::array<Vertex, kSpots> pick;
-  std::array<double, kSpots> miss;
-  std::array<Eigen::Vector3d, kSpots> spot;
-  for (std::size_t s = 0; s < kSpots; ++s) {
-    const double r = kSteps[s / kDirections] * side;
-    const double angle = 2.0 * 3.141592653589793 * static_cast<double>(s % kDirections) /
-                         static_cast<double>(kDirections);
+  std::array<Vertex, kDirections> pick;
+  std::array<double, kDirections> miss;
+  std::array<Eigen::Vector3d, kDirections> spot;
+  const double r = kStep * side;
+  for (std::size_t s = 0; s < kDirections; ++s) {
+    const double angle =
+        2.0 * std::numbers::pi * static_cast<double>(s) / static_cast<double>(kDirections);
     spot[s] = pj + r * (std::cos(angle) * t1 + std::sin(angle) * t2);
     miss[s] = 0.5 * r;
   }
@@ -279,7 +279,7 @@ std::vector<Vertex> JunctionMover::candidates(const Junction& j,
     for (Vertex v : mesh_.vertices(f)) {
       if (v == j.at) continue;
       const Eigen::Vector3d& pv = mesh_.position(v);
-      for (std::size_t s = 0; s < kSpots; ++s) {
+      for (std::size_t s = 0; s < kDirections; ++s) {
         const double d = (pv - spot[s]).norm();
         if (d < miss[s] && editor_.passable(v)) {
           miss[s] = d;
