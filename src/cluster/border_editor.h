@@ -1,7 +1,8 @@
 #pragma once
 // Redrawing the borders between two or three clusters after the final growth: shortest edge
 // paths through the clusters, the faces on either side of the new paths, and flattenings for
-// the faces that change cluster. Shared by the border straightening and the junction moves.
+// the faces that change cluster. Shared by the border straightening, the junction moves and the
+// merging of small clusters.
 
 #include <rectatlas/cluster.h>
 
@@ -50,7 +51,6 @@ class BorderEditor {
   BorderEditor(const MeshCache& cache, const std::vector<Index>& face_cluster,
                const std::vector<Uv3>& uv, double max_distortion);
 
-  const Mesh& mesh() const { return mesh_; }
   Index cluster_across(Halfedge h) const {
     const Face g = mesh_.face(h);
     return g.is_valid() ? cluster_[g.idx()] : kInvalidIndex;
