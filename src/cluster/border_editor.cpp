@@ -71,6 +71,20 @@ Edge BorderEditor::next_border(Vertex v, Edge e) const {
   return next;
 }
 
+Vertex BorderEditor::follow(Vertex v, Edge e, std::vector<Edge>* edges, bool& closed) const {
+  for (Edge at = e; !is_junction(v);) {
+    const Edge next = next_border(v, at);
+    if (!next.is_valid() || next == e) {
+      closed = true;
+      break;
+    }
+    if (edges != nullptr) edges->push_back(next);
+    at = next;
+    v = other_end(next, v);
+  }
+  return v;
+}
+
 const std::vector<Face>& BorderEditor::select(const ClusterGroup& g, Face start) {
   group_ = g;
   faces_.clear();

@@ -65,10 +65,21 @@ class BorderEditor {
   bool is_junction(Vertex v) const;
   //! The border edge at v other than e, on a vertex that is no junction.
   Edge next_border(Vertex v, Edge e) const;
+  //! The end of edge e that is not v.
+  Vertex other_end(Edge e, Vertex v) const {
+    const Halfedge h = mesh_.halfedge(e, 0);
+    return mesh_.from_vertex(h) == v ? mesh_.to_vertex(h) : mesh_.from_vertex(h);
+  }
+  //! Follows the border that arrives at v along edge e on to the next junction and returns it;
+  //! the edges passed after e are appended to `edges` (when given). `closed` is set when the
+  //! border ends nowhere or comes back to e; the vertex where it stopped is returned then.
+  Vertex follow(Vertex v, Edge e, std::vector<Edge>* edges, bool& closed) const;
 
   //! Makes g the current group; its faces are found by a flood from `start`.
   const std::vector<Face>& select(const ClusterGroup& g, Face start);
   const ClusterGroup& group() const { return group_; }
+  //! The current group's faces.
+  const std::vector<Face>& faces() const { return faces_; }
   //! Whether a path may pass v: every face around it is in the current group. Remembered per
   //! group, since the junction moves ask it of the same vertices for every candidate.
   bool passable(Vertex v);

@@ -330,23 +330,15 @@ Clustering Driver::run() {
     Cluster& k = out.clusters[c];
     k.faces = groups[c];
     k.frame = frames_[c];
-    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector2d hi = -lo;
-    double uv_area = 0.0;
+    detail::UvBox box;
     for (Face f : k.faces) {
       const auto& u = out.corner_uv[f.idx()];
       k.area += cache_.area[f.idx()];
       k.max_distortion = std::max(k.max_distortion, distortion(cache_.points(f), u));
-      for (const auto& x : u) {
-        lo = lo.cwiseMin(x);
-        hi = hi.cwiseMax(x);
-      }
-      uv_area +=
-          0.5 * ((u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x());
+      box.add(u);
     }
-    k.extent = hi - lo;
-    const double box = k.extent.x() * k.extent.y();
-    k.rectangularity = box > 0.0 ? std::min(1.0, uv_area / box) : 0.0;
+    k.extent = box.hi - box.lo;
+    k.rectangularity = std::min(1.0, box.rectangularity());
   }
   stats_.seconds_total = since(start);
   out.stats = stats_;

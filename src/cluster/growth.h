@@ -4,6 +4,7 @@
 
 #include <rectatlas/cluster.h>
 
+#include <limits>
 #include <queue>
 #include <unordered_set>
 
@@ -41,6 +42,27 @@ Eigen::Vector2d unfold(const Eigen::Vector2d& a, const Eigen::Vector2d& b,
 
 //! Whether a face of cluster c other than f has vertex v.
 bool touches(const Mesh& mesh, const std::vector<Index>& face_cluster, Index c, Face f, Vertex v);
+
+//! The bounding rectangle of flattened faces in their cluster's frame, and their signed area.
+struct UvBox {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  double area = 0.0;
+  void add(const Uv3& u) {
+    for (const auto& x : u) {
+      lo = lo.cwiseMin(x);
+      hi = hi.cwiseMax(x);
+    }
+    const Eigen::Vector2d e1 = u[1] - u[0], e2 = u[2] - u[0];
+    area += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
+  }
+  //! Area over the rectangle's area; 0 for an empty or flat rectangle.
+  double rectangularity() const {
+    const Eigen::Vector2d extent = hi - lo;
+    const double box = extent.x() * extent.y();
+    return box > 0.0 ? area / box : 0.0;
+  }
+};
 
 //! Rigid flattening of a face: centroid at the origin, its first edge along +u.
 Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p);

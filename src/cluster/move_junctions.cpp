@@ -42,25 +42,6 @@ struct LocalMap {
   Eigen::Vector2d operator()(const Eigen::Vector3d& p) const { return uv + jacobian * (p - origin); }
 };
 
-struct Box {
-  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector2d hi = -lo;
-  double area = 0.0;
-  void add(const Uv3& u) {
-    for (const auto& x : u) {
-      lo = lo.cwiseMin(x);
-      hi = hi.cwiseMax(x);
-    }
-    const Eigen::Vector2d e1 = u[1] - u[0], e2 = u[2] - u[0];
-    area += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
-  }
-  double rectangularity() const {
-    const Eigen::Vector2d extent = hi - lo;
-    const double box = extent.x() * extent.y();
-    return box > 0.0 ? area / box : 0.0;
-  }
-};
-
 class JunctionMover {
  public:
   JunctionMover(const MeshCache& cache, const std::vector<Index>& face_cluster,
@@ -100,20 +81,9 @@ class JunctionMover {
  private:
   // The junction at the other end of the border from j along e; invalid when it comes back.
   Vertex trace(Vertex j, Edge e) const {
-    Vertex v = other_end(e, j);
-    Edge at = e;
-    for (std::size_t steps = 0; !editor_.is_junction(v); ++steps) {
-      const Edge next = editor_.next_border(v, at);
-      if (!next.is_valid() || steps > mesh_.num_edges()) return Vertex();
-      at = next;
-      v = other_end(next, v);
-    }
-    return v == j ? Vertex() : v;
-  }
-
-  Vertex other_end(Edge e, Vertex v) const {
-    const Halfedge h = mesh_.halfedge(e, 0);
-    return mesh_.from_vertex(h) == v ? mesh_.to_vertex(h) : mesh_.from_vertex(h);
+    bool closed = false;
+    const Vertex v = editor_.follow(editor_.other_end(e, j), e, nullptr, closed);
+    return closed || v == j ? Vertex() : v;
   }
 
   // Cluster k's flattening near v, from a face of k at v; false when k has none there.
@@ -124,8 +94,8 @@ class JunctionMover {
   template <class UvOf>
   double rectangularity(bool labelled, UvOf uv_of) const {
     const ClusterGroup& g = editor_.group();
-    std::array<Box, 3> boxes;
-    for (Face f : faces_) {
+    std::array<UvBox, 3> boxes;
+    for (Face f : editor_.faces()) {
       const Index k = labelled ? editor_.side(f) : cluster_[f.idx()];
       const int i = k == g.a ? 0 : k == g.b ? 1 : 2;
       boxes[static_cast<std::size_t>(i)].add(uv_of(f, k));
@@ -146,7 +116,6 @@ class JunctionMover {
   const Mesh& mesh_;
   const std::vector<Index>& cluster_;
   const std::vector<Uv3>& uv_;
-  std::vector<Face> faces_;  // the current group's
   std::vector<Edge> path_;
   std::array<PathTree, 3> trees_;  // from the far ends of the junction's three borders
   std::vector<std::uint64_t> redrawn_stamp_;
@@ -192,7 +161,6 @@ bool JunctionMover::local_map(Vertex v, Index k, LocalMap& out) const {
     if (found || !f.is_valid() || cluster_[f.idx()] != k) return;
     const auto p = cache_.points(f);
     const Uv3& u = uv_[f.idx()];
-    const auto vs = mesh_.vertices(f);
     Eigen::Matrix<double, 3, 2> e;
     e << p[1] - p[0], p[2] - p[0];
     Eigen::Matrix2d d;
@@ -200,11 +168,9 @@ bool JunctionMover::local_map(Vertex v, Index k, LocalMap& out) const {
     const Eigen::Matrix2d gram = e.transpose() * e;
     if (!(std::abs(gram.determinant()) > 0.0)) return;
     out.jacobian = d * gram.inverse() * e.transpose();
-    for (int i = 0; i < 3; ++i)
-      if (vs[i] == v) {
-        out.origin = p[static_cast<std::size_t>(i)];
-        out.uv = u[static_cast<std::size_t>(i)];
-      }
+    const auto i = static_cast<std::size_t>(mesh_.corner_index(f, v));
+    out.origin = p[i];
+    out.uv = u[i];
     found = true;
   });
   return found;
@@ -234,7 +200,7 @@ std::vector<Vertex> JunctionMover::candidates(const Junction& j,
     const Eigen::Vector2d target = p[0] + t * chord;
     Vertex w;
     double nearest = (uj - target).squaredNorm();
-    for (Face f : faces_) {
+    for (Face f : editor_.faces()) {
       if (cluster_[f.idx()] != x) continue;
       const auto vs = mesh_.vertices(f);
       for (int i = 0; i < 3; ++i) {
@@ -249,7 +215,7 @@ std::vector<Vertex> JunctionMover::candidates(const Junction& j,
   }
   // Around j, in its tangent plane, for the moves no chord suggests.
   std::array<double, 3> area = {0.0, 0.0, 0.0};
-  for (Face f : faces_) {
+  for (Face f : editor_.faces()) {
     const Index k = cluster_[f.idx()];
     area[k == j.group.a ? 0 : k == j.group.b ? 1 : 2] += cache_.area[f.idx()];
   }
@@ -275,7 +241,7 @@ std::vector<Vertex> JunctionMover::candidates(const Junction& j,
     spot[s] = pj + r * (std::cos(angle) * t1 + std::sin(angle) * t2);
     miss[s] = 0.5 * r;
   }
-  for (Face f : faces_)
+  for (Face f : editor_.faces())
     for (Vertex v : mesh_.vertices(f)) {
       if (v == j.at) continue;
       const Eigen::Vector3d& pv = mesh_.position(v);
@@ -293,7 +259,7 @@ std::vector<Vertex> JunctionMover::candidates(const Junction& j,
 
 double JunctionMover::move(const Junction& j, Redrawn& best) {
   best = Redrawn{};
-  faces_ = editor_.select(j.group, mesh_.face(mesh_.halfedge(j.arms[0], 0)));
+  editor_.select(j.group, mesh_.face(mesh_.halfedge(j.arms[0], 0)));
   std::array<LocalMap, 3> maps;
   for (int m = 0; m < 3; ++m)
     if (!local_map(j.at, j.group[m], maps[static_cast<std::size_t>(m)])) return 0.0;

@@ -51,20 +51,8 @@ std::vector<Chain> Straightener::find_chains() const {
     std::vector<Edge> half[2];
     Vertex end[2];
     for (int dir = 0; dir < 2; ++dir) {
-      Vertex v = dir == 0 ? mesh_.to_vertex(h) : mesh_.from_vertex(h);
-      Edge at = e;
-      while (!ed.is_junction(v)) {
-        const Edge next = ed.next_border(v, at);
-        if (!next.is_valid() || next == e) {
-          chain.closed = true;
-          break;
-        }
-        half[dir].push_back(next);
-        at = next;
-        const Halfedge nh = mesh_.halfedge(next, 0);
-        v = mesh_.from_vertex(nh) == v ? mesh_.to_vertex(nh) : mesh_.from_vertex(nh);
-      }
-      end[dir] = v;
+      end[dir] = ed.follow(dir == 0 ? mesh_.to_vertex(h) : mesh_.from_vertex(h), e, &half[dir],
+                           chain.closed);
       if (chain.closed) break;
     }
     chain.edges.assign(half[1].rbegin(), half[1].rend());
