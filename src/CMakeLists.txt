@@ -19,6 +19,8 @@ add_library(rectatlas STATIC
   cluster/cluster.cpp
   cluster/growth.cpp
   cluster/realign.cpp
+  cluster/cross_field.cpp
+  cluster/lattice_seeds.cpp
   cluster/seeds.cpp
   cluster/smooth_borders.cpp
   cluster/border_editor.cpp

@@ -19,6 +19,7 @@ add_executable(rectatlas_tests
   test_cluster_borders.cpp
   test_cluster_junctions.cpp
   test_cluster_merge.cpp
+  test_cluster_lattice.cpp
   test_cli_cluster.cpp
   test_chart_borders.cpp
   test_chart_corners.cpp

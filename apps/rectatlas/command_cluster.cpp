@@ -66,11 +66,9 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                  {"clusters_merged", s.clusters_merged},
                  {"faces_smoothed", s.faces_smoothed},
                  {"median_rectangularity", rect.empty() ? 0.0 : rect[rect.size() / 2]}};
-  j["seconds"] = {{"seeding", s.seconds_seeding},
-                  {"growth", s.seconds_growth},
-                  {"realign", s.seconds_realign},
-                  {"final_growth", s.seconds_final},
-                  {"total", s.seconds_total}};
+  j["seconds"] = {{"seeding", s.seconds_seeding},    {"growth", s.seconds_growth},
+                  {"realign", s.seconds_realign},    {"field", s.seconds_field},
+                  {"final_growth", s.seconds_final}, {"total", s.seconds_total}};
   j["options"] = {{"stretch_bound", o.stretch_bound},
                   {"smoothness_angle", o.smoothness_angle},
                   {"retry_smoothness_angle", o.retry_smoothness_angle},
@@ -81,6 +79,8 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                   {"straighten_borders", o.straighten_borders},
                   {"junction_passes", o.junction_passes},
                   {"merge_below", o.merge_below},
+                  {"lattice_seeds", o.lattice_seeds},
+                  {"field_smoothing", o.field_smoothing},
                   {"split_growth", o.split_growth},
                   {"max_unassigned_fraction", o.max_unassigned_fraction},
                   {"max_gap_fraction", o.max_gap_fraction},
@@ -269,6 +269,14 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
                  "Merge clusters smaller than this fraction of the median cluster into a "
                  "neighbour; 0 for none")
       ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  cmd.add_flag("--lattice-seeds", c.lattice_seeds,
+               "Seed the clusters on a lattice along a cross field and orient them along it: "
+               "fewer, more grid-like charts (better on CAD-like meshes, not on every scan)");
+  cmd.add_option("--field-smoothing", c.field_smoothing,
+                 "With --lattice-seeds: the cross field follows the curvature over this multiple "
+                 "of the chart radius and is smooth below it")
+      ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd.add_flag(
       "!--no-split-growth", c.split_growth,

@@ -78,6 +78,16 @@ struct ClusterOptions {
   //! three chart sizes and two resolutions) and at most two on the other shared meshes
   //! (docs/cluster.md). 0: none.
   double merge_below = 0.1;
+  //! Seed the clusters on a lattice along a smooth cross field (spacing 1.6 × the chart
+  //! radius, straight walks on the surface) instead of by farthest-point sampling, and turn
+  //! their frames to the field during the k-means iterations: the chessboard squares of eq. (1)
+  //! then tile more like a grid, with fewer clusters. Off by default: measured at 1024 it gives
+  //! fandisk SE 0.914 with 61 charts (0.906 with 93 without) and the bunny 0.875 (0.869), but
+  //! lower SE on horse, gargoyle, dragon, feline and demosthenes (docs/cluster.md).
+  bool lattice_seeds = false;
+  //! With lattice_seeds, the length over which the cross field follows the curvature
+  //! directions, as a multiple of the chart radius; it is smooth below that.
+  double field_smoothing = 2.0;
   //! Each k-means iteration after the first, on meshes of 20K faces or more with 32 clusters or
   //! more, splits the clusters into two groups by where their centre faces lie (along the mesh's
   //! x, y, z axes in turn) and regrows the groups side by side, each in its own territory: the
@@ -131,6 +141,7 @@ struct ClusterStats {
   std::size_t clusters_merged = 0;
   //! Faces moved to a neighbour after the final growth to straighten a border.
   std::size_t faces_smoothed = 0;
+  double seconds_field = 0.0;  //!< the cross field of lattice_seeds
   double seconds_seeding = 0.0;
   double seconds_growth = 0.0;
   double seconds_realign = 0.0;

@@ -14,9 +14,11 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "cluster/carry.h"
 #include "cluster/growth.h"
+#include "cluster/lattice_seeds.h"
 #include "cluster/merge_small.h"
 #include "cluster/move_junctions.h"
 #include "cluster/realign.h"
@@ -61,6 +63,8 @@ void check_options(const ClusterOptions& o) {
     fail(fmt::format("junction_passes {} must be >= 0", o.junction_passes));
   if (!(o.merge_below >= 0.0 && o.merge_below <= 1.0))
     fail(fmt::format("merge_below {} must be in [0, 1]", o.merge_below));
+  if (!(o.field_smoothing > 0.0 && std::isfinite(o.field_smoothing)))
+    fail(fmt::format("field_smoothing {} must be positive and finite", o.field_smoothing));
 }
 
 // The crease length, in surface units, below which sharp edges are not features.
@@ -101,7 +105,9 @@ class Driver {
   }
   //! Plants new clusters at the seeds and grows them alone, the others staying in place (§4.5).
   std::size_t add_seeds(double min_region_area, double spacing_area, bool ignore_criteria);
-  void realign(std::size_t first);
+  //! Re-aligns the clusters from `first` on; during the k-means (`along_field`) their frames turn
+  //! to the cross field when there is one.
+  void realign(std::size_t first, bool along_field = false);
   //! One k-means step: every cluster regrows from its centre face in its current frame;
   //! split along `axis` (0–2) into two growths side by side, or as one when axis < 0.
   void regrow(int axis);
@@ -115,6 +121,8 @@ class Driver {
   detail::Growth other_;  // the second group's growth of a split iteration
   std::vector<ClusterFrame> frames_;
   ClusterStats stats_;
+  std::optional<detail::CrossField> field_;  // with lattice_seeds
+  bool lattice_done_ = false;                // the first seeds came from the lattice
 };
 
 double Driver::median_cluster_area() const {
@@ -137,14 +145,15 @@ void Driver::drop_empty_clusters() {
   frames_ = std::move(kept);
 }
 
-void Driver::realign(std::size_t first) {
+void Driver::realign(std::size_t first, bool along_field) {
+  const detail::CrossField* field = along_field && field_ ? &*field_ : nullptr;
   const auto t = Clock::now();
   const auto groups = detail::members(growth_.face_cluster, frames_.size());
   // Each cluster moves only its own faces' flattenings: the result is the same on any thread.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(first, frames_.size()),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t c = r.begin(); c != r.end(); ++c)
-                        detail::realign(cache_, groups[c], growth_.uv, frames_[c]);
+                        detail::realign(cache_, groups[c], growth_.uv, frames_[c], field);
                     });
   stats_.seconds_realign += since(t);
 }
@@ -186,8 +195,16 @@ void Driver::regrow(int axis) {
 
 std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool ignore_criteria) {
   auto t = Clock::now();
-  const std::vector<Face> seeds =
-      detail::find_seeds(cache_, growth_.face_cluster, min_region_area, spacing_area);
+  std::vector<Face> seeds;
+  if (field_ && !lattice_done_) {
+    lattice_done_ = true;
+    // 1.6 R, about the farthest-point sampling's spacing: the capped squares, 2R across, overlap
+    // their neighbours' reach a little, so no gap is left between them.
+    seeds = detail::lattice_seeds(cache_, *field_, growth_.face_cluster,
+                                  1.6 * growth_options().max_radius);
+  } else {
+    seeds = detail::find_seeds(cache_, growth_.face_cluster, min_region_area, spacing_area);
+  }
   stats_.seconds_seeding += since(t);
   t = Clock::now();
   const std::size_t first = frames_.size();
@@ -197,11 +214,16 @@ std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool 
     const auto c = static_cast<Index>(frames_.size());
     frames_.push_back(frame);
     // A new cluster starts square, a = (1, 1), until its first re-alignment (§4.5).
-    growth_.plant(c, s, detail::flatten_alone(cache_.points(s)), Eigen::Vector2d::Ones());
+    detail::Uv3 uv = detail::flatten_alone(cache_.points(s));
+    if (field_) {
+      const Eigen::Rotation2Dd turn(-0.25 * detail::field_angle4(*field_, cache_.points(s), uv, s));
+      for (auto& x : uv) x = turn * x;
+    }
+    growth_.plant(c, s, uv, Eigen::Vector2d::Ones());
   }
   growth_.grow(ignore_criteria);
   stats_.seconds_growth += since(t);
-  realign(first);
+  realign(first, true);
   stats_.seeds_added += seeds.size();
   return seeds.size();
 }
@@ -209,6 +231,12 @@ std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool 
 Clustering Driver::run() {
   const auto start = Clock::now();
   const double total = cache_.total_area;
+  // The lattice's spacing follows the size cap, so it needs one.
+  if (options_.lattice_seeds && options_.max_chart_radius > 0.0) {
+    field_ = detail::cross_field(
+        cache_, options_.field_smoothing * options_.max_chart_radius * std::sqrt(total));
+    stats_.seconds_field = since(start);
+  }
   // With a size cap the charts' area is known in advance: seed them all at once by farthest-point
   // sampling (about one per square of side 2R, less what borders and creases take); otherwise one
   // seed per component first, and its grown area sets the spacing of the next seeds (§4.5).
@@ -225,7 +253,7 @@ Clustering Driver::run() {
                        cache_.mesh.num_faces() >= kMinSplitFaces;
     regrow(split ? (it - 1) % 3 : -1);
     stats_.seconds_growth += since(t);
-    realign(0);
+    realign(0, true);
     stats_.iterations = it + 1;
 
     // §4.6, automated: seed every gap larger than a fraction of the median cluster, spacing the

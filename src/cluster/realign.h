@@ -4,6 +4,7 @@
 
 #include <rectatlas/cluster.h>
 
+#include "cluster/cross_field.h"
 #include "cluster/growth.h"
 
 namespace rectatlas::cluster::detail {
@@ -14,7 +15,9 @@ std::vector<std::vector<Face>> members(const std::vector<Index>& face_cluster, s
 //! Moves and rotates the flattening of the cluster's faces into its new frame, updates the
 //! frame (θ accumulates, aspect from the eigenvalue ratio) and picks the new centre face: the
 //! face whose flattening contains the origin, else the one whose centroid is nearest to it.
+//! With a field, the frame turns to the field's directions averaged over the cluster (the one of
+//! the four nearest the principal axis) where they agree over it.
 void realign(const MeshCache& cache, const std::vector<Face>& faces, std::vector<Uv3>& uv,
-             ClusterFrame& frame);
+             ClusterFrame& frame, const CrossField* field = nullptr);
 
 }  // namespace rectatlas::cluster::detail
