@@ -271,8 +271,8 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
   cmd.add_flag("--lattice-seeds", c.lattice_seeds,
-               "Seed the clusters on a lattice along a cross field and orient them along it: "
-               "fewer, more grid-like charts (better on CAD-like meshes, not on every scan)");
+               "Seed the clusters on a lattice along a cross field: fewer, more grid-like "
+               "charts (better on CAD-like and smooth meshes, not on every scan)");
   cmd.add_option("--field-smoothing", c.field_smoothing,
                  "With --lattice-seeds: the cross field follows the curvature over this multiple "
                  "of the chart radius and is smooth below it")

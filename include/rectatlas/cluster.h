@@ -79,11 +79,11 @@ struct ClusterOptions {
   //! (docs/cluster.md). 0: none.
   double merge_below = 0.1;
   //! Seed the clusters on a lattice along a smooth cross field (spacing 1.6 × the chart
-  //! radius, straight walks on the surface) instead of by farthest-point sampling, and turn
-  //! their frames to the field during the k-means iterations: the chessboard squares of eq. (1)
-  //! then tile more like a grid, with fewer clusters. Off by default: measured at 1024 it gives
-  //! fandisk SE 0.914 with 61 charts (0.906 with 93 without) and the bunny 0.875 (0.869), but
-  //! lower SE on horse, gargoyle, dragon, feline and demosthenes (docs/cluster.md).
+  //! radius, straight walks on the surface), each new cluster's square along the field, instead
+  //! of by farthest-point sampling: the clusters tile more like a grid and leave fewer gaps to
+  //! seed. Off by default: at 1024 it gives fandisk SE 0.917 with 61 charts (0.906 with 93
+  //! without), spot 0.864 (0.851), a height field 0.916 (0.898), the same on the bunny and the
+  //! horse, lower on feline, demosthenes, gargoyle and dragon (docs/cluster.md).
   bool lattice_seeds = false;
   //! With lattice_seeds, the length over which the cross field follows the curvature
   //! directions, as a multiple of the chart radius; it is smooth below that.

@@ -105,9 +105,7 @@ class Driver {
   }
   //! Plants new clusters at the seeds and grows them alone, the others staying in place (§4.5).
   std::size_t add_seeds(double min_region_area, double spacing_area, bool ignore_criteria);
-  //! Re-aligns the clusters from `first` on; during the k-means (`along_field`) their frames turn
-  //! to the cross field when there is one.
-  void realign(std::size_t first, bool along_field = false);
+  void realign(std::size_t first);
   //! One k-means step: every cluster regrows from its centre face in its current frame;
   //! split along `axis` (0–2) into two growths side by side, or as one when axis < 0.
   void regrow(int axis);
@@ -145,15 +143,14 @@ void Driver::drop_empty_clusters() {
   frames_ = std::move(kept);
 }
 
-void Driver::realign(std::size_t first, bool along_field) {
-  const detail::CrossField* field = along_field && field_ ? &*field_ : nullptr;
+void Driver::realign(std::size_t first) {
   const auto t = Clock::now();
   const auto groups = detail::members(growth_.face_cluster, frames_.size());
   // Each cluster moves only its own faces' flattenings: the result is the same on any thread.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(first, frames_.size()),
                     [&](const tbb::blocked_range<std::size_t>& r) {
                       for (std::size_t c = r.begin(); c != r.end(); ++c)
-                        detail::realign(cache_, groups[c], growth_.uv, frames_[c], field);
+                        detail::realign(cache_, groups[c], growth_.uv, frames_[c]);
                     });
   stats_.seconds_realign += since(t);
 }
@@ -213,7 +210,8 @@ std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool 
     frame.centre_face = s;
     const auto c = static_cast<Index>(frames_.size());
     frames_.push_back(frame);
-    // A new cluster starts square, a = (1, 1), until its first re-alignment (§4.5).
+    // A new cluster starts square, a = (1, 1), until its first re-alignment (§4.5); with a
+    // field, its square's sides along it.
     detail::Uv3 uv = detail::flatten_alone(cache_.points(s));
     if (field_) {
       const Eigen::Rotation2Dd turn(-0.25 * detail::field_angle4(*field_, cache_.points(s), uv, s));
@@ -223,7 +221,7 @@ std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool 
   }
   growth_.grow(ignore_criteria);
   stats_.seconds_growth += since(t);
-  realign(first, true);
+  realign(first);
   stats_.seeds_added += seeds.size();
   return seeds.size();
 }
@@ -253,7 +251,7 @@ Clustering Driver::run() {
                        cache_.mesh.num_faces() >= kMinSplitFaces;
     regrow(split ? (it - 1) % 3 : -1);
     stats_.seconds_growth += since(t);
-    realign(0, true);
+    realign(0);
     stats_.iterations = it + 1;
 
     // §4.6, automated: seed every gap larger than a fraction of the median cluster, spacing the

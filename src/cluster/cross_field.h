@@ -1,8 +1,8 @@
 #pragma once
 // A smooth cross field (4-direction field) over the faces, following the principal curvature
-// directions where those are clear. Phase I seeds its clusters on a lattice along it and turns
-// their frames to it during the k-means iterations (ClusterOptions::lattice_seeds), so that the
-// chessboard squares of eq. (1) tile like a grid instead of a honeycomb.
+// directions where those are clear. Phase I can seed its clusters on a lattice along it, their
+// squares of eq. (1) along it too (ClusterOptions::lattice_seeds), so that they tile more like a
+// grid than a honeycomb.
 
 #include <rectatlas/mesh.h>
 

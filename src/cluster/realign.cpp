@@ -4,16 +4,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <limits>
 
 namespace rectatlas::cluster::detail {
 namespace {
-
-// How well the field's directions must agree over a cluster (the magnitude of the mean of
-// e^{4iφ}, 1 for a field constant in its flattening) for the frame to follow them; near a
-// singularity of the field they cancel and the cluster keeps its own axes.
-constexpr double kFieldAgreement = 0.5;
 
 double box_area(const std::vector<Eigen::Vector2d>& points, double angle) {
   const double c = std::cos(angle), s = std::sin(angle);
@@ -107,7 +101,7 @@ std::vector<std::vector<Face>> members(const std::vector<Index>& face_cluster, s
 }
 
 void realign(const MeshCache& cache, const std::vector<Face>& faces, std::vector<Uv3>& uv,
-             ClusterFrame& frame, const CrossField* field) {
+             ClusterFrame& frame) {
   if (faces.empty()) return;
   double total = 0.0;
   Eigen::Vector2d mean = Eigen::Vector2d::Zero();
@@ -147,20 +141,6 @@ void realign(const MeshCache& cache, const std::vector<Face>& faces, std::vector
   const double pca_box = box_area(points, phi);
   const double hull_phi = min_box_angle(points);
   if (box_area(points, hull_phi) < 0.99 * pca_box) phi = hull_phi;
-  if (field) {
-    std::complex<double> sum(0.0, 0.0);
-    double weight = 0.0;
-    for (Face f : faces) {
-      sum += cache.area[f.idx()] *
-             std::polar(1.0, field_angle4(*field, cache.points(f), uv[f.idx()], f));
-      weight += cache.area[f.idx()];
-    }
-    if (weight > 0.0 && std::abs(sum) > kFieldAgreement * weight) {
-      const double quarter = 0.5 * 3.141592653589793;
-      const double psi = 0.25 * std::arg(sum);
-      phi = psi + quarter * std::round((phi - psi) / quarter);
-    }
-  }
   // Keep the axis direction stable between iterations (an axis has two directions).
   phi = std::remainder(phi, 3.141592653589793);
   const double c = std::cos(phi), s = std::sin(phi);

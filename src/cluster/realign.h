@@ -4,7 +4,6 @@
 
 #include <rectatlas/cluster.h>
 
-#include "cluster/cross_field.h"
 #include "cluster/growth.h"
 
 namespace rectatlas::cluster::detail {
@@ -15,9 +14,7 @@ std::vector<std::vector<Face>> members(const std::vector<Index>& face_cluster, s
 //! Moves and rotates the flattening of the cluster's faces into its new frame, updates the
 //! frame (θ accumulates, aspect from the eigenvalue ratio) and picks the new centre face: the
 //! face whose flattening contains the origin, else the one whose centroid is nearest to it.
-//! With a field, the frame turns to the field's directions averaged over the cluster (the one of
-//! the four nearest the principal axis) where they agree over it.
 void realign(const MeshCache& cache, const std::vector<Face>& faces, std::vector<Uv3>& uv,
-             ClusterFrame& frame, const CrossField* field = nullptr);
+             ClusterFrame& frame);
 
 }  // namespace rectatlas::cluster::detail
