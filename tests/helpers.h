@@ -1,9 +1,11 @@
 #pragma once
 // Tiny meshes and soups built in code for the tests, and their scratch folders.
 
+#include <rectatlas/error.h>
 #include <rectatlas/mesh.h>
 #include <rectatlas/soup.h>
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
 #include <array>
@@ -25,6 +27,17 @@
 #endif
 
 namespace rectatlas::test {
+
+//! Expects fn() to throw a UsageError whose message is exactly `message`.
+template <class Fn>
+void expect_usage_error(Fn&& fn, const std::string& message) {
+  try {
+    fn();
+    ADD_FAILURE() << "no UsageError; expected: " << message;
+  } catch (const UsageError& e) {
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+}
 
 //! A fresh, empty folder under the system temp folder, named after `name` and this process.
 inline std::filesystem::path scratch_dir(const std::string& name) {

@@ -162,16 +162,8 @@ TEST(ClusterJunctions, RaiseRectangularityOnSpot) {
 TEST(ClusterJunctions, BadPassCountIsRejected) {
   cluster::ClusterOptions o;
   o.junction_passes = -1;
-  EXPECT_THROW(
-      {
-        try {
-          cluster::cluster(shapes::cube(2), o);
-        } catch (const UsageError& e) {
-          EXPECT_STREQ(e.what(), "cluster options: junction_passes -1 must be >= 0");
-          throw;
-        }
-      },
-      UsageError);
+  test::expect_usage_error([&] { (void)cluster::cluster(shapes::cube(2), o); },
+                           "cluster options: junction_passes -1 must be >= 0");
 }
 
 }  // namespace

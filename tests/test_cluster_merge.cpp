@@ -100,16 +100,8 @@ TEST(ClusterMerge, SeamedAndLargeClustersStay) {
 TEST(ClusterMerge, BadFractionIsRejected) {
   cluster::ClusterOptions o;
   o.merge_below = 1.5;
-  EXPECT_THROW(
-      {
-        try {
-          cluster::cluster(shapes::cube(2), o);
-        } catch (const UsageError& e) {
-          EXPECT_STREQ(e.what(), "cluster options: merge_below 1.5 must be in [0, 1]");
-          throw;
-        }
-      },
-      UsageError);
+  test::expect_usage_error([&] { (void)cluster::cluster(shapes::cube(2), o); },
+                           "cluster options: merge_below 1.5 must be in [0, 1]");
 }
 
 #if !RECTATLAS_TEST_ASAN

@@ -24,6 +24,19 @@ std::vector<std::uint8_t> seamed_clusters(const Mesh& mesh, const std::vector<In
   return seamed;
 }
 
+void commit(const Redrawn& r, const ClusterGroup& g, std::vector<Index>& face_cluster,
+            std::vector<Uv3>& uv, std::vector<std::uint8_t>& by_criteria) {
+  for (int m = 0; m < g.size(); ++m) {
+    const auto i = static_cast<std::size_t>(m);
+    for (std::size_t k = 0; k < r.faces[i].size(); ++k) {
+      const Face f = r.faces[i][k];
+      uv[f.idx()] = r.uv[i][k];
+      face_cluster[f.idx()] = g[m];
+      by_criteria[f.idx()] = 0;
+    }
+  }
+}
+
 BorderEditor::BorderEditor(const MeshCache& cache, const std::vector<Index>& face_cluster,
                            const std::vector<Uv3>& uv, double max_distortion)
     : cache_(cache),

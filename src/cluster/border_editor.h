@@ -34,6 +34,12 @@ struct Redrawn {
   std::array<std::vector<Uv3>, 3> uv;
 };
 
+//! Writes a redrawn group into the clustering: the faces listed for each member take that
+//! member and their new flattenings, and lose their by-criteria mark (a re-flattened face may
+//! stretch beyond the criteria's bound).
+void commit(const Redrawn& r, const ClusterGroup& g, std::vector<Index>& face_cluster,
+            std::vector<Uv3>& uv, std::vector<std::uint8_t>& by_criteria);
+
 //! The shortest paths from one vertex to every vertex of a group (BorderEditor::grow_tree).
 struct PathTree {
   Vertex root;

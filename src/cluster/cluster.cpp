@@ -231,8 +231,7 @@ Clustering Driver::run() {
   const double total = cache_.total_area;
   // The lattice's spacing follows the size cap, so it needs one.
   if (options_.lattice_seeds && options_.max_chart_radius > 0.0) {
-    field_ = detail::cross_field(
-        cache_, options_.field_smoothing * options_.max_chart_radius * std::sqrt(total));
+    field_ = detail::cross_field(cache_, options_.field_smoothing * growth_options().max_radius);
     stats_.seconds_field = since(start);
   }
   // With a size cap the charts' area is known in advance: seed them all at once by farthest-point

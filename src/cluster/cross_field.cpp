@@ -60,15 +60,15 @@ CrossField cross_field(const MeshCache& cache, double smoothing_length) {
     const Face f = mesh.face(h), g = mesh.face(mesh.opposite(h));
     const Eigen::Vector3d v = mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h));
     const double beta = mesh::dihedral_angle(mesh, e) * v.norm();
-    for (Face k : {f, g})
-      if (k.is_valid())
-        tensor[k.idx()] += beta * std::polar(1.0, 2.0 * angle_in(basis[k.idx()], v));
+    const double af = f.is_valid() ? angle_in(basis[f.idx()], v) : 0.0;
+    const double ag = g.is_valid() ? angle_in(basis[g.idx()], v) : 0.0;
+    if (f.is_valid()) tensor[f.idx()] += beta * std::polar(1.0, 2.0 * af);
+    if (g.is_valid()) tensor[g.idx()] += beta * std::polar(1.0, 2.0 * ag);
     if (!f.is_valid() || !g.is_valid()) continue;
     const double area = cache.area[f.idx()] + cache.area[g.idx()];
     if (!(area > 0.0)) continue;
     const double w = v.squaredNorm() / area;
-    const Complex r =
-        std::polar(1.0, 4.0 * (angle_in(basis[g.idx()], v) - angle_in(basis[f.idx()], v)));
+    const Complex r = std::polar(1.0, 4.0 * (ag - af));
     diagonal[f.idx()] += w;
     diagonal[g.idx()] += w;
     triplets.emplace_back(static_cast<int>(g.idx()), static_cast<int>(f.idx()), -w * r);
@@ -122,9 +122,9 @@ Walk walk_straight(const MeshCache& cache, Face f, const Eigen::Vector3d& p0,
   Eigen::Vector3d p = p0, d = d0.normalized();
   double left = length;
   int entered = -1;  // the edge of f the walk came in by
+  Eigen::Vector3d nf = unit_normal(cache.points(f));
   for (std::size_t step = 0; step < 100000 && d.allFinite(); ++step) {
     const auto pts = cache.points(f);
-    const Eigen::Vector3d nf = unit_normal(pts);
     if (nf.isZero()) return w;
     const Eigen::Vector3d side = nf.cross(d);
     // The edge the ray p + x d leaves f by: the nearest crossing ahead, in f's plane.
@@ -165,6 +165,7 @@ Walk walk_straight(const MeshCache& cache, Face f, const Eigen::Vector3d& p0,
     d.normalize();
     entered = mesh.corner_index(g, mesh.to_vertex(h));  // g's edge from h's end to its start
     f = g;
+    nf = ng;
   }
   return w;
 }

@@ -1,5 +1,7 @@
 #include "cluster/lattice_seeds.h"
 
+#include <rectatlas/topology.h>
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -59,24 +61,14 @@ std::vector<Face> lattice_seeds(const MeshCache& cache, const CrossField& field,
   if (!(spacing > 0.0)) return out;
   const double keep = 0.6 * spacing;
   SiteGrid grid(keep);
-  std::vector<std::uint8_t> seeded(mesh.num_faces(), 0), reached(mesh.num_faces(), 0);
-  std::vector<Face> stack;
+  std::vector<std::uint8_t> seeded(mesh.num_faces(), 0);
+  // Each component gets its own lattice, from its first unassigned face.
+  const mesh::Components components = mesh::connected_components(mesh);
+  std::vector<std::uint8_t> started(components.count, 0);
   for (Face start : mesh.faces()) {
-    if (reached[start.idx()] != 0 || face_cluster[start.idx()] != kInvalidIndex) continue;
-    // The start's component, so that each gets its own lattice.
-    stack.assign(1, start);
-    reached[start.idx()] = 1;
-    while (!stack.empty()) {
-      const Face f = stack.back();
-      stack.pop_back();
-      for (Halfedge h : mesh.halfedges(f)) {
-        const Face g = mesh.face(mesh.opposite(h));
-        if (g.is_valid() && reached[g.idx()] == 0) {
-          reached[g.idx()] = 1;
-          stack.push_back(g);
-        }
-      }
-    }
+    const Index component = components.face_component[start.idx()];
+    if (started[component] != 0 || face_cluster[start.idx()] != kInvalidIndex) continue;
+    started[component] = 1;
     if (field.direction[start.idx()].isZero()) continue;
     std::deque<Site> queue;
     queue.push_back({start, cache.centroid[start.idx()], field.direction[start.idx()]});

@@ -43,12 +43,7 @@ std::size_t merge_small_clusters(const MeshCache& cache, std::vector<Index>& fac
       if (editor.merge(small, into) == 0) continue;
       Redrawn r;
       if (!editor.flatten(r)) continue;
-      for (std::size_t i = 0; i < r.faces[0].size(); ++i) {
-        const Face f = r.faces[0][i];
-        uv[f.idx()] = r.uv[0][i];
-        face_cluster[f.idx()] = into;
-        by_criteria[f.idx()] = 0;
-      }
+      commit(r, editor.group(), face_cluster, uv, by_criteria);
       groups[into].insert(groups[into].end(), groups[c].begin(), groups[c].end());
       groups[c].clear();
       area[into] += area[c];

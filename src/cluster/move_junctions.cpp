@@ -354,14 +354,7 @@ JunctionResult move_junctions(const MeshCache& cache, std::vector<Index>& face_c
     });
     for (std::size_t w = 0; w < wave.size(); ++w) {
       if (!(gains[w] > 0.0) || moves[w].moved == 0) continue;
-      for (int m = 0; m < 3; ++m) {
-        const auto& faces = moves[w].faces[static_cast<std::size_t>(m)];
-        for (std::size_t i = 0; i < faces.size(); ++i) {
-          uv[faces[i].idx()] = moves[w].uv[static_cast<std::size_t>(m)][i];
-          face_cluster[faces[i].idx()] = wave[w].group[m];
-          by_criteria[faces[i].idx()] = 0;
-        }
-      }
+      commit(moves[w], wave[w].group, face_cluster, uv, by_criteria);
       ++result.junctions;
       result.faces += moves[w].moved;
     }

@@ -129,15 +129,7 @@ StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& 
       done[wave[w]] = 1;
       --left;
       if (m.moved == 0) continue;
-      const auto commit = [&](const std::vector<Face>& to, const std::vector<Uv3>& u, Index k) {
-        for (std::size_t i = 0; i < to.size(); ++i) {
-          uv[to[i].idx()] = u[i];
-          face_cluster[to[i].idx()] = k;
-          by_criteria[to[i].idx()] = 0;
-        }
-      };
-      commit(m.faces[0], m.uv[0], chain.a);
-      commit(m.faces[1], m.uv[1], chain.b);
+      commit(m, ClusterGroup{chain.a, chain.b}, face_cluster, uv, by_criteria);
       ++result.borders;
       result.faces += m.moved;
     }
