@@ -52,6 +52,7 @@ add_library(rectatlas STATIC
   atlas/pictures.cpp
   atlas/geometry_image.cpp
   atlas/texture.cpp
+  atlas/make_atlas.cpp
   io/file.cpp
   io/read.cpp
   io/read_mesh.cpp

@@ -38,6 +38,7 @@ add_executable(rectatlas_tests
   test_geometry_image.cpp
   test_gltf.cpp
   test_atlas_outputs.cpp
+  test_pipeline.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)

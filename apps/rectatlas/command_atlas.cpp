@@ -7,6 +7,7 @@
 #include <rectatlas/geometry_image.h>
 #include <rectatlas/image_io.h>
 #include <rectatlas/io.h>
+#include <rectatlas/pipeline.h>
 
 #include <fmt/format.h>
 #include <tbb/task_arena.h>
@@ -27,18 +28,11 @@
 namespace rectatlas::cli {
 namespace {
 
-// Coarse: the faces' mean longest edge is above this × the chart radius (spot 0.27; the other
-// shared meshes 0.06–0.19).
-constexpr double kCoarse = 0.2;
-// --refine R that auto tries on a coarse mesh.
-constexpr double kAutoRefineRatio = 0.25;
-
 struct AtlasCommandOptions {
   std::string file;
   std::string out_dir;
   AtlasOptions atlas;
   mesh::RepairOptions repair;
-  double refine = kAutoRefine;
   bool overwrite = false;
 };
 
@@ -47,107 +41,68 @@ double since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-// An atlas made and checked, not yet written.
-struct MadeAtlas {
-  chart::ChartSet cs;
-  atlas::Atlas packed;
-  atlas::Metrics m;
-  double seconds_cluster = 0.0;
-};
-
-MadeAtlas make_atlas(const Mesh& mesh, const AtlasOptions& options, const std::string& name,
-                     Progress& progress, const cluster::Clustering* clustered) {
-  const cluster::Clustering clusters =
-      clustered != nullptr ? *clustered : checked_clustering(mesh, options.cluster, progress);
-  MadeAtlas made;
-  made.seconds_cluster = clusters.stats.seconds_total;
-  chart::ChartOptions chart = options.chart;
-  chart.progress = [&](const std::string& stage) { progress.stage(stage); };
-  made.cs = chart::parameterize(mesh, clusters, chart);
-  progress.stage("packing");
-  made.packed = atlas::pack(made.cs.rectangles, options.pack);
-  // Never write a broken atlas: invariants 1–4 of DESIGN.md are checked first.
-  if (const std::string problem = chart::check_chart_set(made.cs); !problem.empty())
-    throw MethodError(name + ": the charts break an invariant: " + problem);
-  if (const std::string problem = atlas::check_atlas(made.cs.rectangles, made.packed);
-      !problem.empty())
-    throw MethodError(name + ": the packing breaks an invariant: " + problem);
-  made.m = atlas::metrics(made.cs, made.packed);
-  return made;
+// rectatlas::make_atlas with progress on stderr; its failures name the file.
+AtlasResult made_atlas(const Mesh& mesh, AtlasOptions options, const std::string& name,
+                       Progress& progress, const cluster::Clustering* clustered) {
+  options.cluster.progress = [&](int it, std::size_t clusters, double unassigned) {
+    progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
+                               clusters, 100.0 * unassigned));
+    return true;
+  };
+  options.chart.progress = [&](const std::string& stage) { progress.stage(stage); };
+  options.progress = options.chart.progress;
+  if (clustered == nullptr) progress.stage("clustering");
+  try {
+    return make_atlas(mesh, options, clustered);
+  } catch (const MethodError& e) {
+    throw MethodError(name + ": " + e.what());
+  }
 }
 
-void write_atlas(const Mesh& mesh, const MadeAtlas& made, const AtlasOptions& options,
+void write_atlas(const AtlasResult& made, const AtlasOptions& options,
                  const nlohmann::json& input_report, const std::string& name, OutputDir& out,
-                 Progress& progress, Clock::time_point start, bool refine_tried);
+                 Progress& progress, Clock::time_point start);
 
-// Triangles large against the charts are Phase II's weakest case, and bisecting their long
-// edges helps most such meshes (spot SE 0.795 -> 0.840, a UV sphere 0.61 -> 0.91) but not all
-// (a fanned disc 0.875 -> 0.10; a 12-triangle box gets 57 charts instead of 6; docs/chart.md).
-// So a coarse mesh is made into an atlas both ways, and the one of higher TE is kept.
-void auto_refined(LoadedInput& in, const AtlasCommandOptions& opt, OutputDir& out,
-                  Progress& progress, bool quiet) {
-  const Mesh& mesh = in.repaired.mesh;
-  const double radius = cluster::chart_radius(mesh, opt.atlas.cluster);
-  const double longest = mesh::mean_longest_edge(mesh);
-  if (!(longest > kCoarse * radius) || !(opt.atlas.cluster.max_chart_radius > 0.0)) {
-    atlas_and_write(mesh, opt.atlas, in.report, opt.file, out, progress);
-    return;
-  }
-  const auto start = Clock::now();
-  // Either attempt may fail on its own (exit 4); only both failing fails the run.
-  std::optional<MadeAtlas> plain, refined;
-  std::exception_ptr failure;
-  try {
-    plain = make_atlas(mesh, opt.atlas, opt.file, progress, nullptr);
-  } catch (const MethodError&) {
-    failure = std::current_exception();
-  }
-  LoadedInput fine = in;
-  refine_input(fine, kAutoRefineRatio, opt.atlas.cluster);
-  try {
-    refined = make_atlas(fine.repaired.mesh, opt.atlas, opt.file, progress, nullptr);
-  } catch (const MethodError&) {
-    if (!plain) std::rethrow_exception(failure);
-  }
-  const bool keep =
-      refined && (!plain || refined->m.texture_efficiency > plain->m.texture_efficiency);
-  const auto te = [](const std::optional<MadeAtlas>& a) {
-    return a ? nlohmann::json(a->m.texture_efficiency) : nlohmann::json(nullptr);
+// What the refinement did, in the report's "input" (under "refined" and "auto_refine"), and a
+// note on stderr when --refine auto compared the two atlases.
+void report_refinement(const AtlasResult& made, nlohmann::json& report, const std::string& name,
+                       bool quiet) {
+  const RefineReport& r = made.refine;
+  if (r.refined)
+    report["refined"] =
+        refinement_json(r.max_edge, r.edges_split, r.faces_before, made.mesh.num_faces());
+  if (!r.compared) return;
+  const auto te = [](const std::optional<double>& x) {
+    return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
   };
-  LoadedInput& kept = keep ? fine : in;
-  kept.report["auto_refine"] = {{"mean_longest_edge", longest},
-                                {"chart_radius", radius},
-                                {"texture_efficiency_unrefined", te(plain)},
-                                {"texture_efficiency_refined", te(refined)},
-                                {"kept", keep ? "refined" : "unrefined"}};
-  if (!quiet) {
-    const std::string bisected =
-        fmt::format("bisecting the edges longer than {} x it", kAutoRefineRatio);
-    const std::string what =
-        !keep   ? std::string("bisecting the long edges did not raise TE, so they were kept")
-        : plain ? fmt::format("{} raised TE from {:.3f} to {:.3f}", bisected,
-                              plain->m.texture_efficiency, refined->m.texture_efficiency)
-                : fmt::format("the mesh as it is failed, {} gave TE {:.3f}", bisected,
-                              refined->m.texture_efficiency);
-    std::fprintf(stderr,
-                 "rectatlas: note: %s: the triangles are large against the charts (mean longest "
-                 "edge %.3g x the chart radius): %s (--refine 0 keeps the mesh)\n",
-                 opt.file.c_str(), longest / radius, what.c_str());
-  }
-  write_atlas(kept.repaired.mesh, keep ? *refined : *plain, opt.atlas, kept.report, opt.file, out,
-              progress, start, true);
+  report["auto_refine"] = {{"mean_longest_edge", r.mean_longest_edge},
+                           {"chart_radius", r.chart_radius},
+                           {"texture_efficiency_unrefined", te(r.te_unrefined)},
+                           {"texture_efficiency_refined", te(r.te_refined)},
+                           {"kept", r.refined ? "refined" : "unrefined"}};
+  if (quiet) return;
+  const std::string bisected =
+      fmt::format("bisecting the edges longer than {} x it", kAutoRefineRatio);
+  const std::string what =
+      !r.refined ? std::string("bisecting the long edges did not raise TE, so they were kept")
+      : r.te_unrefined
+          ? fmt::format("{} raised TE from {:.3f} to {:.3f}", bisected, *r.te_unrefined,
+                        *r.te_refined)
+          : fmt::format("the mesh as it is failed, {} gave TE {:.3f}", bisected, *r.te_refined);
+  std::fprintf(stderr,
+               "rectatlas: note: %s: the triangles are large against the charts (mean longest "
+               "edge %.3g x the chart radius): %s (--refine 0 keeps the mesh)\n",
+               name.c_str(), r.mean_longest_edge / r.chart_radius, what.c_str());
 }
 
 int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
   LoadedInput in = load_input(opt.file, opt.repair, progress);
-  if (opt.refine == kAutoRefine) {
-    auto_refined(in, opt, out, progress, global.quiet);
-    return 0;
-  }
-  refine_input(in, opt.refine, opt.atlas.cluster);
-  atlas_and_write(in.repaired.mesh, opt.atlas, in.report, opt.file, out, progress);
+  const auto start = Clock::now();
+  const AtlasResult made = made_atlas(in.repaired.mesh, opt.atlas, opt.file, progress, nullptr);
+  report_refinement(made, in.report, opt.file, global.quiet);
+  write_atlas(made, opt.atlas, in.report, opt.file, out, progress, start);
   return 0;
 }
 
@@ -212,13 +167,13 @@ void warn_if_coarse(const Mesh& mesh, const cluster::ClusterOptions& options,
                               : "--refine 0.25 bisects the long edges first");
 }
 
-void write_atlas(const Mesh& mesh, const MadeAtlas& made, const AtlasOptions& options,
+void write_atlas(const AtlasResult& made, const AtlasOptions& options,
                  const nlohmann::json& input_report, const std::string& name, OutputDir& out,
-                 Progress& progress, Clock::time_point start, bool refine_tried) {
-  const chart::ChartSet& cs = made.cs;
-  const atlas::Atlas& packed = made.packed;
-  const atlas::Metrics& m = made.m;
-  warn_if_coarse(mesh, options.cluster, m, name, refine_tried);
+                 Progress& progress, Clock::time_point start) {
+  const chart::ChartSet& cs = made.charts;
+  const atlas::Atlas& packed = made.atlas;
+  const atlas::Metrics& m = made.metrics;
+  warn_if_coarse(made.mesh, options.cluster, m, name, made.refine.compared || made.refine.refined);
   // The preview, the geometry images and the GLB share one texture over one atlas: a per-chart
   // packing is laid out side by side for them.
   const atlas::Atlas single = atlas::side_by_side(packed);
@@ -292,8 +247,8 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
                      const std::string& name, OutputDir& out, Progress& progress,
                      const cluster::Clustering* clustered) {
   const auto start = Clock::now();
-  write_atlas(mesh, make_atlas(mesh, options, name, progress, clustered), options, input_report,
-              name, out, progress, start, false);
+  write_atlas(made_atlas(mesh, options, name, progress, clustered), options, input_report, name,
+              out, progress, start);
 }
 
 void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
@@ -364,10 +319,10 @@ std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& globa
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   add_atlas_options(*cmd, opt->atlas);
   add_refine_option(
-      *cmd, opt->refine,
+      *cmd, opt->atlas.refine,
       fmt::format("auto: when the faces' mean longest edge is above {} x the chart radius, make "
                   "the atlas both with R = {} and without, and keep the one of higher TE",
-                  kCoarse, kAutoRefineRatio));
+                  kCoarseRatio, kAutoRefineRatio));
   add_repair_options(*cmd, opt->repair);
   add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global] { return run_atlas(*opt, global); };

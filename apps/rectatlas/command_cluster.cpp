@@ -127,10 +127,15 @@ void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions&
   const double max_edge = refine * cluster::chart_radius(mesh, options);
   const std::size_t faces = mesh.num_faces();
   const mesh::RefineResult r = mesh::bisect_long_edges(mesh, max_edge);
-  in.report["refined"] = {{"max_edge", max_edge},
-                          {"edges_split", r.edges_split},
-                          {"faces_before", faces},
-                          {"faces", mesh.num_faces()}};
+  in.report["refined"] = refinement_json(max_edge, r.edges_split, faces, mesh.num_faces());
+}
+
+nlohmann::json refinement_json(double max_edge, std::size_t edges_split, std::size_t faces_before,
+                               std::size_t faces) {
+  return {{"max_edge", max_edge},
+          {"edges_split", edges_split},
+          {"faces_before", faces_before},
+          {"faces", faces}};
 }
 
 void add_refine_option(CLI::App& cmd, double& refine, const std::string& auto_help) {

@@ -5,6 +5,7 @@
 #include <rectatlas/atlas.h>
 #include <rectatlas/chart.h>
 #include <rectatlas/cluster.h>
+#include <rectatlas/pipeline.h>
 #include <rectatlas/repair.h>
 
 #include <CLI/CLI.hpp>
@@ -44,21 +45,19 @@ void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair);
 //! (options.max_chart_radius × sqrt(area), or the default fraction without a cap) and records
 //! it in the report under "refined". \throws UsageError as mesh::bisect_long_edges().
 void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options);
-//! `--refine auto`: a value no ratio R can take.
-constexpr double kAutoRefine = -1.0;
+//! The report's "refined": the bisection's edge length and what it split.
+nlohmann::json refinement_json(double max_edge, std::size_t edges_split, std::size_t faces_before,
+                               std::size_t faces);
 //! Adds --refine R (see refine_input()); with `auto_help`, also --refine auto, which sets
-//! kAutoRefine and is explained by that text.
+//! rectatlas::kAutoRefine and is explained by that text.
 void add_refine_option(CLI::App& cmd, double& refine, const std::string& auto_help = {});
 //! Phase I with progress on stderr. \throws MethodError when check_clustering() fails.
 cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
                                        Progress& progress);
 //! Adds the Phase I options (--stretch-bound, --chart-size, ...) to a subcommand.
 void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& options);
-//! Everything `atlas` runs with.
-struct AtlasOptions {
-  cluster::ClusterOptions cluster;
-  chart::ChartOptions chart;
-  atlas::PackOptions pack;
+//! Everything `atlas` runs with: rectatlas::make_atlas()'s options and the extra outputs.
+struct AtlasOptions : rectatlas::AtlasOptions {
   bool geometry_image = false;  //!< also write DIR/positions.exr and DIR/normals.exr
   bool glb = false;             //!< also write DIR/mesh.glb (glTF 2.0 binary, textured)
 };

@@ -1,12 +1,18 @@
+#include <rectatlas/pipeline.h>
 #include <rectatlas/shapes.h>
 #include <rectatlas/topology.h>
 
 #include <cstdio>
 
-// Exits 0 only when the installed library links and computes the known genus of a torus.
+// Exits 0 only when the installed library links, computes the known genus of a torus and makes
+// a box into six exact square charts in one call.
 int main() {
   const auto mesh = rectatlas::shapes::torus(16, 8);
   const long genus = rectatlas::mesh::topology(mesh).genus;
-  std::printf("installed rectatlas: torus genus %ld\n", genus);
-  return genus == 1 ? 0 : 1;
+  const auto box = rectatlas::make_atlas(rectatlas::shapes::cube(1));
+  std::printf("installed rectatlas: torus genus %ld, box %zu charts at SE %.3f\n", genus,
+              box.charts.rectangles.size(), box.metrics.stretch_efficiency);
+  return genus == 1 && box.charts.rectangles.size() == 6 && box.metrics.stretch_efficiency == 1.0
+             ? 0
+             : 1;
 }

@@ -1,0 +1,111 @@
+#include <rectatlas/error.h>
+#include <rectatlas/geometry.h>
+#include <rectatlas/pipeline.h>
+#include <rectatlas/refine.h>
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <exception>
+#include <utility>
+
+namespace rectatlas {
+namespace {
+
+void stage(const AtlasOptions& options, const std::string& name) {
+  if (options.progress) options.progress(name);
+}
+
+// One atlas on `mesh` as it is.
+AtlasResult atlas_of(const Mesh& mesh, const AtlasOptions& options,
+                     const cluster::Clustering* given) {
+  AtlasResult r;
+  std::optional<cluster::Clustering> own;
+  if (given == nullptr) {
+    own = cluster::cluster(mesh, options.cluster);
+    if (const std::string problem = cluster::check_clustering(mesh, *own); !problem.empty())
+      throw MethodError("clustering is invalid: " + problem);
+  }
+  const cluster::Clustering& clusters = given != nullptr ? *given : *own;
+  r.seconds_cluster = clusters.stats.seconds_total;
+  r.charts = chart::parameterize(mesh, clusters, options.chart);
+  stage(options, "packing");
+  r.atlas = atlas::pack(r.charts.rectangles, options.pack);
+  // Never hand out a broken atlas: invariants 1–4 of DESIGN.md first.
+  if (const std::string problem = chart::check_chart_set(r.charts); !problem.empty())
+    throw MethodError("the charts break an invariant: " + problem);
+  if (const std::string problem = atlas::check_atlas(r.charts.rectangles, r.atlas);
+      !problem.empty())
+    throw MethodError("the packing breaks an invariant: " + problem);
+  r.metrics = atlas::metrics(r.charts, r.atlas);
+  return r;
+}
+
+// The atlas on `mesh` with its edges longer than ratio × the chart radius bisected.
+AtlasResult refined_atlas(const Mesh& mesh, double ratio, const AtlasOptions& options) {
+  stage(options, "refining");
+  Mesh fine = mesh;
+  const double max_edge = ratio * cluster::chart_radius(mesh, options.cluster);
+  const mesh::RefineResult split = mesh::bisect_long_edges(fine, max_edge);
+  AtlasResult r = atlas_of(fine, options, nullptr);
+  r.mesh = std::move(fine);
+  r.refine.refined = true;
+  r.refine.max_edge = max_edge;
+  r.refine.edges_split = split.edges_split;
+  r.refine.faces_before = mesh.num_faces();
+  return r;
+}
+
+}  // namespace
+
+AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
+                       const cluster::Clustering* clustering) {
+  const double refine = options.refine;
+  if (!(refine == kAutoRefine || (refine >= 0.0 && refine <= 100.0)))
+    throw UsageError(
+        fmt::format("make_atlas: refine {} must be kAutoRefine or in [0, 100]", refine));
+  RefineReport report;
+  report.mean_longest_edge = mesh::mean_longest_edge(mesh);
+  report.chart_radius = cluster::chart_radius(mesh, options.cluster);
+  const auto finish = [&](AtlasResult r) {
+    const RefineReport how = r.refine;
+    r.refine = report;
+    r.refine.refined = how.refined;
+    r.refine.max_edge = how.max_edge;
+    r.refine.edges_split = how.edges_split;
+    r.refine.faces_before = how.faces_before;
+    if (!how.refined) r.mesh = mesh;
+    return r;
+  };
+  if (clustering != nullptr || refine == 0.0) return finish(atlas_of(mesh, options, clustering));
+  if (refine > 0.0) return finish(refined_atlas(mesh, refine, options));
+  const bool coarse = report.mean_longest_edge > kCoarseRatio * report.chart_radius &&
+                      options.cluster.max_chart_radius > 0.0;
+  if (!coarse) return finish(atlas_of(mesh, options, nullptr));
+
+  // Triangles large against the charts are Phase II's weakest case, and bisecting their long
+  // edges helps most such meshes (spot SE 0.795 -> 0.840, a UV sphere 0.61 -> 0.91) but not all
+  // (a fanned disc 0.875 -> 0.10; a 12-triangle box gets 57 charts instead of 6;
+  // docs/chart.md). So both are made, and the one of higher TE is kept; either may fail on its
+  // own, only both failing fails.
+  report.compared = true;
+  std::optional<AtlasResult> plain, fine;
+  std::exception_ptr failure;
+  try {
+    plain = atlas_of(mesh, options, nullptr);
+    report.te_unrefined = plain->metrics.texture_efficiency;
+  } catch (const MethodError&) {
+    failure = std::current_exception();
+  }
+  try {
+    fine = refined_atlas(mesh, kAutoRefineRatio, options);
+    report.te_refined = fine->metrics.texture_efficiency;
+  } catch (const MethodError&) {
+    if (!plain) std::rethrow_exception(failure);
+  }
+  const bool keep_fine =
+      fine && (!plain || fine->metrics.texture_efficiency > plain->metrics.texture_efficiency);
+  return finish(std::move(keep_fine ? *fine : *plain));
+}
+
+}  // namespace rectatlas
