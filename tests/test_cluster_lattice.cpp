@@ -43,6 +43,25 @@ TEST(ClusterLattice, StraightWalkOnAFlatGridGoesStraight) {
   EXPECT_FALSE(cluster::detail::walk_straight(cache, start, p, d, 20.0).ok);
 }
 
+TEST(ClusterLattice, StraightWalkFromAPointOnAnEdgeGoesIntoItsFace) {
+  // Started on one of its face's edges, pointing into the face, the walk must not leave across
+  // that edge at distance 0 (into the neighbour, pointing backwards).
+  const Mesh mesh = shapes::grid(20, 20, 10.0, 10.0);
+  const cluster::detail::MeshCache cache(mesh, 80.0, 0.0);
+  int walks = 0;
+  for (Face f : mesh.faces()) {
+    const auto q = cache.points(f);
+    const Eigen::Vector3d mid = 0.5 * (q[0] + q[1]);
+    const Eigen::Vector3d inwards = (cache.centroid[f.idx()] - mid).normalized();
+    if (mid.x() < 3.0 || mid.x() > 7.0 || mid.y() < 3.0 || mid.y() > 7.0) continue;
+    const cluster::detail::Walk w = cluster::detail::walk_straight(cache, f, mid, inwards, 2.0);
+    ASSERT_TRUE(w.ok) << "face " << f.idx();
+    EXPECT_LT((w.point - (mid + 2.0 * inwards)).norm(), 1e-9) << "face " << f.idx();
+    ++walks;
+  }
+  EXPECT_GT(walks, 100);
+}
+
 TEST(ClusterLattice, StraightWalkAroundACylinderComesBack) {
   // Unfolded, the cylinder's quads make a strip of rectangles as wide as the 96-gon's sides: a
   // walk across them comes back to where it started after the polygon's perimeter.

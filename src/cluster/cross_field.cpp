@@ -132,6 +132,9 @@ Walk walk_straight(const MeshCache& cache, Face f, const Eigen::Vector3d& p0,
     double best = std::numeric_limits<double>::infinity();
     for (int k = 0; k < 3; ++k) {
       if (k == entered) continue;
+      // Only an edge the ray leaves by: from a point on an edge (a walk may start on one), the
+      // edge it lies on is crossed at distance 0, inwards.
+      if (!(d.dot(nf.cross(pts[(k + 1) % 3] - pts[k])) < 0.0)) continue;
       const Eigen::Vector3d a = pts[k] - p, b = pts[(k + 1) % 3] - p;
       const double ya = a.dot(side), yb = b.dot(side);
       if ((ya > 0.0 && yb > 0.0) || (ya < 0.0 && yb < 0.0) || ya == yb) continue;
