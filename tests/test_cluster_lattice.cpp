@@ -79,6 +79,19 @@ TEST(ClusterLattice, StraightWalkAroundACylinderComesBack) {
   EXPECT_LT((w.direction - d).norm(), 1e-9);
 }
 
+TEST(ClusterLattice, FieldOnAFlatSheetFollowsItsOutline) {
+  // A plane has no curvature to follow: its boundary sets the field, along the square's sides.
+  const Mesh mesh = shapes::grid(30, 30, 10.0, 10.0);
+  const cluster::detail::MeshCache cache(mesh, 80.0, 0.0);
+  const cluster::detail::CrossField field = cluster::detail::cross_field(cache, 2.0);
+  for (Face f : mesh.faces()) {
+    const Eigen::Vector3d& d = field.direction[f.idx()];
+    EXPECT_NEAR(d.norm(), 1.0, 1e-9);
+    EXPECT_GT(std::max(std::abs(d.x()), std::abs(d.y())), std::cos(5.0 * 3.141592653589793 / 180.0))
+        << "face " << f.idx() << ": " << d.transpose();
+  }
+}
+
 TEST(ClusterLattice, FieldOnACylinderFollowsItsAxis) {
   // The principal directions of a cylinder are its axis and its circles.
   const Mesh mesh = shapes::cylinder(48, 24, 1.0, 3.0);

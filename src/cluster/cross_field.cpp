@@ -9,6 +9,7 @@
 #include <cmath>
 #include <complex>
 #include <limits>
+#include <numbers>
 
 namespace rectatlas::cluster::detail {
 namespace {
@@ -59,7 +60,10 @@ CrossField cross_field(const MeshCache& cache, double smoothing_length) {
     const Halfedge h = mesh.halfedge(e, 0);
     const Face f = mesh.face(h), g = mesh.face(mesh.opposite(h));
     const Eigen::Vector3d v = mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h));
-    const double beta = mesh::dihedral_angle(mesh, e) * v.norm();
+    // A mesh boundary pulls the field along it as a right-angled crease would (a flat sheet
+    // has no curvature to follow).
+    const double beta =
+        (mesh.is_boundary(e) ? 0.5 * std::numbers::pi : mesh::dihedral_angle(mesh, e)) * v.norm();
     const double af = f.is_valid() ? angle_in(basis[f.idx()], v) : 0.0;
     const double ag = g.is_valid() ? angle_in(basis[g.idx()], v) : 0.0;
     if (f.is_valid()) tensor[f.idx()] += beta * std::polar(1.0, 2.0 * af);

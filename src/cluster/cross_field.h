@@ -21,7 +21,8 @@ struct CrossField {
 //! The field z (z = e^{4iφ} per face, in a basis along the face's first edge) minimizing
 //! Σ_edges w |z_g − r_fg z_f|² + t Σ_f A_f |z_f − q_f|², where r_fg carries a direction across
 //! the shared edge (the discrete Levi-Civita connection: the edge keeps its angle), w = |e|² /
-//! (A_f + A_g), q_f the face's curvature tensor (Cohen-Steiner and Morvan's edge sum) as a
+//! (A_f + A_g), q_f the face's curvature tensor (Cohen-Steiner and Morvan's edge sum, a mesh
+//! boundary edge counted as a right-angled crease, so a flat sheet follows its outline) as a
 //! 4-direction over its mean magnitude, and t = (mean edge / smoothing_length)² / mean area: the
 //! field follows the curvature over about smoothing_length and is smooth below it. Conjugate
 //! gradients on the Hermitian system; deterministic.
