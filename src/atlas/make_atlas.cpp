@@ -5,7 +5,6 @@
 
 #include <fmt/format.h>
 
-#include <cmath>
 #include <exception>
 #include <utility>
 
@@ -64,22 +63,22 @@ AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
   if (!(refine == kAutoRefine || (refine >= 0.0 && refine <= 100.0)))
     throw UsageError(
         fmt::format("make_atlas: refine {} must be kAutoRefine or in [0, 100]", refine));
-  RefineReport report;
-  report.mean_longest_edge = mesh::mean_longest_edge(mesh);
-  report.chart_radius = cluster::chart_radius(mesh, options.cluster);
+  // What the choice saw, for every result; refined_atlas() fills in what the bisection did.
+  RefineReport seen;
+  seen.mean_longest_edge = mesh::mean_longest_edge(mesh);
+  seen.chart_radius = cluster::chart_radius(mesh, options.cluster);
   const auto finish = [&](AtlasResult r) {
-    const RefineReport how = r.refine;
-    r.refine = report;
-    r.refine.refined = how.refined;
-    r.refine.max_edge = how.max_edge;
-    r.refine.edges_split = how.edges_split;
-    r.refine.faces_before = how.faces_before;
-    if (!how.refined) r.mesh = mesh;
+    r.refine.mean_longest_edge = seen.mean_longest_edge;
+    r.refine.chart_radius = seen.chart_radius;
+    r.refine.compared = seen.compared;
+    r.refine.te_unrefined = seen.te_unrefined;
+    r.refine.te_refined = seen.te_refined;
+    if (!r.refine.refined) r.mesh = mesh;
     return r;
   };
   if (clustering != nullptr || refine == 0.0) return finish(atlas_of(mesh, options, clustering));
   if (refine > 0.0) return finish(refined_atlas(mesh, refine, options));
-  const bool coarse = report.mean_longest_edge > kCoarseRatio * report.chart_radius &&
+  const bool coarse = seen.mean_longest_edge > kCoarseRatio * seen.chart_radius &&
                       options.cluster.max_chart_radius > 0.0;
   if (!coarse) return finish(atlas_of(mesh, options, nullptr));
 
@@ -88,18 +87,18 @@ AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
   // (a fanned disc 0.875 -> 0.10; a 12-triangle box gets 57 charts instead of 6;
   // docs/chart.md). So both are made, and the one of higher TE is kept; either may fail on its
   // own, only both failing fails.
-  report.compared = true;
+  seen.compared = true;
   std::optional<AtlasResult> plain, fine;
   std::exception_ptr failure;
   try {
     plain = atlas_of(mesh, options, nullptr);
-    report.te_unrefined = plain->metrics.texture_efficiency;
+    seen.te_unrefined = plain->metrics.texture_efficiency;
   } catch (const MethodError&) {
     failure = std::current_exception();
   }
   try {
     fine = refined_atlas(mesh, kAutoRefineRatio, options);
-    report.te_refined = fine->metrics.texture_efficiency;
+    seen.te_refined = fine->metrics.texture_efficiency;
   } catch (const MethodError&) {
     if (!plain) std::rethrow_exception(failure);
   }
