@@ -24,7 +24,7 @@ void expect_valid(const AtlasResult& r) {
   const atlas::Metrics m = atlas::metrics(r.charts, r.atlas);
   EXPECT_DOUBLE_EQ(r.metrics.stretch_efficiency, m.stretch_efficiency);
   EXPECT_DOUBLE_EQ(r.metrics.texture_efficiency, m.texture_efficiency);
-  EXPECT_EQ(r.charts.mesh.num_faces() >= r.mesh.num_faces(), true);
+  EXPECT_GE(r.charts.mesh.num_faces(), r.mesh.num_faces());
 }
 
 AtlasOptions with_refine(double refine) {
