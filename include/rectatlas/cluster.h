@@ -82,7 +82,7 @@ struct ClusterOptions {
   //! radius, straight walks on the surface), each new cluster's square along the field, instead
   //! of by farthest-point sampling: the clusters tile more like a grid and leave fewer gaps to
   //! seed. Off by default: at 1024 it gives fandisk SE 0.917 with 61 charts (0.906 with 93
-  //! without), spot 0.864 (0.851; both with the CLI's --refine auto), a height field 0.917 (0.898),
+  //! without), spot 0.864 (0.851; both with the CLI's --refine auto), a height field 0.916 (0.898),
   //! a flat square sheet 0.990 (0.933), the bunny 0.878 (0.869), the same on the horse, lower on
   //! feline, demosthenes, gargoyle and dragon (docs/cluster.md).
   bool lattice_seeds = false;
