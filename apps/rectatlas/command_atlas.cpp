@@ -44,11 +44,7 @@ double since(Clock::time_point t) {
 // rectatlas::make_atlas with progress on stderr; its failures name the file.
 AtlasResult made_atlas(const Mesh& mesh, AtlasOptions options, const std::string& name,
                        Progress& progress, const cluster::Clustering* clustered) {
-  options.cluster.progress = [&](int it, std::size_t clusters, double unassigned) {
-    progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
-                               clusters, 100.0 * unassigned));
-    return true;
-  };
+  options.cluster.progress = clustering_progress(progress);
   options.chart.progress = [&](const std::string& stage) { progress.stage(stage); };
   options.progress = options.chart.progress;
   if (clustered == nullptr) progress.stage("clustering");

@@ -178,14 +178,18 @@ void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair) {
       ->check(CLI::Range(0.0, 1.0));
 }
 
-cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
-                                       Progress& progress) {
-  progress.stage("clustering");
-  options.progress = [&](int it, std::size_t clusters, double unassigned) {
+std::function<bool(int, std::size_t, double)> clustering_progress(Progress& progress) {
+  return [&progress](int it, std::size_t clusters, double unassigned) {
     progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
                                clusters, 100.0 * unassigned));
     return true;
   };
+}
+
+cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
+                                       Progress& progress) {
+  progress.stage("clustering");
+  options.progress = clustering_progress(progress);
   cluster::Clustering result = cluster::cluster(mesh, options);
   if (const std::string problem = cluster::check_clustering(mesh, result); !problem.empty())
     throw MethodError("clustering is invalid: " + problem);

@@ -51,6 +51,8 @@ nlohmann::json refinement_json(double max_edge, std::size_t edges_split, std::si
 //! Adds --refine R (see refine_input()); with `auto_help`, also --refine auto, which sets
 //! rectatlas::kAutoRefine and is explained by that text.
 void add_refine_option(CLI::App& cmd, double& refine, const std::string& auto_help = {});
+//! ClusterOptions::progress that shows each iteration as a stage of `progress`.
+std::function<bool(int, std::size_t, double)> clustering_progress(Progress& progress);
 //! Phase I with progress on stderr. \throws MethodError when check_clustering() fails.
 cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions options,
                                        Progress& progress);

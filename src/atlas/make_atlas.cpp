@@ -40,11 +40,10 @@ AtlasResult atlas_of(const Mesh& mesh, const AtlasOptions& options,
   return r;
 }
 
-// The atlas on `mesh` with its edges longer than ratio × the chart radius bisected.
-AtlasResult refined_atlas(const Mesh& mesh, double ratio, const AtlasOptions& options) {
+// The atlas on `mesh` with its edges longer than max_edge bisected.
+AtlasResult refined_atlas(const Mesh& mesh, double max_edge, const AtlasOptions& options) {
   stage(options, "refining");
   Mesh fine = mesh;
-  const double max_edge = ratio * cluster::chart_radius(mesh, options.cluster);
   const mesh::RefineResult split = mesh::bisect_long_edges(fine, max_edge);
   AtlasResult r = atlas_of(fine, options, nullptr);
   r.mesh = std::move(fine);
@@ -77,7 +76,7 @@ AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
     return r;
   };
   if (clustering != nullptr || refine == 0.0) return finish(atlas_of(mesh, options, clustering));
-  if (refine > 0.0) return finish(refined_atlas(mesh, refine, options));
+  if (refine > 0.0) return finish(refined_atlas(mesh, refine * seen.chart_radius, options));
   const bool coarse = seen.mean_longest_edge > kCoarseRatio * seen.chart_radius &&
                       options.cluster.max_chart_radius > 0.0;
   if (!coarse) return finish(atlas_of(mesh, options, nullptr));
@@ -97,7 +96,7 @@ AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
     failure = std::current_exception();
   }
   try {
-    fine = refined_atlas(mesh, kAutoRefineRatio, options);
+    fine = refined_atlas(mesh, kAutoRefineRatio * seen.chart_radius, options);
     seen.te_refined = fine->metrics.texture_efficiency;
   } catch (const MethodError&) {
     if (!plain) std::rethrow_exception(failure);

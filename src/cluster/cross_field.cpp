@@ -33,12 +33,6 @@ double angle_in(const Basis& b, const Eigen::Vector3d& v) {
   return std::atan2(v.dot(b.e2), v.dot(b.e1));
 }
 
-Eigen::Vector3d unit_normal(const std::array<Eigen::Vector3d, 3>& p) {
-  const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
-  const double len = n.norm();
-  return len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
-}
-
 }  // namespace
 
 CrossField cross_field(const MeshCache& cache, double smoothing_length) {
@@ -113,7 +107,7 @@ CrossField cross_field(const MeshCache& cache, double smoothing_length) {
 Eigen::Vector3d nearest_direction(const MeshCache& cache, const CrossField& field, Face f,
                                   const Eigen::Vector3d& towards) {
   const Eigen::Vector3d& d = field.direction[f.idx()];
-  const Eigen::Vector3d q = unit_normal(cache.points(f)).cross(d);
+  const Eigen::Vector3d q = mesh::face_normal(cache.mesh, f).cross(d);
   const double a = d.dot(towards), b = q.dot(towards);
   if (std::abs(a) >= std::abs(b)) return a >= 0.0 ? d : Eigen::Vector3d(-d);
   return b >= 0.0 ? q : Eigen::Vector3d(-q);
@@ -126,7 +120,7 @@ Walk walk_straight(const MeshCache& cache, Face f, const Eigen::Vector3d& p0,
   Eigen::Vector3d p = p0, d = d0.normalized();
   double left = length;
   int entered = -1;  // the edge of f the walk came in by
-  Eigen::Vector3d nf = unit_normal(cache.points(f));
+  Eigen::Vector3d nf = mesh::face_normal(mesh, f);
   for (std::size_t step = 0; step < 100000 && d.allFinite(); ++step) {
     const auto pts = cache.points(f);
     if (nf.isZero()) return w;
@@ -166,7 +160,7 @@ Walk walk_straight(const MeshCache& cache, Face f, const Eigen::Vector3d& p0,
     // Unfold about the shared edge: the part along it stays, the part across it turns into
     // g's plane.
     const Eigen::Vector3d axis = (pts[(exit + 1) % 3] - pts[exit]).normalized();
-    const Eigen::Vector3d ng = unit_normal(cache.points(g));
+    const Eigen::Vector3d ng = mesh::face_normal(mesh, g);
     if (ng.isZero()) return w;
     d = d.dot(axis) * axis + d.dot(nf.cross(axis)) * ng.cross(axis);
     d.normalize();

@@ -1,5 +1,6 @@
 #include "cluster/lattice_seeds.h"
 
+#include <rectatlas/geometry.h>
 #include <rectatlas/topology.h>
 
 #include <Eigen/Geometry>
@@ -80,9 +81,7 @@ std::vector<Face> lattice_seeds(const MeshCache& cache, const CrossField& field,
         seeded[s.face.idx()] = 1;
         out.push_back(s.face);
       }
-      const auto p = cache.points(s.face);
-      const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]).normalized();
-      const Eigen::Vector3d across = n.cross(s.direction);
+      const Eigen::Vector3d across = mesh::face_normal(mesh, s.face).cross(s.direction);
       for (const Eigen::Vector3d& d : {Eigen::Vector3d(s.direction), across,
                                        Eigen::Vector3d(-s.direction), Eigen::Vector3d(-across)}) {
         const Walk w = walk_straight(cache, s.face, s.point, d, spacing);
