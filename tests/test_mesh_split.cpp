@@ -135,8 +135,9 @@ TEST(MeshRefine, LongEdgesAreBisectedAndTheSurfaceStays) {
     box.position(v) = box.position(v).cwiseProduct(Eigen::Vector3d(5.0, 0.5, 0.5));
   const double area = mesh::total_area(box);
   Mesh a = box, b = box;
-  const mesh::RefineResult r = mesh::bisect_long_edges(a, 0.5);
-  mesh::bisect_long_edges(b, 0.5);
+  const mesh::RefineResult r = mesh::bisect_long_edges(a, {0.5});
+  mesh::bisect_long_edges(b, {0.5});
+  EXPECT_FALSE(r.stopped);
   EXPECT_GT(r.edges_split, 0U);
   EXPECT_EQ(a.check_invariants(), "");
   EXPECT_NEAR(mesh::total_area(a), area, 1e-9 * area);
@@ -152,9 +153,45 @@ TEST(MeshRefine, LongEdgesAreBisectedAndTheSurfaceStays) {
   }
   EXPECT_GT(thinnest, 0.09);  // the input's faces: 2 * 5 / (10.05^2) = 0.099 on the long sides
   Mesh untouched = box;
-  EXPECT_EQ(mesh::bisect_long_edges(untouched, 100.0).edges_split, 0U);
-  EXPECT_THROW(mesh::bisect_long_edges(untouched, 0.0), UsageError);
-  EXPECT_THROW(mesh::bisect_long_edges(untouched, 0.001, 1000), UsageError);
+  EXPECT_EQ(mesh::bisect_long_edges(untouched, {100.0}).edges_split, 0U);
+  EXPECT_THROW(mesh::bisect_long_edges(untouched, {0.0}), UsageError);
+  EXPECT_THROW(mesh::bisect_long_edges(untouched, {0.5, 11}), UsageError);
+}
+
+TEST(MeshRefine, StopsAtTheFaceLimitWithTheLongestEdgesSplitFirst) {
+  // Asked for edges 1000 times shorter than a unit square's, the bisection stops at the limit
+  // instead of growing a million faces, and what is left is no longer than a split would halve:
+  // longest first, so every remaining edge is at most twice the shortest of the longest ones.
+  Mesh square = test::unit_square();
+  const mesh::RefineResult r = mesh::bisect_long_edges(square, {0.001, 1000});
+  EXPECT_TRUE(r.stopped);
+  EXPECT_LE(square.num_faces(), 1000U);
+  EXPECT_GE(square.num_faces(), 998U);
+  EXPECT_EQ(square.check_invariants(), "");
+  EXPECT_NEAR(mesh::total_area(square), 1.0, 1e-12);
+  EXPECT_NEAR(mesh::edge_length_stats(square).max, r.longest_left, 1e-12);
+  EXPECT_GT(r.longest_left, 0.001);
+  EXPECT_LT(r.longest_left, 0.2);
+  EXPECT_EQ(mesh::refine_face_budget(10), mesh::kRefineFloor);
+  EXPECT_EQ(mesh::refine_face_budget(100000), 400000U);
+}
+
+TEST(MeshRefine, TheSameRefinementAtAnyScale) {
+  // A mesh and its copies scaled by 1e-4 and 1e3 (each coordinate rounded anew) bisected at the
+  // same ratio split the same edges in the same order: same connectivity, positions scaled.
+  const Mesh base = shapes::make_shape(shapes::Shape::kCreature, 2000);
+  for (const double s : {1e-4, 1e3}) {
+    Mesh a = base, b = base;
+    for (Vertex v : b.vertices()) b.position(v) *= s;
+    const mesh::RefineResult ra = mesh::bisect_long_edges(a, {0.02});
+    const mesh::RefineResult rb = mesh::bisect_long_edges(b, {0.02 * s});
+    EXPECT_GT(ra.edges_split, 100U);
+    ASSERT_EQ(ra.edges_split, rb.edges_split) << s;
+    ASSERT_EQ(a.num_faces(), b.num_faces());
+    for (Face f : a.faces()) ASSERT_EQ(a.vertices(f), b.vertices(f)) << s;
+    for (Vertex v : a.vertices())
+      ASSERT_LT((a.position(v) * s - b.position(v)).norm(), 1e-12 * s) << s;
+  }
 }
 
 }  // namespace

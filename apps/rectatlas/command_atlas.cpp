@@ -64,15 +64,17 @@ void write_atlas(const AtlasResult& made, const AtlasOptions& options,
 void report_refinement(const AtlasResult& made, nlohmann::json& report, const std::string& name,
                        bool quiet) {
   const RefineReport& r = made.refine;
-  if (r.refined)
-    report["refined"] =
-        refinement_json(r.max_edge, r.edges_split, r.faces_before, made.mesh.num_faces());
-  if (!r.compared) return;
+  if (r.refined) {
+    report["refined"] = refinement_json(r.max_edge, r.split, r.faces_before, made.mesh.num_faces());
+    warn_if_refinement_stopped(name, r.max_edge, r.split, made.mesh.num_faces());
+  }
+  if (!r.coarse) return;
   const auto te = [](const std::optional<double>& x) {
     return x ? nlohmann::json(*x) : nlohmann::json(nullptr);
   };
   report["auto_refine"] = {{"mean_longest_edge", r.mean_longest_edge},
                            {"chart_radius", r.chart_radius},
+                           {"compared", r.compared},
                            {"texture_efficiency_unrefined", te(r.te_unrefined)},
                            {"texture_efficiency_refined", te(r.te_refined)},
                            {"kept", r.refined ? "refined" : "unrefined"}};
@@ -80,7 +82,9 @@ void report_refinement(const AtlasResult& made, nlohmann::json& report, const st
   const std::string bisected =
       fmt::format("bisecting the edges longer than {} x it", kAutoRefineRatio);
   const std::string what =
-      !r.refined ? std::string("bisecting the long edges did not raise TE, so they were kept")
+      !r.compared ? fmt::format("the atlas as it is has SE {:.3f}, so it was kept",
+                                made.metrics.stretch_efficiency)
+      : !r.refined ? std::string("bisecting the long edges did not raise TE, so they were kept")
       : r.te_unrefined
           ? fmt::format("{} raised TE from {:.3f} to {:.3f}", bisected, *r.te_unrefined,
                         *r.te_refined)

@@ -126,16 +126,31 @@ void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions&
   Mesh& mesh = in.repaired.mesh;
   const double max_edge = refine * cluster::chart_radius(mesh, options);
   const std::size_t faces = mesh.num_faces();
-  const mesh::RefineResult r = mesh::bisect_long_edges(mesh, max_edge);
-  in.report["refined"] = refinement_json(max_edge, r.edges_split, faces, mesh.num_faces());
+  const mesh::RefineResult r = mesh::bisect_long_edges(
+      mesh, {.max_length = max_edge, .max_faces = mesh::refine_face_budget(faces)});
+  in.report["refined"] = refinement_json(max_edge, r, faces, mesh.num_faces());
+  warn_if_refinement_stopped(in.report["file"].get<std::string>(), max_edge, r, mesh.num_faces());
 }
 
-nlohmann::json refinement_json(double max_edge, std::size_t edges_split, std::size_t faces_before,
-                               std::size_t faces) {
+nlohmann::json refinement_json(double max_edge, const mesh::RefineResult& split,
+                               std::size_t faces_before, std::size_t faces) {
   return {{"max_edge", max_edge},
-          {"edges_split", edges_split},
+          {"edges_split", split.edges_split},
+          {"edges_flipped", split.edges_flipped},
+          {"stopped_at_face_limit", split.stopped},
+          {"longest_edge_left", split.stopped ? split.longest_left : 0.0},
           {"faces_before", faces_before},
           {"faces", faces}};
+}
+
+void warn_if_refinement_stopped(const std::string& name, double max_edge,
+                                const mesh::RefineResult& split, std::size_t faces) {
+  if (!split.stopped) return;
+  std::fprintf(stderr,
+               "rectatlas: warning: %s: the refinement stopped at %zu faces (%zu times the "
+               "input's, at least %zu), with edges up to %.3g left of the %.3g asked for\n",
+               name.c_str(), faces, mesh::kRefineGrowth, mesh::kRefineFloor, split.longest_left,
+               max_edge);
 }
 
 void add_refine_option(CLI::App& cmd, double& refine, const std::string& auto_help) {

@@ -80,7 +80,22 @@ struct ChartOptions {
   std::function<void(const std::string&)> progress;
 };
 
+//! How γ was chosen from ChartOptions::resolution.
+struct GammaChoice {
+  double gamma = 0.0;             //!< the first γ tried
+  double requested_texels = 0.0;  //!< resolution² × packing_fill
+  //! Estimated texels of the sample blocks when every segment gets its minimum of one texel.
+  double minimum_texels = 0.0;
+  //! The requested texels were below twice minimum_texels, and γ was chosen for that instead:
+  //! the resolution is too low for these charts, and the atlas comes out larger.
+  bool resolution_raised = false;
+  //! γ was lowered so that no chart is longer than `resolution` texels: the atlas comes out
+  //! smaller, and a chart narrower than a texel at that γ gets the one-texel minimum width.
+  bool length_capped = false;
+};
+
 struct ChartStats {
+  GammaChoice gamma_choice;           //!< with texels_per_unit, only its gamma is set
   int gamma_attempts = 0;             //!< 1 when the first γ worked
   std::size_t vertices_inserted = 0;  //!< border fairing, corners and crossing-edge splits
   std::size_t vertices_faired = 0;    //!< border vertices whose wedge the fairing cut off

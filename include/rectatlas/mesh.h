@@ -150,6 +150,15 @@ class Mesh {
   //! (each > 0, summing to 1) and splits f into three; attributes as in split_edge().
   Vertex split_face(Face f, const Eigen::Vector3d& barycentric);
 
+  //! Replaces interior edge e = (a, b) of the triangles (a, b, c) and (b, a, d) by (c, d): the
+  //! faces become (d, c, a) and (c, d, b), keeping their indices and face attributes; e keeps its
+  //! edge attribute; half-edge attributes keep their corners, the new corners at c and d taking
+  //! the values those vertices had across e. The surface stays the same only when the two
+  //! triangles are coplanar and form a convex quadrilateral: the caller checks that. Returns false
+  //! and changes nothing when e is on the boundary or the edge (c, d) exists already.
+  //! \throws UsageError when e is out of range.
+  bool flip_edge(Edge e);
+
   //! Checks the half-edge invariants (next/prev/opposite consistency, face loops of length 3,
   //! boundary vertices pointing at boundary half-edges, manifold fans). Returns an empty string
   //! when they hold, else a description of the first violation. O(#halfedges).

@@ -14,6 +14,7 @@
 #include <rectatlas/chart.h>
 #include <rectatlas/cluster.h>
 #include <rectatlas/mesh.h>
+#include <rectatlas/refine.h>
 
 #include <cstddef>
 #include <functional>
@@ -30,11 +31,13 @@ struct AtlasOptions {
   chart::ChartOptions chart;
   atlas::PackOptions pack;
   //! Before Phase I, bisect every edge longer than refine × the chart radius
-  //! (cluster::chart_radius()), longest first; 0 keeps the mesh. kAutoRefine (the default):
-  //! when the faces' mean longest edge is above kCoarseRatio × the chart radius, make the atlas
-  //! both with the mesh as it is and bisected at kAutoRefineRatio, and keep the one of higher TE
-  //! (spot: SE 0.795 → 0.840; a 12-triangle box keeps its six exact squares); on other meshes
-  //! keep the mesh. Otherwise in [0, 100].
+  //! (cluster::chart_radius()), longest first, with flips of flat slivers, up to
+  //! mesh::refine_face_budget() faces (mesh::bisect_long_edges()); 0 keeps the mesh.
+  //! kAutoRefine (the default): when the faces' mean longest edge is above kCoarseRatio × the
+  //! chart radius, make the atlas with the mesh as it is, and unless its SE is kAutoRefineKeepSE
+  //! or more, also with the mesh refined at kAutoRefineRatio, and keep the one of higher TE (a
+  //! 12-triangle box keeps its six exact squares); on other meshes keep the mesh. Otherwise in
+  //! [0, 100].
   double refine = kAutoRefine;
   //! Called with the name of each stage ("refining", "packing"; Phase II's own through
   //! chart.progress), for progress reports. May be empty.
@@ -46,19 +49,25 @@ struct AtlasOptions {
 inline constexpr double kCoarseRatio = 0.2;
 //! The bisection kAutoRefine tries on a coarse mesh.
 inline constexpr double kAutoRefineRatio = 0.25;
+//! A coarse mesh whose atlas as it is reaches this SE is not refined by kAutoRefine.
+inline constexpr double kAutoRefineKeepSE = 0.9;
 
 //! What the refinement did.
 struct RefineReport {
   double mean_longest_edge = 0.0;  //!< of the input mesh
   double chart_radius = 0.0;       //!< cluster::chart_radius() of the input mesh
-  //! kAutoRefine found the mesh coarse and made both atlases.
+  //! kAutoRefine found the mesh coarse.
+  bool coarse = false;
+  //! kAutoRefine found the mesh coarse, the atlas as it is below kAutoRefineKeepSE (or failed),
+  //! and made both atlases.
   bool compared = false;
-  //! With `compared`: the TE of each atlas, none where its making failed (MethodError).
+  //! The TE of each atlas kAutoRefine made, none where it was not made or its making failed.
   std::optional<double> te_unrefined, te_refined;
-  //! The atlas is on the bisected mesh; then max_edge, edges_split and faces_before say how.
+  //! The atlas is on the bisected mesh; then the rest says how (split.stopped: at
+  //! mesh::refine_face_budget() faces, with edges up to split.longest_left left).
   bool refined = false;
   double max_edge = 0.0;
-  std::size_t edges_split = 0;
+  mesh::RefineResult split;
   std::size_t faces_before = 0;
 };
 

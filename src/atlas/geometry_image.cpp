@@ -20,6 +20,8 @@
 #include <cmath>
 #include <limits>
 
+#include "mesh/row_span.h"
+
 namespace rectatlas::atlas {
 namespace {
 
@@ -203,7 +205,12 @@ struct ChartSampler {
         const double y = static_cast<double>(j);
         const double c0 = w0[0] + w0[2] * y, c1 = w1[0] + w1[2] * y;
         const std::size_t row = static_cast<std::size_t>(j - 1) * nx;
-        for (std::int64_t i = i0; i <= i1; ++i) {
+        // Samples more than a texel from the triangle along the row lose to the face that holds
+        // them, so only the row's span is ranked.
+        const auto [lo, hi] = detail::triangle_row_span(u, y);
+        const std::int64_t first = std::max(i0, static_cast<std::int64_t>(std::ceil(lo - 1.0)));
+        const std::int64_t last = std::min(i1, static_cast<std::int64_t>(std::floor(hi + 1.0)));
+        for (std::int64_t i = first; i <= last; ++i) {
           const double x = static_cast<double>(i);
           const double l0 = c0 + w0[1] * x, l1 = c1 + w1[1] * x;
           const double score = std::min({l0, l1, 1.0 - l0 - l1});

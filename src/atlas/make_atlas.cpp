@@ -40,16 +40,17 @@ AtlasResult atlas_of(const Mesh& mesh, const AtlasOptions& options,
   return r;
 }
 
-// The atlas on `mesh` with its edges longer than max_edge bisected.
+// The atlas on `mesh` with its edges longer than max_edge bisected, within the face budget.
 AtlasResult refined_atlas(const Mesh& mesh, double max_edge, const AtlasOptions& options) {
   stage(options, "refining");
   Mesh fine = mesh;
-  const mesh::RefineResult split = mesh::bisect_long_edges(fine, max_edge);
+  const mesh::RefineResult split = mesh::bisect_long_edges(
+      fine, {.max_length = max_edge, .max_faces = mesh::refine_face_budget(mesh.num_faces())});
   AtlasResult r = atlas_of(fine, options, nullptr);
   r.mesh = std::move(fine);
   r.refine.refined = true;
   r.refine.max_edge = max_edge;
-  r.refine.edges_split = split.edges_split;
+  r.refine.split = split;
   r.refine.faces_before = mesh.num_faces();
   return r;
 }
@@ -61,7 +62,7 @@ AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
   const double refine = options.refine;
   if (!(refine == kAutoRefine || (refine >= 0.0 && refine <= 100.0)))
     throw UsageError(
-        fmt::format("make_atlas: refine {} must be kAutoRefine or in [0, 100]", refine));
+        fmt::format("the refinement ratio {} must be kAutoRefine or in [0, 100]", refine));
   // What the choice saw, for every result; refined_atlas() fills in what the bisection did.
   RefineReport seen;
   seen.mean_longest_edge = mesh::mean_longest_edge(mesh);
@@ -69,6 +70,7 @@ AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
   const auto finish = [&](AtlasResult r) {
     r.refine.mean_longest_edge = seen.mean_longest_edge;
     r.refine.chart_radius = seen.chart_radius;
+    r.refine.coarse = seen.coarse;
     r.refine.compared = seen.compared;
     r.refine.te_unrefined = seen.te_unrefined;
     r.refine.te_refined = seen.te_refined;
@@ -77,24 +79,26 @@ AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
   };
   if (clustering != nullptr || refine == 0.0) return finish(atlas_of(mesh, options, clustering));
   if (refine > 0.0) return finish(refined_atlas(mesh, refine * seen.chart_radius, options));
-  const bool coarse = seen.mean_longest_edge > kCoarseRatio * seen.chart_radius &&
-                      options.cluster.max_chart_radius > 0.0;
-  if (!coarse) return finish(atlas_of(mesh, options, nullptr));
+  seen.coarse = seen.mean_longest_edge > kCoarseRatio * seen.chart_radius &&
+                options.cluster.max_chart_radius > 0.0;
+  if (!seen.coarse) return finish(atlas_of(mesh, options, nullptr));
 
   // Triangles large against the charts are Phase II's weakest case, and bisecting their long
-  // edges helps most such meshes (spot SE 0.795 -> 0.840, a UV sphere 0.61 -> 0.91) but not all
-  // (a fanned disc 0.875 -> 0.10; a 12-triangle box gets 57 charts instead of 6;
-  // docs/chart.md). So both are made, and the one of higher TE is kept; either may fail on its
-  // own, only both failing fails.
-  seen.compared = true;
+  // edges helps most such meshes (spot, a UV sphere, a polygon's fan of slivers) but not all (a
+  // fanned disc, a 12-triangle box; docs/chart.md). So the atlas as it is comes first; where its
+  // SE leaves little to gain, it is kept; else the refined one (of at most refine_face_budget()
+  // faces, so it costs a bounded multiple of the first) is made too, and the one of higher TE is
+  // kept. Either may fail on its own, only both failing fails.
   std::optional<AtlasResult> plain, fine;
   std::exception_ptr failure;
   try {
     plain = atlas_of(mesh, options, nullptr);
     seen.te_unrefined = plain->metrics.texture_efficiency;
+    if (plain->metrics.stretch_efficiency >= kAutoRefineKeepSE) return finish(std::move(*plain));
   } catch (const MethodError&) {
     failure = std::current_exception();
   }
+  seen.compared = true;
   try {
     fine = refined_atlas(mesh, kAutoRefineRatio * seen.chart_radius, options);
     seen.te_refined = fine->metrics.texture_efficiency;

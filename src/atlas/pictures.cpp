@@ -12,6 +12,7 @@
 #include <cmath>
 #include <string>
 
+#include "mesh/row_span.h"
 #include "render/text.h"
 
 namespace rectatlas::atlas {
@@ -54,13 +55,18 @@ struct Canvas {
     };
     const double area = edge(q[0], q[1], q[2].x(), q[2].y());
     if (area == 0.0) return;
-    for (int y = std::max(0, static_cast<int>(std::floor(ly))); y <= std::min(image.height - 1, static_cast<int>(hy)); ++y)
-      for (int x = std::max(0, static_cast<int>(std::floor(lx))); x <= std::min(image.width - 1, static_cast<int>(hx)); ++x) {
+    for (int y = std::max(0, static_cast<int>(std::floor(ly))); y <= std::min(image.height - 1, static_cast<int>(hy)); ++y) {
+      // Only the pixels of the row near the triangle: a sliver's bounding box may be a chart.
+      const auto [lo, hi] = detail::triangle_row_span(q, y + 0.5);
+      const int first = std::max({0, static_cast<int>(std::floor(lx)), static_cast<int>(std::floor(lo - 1.5))});
+      const int last = std::min({image.width - 1, static_cast<int>(hx), static_cast<int>(std::ceil(hi + 0.5))});
+      for (int x = first; x <= last; ++x) {
         const double px = x + 0.5, py = y + 0.5;
         const double e0 = edge(q[1], q[2], px, py) / area, e1 = edge(q[2], q[0], px, py) / area;
         const double e2 = 1.0 - e0 - e1;
         if (e0 >= -1e-9 && e1 >= -1e-9 && e2 >= -1e-9) image.set(x, y, c);
       }
+    }
   }
 };
 

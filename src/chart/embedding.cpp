@@ -189,6 +189,7 @@ bool mean_value_weights(Ring& ring) {
 // triangle reproduces p exactly: linear precision.
 bool shape_preserving_weights(Ring& ring) {
   const std::size_t d = ring.vertex.size();
+  if (d < 3) return false;
   std::vector<double>& theta = ring.angle;
   theta.resize(d);
   double total = 0.0;
@@ -214,15 +215,21 @@ bool shape_preserving_weights(Ring& ring) {
     acc += theta[j] * scale;
   }
   std::fill(ring.weight.begin(), ring.weight.end(), 0.0);
+  // Whether the neighbour k steps counter-clockwise from q_l is at least π from it: monotone in
+  // k for each l.
+  const auto past_half = [&](std::size_t l, std::size_t k) {
+    const std::size_t j = (l + k) % d;
+    const double delta = j > l ? phi[j] - phi[l] : phi[j] + kTwoPi - phi[l];
+    return delta >= std::numbers::pi;
+  };
+  // The first neighbour at least π counter-clockwise from q_l ends the crossed sector (k = d − 1
+  // when none up to d − 2 is). It moves forward with l, so the search starts where the last one
+  // ended (less one step): linear in the valence instead of quadratic.
+  std::size_t k = 1;
   for (std::size_t l = 0; l < d; ++l) {
-    // The first neighbour at least π counter-clockwise from q_l ends the crossed sector.
-    std::size_t k = 1;
-    while (k + 1 < d) {
-      const std::size_t j = (l + k) % d;
-      const double delta = j > l ? phi[j] - phi[l] : phi[j] + kTwoPi - phi[l];
-      if (delta >= std::numbers::pi) break;
-      ++k;
-    }
+    k = std::clamp<std::size_t>(k, 2, d - 1) - 1;
+    while (k > 1 && past_half(l, k - 1)) --k;
+    while (k + 1 < d && !past_half(l, k)) ++k;
     const std::size_t r1 = (l + k) % d;
     const std::size_t r0 = (l + k - 1) % d;
     const Eigen::Vector2d& a = q[l];

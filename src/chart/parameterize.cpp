@@ -88,31 +88,60 @@ Attempt place(const Mesh& mesh, const cluster::Clustering& clustering, double ga
   return a;
 }
 
-// γ for about resolution² × fill texels of sample blocks. A chart's rectangle follows from its
-// texel perimeter p and its Phase I aspect α as in §5.2 (w = p / (2 + 2α), h = p/2 − w), so
-// the blocks are estimated from the borders alone; their area grows as γ², and a few rescalings
-// from the area-based guess absorb the rounding of segment lengths.
-double gamma_for_resolution(const Mesh& mesh, const cluster::Clustering& clustering,
-                            const ChartOptions& o) {
-  const double area = mesh::total_area(mesh);
-  if (!(area > 0.0)) throw MethodError("parameterize: the mesh has zero surface area");
-  const double target = static_cast<double>(o.resolution) * o.resolution * o.packing_fill;
-  double gamma = std::sqrt(target / area);
-  Borders borders = find_borders(mesh, clustering);
-  for (int i = 0; i < 4; ++i) {
-    assign_lengths(borders, mesh, clustering, gamma, o);
-    const std::vector<std::int64_t> p = loop_perimeters(borders);
-    double blocks = 0.0;
-    for (std::size_t k = 0; k < p.size(); ++k) {
-      const Eigen::Vector2d& e = clustering.clusters[k].extent;
-      const double aspect = e.x() > 0.0 && e.y() > 0.0 ? e.y() / e.x() : 1.0;
-      const double w = std::max(1.0, static_cast<double>(p[k]) / (2.0 + 2.0 * aspect));
-      const double h = std::max(1.0, static_cast<double>(p[k]) / 2.0 - w);
-      blocks += (w + 1.0) * (h + 1.0);
-    }
-    gamma *= std::sqrt(target / blocks);
+// The rectangles §5.2 gives the charts at γ, estimated from their texel perimeters p and Phase I
+// aspects α (w = p / (2 + 2α), h = p/2 − w, each at least a texel): their sample blocks
+// (w+1)(h+1) in all, and the longest side.
+struct BlockEstimate {
+  double blocks = 0.0;
+  double longest_side = 0.0;
+};
+
+BlockEstimate estimate_blocks(Borders& borders, const Mesh& mesh,
+                              const cluster::Clustering& clustering, double gamma,
+                              const ChartOptions& o) {
+  assign_lengths(borders, mesh, clustering, gamma, o);
+  const std::vector<std::int64_t> p = loop_perimeters(borders);
+  BlockEstimate e;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    const Eigen::Vector2d& x = clustering.clusters[k].extent;
+    const double aspect = x.x() > 0.0 && x.y() > 0.0 ? x.y() / x.x() : 1.0;
+    const double w = std::max(1.0, static_cast<double>(p[k]) / (2.0 + 2.0 * aspect));
+    const double h = std::max(1.0, static_cast<double>(p[k]) / 2.0 - w);
+    e.blocks += (w + 1.0) * (h + 1.0);
+    e.longest_side = std::max({e.longest_side, w, h});
   }
-  return gamma;
+  return e;
+}
+
+// γ for about resolution² × fill texels of sample blocks, estimated from the borders alone;
+// their area grows as γ², and a few rescalings from the area-based guess absorb the rounding of
+// segment lengths. Two limits keep the atlas near resolution²: below twice the texels the charts
+// need at the least (every segment a texel), the target is raised to that, and no chart may be
+// longer than `resolution` texels (a needle would otherwise get an atlas of a million texels by
+// one, its width at the one-texel minimum).
+GammaChoice gamma_for_resolution(const Mesh& mesh, const cluster::Clustering& clustering,
+                                 const ChartOptions& o) {
+  const double area = mesh::total_area(mesh);
+  if (!(area > 0.0)) throw MethodError("the mesh has zero surface area");
+  GammaChoice c;
+  c.requested_texels = static_cast<double>(o.resolution) * o.resolution * o.packing_fill;
+  double gamma = std::sqrt(c.requested_texels / area);
+  Borders borders = find_borders(mesh, clustering);
+  c.minimum_texels = estimate_blocks(borders, mesh, clustering, gamma * 1e-9, o).blocks;
+  const double target = std::max(c.requested_texels, 2.0 * c.minimum_texels);
+  c.resolution_raised = target > c.requested_texels;
+  for (int i = 0; i < 4; ++i) {
+    const BlockEstimate e = estimate_blocks(borders, mesh, clustering, gamma, o);
+    gamma *= std::sqrt(target / e.blocks);
+  }
+  for (int i = 0; i < 4; ++i) {
+    const BlockEstimate e = estimate_blocks(borders, mesh, clustering, gamma, o);
+    if (e.longest_side <= o.resolution) break;
+    c.length_capped = true;
+    gamma *= static_cast<double>(o.resolution) / e.longest_side;
+  }
+  c.gamma = gamma;
+  return c;
 }
 
 }  // namespace
@@ -142,9 +171,13 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
   }
   const Mesh& mesh = ordered.mesh;
   progress("placing corners");
-  const double gamma0 = options.texels_per_unit > 0.0
-                            ? options.texels_per_unit
-                            : gamma_for_resolution(mesh, charts, options);
+  GammaChoice choice;
+  if (options.texels_per_unit > 0.0)
+    choice.gamma = options.texels_per_unit;
+  else
+    choice = gamma_for_resolution(mesh, charts, options);
+  out.stats.gamma_choice = choice;
+  const double gamma0 = choice.gamma;
   RectangleEmbeddingOptions eo = options.embedding;
   if (eo.threads == 0) eo.threads = options.threads;
   detail::EmbeddingCache cache;

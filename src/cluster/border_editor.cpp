@@ -313,11 +313,14 @@ bool BorderEditor::flatten_side(Index k, int rings, std::vector<Face>& solved,
       face_mark_[x.idx()] = in_solve;
     }
   }
-  // The rings of k's faces around the joiners, by vertex adjacency.
+  // The rings of k's faces around the joiners, by vertex adjacency; each vertex's fan is visited
+  // once (a second visit adds nothing, and a vertex of a thousand faces would be visited by each).
   for (int ring = 0, begin = 0; ring < rings; ++ring) {
     const auto end = static_cast<int>(solved.size());
     for (int i = begin; i < end; ++i)
-      for (Vertex v : mesh_.vertices(solved[static_cast<std::size_t>(i)]))
+      for (Vertex v : mesh_.vertices(solved[static_cast<std::size_t>(i)])) {
+        if (vertex_stamp_[v.idx()] == in_solve) continue;
+        vertex_stamp_[v.idx()] = in_solve;
         mesh_.for_each_outgoing(v, [&](Halfedge h) {
           const Face g = mesh_.face(h);
           if (g.is_valid() && face_mark_[g.idx()] != in_solve && face_stamp_[g.idx()] == region_ &&
@@ -326,6 +329,7 @@ bool BorderEditor::flatten_side(Index k, int rings, std::vector<Face>& solved,
             solved.push_back(g);
           }
         });
+      }
     begin = end;
   }
   ++stamp_;

@@ -1,4 +1,5 @@
-// Element creation and the two splits that insert vertices without changing the surface.
+// Element creation, the two splits that insert vertices without changing the surface, and the
+// edge flip.
 
 #include <rectatlas/error.h>
 #include <rectatlas/mesh.h>
@@ -183,6 +184,34 @@ Vertex Mesh::split_face(Face f, const Eigen::Vector3d& barycentric) {
   link_triangle(f2, h2, opposite(s0), s2);
   vertex_halfedge_[m.idx()] = s0.idx();
   return m;
+}
+
+bool Mesh::flip_edge(Edge e) {
+  if (e.idx() >= num_edges())
+    throw UsageError(fmt::format("flip_edge: edge {} does not exist ({} edges)", e.idx(),
+                                 num_edges()));
+  const Halfedge h0 = halfedge(e, 0);  // a → b in f0 = (a, b, c), becomes d → c
+  const Halfedge h1 = halfedge(e, 1);  // b → a in f1 = (b, a, d), becomes c → d
+  if (is_boundary(h0) || is_boundary(h1)) return false;
+  const Halfedge n0 = next(h0), p0 = prev(h0), n1 = next(h1), p1 = prev(h1);
+  const Vertex a = to_vertex(h1), b = to_vertex(h0), c = to_vertex(n0), d = to_vertex(n1);
+  if (c == d || find_halfedge(c, d).is_valid()) return false;
+  // The new corners at c in f0 and at d in f1 take the values c and d had across the edge.
+  const auto copy_corner = [&](Halfedge dst, Halfedge src) {
+    const Index s[1] = {src.idx()};
+    const double one[1] = {1.0};
+    for_each_live(halfedge_attributes_, [&](auto& attr) { attr.interpolate(dst.idx(), s, one); });
+  };
+  copy_corner(h0, n0);
+  copy_corner(h1, n1);
+  const Face f0 = face(h0), f1 = face(h1);
+  halfedge_to_[h0.idx()] = c.idx();
+  halfedge_to_[h1.idx()] = d.idx();
+  link_triangle(f0, h0, p0, n1);  // d → c, c → a, a → d
+  link_triangle(f1, h1, p1, n0);  // c → d, d → b, b → c
+  if (vertex_halfedge_[a.idx()] == h0.idx()) vertex_halfedge_[a.idx()] = n1.idx();
+  if (vertex_halfedge_[b.idx()] == h1.idx()) vertex_halfedge_[b.idx()] = n0.idx();
+  return true;
 }
 
 }  // namespace rectatlas

@@ -23,6 +23,8 @@
 #include <limits>
 #include <vector>
 
+#include "mesh/row_span.h"
+
 namespace rectatlas::render {
 namespace {
 
@@ -134,11 +136,26 @@ void rasterize_face(Buffers& buf, Index f, std::array<std::int64_t, 3> x,
   const double inv_area = 1.0 / static_cast<double>(area2);
   const double dz1 = (z[1] - z[0]) * inv_area, dz2 = (z[2] - z[0]) * inv_area;
 
+  const std::array<Eigen::Vector2d, 3> corners = {
+      Eigen::Vector2d(static_cast<double>(x[0]), static_cast<double>(y[0])),
+      Eigen::Vector2d(static_cast<double>(x[1]), static_cast<double>(y[1])),
+      Eigen::Vector2d(static_cast<double>(x[2]), static_cast<double>(y[2]))};
   for (std::int64_t j = j0; j <= j1; ++j) {
-    std::int64_t e0 = row[0] + bias[0], e1 = row[1] + bias[1], e2 = row[2] + bias[2];
+    // Only the samples of the row near the triangle (a sliver's bounding box may be the frame);
+    // the edge functions decide exactly, the span only skips samples a sample away or more.
+    const auto [lo, hi] =
+        detail::triangle_row_span(corners, static_cast<double>(j * kSubOne + kSubHalf));
+    const std::int64_t first =
+        std::max(i0, first_sample(static_cast<std::int64_t>(std::floor(lo)) - kSubOne));
+    const std::int64_t last =
+        std::min(i1, last_sample(static_cast<std::int64_t>(std::ceil(hi)) + kSubOne));
+    const std::int64_t skip = std::max<std::int64_t>(0, first - i0);
+    std::int64_t e0 = row[0] + bias[0] + skip * step_x[0];
+    std::int64_t e1 = row[1] + bias[1] + skip * step_x[1];
+    std::int64_t e2 = row[2] + bias[2] + skip * step_x[2];
     const std::size_t base =
         static_cast<std::size_t>(j - buf.row0) * static_cast<std::size_t>(buf.w);
-    for (std::int64_t i = i0; i <= i1; ++i) {
+    for (std::int64_t i = i0 + skip; i <= last; ++i) {
       if ((e0 | e1 | e2) >= 0) {
         const double w1 = static_cast<double>(e1 - bias[1]), w2 = static_cast<double>(e2 - bias[2]);
         const float depth = static_cast<float>(z[0] + w1 * dz1 + w2 * dz2);
