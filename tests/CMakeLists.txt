@@ -11,6 +11,7 @@ add_executable(rectatlas_tests
   test_read_obj.cpp
   test_read_ply.cpp
   test_read_off_stl.cpp
+  test_read_text_variants.cpp
   test_round_trip.cpp
   test_shared_meshes.cpp
   test_bad_inputs.cpp

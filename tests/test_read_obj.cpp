@@ -133,6 +133,52 @@ TEST(ReadObj, IgnoredKeywords) {
   EXPECT_EQ(s.positions.size(), 3U);
   EXPECT_EQ(s.num_faces(), 1U);
   EXPECT_TRUE(s.group_names.empty());
+  EXPECT_EQ(s.warnings, std::vector<std::string>{
+                            "1 line with an unknown keyword skipped: line 13 ('unknown')"});
+}
+
+// Every keyword of the OBJ specification that describes nothing kept is skipped in silence.
+TEST(ReadObj, SpecificationKeywordsAreSkippedSilently) {
+  std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  for (const char* k :
+       {"o",         "s",     "usemtl",   "mtllib",   "l",      "p",      "vp",
+        "cstype",    "deg",   "curv",     "curv2",    "surf",   "parm",   "trim",
+        "hole",      "scrv",  "sp",       "end",      "bmat",   "step",   "call",
+        "csh",       "lod",   "ctech",    "stech",    "maplib", "usemap", "shadow_obj",
+        "trace_obj", "bevel", "c_interp", "d_interp", "con",    "mg"})
+    text += std::string(k) + " 1 2\n";
+  const PolygonSoup s = parse_obj(text, "t.obj");
+  EXPECT_TRUE(s.warnings.empty()) << s.warnings.front();
+}
+
+// An unknown keyword may be a misspelt `v` or `f`: one warning names the first such line and
+// counts them all.
+TEST(ReadObj, UnknownKeywordsAreCountedInOneWarning) {
+  const PolygonSoup s = parse_obj(
+      "v 0 0 0\nv 1 0 0\nV 0 1 0\nv 0 1 0\nf 1 2 3\nF 1 2 3\nvx 1\n\xEF\xBB\xBFv 5 5 5\n", "t.obj");
+  EXPECT_EQ(s.positions.size(), 3U);
+  EXPECT_EQ(s.num_faces(), 1U);
+  EXPECT_EQ(s.warnings, std::vector<std::string>{
+                            "4 lines with unknown keywords skipped, the first line 3 ('V')"});
+  // Upper-case keywords only: no faces, and the message says what was skipped.
+  EXPECT_EQ(obj_error("V 0 0 0\nV 1 0 0\nV 0 1 0\nF 1 2 3\n"),
+            "t.obj: the file has no faces (4 lines with unknown keywords skipped, the first line "
+            "1 ('V'))");
+}
+
+// A byte-order mark glued to the first `v` made it an unknown keyword: the vertex was lost and
+// every index after it pointed one vertex further (a wrong mesh, read without a word).
+TEST(ReadObj, ByteOrderMarkIsSkipped) {
+  const PolygonSoup s =
+      parse_obj("\xEF\xBB\xBFv 0 0 0\nv 1 0 0\nv 0 1 0\nv 5 5 5\nf 1 2 3\n", "bom.obj");
+  ASSERT_EQ(s.positions.size(), 4U);
+  EXPECT_EQ(s.positions[0], Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(s.positions[3], Eigen::Vector3d(5, 5, 5));
+  EXPECT_EQ(s.face_vertices, (Indices{0, 1, 2}));
+  EXPECT_TRUE(s.warnings.empty());
+  // After the mark, the first line is still line 1.
+  EXPECT_EQ(obj_error("\xEF\xBB\xBFv x 0 0\n"),
+            "t.obj:1: expected a number for the x coordinate, found 'x'");
 }
 
 TEST(ReadObj, CrlfLoneCrAndContinuation) {

@@ -92,10 +92,18 @@ TEST(ReadOff, Errors) {
   EXPECT_EQ(off_error("OFF\n3 1 0 7\n"), "t.off:2: expected the end of the counts line, found '7'");
   EXPECT_EQ(off_error("OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n"), "t.off: the file has no faces");
   EXPECT_EQ(off_error("OFF\n1000000000 1 0\n0 0 0\n"),
-            "t.off:3: the header declares 1000000000 vertices, more than the remaining 6 bytes "
-            "can hold");
+            "t.off:3: the header declares 1000000000 vertices, but the file has room for at most 3 "
+            "(6 bytes left for them, at least 2 bytes each)");
   EXPECT_EQ(off_error("OFF\n1 1000 0\n0 0 0\n3 0 0 0\n"),
-            "t.off:3: the header declares 1000 faces, more than the remaining 14 bytes can hold");
+            "t.off:3: the header declares 1000 faces, but the file has room for at most 6 (12 "
+            "bytes left for them, at least 2 bytes each)");
+  // Counts on the header line are checked the same way, before "no faces".
+  EXPECT_EQ(off_error("OFF 4000000000 0 0\n0 0 0\n"),
+            "t.off:2: the header declares 4000000000 vertices, but the file has room for at most 3 "
+            "(6 bytes left for them, at least 2 bytes each)");
+  EXPECT_EQ(off_error("OFF\n3 4000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"),
+            "t.off:3: the header declares 4000000000 faces, but the file has room for at most 10 "
+            "(20 bytes left for them, at least 2 bytes each)");
   EXPECT_EQ(off_error("OFF\n4 1 0\n0 0 0\n1 0 0\n0 1 0\n"),
             "t.off:6: the file ends after 3 of 4 vertices");
   EXPECT_EQ(off_error("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n"),

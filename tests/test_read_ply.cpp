@@ -172,7 +172,8 @@ TEST(ReadPly, BinaryErrors) {
   // Vertices and one face byte cut: the size check sees the vertices cannot fit.
   const std::size_t header = full.find("end_header\n") + 11;
   EXPECT_EQ(ply_error(full.substr(0, header + 40)),
-            "t.ply:3: the header declares 4 vertices, more than the remaining 40 bytes can hold");
+            "t.ply:3: the header declares 4 vertices, but the file has room for at most 3 (40 "
+            "bytes left for them, at least 12 bytes each)");
 
   std::string negative =
       "ply\nformat binary_little_endian 1.0\nelement vertex 3\n"
@@ -190,8 +191,8 @@ TEST(ReadPly, HugeCountsFailBeforeAllocating) {
       "property float x\nproperty float y\nproperty float z\nelement face 1\n"
       "property list uchar int vertex_indices\nend_header\n";
   EXPECT_EQ(ply_error(header + std::string(13, '\0')),
-            "t.ply:3: the header declares 2147483648 vertices, more than the remaining 13 bytes "
-            "can hold");
+            "t.ply:3: the header declares 2147483648 vertices, but the file has room for at most 1 "
+            "(13 bytes left for them, at least 12 bytes each)");
   // A face count the bytes after the vertices cannot hold.
   std::string faces =
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\n"
@@ -199,8 +200,8 @@ TEST(ReadPly, HugeCountsFailBeforeAllocating) {
       "property list uchar int vertex_indices\nend_header\n"
       "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   EXPECT_EQ(ply_error(faces),
-            "t.ply:7: the header declares 9223372036854775807 faces, more than the remaining 8 "
-            "bytes can hold");
+            "t.ply:7: the header declares 9223372036854775807 faces, but the file has room for at "
+            "most 4 (8 bytes left for them, at least 2 bytes each)");
   // Elements without properties take no bytes, whatever their count: they are not looped over.
   std::string empty_element =
       "ply\nformat binary_little_endian 1.0\nelement nothing "
@@ -210,6 +211,40 @@ TEST(ReadPly, HugeCountsFailBeforeAllocating) {
   // A list count the rest of an ASCII file cannot hold.
   EXPECT_EQ(ply_error(kAsciiHeader + kAsciiVertices + "255 0 1 2\n"),
             "t.ply:14: list count 255 is larger than the rest of the file can hold");
+}
+
+// An impossible count is named even when the file also has no faces: that it has none follows
+// from the count, not the other way round.
+TEST(ReadPly, ImpossibleCountsAreNamedBeforeMissingFaces) {
+  const std::string vertices =
+      "element vertex 4000000000\nproperty float x\nproperty float y\nproperty float z\n";
+  EXPECT_EQ(ply_error("ply\nformat ascii 1.0\n" + vertices + "end_header\n0 0 0\n"),
+            "t.ply:3: the header declares 4000000000 vertices, but the file has room for at most "
+            "1 (6 bytes left for them, at least 6 bytes each)");
+  EXPECT_EQ(ply_error("ply\nformat binary_little_endian 1.0\n" + vertices + "end_header\n" +
+                      std::string(12, '\0')),
+            "t.ply:3: the header declares 4000000000 vertices, but the file has room for at most "
+            "1 (12 bytes left for them, at least 12 bytes each)");
+  EXPECT_EQ(ply_error("ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\n"
+                      "property float y\nproperty float z\nelement face 4000000000\n"
+                      "property list uchar int vertex_indices\nend_header\n" +
+                      std::string(36 + 13, '\0')),
+            "t.ply:7: the header declares 4000000000 faces, but the file has room for at most 13 "
+            "(13 bytes left for them, at least 1 byte each)");
+  // A count the file can hold, and no faces: that is what is wrong.
+  EXPECT_EQ(ply_error("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\n"
+                      "property float y\nproperty float z\nend_header\n0 0 0\n"),
+            "t.ply: the file has no faces");
+}
+
+TEST(ReadPly, ByteOrderMarkBeforeTheHeader) {
+  const PolygonSoup ascii =
+      parse_ply("\xEF\xBB\xBF" + kAsciiHeader + kAsciiVertices + "3 0 1 2\n3 0 2 3\n", "t.ply");
+  EXPECT_EQ(ascii.positions[0], Eigen::Vector3d(0, 0, 0));
+  EXPECT_EQ(ascii.face_vertices, (Indices{0, 1, 2, 0, 2, 3}));
+  const PolygonSoup binary = parse_ply("\xEF\xBB\xBF" + binary_quads(3, 0, 0.0F), "t.ply");
+  EXPECT_EQ(binary.positions[3], Eigen::Vector3d(0, 1, 0));
+  EXPECT_EQ(binary.face_vertices, (Indices{0, 1, 2, 3, 0, 1, 2}));
 }
 
 TEST(ReadPly, AsciiErrors) {

@@ -6,7 +6,9 @@
 //! file and the line (text formats) or element (binary formats) for anything they cannot read:
 //! unparsable tokens, NaN/Inf coordinates, face indices out of range, faces with fewer than three
 //! corners, truncated files, header counts larger than the file. They never allocate more than a
-//! small multiple of the input's size, whatever a header claims.
+//! small multiple of the input's size, whatever a header claims. A UTF-8 byte-order mark at the
+//! start of a text file (or a PLY header) is skipped. What a reader reads past without failing
+//! but that may matter (OBJ lines with unknown keywords) is noted in PolygonSoup::warnings.
 
 #include <rectatlas/mesh.h>
 #include <rectatlas/soup.h>
@@ -22,6 +24,11 @@ enum class Format { kAuto, kObj, kPly, kOff, kStl };
 
 //! Format from a file name's extension (case-insensitive); kAuto when unknown.
 Format format_from_extension(std::string_view path);
+
+//! The format the content says, for a file whose name does not: a `ply` first line, an `OFF`
+//! header, a binary STL's size, `solid`, or an OBJ keyword on the first non-comment line (after a
+//! UTF-8 byte-order mark); kAuto when none matches.
+Format sniff_format(std::string_view bytes);
 
 struct ReadOptions {
   Format format = Format::kAuto;  //!< kAuto: by extension, then by content (magic bytes)

@@ -34,6 +34,10 @@ struct PolygonSoup {
   std::vector<std::uint32_t> face_groups;
   std::vector<std::string> group_names;
 
+  //! The reader's notes for people on what it read past, one line each ("3 lines with unknown
+  //! keywords skipped, ..."); mesh::repair() carries them into RepairReport::warnings.
+  std::vector<std::string> warnings;
+
   std::size_t num_faces() const { return face_start.size() - 1; }
   std::size_t face_size(std::size_t f) const { return face_start[f + 1] - face_start[f]; }
 

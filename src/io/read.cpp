@@ -9,6 +9,8 @@
 #include <string>
 #include <string_view>
 
+#include "io/text_scanner.h"
+
 namespace rectatlas::io {
 namespace {
 
@@ -50,11 +52,15 @@ bool is_binary_stl_size(std::string_view bytes) {
   return 84 + 50 * static_cast<std::uint64_t>(n) == bytes.size();
 }
 
+}  // namespace
+
 // Magic bytes first (PLY and OFF say what they are), then the binary STL size rule, then the
-// first keyword for the text formats without magic.
-Format sniff(std::string_view bytes) {
-  if (bytes.starts_with("ply\n") || bytes.starts_with("ply\r")) return Format::kPly;
-  const std::string_view keyword = first_keyword(bytes);
+// first keyword for the text formats without magic. The text rules look past a UTF-8
+// byte-order mark; the size rule counts every byte.
+Format sniff_format(std::string_view bytes) {
+  const std::string_view text = detail::skip_bom(bytes);
+  if (text.starts_with("ply\n") || text.starts_with("ply\r")) return Format::kPly;
+  const std::string_view keyword = first_keyword(text);
   if (keyword.size() >= 3 && keyword.size() <= 8 && keyword.ends_with("OFF")) return Format::kOff;
   if (is_binary_stl_size(bytes)) return Format::kStl;
   if (keyword == "solid") return Format::kStl;
@@ -64,8 +70,6 @@ Format sniff(std::string_view bytes) {
     if (keyword == k) return Format::kObj;
   return Format::kAuto;
 }
-
-}  // namespace
 
 Format format_from_extension(std::string_view path) {
   if (ends_with_nocase(path, ".obj")) return Format::kObj;
@@ -79,7 +83,7 @@ PolygonSoup read_soup(const std::string& path, const ReadOptions& options) {
   const std::string bytes = read_file_bytes(path);
   Format format = options.format;
   if (format == Format::kAuto) format = format_from_extension(path);
-  if (format == Format::kAuto) format = sniff(bytes);
+  if (format == Format::kAuto) format = sniff_format(bytes);
   switch (format) {
     case Format::kObj:
       return parse_obj(bytes, path);

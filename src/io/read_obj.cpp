@@ -1,7 +1,10 @@
 // Wavefront OBJ reader. Hand-written rather than tinyobjloader because that library turns an
 // unparsable number into 0 without a word; here every token is checked and a bad one is reported
 // with its line. Only geometry is read: positions, texture coordinates, normals, polygons and
-// groups; materials, smoothing groups, lines, points and free-form geometry are skipped.
+// groups; materials, smoothing groups, lines, points and free-form geometry are skipped. A keyword
+// the OBJ specification does not know is skipped too, but counted and reported in
+// PolygonSoup::warnings: it may be a misspelt `v` or `f`, and a silently lost vertex shifts every
+// index after it.
 
 #include <rectatlas/error.h>
 #include <rectatlas/io.h>
@@ -48,6 +51,20 @@ const char* element_plural(IndexKind kind) {
   return "elements";
 }
 
+// Keywords of the OBJ specification (and the common `curv2`/`scrv` free-form ones) that describe
+// nothing this reader keeps: skipped without a word.
+bool is_unused_keyword(std::string_view keyword) {
+  static constexpr std::string_view kUnused[] = {
+      "o",         "s",     "usemtl",   "mtllib",   "l",      "p",      "vp",
+      "cstype",    "deg",   "curv",     "curv2",    "surf",   "parm",   "trim",
+      "hole",      "scrv",  "sp",       "end",      "bmat",   "step",   "call",
+      "csh",       "lod",   "ctech",    "stech",    "maplib", "usemap", "shadow_obj",
+      "trace_obj", "bevel", "c_interp", "d_interp", "con",    "mg"};
+  for (const std::string_view k : kUnused)
+    if (keyword == k) return true;
+  return false;
+}
+
 // A positive index beyond what was defined so far: legal if the element comes later in the
 // file, so it is checked once the whole file is read.
 struct ForwardReference {
@@ -75,9 +92,10 @@ class ObjParser {
         parse_normal();
       } else if (keyword == "g") {
         parse_group();
+      } else if (!keyword.empty() && !is_unused_keyword(keyword)) {
+        note_unknown(keyword);
       }
-      // Anything else (o, s, usemtl, mtllib, l, p, vp, curves, unknown keywords) and what is
-      // left of a line is skipped: it does not describe the surface.
+      // What is left of a line, and lines of other keywords, do not describe the surface.
       scan_.next_line();
     }
     return finish();
@@ -203,6 +221,27 @@ class ObjParser {
     soup_.face_groups.push_back(current_group_);
   }
 
+  void note_unknown(std::string_view keyword) {
+    if (unknown_lines_ == 0) {
+      first_unknown_line_ = scan_.line();
+      first_unknown_ = detail::quote(keyword);
+    }
+    ++unknown_lines_;
+  }
+
+  // One line for all unknown keywords, so a file full of them gives one warning, not thousands.
+  void report_unknown() {
+    if (unknown_lines_ == 0) return;
+    if (unknown_lines_ == 1) {
+      soup_.warnings.push_back("1 line with an unknown keyword skipped: line " +
+                               std::to_string(first_unknown_line_) + " (" + first_unknown_ + ")");
+    } else {
+      soup_.warnings.push_back(std::to_string(unknown_lines_) +
+                               " lines with unknown keywords skipped, the first line " +
+                               std::to_string(first_unknown_line_) + " (" + first_unknown_ + ")");
+    }
+  }
+
   [[noreturn]] void bad_corner(std::string_view tok) const {
     scan_.fail_expected("a face corner such as 7, 7/2, 7//3 or 7/2/3", tok);
   }
@@ -245,7 +284,14 @@ class ObjParser {
       if (ref.index > static_cast<std::int64_t>(count))
         out_of_range(ref.line, ref.index, ref.kind, count);
     }
-    if (soup_.num_faces() == 0) throw InputError(scan_.source(), 0, "", "the file has no faces");
+    report_unknown();
+    if (soup_.num_faces() == 0) {
+      // A file of unknown keywords only ("V", "F") is more likely not OBJ at all: say so.
+      throw InputError(scan_.source(), 0, "",
+                       soup_.warnings.empty()
+                           ? "the file has no faces"
+                           : "the file has no faces (" + soup_.warnings[0] + ")");
+    }
     if (soup_.group_names.empty()) {
       soup_.face_groups.clear();
     } else {
@@ -280,6 +326,9 @@ class ObjParser {
   std::vector<ForwardReference> forward_;
   std::unordered_map<std::string, std::uint32_t> group_index_;
   std::uint32_t current_group_ = kNoIndex;
+  std::size_t unknown_lines_ = 0;
+  std::size_t first_unknown_line_ = 0;
+  std::string first_unknown_;  // quoted
   bool any_texcoords_ = false;
   bool any_normals_ = false;
 };

@@ -20,7 +20,8 @@ using detail::TextScanner;
 
 // Every record takes at least one character and a line break. Header counts beyond that are
 // rejected before anything is allocated; smaller ones that the file still cannot satisfy end
-// with "the file ends after ..." or a message about the short record.
+// with "the file ends after ..." or a message about the short record, which says more about a
+// file cut short than a tighter bound would.
 constexpr std::uint64_t kMinVertexBytes = 2;
 constexpr std::uint64_t kMinFaceBytes = 2;
 constexpr std::size_t kSmallestVertexLine = 6;  // "0 0 0\n", to bound the reservation
@@ -70,12 +71,11 @@ class OffParser {
     scan_.next_line();
 
     const std::uint64_t left = scan_.remaining() + 1;  // the last line may lack its '\n'
-    if (static_cast<std::uint64_t>(num_vertices_) > left / kMinVertexBytes)
-      too_large(num_vertices_, "vertices", left - 1);
+    check_room(num_vertices_, "vertices", left, kMinVertexBytes);
     const std::uint64_t after_vertices =
         left - static_cast<std::uint64_t>(num_vertices_) * kMinVertexBytes;
-    if (static_cast<std::uint64_t>(num_faces_) > after_vertices / kMinFaceBytes)
-      too_large(num_faces_, "faces", left - 1);
+    // Faces come after the vertices: what the vertices need at least is not theirs.
+    check_room(num_faces_, "faces", after_vertices, kMinFaceBytes);
     if (num_vertices_ > kMaxVertices) scan_.fail("more than 4294967294 vertices are not supported");
     if (num_faces_ == 0) throw InputError(scan_.source(), 0, "", "the file has no faces");
   }
@@ -85,9 +85,14 @@ class OffParser {
                scan_.describe(keyword));
   }
 
-  [[noreturn]] void too_large(std::int64_t n, const char* what, std::uint64_t left) const {
+  // `left` counts one byte more than the file holds for them (the last line's missing '\n').
+  void check_room(std::int64_t n, const char* what, std::uint64_t left, std::uint64_t per) const {
+    const std::uint64_t room = left / per;
+    if (static_cast<std::uint64_t>(n) <= room) return;
     scan_.fail("the header declares " + std::to_string(n) + " " + what +
-               ", more than the remaining " + std::to_string(left) + " bytes can hold");
+               ", but the file has room for at most " + std::to_string(room) + " (" +
+               std::to_string(left > 0 ? left - 1 : 0) + " bytes left for them, at least " +
+               std::to_string(per) + " bytes each)");
   }
 
   std::int64_t count(std::string_view tok, const char* what) const {

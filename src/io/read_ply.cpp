@@ -139,7 +139,11 @@ class PlyParser {
   PolygonSoup parse() {
     parse_header();
     find_properties();
+    // Sizes before "no faces": a count the file cannot hold is the first thing wrong with it,
+    // whether or not it also lacks faces.
     check_sizes();
+    if (face_ == kNone || elements_[face_].count == 0)
+      throw InputError(source_, 0, "", "the file has no faces");
     if (encoding_ == Encoding::kAscii) {
       read_ascii();
     } else {
@@ -265,8 +269,6 @@ class PlyParser {
           throw InputError(source_, el.line, "", "the face vertex indices are not an integer type");
       }
     }
-    if (face_ == kNone || elements_[face_].count == 0)
-      throw InputError(source_, 0, "", "the file has no faces");
     num_vertices_ = vertex_ == kNone ? 0 : elements_[vertex_].count;
   }
 
@@ -289,8 +291,10 @@ class PlyParser {
       if (el.count > room)
         throw InputError(source_, el.line, "",
                          "the header declares " + std::to_string(el.count) + " " +
-                             detail::plural(el.name) + ", more than the remaining " +
-                             std::to_string(left) + " bytes can hold");
+                             detail::plural(el.name) + ", but the file has room for at most " +
+                             std::to_string(room) + " (" + std::to_string(left) +
+                             " bytes left for them, at least " + std::to_string(per) +
+                             (per == 1 ? " byte each)" : " bytes each)"));
       left -= std::min(left, el.count * per);
     }
     if (num_vertices_ > static_cast<std::uint64_t>(kMaxVertices))

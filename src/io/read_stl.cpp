@@ -100,6 +100,7 @@ bool iequals(std::string_view a, std::string_view b) {
 // ASCII STL never contains a NUL byte; binary STL practically always does (attribute counts,
 // zero normals), also when its 80-byte header begins with "solid".
 bool looks_ascii(std::string_view bytes) {
+  bytes = detail::skip_bom(bytes);
   std::size_t i = 0;
   while (i < bytes.size() && (detail::is_blank(bytes[i]) || detail::is_line_end(bytes[i]))) ++i;
   return iequals(bytes.substr(i, 5), "solid") && bytes.find('\0') == std::string_view::npos;

@@ -4,7 +4,8 @@
 // nothing; numbers go through std::from_chars (locale-independent, exact, fast).
 //
 // Lines end at "\n", "\r\n" or a lone "\r" and are counted from 1, so error messages can name the
-// line whatever platform wrote the file.
+// line whatever platform wrote the file. A UTF-8 byte-order mark at the start is skipped: editors
+// on Windows write one, and read as text it would glue itself to the first keyword.
 
 #include <rectatlas/error.h>
 
@@ -70,6 +71,15 @@ inline bool parse_int64(std::string_view token, std::int64_t& value) {
   return ec == std::errc() && ptr == last && first != last;
 }
 
+//! The UTF-8 byte-order mark.
+inline constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF";
+
+//! `bytes` without a leading UTF-8 byte-order mark.
+inline std::string_view skip_bom(std::string_view bytes) {
+  if (bytes.starts_with(kUtf8Bom)) bytes.remove_prefix(kUtf8Bom.size());
+  return bytes;
+}
+
 //! Bytes that separate tokens on a line.
 inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\v' || c == '\f'; }
 inline bool is_line_end(char c) { return c == '\n' || c == '\r'; }
@@ -82,7 +92,10 @@ class TextScanner {
   };
 
   TextScanner(std::string_view text, std::string source, Options options)
-      : text_(text), source_(std::move(source)), options_(options) {}
+      : text_(text),
+        source_(std::move(source)),
+        options_(options),
+        pos_(text.size() - skip_bom(text).size()) {}
   TextScanner(std::string_view text, std::string source)
       : TextScanner(text, std::move(source), Options{}) {}
 
@@ -225,7 +238,7 @@ class TextScanner {
   std::string_view text_;
   std::string source_;
   Options options_;
-  std::size_t pos_ = 0;
+  std::size_t pos_;  // offsets stay those of `text`, BOM included, for the binary PLY body
   std::size_t line_ = 1;
 };
 
