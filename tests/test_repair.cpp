@@ -198,6 +198,108 @@ TEST(Repair, ToleranceIsRelativeToScale) {
   }
 }
 
+// The area test is scale-relative, so it must hold at any scale a double can represent: at
+// 1e300 the cross product of the edges overflowed to infinity and at 1e-300 it underflowed to 0,
+// and a valid triangle was removed as "degenerate or duplicate".
+TEST(Repair, TrianglesNearTheLimitsOfDoubleAreKept) {
+  for (double scale : {1e300, 1e-300, 1.7e308, 4.9e-324 * (1ULL << 40)}) {
+    SCOPED_TRACE(scale);
+    const auto soup = make_soup({{scale, 0, 0}, {0, scale, 0}, {0, 0, scale}}, {{0, 1, 2}});
+    const auto r = mesh::repair(soup);
+    EXPECT_EQ(r.mesh.num_faces(), 1U);
+    EXPECT_TRUE(r.report.input.is_clean());
+    EXPECT_TRUE(r.report.warnings.empty());
+    // A sliver is still a sliver at that scale.
+    const auto sliver =
+        make_soup({{scale, 0, 0}, {0, scale, 0}, {0, 0, scale}, {scale / 2, scale / 2, 0}},
+                  {{0, 1, 2}, {0, 3, 1}});
+    EXPECT_EQ(mesh::repair(sliver).report.input.zero_area_faces, 1U);
+  }
+  // Coordinates of both signs near the largest double: the box's diagonal is beyond it.
+  const double big = 1.7e308;
+  const auto wide =
+      make_soup({{-big, -big, 0}, {big, -big, 0}, {big, big, 0}, {-big, big, 0}}, {{0, 1, 2, 3}});
+  const auto r = mesh::repair(wide);
+  EXPECT_EQ(r.mesh.num_faces(), 2U);
+  EXPECT_EQ(r.report.polygons_triangulated_as_fans, 0U);
+  mesh::RepairOptions weld;
+  weld.weld_vertices = true;
+  weld.weld_tolerance = 1e-6;
+  EXPECT_EQ(mesh::repair(wide, weld).report.vertices_welded, 0U);
+}
+
+// A far unreferenced vertex and a tiny weld distance: cell coordinates beyond 64 bits.
+TEST(Repair, WeldingCopesWithFarVertices) {
+  auto p = kSquare;
+  p.push_back({1e300, -1e300, 0});
+  p.push_back({1e300, -1e300, 0});
+  mesh::RepairOptions weld;
+  weld.weld_vertices = true;
+  weld.weld_tolerance = 1e-9;
+  const auto r = mesh::repair(make_soup(p, {{0, 1, 2}, {0, 2, 3}}), weld);
+  EXPECT_EQ(r.report.vertices_welded, 1U);
+  EXPECT_EQ(r.mesh.num_faces(), 2U);
+}
+
+// Ear clipping finds no ear in a bow-tie: it becomes a fan, and that is said.
+TEST(Repair, SelfIntersectingPolygonsAreCountedAndWarnedAbout) {
+  const auto soup = make_soup(
+      {{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}, {2, 0, 0}, {3, 0, 0}, {3, 1, 0}, {2, 1, 0}},
+      {{0, 1, 2, 3}, {4, 5, 6, 7}});
+  const auto r = mesh::repair(soup);
+  EXPECT_EQ(r.report.input.polygons, 2U);
+  EXPECT_EQ(r.report.polygons_triangulated_as_fans, 1U);
+  EXPECT_EQ(r.report.warnings,
+            (std::vector<std::string>{
+                "4 triangles made from polygons",
+                "1 self-intersecting or degenerate polygons triangulated as fans"}));
+}
+
+TEST(Repair, ReaderWarningsComeFirst) {
+  auto soup = make_soup(kSquare, {{0, 1, 2, 3}});
+  soup.warnings = {"1 line with an unknown keyword skipped: line 3 ('vx')"};
+  const auto r = mesh::repair(soup);
+  EXPECT_EQ(r.report.read_warnings, soup.warnings);
+  EXPECT_EQ(r.report.warnings,
+            (std::vector<std::string>{soup.warnings[0], "2 triangles made from polygons"}));
+}
+
+// --strict rejects every change to the surface, naming the first face concerned, and allows what
+// changes nothing of it.
+TEST(Repair, StrictRejectsEveryChangeToTheSurface) {
+  mesh::RepairOptions strict;
+  strict.strict = true;
+  strict.source = "s.obj";
+  auto p = kSquare;
+  p.push_back({0.5, 0, 0});
+  EXPECT_EQ(
+      repair_error(make_soup(p, {{0, 1, 2}, {0, 2, 2}}), strict),
+      "s.obj: face 1: triangle (0, 2, 2) repeats a vertex (degenerate; rejected by --strict)");
+  EXPECT_EQ(repair_error(make_soup(p, {{0, 1, 2}, {0, 4, 1}}), strict),
+            "s.obj: face 1: triangle (0, 4, 1) has zero area (degenerate; rejected by --strict)");
+  EXPECT_EQ(repair_error(make_soup(p, {{0, 1, 2}, {0, 2, 3}, {2, 0, 1}}), strict),
+            "s.obj: face 2: triangle (2, 0, 1) repeats face 0 (duplicate; rejected by --strict)");
+  EXPECT_EQ(repair_error(make_soup(p, {{0, 1, 2}, {0, 3, 2}}), strict),
+            "s.obj: face 1: its orientation disagrees with the rest of its component and would "
+            "be flipped (rejected by --strict)");
+  EXPECT_EQ(
+      repair_error(make_soup({{0, 0, 0}, {1, 1, 0}, {1, 0, 0}, {0, 1, 0}}, {{0, 1, 2, 3}}), strict),
+      "s.obj: face 0: the polygon is self-intersecting or degenerate: only a fan of "
+      "overlapping triangles covers it (rejected by --strict)");
+  // Allowed: polygons, unreferenced vertices, the welding asked for.
+  const auto ok = mesh::repair(make_soup(p, {{0, 1, 2, 3}}), strict);
+  EXPECT_EQ(ok.mesh.num_faces(), 2U);
+  EXPECT_EQ(ok.report.unreferenced_vertices_removed, 1U);
+  strict.weld_vertices = true;
+  const auto welded =
+      mesh::repair(make_soup({{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 0, 0}, {1, 1, 0}, {0, 1, 0}},
+                             {{0, 1, 2}, {3, 4, 5}}),
+                   strict);
+  EXPECT_EQ(welded.report.vertices_welded, 2U);
+  // The same defects without strict are repaired (validate() never rejects).
+  EXPECT_EQ(mesh::validate(make_soup(p, {{0, 1, 2}, {0, 3, 2}}), strict).inconsistent_edges, 1U);
+}
+
 TEST(Repair, ValidateFindsWithoutChanging) {
   const auto soup = make_soup(kSquare, {{0, 1, 2}, {0, 2, 3}, {0, 2, 3}});
   const auto found = mesh::validate(soup);

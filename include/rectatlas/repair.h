@@ -4,11 +4,14 @@
 //!
 //! Fatal defects (NaN/Inf coordinates, indices out of range, faces with fewer than 3 corners)
 //! throw InputError naming the element. Everything else is repaired and counted:
-//! polygons are triangulated; repeated-index, zero-area and duplicate triangles are removed;
-//! duplicate vertices are welded on request; unreferenced vertices are dropped; non-manifold
-//! edges and vertices are split apart (or rejected with `strict`); inconsistent orientation is
-//! fixed per connected component. A non-orientable component throws InputError.
-//! Several components and open boundaries are valid.
+//! polygons are triangulated (as a fan, and counted, when self-intersecting or degenerate);
+//! repeated-index, zero-area and duplicate triangles are removed; duplicate vertices are welded
+//! on request; unreferenced vertices are dropped; non-manifold edges and vertices are split
+//! apart; inconsistent orientation is fixed per connected component (`strict` rejects all of
+//! these changes to the surface instead). A non-orientable component throws InputError.
+//! Several components and open boundaries are valid. Areas are measured relative to the
+//! bounding box in a frame scaled by a power of two, so coordinates near 1e300 or 1e-300 are
+//! judged as at unit size.
 
 #include <rectatlas/mesh.h>
 #include <rectatlas/soup.h>
@@ -24,7 +27,12 @@ struct RepairOptions {
   bool weld_vertices = false;
   //! Weld distance relative to the bounding-box diagonal; 0 merges only identical positions.
   double weld_tolerance = 0.0;
-  //! Throw InputError on non-manifold edges or vertices instead of splitting them apart.
+  //! Throw InputError, naming the first face or vertex concerned, instead of changing the
+  //! surface: a face that would be removed (a repeated vertex, zero area, a duplicate of an
+  //! earlier face, counted after any welding asked for), a polygon that only a fan covers
+  //! (self-intersecting or degenerate), a non-manifold edge or vertex that would be split, a face
+  //! that would be re-oriented. Still allowed: triangulating polygons, the welding asked for,
+  //! dropping unreferenced vertices (they are not part of the surface).
   bool strict = false;
   //! Triangles with area <= degenerate_area * diagonal² are removed (relative, so scale-free).
   double degenerate_area = 1e-14;
@@ -55,14 +63,19 @@ struct ValidationReport {
 struct RepairReport {
   ValidationReport input;                   //!< the defects found
   std::size_t triangles_from_polygons = 0;  //!< triangles created by triangulating polygons
-  std::size_t faces_removed = 0;            //!< repeated-index + zero-area + duplicate
-  std::size_t vertices_welded = 0;          //!< vertices merged into another
+  //! polygons without an ear-clipping triangulation (self-intersecting or degenerate): fans
+  std::size_t polygons_triangulated_as_fans = 0;
+  std::size_t faces_removed = 0;    //!< repeated-index + zero-area + duplicate
+  std::size_t vertices_welded = 0;  //!< vertices merged into another
   std::size_t unreferenced_vertices_removed = 0;
   std::size_t vertices_added_by_split = 0;  //!< copies made to separate non-manifold parts
   std::size_t faces_flipped = 0;            //!< triangles re-oriented
   std::size_t components_reoriented = 0;    //!< components in which some triangle flipped
-  //! One line per kind of change, for people ("removed 3 zero-area faces").
+  //! The reader's notes (PolygonSoup::warnings), then one line per kind of change, for people
+  //! ("3 zero-area faces removed").
   std::vector<std::string> warnings;
+  //! The reader's notes alone: the first read_warnings.size() lines of `warnings`.
+  std::vector<std::string> read_warnings;
 };
 
 struct RepairResult {
@@ -85,8 +98,8 @@ struct RepairResult {
 ValidationReport validate(const PolygonSoup& soup, const RepairOptions& options = {});
 
 //! Repairs a soup into a Mesh. Deterministic: the output order follows the input order.
-//! \throws InputError for fatal defects, non-orientable components, and non-manifold input when
-//! options.strict is set.
+//! \throws InputError for fatal defects, non-orientable components, and any change to the
+//! surface when options.strict is set (see RepairOptions::strict).
 RepairResult repair(const PolygonSoup& soup, const RepairOptions& options = {});
 
 }  // namespace rectatlas::mesh

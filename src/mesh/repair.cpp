@@ -4,8 +4,10 @@
 #include <fmt/format.h>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <unordered_map>
 
 #include "mesh/repair_internal.h"
@@ -88,10 +90,14 @@ std::vector<Index> weld_map(const std::vector<Eigen::Vector3d>& positions, doubl
     return map;
   }
   std::unordered_map<Key, std::vector<Index>, KeyHash> cells;
+  // Clamped so that a vertex far from the rest (an unreferenced one, or a huge coordinate
+  // against a tiny tolerance) still has a cell; clamped cells only hold more candidates.
+  const auto coordinate = [distance](double x) {
+    constexpr double kLimit = 4611686018427387904.0;  // 2^62
+    return static_cast<std::int64_t>(std::clamp(std::floor(x / distance), -kLimit, kLimit));
+  };
   const auto cell = [&](const Eigen::Vector3d& p) {
-    return Key{static_cast<std::int64_t>(std::floor(p.x() / distance)),
-               static_cast<std::int64_t>(std::floor(p.y() / distance)),
-               static_cast<std::int64_t>(std::floor(p.z() / distance))};
+    return Key{coordinate(p.x()), coordinate(p.y()), coordinate(p.z())};
   };
   for (std::size_t v = 0; v < positions.size(); ++v) {
     const Key c = cell(positions[v]);
@@ -116,19 +122,51 @@ std::vector<Index> weld_map(const std::vector<Eigen::Vector3d>& positions, doubl
   return map;
 }
 
-double referenced_diagonal(const PolygonSoup& soup) {
-  if (soup.face_vertices.empty()) return 0.0;
-  Eigen::Vector3d lo = soup.positions[soup.face_vertices[0]];
+// The bounding box of the referenced vertices, measured in a frame scaled by a power of two
+// (exact) so that its largest coordinate is below 1 in magnitude: edge vectors, cross products
+// and the diagonal then neither overflow for coordinates near 1e300 nor underflow for ones near
+// 1e-300, and ratios between them are what they would be in exact arithmetic.
+struct Frame {
+  double scale = 1.0;     // multiply a position by this to get its scaled coordinates
+  double diagonal = 0.0;  // of the referenced vertices, in scaled units
+  Eigen::Vector3d scaled(const Eigen::Vector3d& p) const { return p * scale; }
+};
+
+Frame referenced_frame(const PolygonSoup& soup) {
+  Frame frame;
+  if (soup.face_vertices.empty()) return frame;
+  double largest = 0.0;
+  for (Index v : soup.face_vertices)
+    largest = std::max(largest, soup.positions[v].cwiseAbs().maxCoeff());
+  // The exponent is clamped to what a double can hold: the smallest subnormals still come out
+  // near 1e-12, far from underflowing in a cross product.
+  if (largest > 0.0) frame.scale = std::ldexp(1.0, std::min(-std::ilogb(largest) - 1, 1023));
+  Eigen::Vector3d lo = frame.scaled(soup.positions[soup.face_vertices[0]]);
   Eigen::Vector3d hi = lo;
   for (Index v : soup.face_vertices) {
-    lo = lo.cwiseMin(soup.positions[v]);
-    hi = hi.cwiseMax(soup.positions[v]);
+    lo = lo.cwiseMin(frame.scaled(soup.positions[v]));
+    hi = hi.cwiseMax(frame.scaled(soup.positions[v]));
   }
-  return (hi - lo).norm();
+  frame.diagonal = (hi - lo).norm();
+  return frame;
+}
+
+// The weld distance in file units; the largest double when the diagonal itself is too large to
+// represent (coordinates of both signs near the largest double).
+double weld_distance(const Frame& frame, double tolerance) {
+  if (!(tolerance > 0.0)) return 0.0;
+  const double distance = tolerance * frame.diagonal / frame.scale;
+  return std::isfinite(distance) ? distance : std::numeric_limits<double>::max();
+}
+
+[[noreturn]] void reject(const RepairOptions& options, std::size_t face, const std::string& what) {
+  throw InputError(options.source, 0, fmt::format("face {}", face), what);
 }
 
 RepairTriangles triangulate(const PolygonSoup& soup, const std::vector<Index>& vertex_map,
-                            ValidationReport& found, std::size_t& created) {
+                            const Frame& frame, const RepairOptions& options,
+                            RepairReport& report) {
+  ValidationReport& found = report.input;
   RepairTriangles tris;
   tris.vertices.reserve(soup.face_vertices.size() - 2 * soup.num_faces());
   tris.corners.reserve(tris.vertices.capacity());
@@ -144,10 +182,19 @@ RepairTriangles triangulate(const PolygonSoup& soup, const std::vector<Index>& v
     } else {
       ++found.polygons;
       points.clear();
+      // Scaled and relative to the first corner: the plane and the ears come out the same for a
+      // polygon near 1e300, near 1e-300 or far from the origin as for one at unit size.
+      const Eigen::Vector3d origin = frame.scaled(soup.positions[soup.face_vertices[begin]]);
       for (std::size_t k = 0; k < n; ++k)
-        points.push_back(soup.positions[soup.face_vertices[begin + k]]);
-      detail::triangulate_polygon(points, local);
-      created += local.size();
+        points.push_back(frame.scaled(soup.positions[soup.face_vertices[begin + k]]) - origin);
+      if (!detail::triangulate_polygon(points, local)) {
+        if (options.strict)
+          reject(options, f,
+                 "the polygon is self-intersecting or degenerate: only a fan of overlapping "
+                 "triangles covers it (rejected by --strict)");
+        ++report.polygons_triangulated_as_fans;
+      }
+      report.triangles_from_polygons += local.size();
     }
     for (const auto& t : local) {
       std::array<Index, 3> vs{}, cs{};
@@ -164,18 +211,31 @@ RepairTriangles triangulate(const PolygonSoup& soup, const std::vector<Index>& v
   return tris;
 }
 
-void remove_degenerate(const PolygonSoup& soup, RepairTriangles& tris, double min_double_area,
-                       ValidationReport& found) {
+// Areas are compared in the scaled frame (see Frame), where they cannot overflow or underflow.
+void remove_degenerate(const PolygonSoup& soup, RepairTriangles& tris, const Frame& frame,
+                       const RepairOptions& options, ValidationReport& found) {
+  const double min_double_area = 2.0 * options.degenerate_area * frame.diagonal * frame.diagonal;
   for (std::size_t t = 0; t < tris.vertices.size(); ++t) {
     const auto& v = tris.vertices[t];
     if (v[0] == v[1] || v[1] == v[2] || v[0] == v[2]) {
+      if (options.strict)
+        reject(
+            options, tris.source_face[t],
+            fmt::format("triangle ({}, {}, {}) repeats a vertex (degenerate; rejected by --strict)",
+                        v[0], v[1], v[2]));
       ++found.repeated_index_faces;
       tris.removed[t] = 1;
       continue;
     }
-    const Eigen::Vector3d& p = soup.positions[v[0]];
-    const double doubled = (soup.positions[v[1]] - p).cross(soup.positions[v[2]] - p).norm();
+    const Eigen::Vector3d p = frame.scaled(soup.positions[v[0]]);
+    const double doubled = (frame.scaled(soup.positions[v[1]]) - p)
+                               .cross(frame.scaled(soup.positions[v[2]]) - p)
+                               .norm();
     if (!(doubled > min_double_area)) {
+      if (options.strict)
+        reject(options, tris.source_face[t],
+               fmt::format("triangle ({}, {}, {}) has zero area (degenerate; rejected by --strict)",
+                           v[0], v[1], v[2]));
       ++found.zero_area_faces;
       tris.removed[t] = 1;
     }
@@ -200,18 +260,18 @@ RepairResult repair(const PolygonSoup& soup, const RepairOptions& options) {
     for (Index v : soup.face_vertices) used[v] = 1;
     for (char u : used) found.referenced_vertices += static_cast<std::size_t>(u);
   }
-  const double diagonal = referenced_diagonal(soup);
+  const Frame frame = referenced_frame(soup);
 
   std::vector<Index> vertex_map(soup.positions.size());
   for (std::size_t v = 0; v < vertex_map.size(); ++v) vertex_map[v] = static_cast<Index>(v);
   if (options.weld_vertices) {
-    vertex_map = weld_map(soup.positions, options.weld_tolerance * diagonal);
+    vertex_map = weld_map(soup.positions, weld_distance(frame, options.weld_tolerance));
     for (std::size_t v = 0; v < vertex_map.size(); ++v)
       if (vertex_map[v] != v) ++report.vertices_welded;
   }
 
-  RepairTriangles tris = triangulate(soup, vertex_map, found, report.triangles_from_polygons);
-  remove_degenerate(soup, tris, 2.0 * options.degenerate_area * diagonal * diagonal, found);
+  RepairTriangles tris = triangulate(soup, vertex_map, frame, options, report);
+  remove_degenerate(soup, tris, frame, options, found);
   detail::ManifoldResult manifold =
       detail::make_manifold(tris, soup.positions.size(), options, report);
   report.faces_removed = found.repeated_index_faces + found.zero_area_faces + found.duplicate_faces;
@@ -249,7 +309,11 @@ RepairResult repair(const PolygonSoup& soup, const RepairOptions& options) {
     result.group_names = soup.group_names;
   }
 
+  report.read_warnings = soup.warnings;
+  report.warnings = soup.warnings;
   add_warning(report, report.triangles_from_polygons, "triangles made from polygons");
+  add_warning(report, report.polygons_triangulated_as_fans,
+              "self-intersecting or degenerate polygons triangulated as fans");
   add_warning(report, found.repeated_index_faces, "faces with a repeated vertex removed");
   add_warning(report, found.zero_area_faces, "zero-area faces removed");
   add_warning(report, found.duplicate_faces, "duplicate faces removed");

@@ -49,6 +49,7 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
 
   // Same vertex set as an earlier triangle: both share all three edges, so compare the third
   // vertex of every pair on an edge. Keep the earlier one.
+  Index first_duplicate = kInvalidIndex, first_original = kInvalidIndex;
   for (std::size_t e = 0; e < table.num_edges(); ++e) {
     const auto inc = table.edge(e);
     if (inc.size() < 2) continue;
@@ -61,9 +62,19 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
             other_vertex(tv[ti], a, b) == other_vertex(tv[tj], a, b)) {
           tris.removed[tj] = 1;
           ++found.duplicate_faces;
+          if (tj < first_duplicate) {
+            first_duplicate = tj;
+            first_original = ti;
+          }
         }
       }
   }
+  if (options.strict && first_duplicate != kInvalidIndex)
+    throw InputError(src, 0, fmt::format("face {}", tris.source_face[first_duplicate]),
+                     fmt::format("triangle ({}, {}, {}) repeats face {} (duplicate; rejected by "
+                                 "--strict)",
+                                 tv[first_duplicate][0], tv[first_duplicate][1],
+                                 tv[first_duplicate][2], tris.source_face[first_original]));
   if (found.duplicate_faces > 0) drop_removed(table, tris.removed);
 
   // partner[c]: the other corner-edge of c's edge when that edge is manifold.
@@ -127,6 +138,10 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
   }
   for (std::size_t t = 0; t < nt; ++t)
     if (flip[t] != 0) {
+      if (options.strict)
+        throw InputError(src, 0, fmt::format("face {}", tris.source_face[t]),
+                         "its orientation disagrees with the rest of its component and would be "
+                         "flipped (rejected by --strict)");
       std::swap(tv[t][1], tv[t][2]);
       std::swap(tris.corners[t][1], tris.corners[t][2]);
     }

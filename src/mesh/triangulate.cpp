@@ -19,13 +19,13 @@ bool inside_triangle(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const E
 
 }  // namespace
 
-void triangulate_polygon(std::span<const Eigen::Vector3d> points,
+bool triangulate_polygon(std::span<const Eigen::Vector3d> points,
                          std::vector<std::array<Index, 3>>& out) {
   const auto n = static_cast<Index>(points.size());
-  if (n < 3) return;
+  if (n < 3) return true;
   if (n == 3) {
     out.push_back({0, 1, 2});
-    return;
+    return true;
   }
   // Newell's normal is robust for non-planar and non-convex polygons.
   Eigen::Vector3d normal = Eigen::Vector3d::Zero();
@@ -35,7 +35,7 @@ void triangulate_polygon(std::span<const Eigen::Vector3d> points,
   };
   if (!(normal.squaredNorm() > 0.0)) {
     fan();
-    return;
+    return false;
   }
   normal.normalize();
   const Eigen::Vector3d u = normal.unitOrthogonal();
@@ -68,10 +68,11 @@ void triangulate_polygon(std::span<const Eigen::Vector3d> points,
   }
   if (ring.size() == 3) {
     out.push_back({ring[0], ring[1], ring[2]});
-    return;
+    return true;
   }
   out.resize(first_out);
   fan();
+  return false;
 }
 
 }  // namespace rectatlas::detail
