@@ -108,6 +108,20 @@ LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repai
   LoadedInput in{io::read_mesh(file, {}, repair), {}};
   in.report = mesh_report(in.repaired.mesh, &in.repaired.report);
   in.report["file"] = file;
+  // Notes, not progress: they say what the mesh the results describe differs from, so -q keeps
+  // them. The reader's notes each get a line; the repairs share one.
+  const mesh::RepairReport& repairs = in.repaired.report;
+  std::string repaired;
+  for (std::size_t i = 0; i < repairs.warnings.size(); ++i) {
+    if (i < repairs.read_warnings.size()) {
+      std::fprintf(stderr, "rectatlas: warning: %s: %s\n", file.c_str(),
+                   repairs.warnings[i].c_str());
+    } else {
+      repaired += (repaired.empty() ? "" : "; ") + repairs.warnings[i];
+    }
+  }
+  if (!repaired.empty())
+    std::fprintf(stderr, "rectatlas: note: %s: repaired: %s\n", file.c_str(), repaired.c_str());
   const std::size_t faces = in.repaired.mesh.num_faces();
   const auto components = in.report["components"].get<std::size_t>();
   if (!repair.weld_vertices && faces >= 16 && 4 * components >= faces) {
