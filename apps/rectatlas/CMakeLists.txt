@@ -6,6 +6,7 @@ add_executable(rectatlas_cli
   command_atlas.cpp
   atlas_report.cpp
   output_dir.cpp
+  folder_lock.cpp
   mesh_report.cpp
   progress.cpp
 )

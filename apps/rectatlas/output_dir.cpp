@@ -8,7 +8,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string_view>
 
@@ -33,20 +35,99 @@ bool is_output_name(const std::string& name) {
   return name.ends_with(".obj") && shapes::shape_from_name(name.substr(0, name.size() - 4));
 }
 
+// The hidden folders of one run, all with the suffix mkdtemp gave its working folder: the
+// working folder while it is written, renamed to the new set once the earlier outputs are in
+// the folder of the old set. That rename is the swap's commit point.
+constexpr std::string_view kRunPrefix = ".rectatlas-run-";
+constexpr std::string_view kNewPrefix = ".rectatlas-new-";
+constexpr std::string_view kOldPrefix = ".rectatlas-old-";
+
+fs::path hidden(const fs::path& dir, std::string_view prefix, std::string_view id) {
+  return dir / (std::string(prefix) + std::string(id));
+}
+
+// Renames every entry of `from` into `to`; what cannot be moved stays for the next try.
+void move_entries(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  for (const fs::directory_entry& e : fs::directory_iterator(from, ec)) {
+    std::error_code rename_ec;
+    fs::rename(e.path(), to / e.path().filename(), rename_ec);
+  }
+}
+
+// Completes a swap that reached its commit point, undoes one that did not, and removes the
+// working folders of runs that were killed. Only a holder of the folder's lock calls it, so no
+// hidden folder found is in use. Each step is safe to repeat when this is interrupted in turn.
+void recover(const fs::path& dir) {
+  std::error_code ec;
+  std::vector<std::string> names;
+  for (const fs::directory_entry& e : fs::directory_iterator(dir, ec))
+    if (std::string name = e.path().filename().string(); name.starts_with(".rectatlas-"))
+      names.push_back(std::move(name));
+  std::sort(names.begin(), names.end());
+  const auto each = [&](std::string_view prefix, auto&& fn) {
+    for (const std::string& name : names)
+      if (name.starts_with(prefix) && fs::exists(dir / name, ec))
+        fn(std::string_view(name).substr(prefix.size()));
+  };
+  each(kNewPrefix, [&](std::string_view id) {
+    move_entries(hidden(dir, kNewPrefix, id), dir);
+    fs::remove_all(hidden(dir, kOldPrefix, id), ec);
+    fs::remove(hidden(dir, kNewPrefix, id), ec);
+  });
+  each(kOldPrefix, [&](std::string_view id) {
+    move_entries(hidden(dir, kOldPrefix, id), dir);
+    fs::remove_all(hidden(dir, kRunPrefix, id), ec);
+    fs::remove(hidden(dir, kOldPrefix, id), ec);
+  });
+  each(kRunPrefix, [&](std::string_view id) { fs::remove_all(hidden(dir, kRunPrefix, id), ec); });
+}
+
+// RECTATLAS_TEST_KILL_AFTER_RENAMES=K kills the process (SIGKILL) right after the swap's K-th
+// rename, so that tests/test_output_dir.cpp can interrupt it at every step; unset, it does
+// nothing.
+class SwapSteps {
+ public:
+  SwapSteps() {
+    if (const char* k = std::getenv("RECTATLAS_TEST_KILL_AFTER_RENAMES")) left_ = std::atoi(k);
+  }
+  void renamed() {
+    if (left_ > 0 && --left_ == 0) std::raise(SIGKILL);
+  }
+
+ private:
+  int left_ = 0;
+};
+
 }  // namespace
+
+OutputDir::MadeFolders::~MadeFolders() {
+  std::error_code ec;
+  for (const fs::path& p : paths) fs::remove(p, ec);  // only if empty
+}
 
 OutputDir::OutputDir(const std::string& dir, const std::string& input, bool overwrite)
     : path_(dir) {
+  if (dir.empty()) throw UsageError("the output folder is an empty name; give -o a folder");
   std::error_code ec;
   if (!input.empty() && fs::exists(dir, ec) && fs::equivalent(dir, input, ec))
     throw UsageError(fmt::format("the output folder {} is the input file", dir));
   if (fs::exists(dir, ec) && !fs::is_directory(dir, ec))
     throw UsageError(fmt::format("{} exists and is not a folder", dir));
-  if (!fs::is_directory(dir, ec)) return;
+  for (fs::path p = path_; !p.empty() && p != p.parent_path() && !fs::exists(p, ec);
+       p = p.parent_path())
+    made_.paths.push_back(p);
+  fs::create_directories(path_, ec);
+  if (ec)
+    throw UsageError(fmt::format("cannot create the output folder {}: {}", dir, ec.message()));
+  lock_.emplace(path_);
+  recover(path_);
+
   fs::directory_iterator it(dir, ec);
-  if (ec) throw Error(fmt::format("{}: cannot list the folder: {}", dir, ec.message()));
+  if (ec) throw UsageError(fmt::format("{}: cannot list the folder: {}", dir, ec.message()));
   for (; it != fs::directory_iterator(); it.increment(ec)) {
     const std::string name = it->path().filename().string();
+    if (name == FolderLock::kFileName) continue;
     if (!overwrite)
       throw UsageError(
           fmt::format("the output folder {} is not empty (it holds {}); pass "
@@ -59,6 +140,12 @@ OutputDir::OutputDir(const std::string& dir, const std::string& input, bool over
                       "choose another output folder",
                       input, dir));
   }
+  // Inside the output folder, so that every rename of the swap stays on one filesystem.
+  std::string pattern = (path_ / (std::string(kRunPrefix) + "XXXXXX")).string();
+  if (mkdtemp(pattern.data()) == nullptr)
+    throw UsageError(
+        fmt::format("cannot write in the output folder {}: {}", dir, std::strerror(errno)));
+  stage_ = pattern;
 }
 
 OutputDir::~OutputDir() {
@@ -66,49 +153,44 @@ OutputDir::~OutputDir() {
   if (!stage_.empty()) fs::remove_all(stage_, ec);
 }
 
-const fs::path& OutputDir::path() {
-  if (!stage_.empty()) return stage_;
-  std::error_code ec;
-  fs::create_directories(path_, ec);
-  if (ec)
-    throw Error(fmt::format("{}: cannot create the folder: {}", path_.string(), ec.message()));
-  // A hidden folder inside the output folder: renames from it stay on one filesystem.
-  std::string pattern = (path_ / ".rectatlas-run-XXXXXX").string();
-  if (mkdtemp(pattern.data()) == nullptr)
-    throw Error(fmt::format("{}: cannot create a working folder: {}", path_.string(),
-                            std::strerror(errno)));
-  stage_ = pattern;
-  return stage_;
-}
-
 void OutputDir::finish() {
+  if (stage_.empty()) throw Error(fmt::format("{}: written twice", path_.string()));
+  const std::string id = stage_.filename().string().substr(kRunPrefix.size());
+  const fs::path aside = hidden(path_, kOldPrefix, id);
+  const fs::path ready = hidden(path_, kNewPrefix, id);
   std::error_code ec;
-  std::vector<std::string> written, foreign;
-  for (const fs::directory_entry& e : fs::directory_iterator(path(), ec))
+  std::vector<std::string> written, earlier, foreign;
+  for (const fs::directory_entry& e : fs::directory_iterator(stage_, ec))
     written.push_back(e.path().filename().string());
-  std::vector<fs::path> stale;
   for (const fs::directory_entry& e : fs::directory_iterator(path_, ec)) {
     const std::string name = e.path().filename().string();
-    if (name == stage_.filename().string()) continue;
-    // A working folder left by a run that was killed is never anyone else's.
-    if (std::string_view(name).starts_with(".rectatlas-run-") ||
-        (is_output_name(name) && std::find(written.begin(), written.end(), name) == written.end()))
-      stale.push_back(e.path());
-    else if (!is_output_name(name))
-      foreign.push_back(name);
+    if (name == FolderLock::kFileName || e.path() == stage_) continue;
+    (is_output_name(name) ? earlier : foreign).push_back(name);
   }
-  for (const fs::path& p : stale) {
-    std::error_code remove_ec;
-    fs::remove_all(p, remove_ec);
-  }
-  for (const std::string& name : written) {
-    fs::rename(stage_ / name, path_ / name, ec);
-    if (ec)
-      throw Error(
-          fmt::format("{}: cannot move {} into place: {}", path_.string(), name, ec.message()));
-  }
-  fs::remove_all(stage_, ec);
+  // The earlier outputs go aside, the complete new set comes in, the earlier ones go: a run
+  // killed in between leaves what recover() needs to get back to one whole set.
+  SwapSteps steps;
+  const auto move = [&](const fs::path& from, const fs::path& to) {
+    fs::rename(from, to, ec);
+    if (ec) {
+      const std::string message = fmt::format("{}: cannot move {} into place: {}", path_.string(),
+                                              from.filename().string(), ec.message());
+      stage_.clear();
+      recover(path_);
+      throw Error(message);
+    }
+    steps.renamed();
+  };
+  if (!earlier.empty() && !fs::create_directory(aside, ec) && ec)
+    throw Error(fmt::format("{}: cannot make a folder: {}", path_.string(), ec.message()));
+  for (const std::string& name : earlier) move(path_ / name, aside / name);
+  move(stage_, ready);
+  for (const std::string& name : written) move(ready / name, path_ / name);
   stage_.clear();
+  fs::remove_all(aside, ec);
+  fs::remove(ready, ec);
+  made_.paths.clear();
+  lock_.reset();
   if (!foreign.empty()) {
     std::sort(foreign.begin(), foreign.end());
     std::string list;
