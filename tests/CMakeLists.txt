@@ -22,6 +22,7 @@ add_executable(rectatlas_tests
   test_cluster_merge.cpp
   test_cluster_lattice.cpp
   test_cli_cluster.cpp
+  test_cli_global.cpp
   test_output_dir.cpp
   test_chart_borders.cpp
   test_chart_corners.cpp

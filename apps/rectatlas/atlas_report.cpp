@@ -32,14 +32,14 @@ nlohmann::json borders_json(const chart::BorderTable& table) {
   return out;
 }
 
-// The process's peak resident memory so far (Linux reports ru_maxrss in KiB).
+}  // namespace
+
+// Linux reports ru_maxrss in KiB; it is /proc/self/status's VmHWM.
 double peak_rss_mb() {
   rusage usage{};
   if (getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
   return static_cast<double>(usage.ru_maxrss) / 1024.0;
 }
-
-}  // namespace
 
 nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, const atlas::Metrics& m,
                           const AtlasOptions& o) {
@@ -84,7 +84,6 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, cons
          {"edges", sg.halfedges.size()}});
   j["segments"] = segments;
   j["borders"] = borders_json(chart::border_table(cs));
-  j["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   j["parameterization"] = {{"gamma_attempts", s.gamma_attempts},
                            {"vertices_faired", s.vertices_faired},
                            {"vertices_inserted", s.vertices_inserted},

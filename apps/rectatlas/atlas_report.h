@@ -7,8 +7,11 @@
 
 namespace rectatlas::cli {
 
-//! Everything in atlas.json but "seconds" and "input", which the caller adds.
+//! Everything in atlas.json but "seconds", "memory" and "input", which the caller adds.
 nlohmann::json atlas_json(const chart::ChartSet& charts, const atlas::Atlas& atlas,
                           const atlas::Metrics& metrics, const AtlasOptions& options);
+
+//! The process's peak resident memory so far, in MiB (atlas.json's "memory").
+double peak_rss_mb();
 
 }  // namespace rectatlas::cli

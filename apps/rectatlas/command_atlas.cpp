@@ -24,6 +24,7 @@
 #include "mesh_report.h"
 #include "output_dir.h"
 #include "progress.h"
+#include "threads.h"
 
 namespace rectatlas::cli {
 namespace {
@@ -92,10 +93,12 @@ void report_refinement(const AtlasResult& made, nlohmann::json& report, const st
 }
 
 int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
+  const auto start = Clock::now();
+  // Before any computing: a folder that cannot be written is a usage error found at once.
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
+  opt.atlas.chart.threads = opt.atlas.cluster.threads = usable_threads(opt.atlas.chart.threads);
   LoadedInput in = load_input(opt.file, opt.repair, progress);
-  const auto start = Clock::now();
   const AtlasResult made = made_atlas(in.repaired.mesh, opt.atlas, opt.file, progress, nullptr);
   report_refinement(made, in.report, opt.file, global.quiet);
   write_atlas(made, opt.atlas, in.report, opt.file, out, progress, start);
@@ -185,10 +188,11 @@ void write_atlas(const AtlasResult& made, const AtlasOptions& options,
   std::vector<std::string> written = {"mesh.obj", "atlas.json", "atlas.png", "stretch.png",
                                       "preview.png"};
   // mesh.obj and the two layout pictures depend on nothing else written here: they are made
-  // beside atlas.json and the preview (and the sampled outputs), within --threads. The pictures
-  // lay a per-chart packing out as `single` does; given it, they do not pack again.
+  // beside atlas.json's content and the preview (and the sampled outputs), within --threads. The
+  // pictures lay a per-chart packing out as `single` does; given it, they do not pack again.
   tbb::task_arena arena(options.chart.threads > 0 ? options.chart.threads
                                                   : tbb::task_arena::automatic);
+  nlohmann::json report;
   arena.execute([&] {
     tbb::task_group side;
     side.run([&] {
@@ -211,16 +215,8 @@ void write_atlas(const AtlasResult& made, const AtlasOptions& options,
     });
     std::exception_ptr failure;
     try {
-      nlohmann::json report = atlas_json(cs, packed, m, options);
-      report["seconds"] = {{"cluster", made.seconds_cluster},
-                           {"parameterize", cs.stats.seconds_total},
-                           {"parameterize_borders", cs.stats.seconds_borders},
-                           {"parameterize_embedding", cs.stats.seconds_embedding},
-                           {"parameterize_optimization", cs.stats.seconds_optimization},
-                           {"pack", packed.seconds},
-                           {"total", since(start)}};
+      report = atlas_json(cs, packed, m, options);
       report["input"] = input_report;
-      write_text_file((dir / "atlas.json").string(), report.dump(2) + "\n");
       progress.stage("drawing");
       if (sampled)
         write_sampled_outputs(cs, single, options, dir, progress, written);
@@ -232,6 +228,16 @@ void write_atlas(const AtlasResult& made, const AtlasOptions& options,
     side.wait();  // rethrows a failure of the side tasks
     if (failure) std::rethrow_exception(failure);
   });
+  // Written last, so that its time and peak memory take in the pictures and the other files.
+  report["seconds"] = {{"cluster", made.seconds_cluster},
+                       {"parameterize", cs.stats.seconds_total},
+                       {"parameterize_borders", cs.stats.seconds_borders},
+                       {"parameterize_embedding", cs.stats.seconds_embedding},
+                       {"parameterize_optimization", cs.stats.seconds_optimization},
+                       {"pack", packed.seconds},
+                       {"total", since(start)}};
+  report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
+  write_text_file((dir / "atlas.json").string(), report.dump(2) + "\n");
   out.finish();
   progress.done();
   report_written(cs, packed, m, since(start), out.folder(), written);

@@ -15,6 +15,7 @@
 #include "mesh_report.h"
 #include "output_dir.h"
 #include "progress.h"
+#include "threads.h"
 
 namespace rectatlas::cli {
 namespace {
@@ -91,8 +92,10 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
 }
 
 int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
+  // Before any computing: a folder that cannot be written is a usage error found at once.
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
+  opt.cluster.threads = usable_threads(opt.cluster.threads);
   LoadedInput in = load_input(opt.file, opt.repair, progress);
   refine_input(in, opt.refine, opt.cluster);
   cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, out, progress);

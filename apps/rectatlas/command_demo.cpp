@@ -11,6 +11,7 @@
 #include "mesh_report.h"
 #include "output_dir.h"
 #include "progress.h"
+#include "threads.h"
 
 namespace rectatlas::cli {
 namespace {
@@ -23,7 +24,7 @@ struct DemoOptions {
   bool overwrite = false;
 };
 
-int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
+int run_demo(DemoOptions& opt, const GlobalOptions& global) {
   const auto shape = shapes::shape_from_name(opt.shape);
   if (!shape) {
     std::string names;
@@ -33,6 +34,7 @@ int run_demo(const DemoOptions& opt, const GlobalOptions& global) {
   }
   OutputDir out(opt.out_dir, "", opt.overwrite);
   Progress progress(global.quiet);
+  opt.atlas.chart.threads = opt.atlas.cluster.threads = usable_threads(opt.atlas.chart.threads);
   progress.stage("building " + opt.shape);
   const Mesh mesh = shapes::make_shape(*shape, opt.triangles);
   nlohmann::json seconds;

@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
       {"atlas", cli::add_atlas_command(app, global)},
       {"demo", cli::add_demo_command(app, global)},
   };
+  // Also after the command's name: `rectatlas atlas m.obj -o d -q` as well as `rectatlas -q atlas`.
+  for (CLI::App* sub : app.get_subcommands({}))
+    sub->add_flag("-q,--quiet", global.quiet, "No progress on stderr")->group("Global");
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,103 @@
+// The CLI's global options and figures: -q anywhere on the line, nothing on stderr for a
+// --threads beyond the cores, and atlas.json's peak memory taking in the whole run.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "cli_process.h"
+#include "cli_runner.h"
+#include "helpers.h"
+
+namespace rectatlas {
+namespace {
+
+namespace fs = std::filesystem;
+
+using test::CliProcess;
+using test::CliRun;
+using test::run_cli;
+
+std::string quote(const fs::path& p) {
+  std::string q = p.string();
+  q.insert(q.begin(), '\'');
+  q.push_back('\'');
+  return q;
+}
+
+//! A scratch folder holding a small torus (1008 faces) that rectatlas's demo wrote.
+class CliGlobal : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = new fs::path(test::scratch_dir("cli_global"));
+    const CliRun demo =
+        run_cli("-q demo --shape torus --triangles 1000 -o " + quote(*root_ / "demo"));
+    ASSERT_EQ(demo.exit_code, 0) << demo.output;
+    mesh_ = new fs::path(*root_ / "demo" / "torus.obj");
+  }
+  static void TearDownTestSuite() {
+    std::error_code ec;
+    fs::remove_all(*root_, ec);
+    delete root_;
+    delete mesh_;
+  }
+  fs::path out(const std::string& name) const {
+    return *root_ / (::testing::UnitTest::GetInstance()->current_test_info()->name() + name);
+  }
+  static fs::path* root_;
+  static fs::path* mesh_;
+};
+
+fs::path* CliGlobal::root_ = nullptr;
+fs::path* CliGlobal::mesh_ = nullptr;
+
+TEST_F(CliGlobal, QuietAfterTheCommand) {
+  CliRun run = run_cli("atlas " + quote(*mesh_) + " -o " + quote(out("atlas")) + " -q");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  run = run_cli("cluster " + quote(*mesh_) + " --quiet -o " + quote(out("cluster")));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  run = run_cli("info " + quote(*mesh_) + " -q");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  run = run_cli("demo --triangles 1000 -o " + quote(out("demo")) + " -q");
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+  run = run_cli("-q cluster " + quote(*mesh_) + " -o " + quote(out("before")));
+  EXPECT_EQ(run.exit_code, 0) << run.output;
+}
+
+// oneTBB warns on stderr when asked for more threads than it runs; the CLI never asks it to.
+// The torus makes no other line on stderr.
+TEST_F(CliGlobal, ThreadsBeyondTheCoresPrintNothing) {
+  for (const char* command : {"atlas", "cluster"}) {
+    const CliRun run = run_cli(std::string("-q ") + command + " " + quote(*mesh_) + " -o " +
+                                   quote(out(command)) + " --threads 1024",
+                               test::Capture::kStderr);
+    EXPECT_EQ(run.exit_code, 0) << run.output;
+    EXPECT_EQ(run.output, "") << command;
+  }
+}
+
+// atlas.json is written after the pictures, so its peak memory is the run's: at least nine
+// tenths of the kernel's count for the whole process (the rest is writing atlas.json itself).
+// Before, it was measured ahead of the pictures: 17 MB of 41.
+TEST_F(CliGlobal, PeakMemoryTakesInThePictures) {
+  const fs::path dir = out("atlas");
+  CliProcess run({"-q", "atlas", mesh_->string(), "-o", dir.string()});
+  ASSERT_EQ(run.wait(), 0);
+  std::ifstream in(dir / "atlas.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  const double reported_mb = j.at("memory").at("peak_rss_mb").get<double>();
+  const double measured_mb = static_cast<double>(run.max_rss_kib()) / 1024.0;
+  EXPECT_GE(reported_mb, 0.9 * measured_mb) << "measured " << measured_mb << " MB";
+  EXPECT_LE(reported_mb, measured_mb);
+  const nlohmann::json& s = j.at("seconds");
+  EXPECT_GE(s.at("total").get<double>(), s.at("cluster").get<double>() +
+                                             s.at("parameterize").get<double>() +
+                                             s.at("pack").get<double>());
+}
+
+}  // namespace
+}  // namespace rectatlas
