@@ -11,6 +11,7 @@ add_executable(rectatlas_tests
   test_read_obj.cpp
   test_read_ply.cpp
   test_read_off_stl.cpp
+  test_read_text_variants.cpp
   test_round_trip.cpp
   test_shared_meshes.cpp
   test_bad_inputs.cpp
@@ -21,6 +22,8 @@ add_executable(rectatlas_tests
   test_cluster_merge.cpp
   test_cluster_lattice.cpp
   test_cli_cluster.cpp
+  test_cli_global.cpp
+  test_output_dir.cpp
   test_chart_borders.cpp
   test_chart_corners.cpp
   test_chart_embed.cpp

@@ -15,6 +15,7 @@
 #include "mesh_report.h"
 #include "output_dir.h"
 #include "progress.h"
+#include "threads.h"
 
 namespace rectatlas::cli {
 namespace {
@@ -91,8 +92,10 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
 }
 
 int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
+  // Before any computing: a folder that cannot be written is a usage error found at once.
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
+  opt.cluster.threads = usable_threads(opt.cluster.threads);
   LoadedInput in = load_input(opt.file, opt.repair, progress);
   refine_input(in, opt.refine, opt.cluster);
   cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, out, progress);
@@ -108,6 +111,20 @@ LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repai
   LoadedInput in{io::read_mesh(file, {}, repair), {}};
   in.report = mesh_report(in.repaired.mesh, &in.repaired.report);
   in.report["file"] = file;
+  // Notes, not progress: they say what the mesh the results describe differs from, so -q keeps
+  // them. The reader's notes each get a line; the repairs share one.
+  const mesh::RepairReport& repairs = in.repaired.report;
+  std::string repaired;
+  for (std::size_t i = 0; i < repairs.warnings.size(); ++i) {
+    if (i < repairs.read_warnings.size()) {
+      std::fprintf(stderr, "rectatlas: warning: %s: %s\n", file.c_str(),
+                   repairs.warnings[i].c_str());
+    } else {
+      repaired += (repaired.empty() ? "" : "; ") + repairs.warnings[i];
+    }
+  }
+  if (!repaired.empty())
+    std::fprintf(stderr, "rectatlas: note: %s: repaired: %s\n", file.c_str(), repaired.c_str());
   const std::size_t faces = in.repaired.mesh.num_faces();
   const auto components = in.report["components"].get<std::size_t>();
   if (!repair.weld_vertices && faces >= 16 && 4 * components >= faces) {
