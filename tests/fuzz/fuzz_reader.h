@@ -1,7 +1,8 @@
 #pragma once
 // Shared body of the reader fuzz targets: parse, then repair what parsed. Only rectatlas::Error
 // may escape the library; anything else (a crash, a sanitizer report, another exception, a
-// timeout, memory beyond -rss_limit_mb) is a finding.
+// timeout, memory beyond -rss_limit_mb, a repaired mesh that breaks the half-edge invariants) is
+// a finding.
 
 #include <rectatlas/error.h>
 #include <rectatlas/io.h>
@@ -9,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <string>
 #include <string_view>
 
@@ -21,7 +23,9 @@ int run_reader(Parse parse, const std::uint8_t* data, std::size_t size, const st
     const PolygonSoup soup = parse(bytes, name);
     mesh::RepairOptions options;
     options.source = name;
-    mesh::repair(soup, options);
+    const mesh::RepairResult result = mesh::repair(soup, options);
+    // What repair returns is a valid half-edge mesh; anything else is a finding.
+    if (!result.mesh.check_invariants().empty()) std::abort();
   } catch (const Error&) {
     // Rejecting bad input with a message is the expected outcome.
   }
