@@ -53,6 +53,7 @@ add_library(rectatlas STATIC
   atlas/geometry_image.cpp
   atlas/texture.cpp
   atlas/make_atlas.cpp
+  atlas/canonical_frame.cpp
   io/file.cpp
   io/read.cpp
   io/read_mesh.cpp

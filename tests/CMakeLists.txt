@@ -42,6 +42,7 @@ add_executable(rectatlas_tests
   test_gltf.cpp
   test_atlas_outputs.cpp
   test_pipeline.cpp
+  test_hard_inputs.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)

@@ -140,8 +140,8 @@ TEST(AtlasCli, CoarseMeshGetsAWarningDenseOneDoesNot) {
 
 TEST(AtlasCli, AutoRefineKeepsTheBetterAtlas) {
   // --refine auto (the default) makes a coarse mesh into an atlas with its long edges bisected
-  // and without, and keeps the higher TE: a 32 x 16 UV sphere gains from the bisection (SE 0.56
-  // without), a 12-triangle box would lose its six exact squares.
+  // and without, and keeps the higher TE: a 32 x 16 UV sphere gains from the bisection (SE 0.79
+  // without); a 12-triangle box has six exact squares as it is, with nothing to gain.
   const fs::path dir = scratch("auto_refine");
   write_shape(shapes::sphere(32, 16), dir / "sphere.obj");
   write_shape(shapes::cube(1), dir / "box.obj");
@@ -163,10 +163,12 @@ TEST(AtlasCli, AutoRefineKeepsTheBetterAtlas) {
   EXPECT_DOUBLE_EQ(choice.at("texture_efficiency_unrefined").get<double>(), te(sphere_kept));
   EXPECT_DOUBLE_EQ(choice.at("texture_efficiency_refined").get<double>(), te(sphere));
   EXPECT_GT(sphere.at("metrics").at("stretch_efficiency").get<double>(),
-            sphere_kept.at("metrics").at("stretch_efficiency").get<double>() + 0.2);
+            sphere_kept.at("metrics").at("stretch_efficiency").get<double>() + 0.1);
 
   const nlohmann::json box = atlas("box", "auto");
   EXPECT_EQ(box.at("input").at("auto_refine").at("kept"), "unrefined");
+  EXPECT_FALSE(box.at("input").at("auto_refine").at("compared").get<bool>());
+  EXPECT_TRUE(box.at("input").at("auto_refine").at("texture_efficiency_refined").is_null());
   EXPECT_FALSE(box.at("input").contains("refined"));
   EXPECT_EQ(box.at("charts").size(), 6U);
   EXPECT_DOUBLE_EQ(box.at("metrics").at("stretch_efficiency").get<double>(), 1.0);
@@ -248,7 +250,9 @@ TEST(AtlasCli, CornerSearchCanBeTurnedOff) {
     EXPECT_EQ(j["options"]["width_search"].get<int>(), 6);
     se.push_back(j["metrics"]["stretch_efficiency"].get<double>());
   }
-  EXPECT_DOUBLE_EQ(se[0], expected.stats.stretch_optimized.efficiency);
+  // The library's Phase II on the input against the CLI's in the canonical frame (positions
+  // within 2^-33 of the input's).
+  EXPECT_NEAR(se[0], expected.stats.stretch_optimized.efficiency, 1e-8);
   EXPECT_NE(se[0], se[1]) << "the search changed no chart of the creature";
   EXPECT_EQ(run_cli("-q atlas '" + (dir / "c.obj").string() + "' -o '" + (dir / "bad").string() +
                     "' --width-search -1")

@@ -84,7 +84,14 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, cons
          {"edges", sg.halfedges.size()}});
   j["segments"] = segments;
   j["borders"] = borders_json(chart::border_table(cs));
+  const chart::GammaChoice& g = s.gamma_choice;
   j["parameterization"] = {{"gamma_attempts", s.gamma_attempts},
+                           {"gamma_first", g.gamma},
+                           {"requested_texels", g.requested_texels},
+                           {"minimum_texels", g.minimum_texels},
+                           {"resolution_raised", g.resolution_raised},
+                           {"length_capped", g.length_capped},
+                           {"charts_widened", s.charts_widened},
                            {"vertices_faired", s.vertices_faired},
                            {"vertices_inserted", s.vertices_inserted},
                            {"crossing_edges_split", s.crossing_edges_split},

@@ -67,7 +67,7 @@ void report_refinement(const AtlasResult& made, nlohmann::json& report, const st
   const RefineReport& r = made.refine;
   if (r.refined) {
     report["refined"] = refinement_json(r.max_edge, r.split, r.faces_before, made.mesh.num_faces());
-    warn_if_refinement_stopped(name, r.max_edge, r.split, made.mesh.num_faces());
+    note_if_refinement_stopped(name, r.max_edge, r.split, made.mesh.num_faces(), quiet);
   }
   if (!r.coarse) return;
   const auto te = [](const std::optional<double>& x) {
@@ -170,13 +170,49 @@ void warn_if_coarse(const Mesh& mesh, const cluster::ClusterOptions& options,
                               : "--refine 0.25 bisects the long edges first");
 }
 
+// When --resolution could not be met as asked (chart::GammaChoice), or a chart is narrower than
+// a texel and was widened to the minimum, stderr says so with the density used.
+void warn_about_density(const chart::ChartSet& cs, const atlas::Atlas& packed,
+                        const AtlasOptions& options, const std::string& name) {
+  const chart::GammaChoice& g = cs.stats.gamma_choice;
+  const int n = options.chart.resolution;
+  if (g.resolution_raised)
+    std::fprintf(stderr,
+                 "rectatlas: warning: %s: --resolution %d is below what these %zu charts need "
+                 "(every side at least a texel): the atlas is %lldx%lld at %.6g texels per "
+                 "unit\n",
+                 name.c_str(), n, cs.rectangles.size(), static_cast<long long>(packed.width),
+                 static_cast<long long>(packed.height), cs.gamma);
+  if (g.length_capped)
+    std::fprintf(stderr,
+                 "rectatlas: warning: %s: a chart would be longer than %d texels at the density "
+                 "--resolution %d asks for, so it is lowered to %.6g texels per unit: the atlas "
+                 "is %lldx%lld\n",
+                 name.c_str(), n, n, cs.gamma, static_cast<long long>(packed.width),
+                 static_cast<long long>(packed.height));
+  const std::vector<Index>& thin = cs.stats.charts_widened;
+  if (!thin.empty()) {
+    const chart::ChartRectangle& r = cs.rectangles[thin.front()];
+    std::fprintf(stderr,
+                 "rectatlas: warning: %s: %zu chart%s narrower than half a texel at %.6g texels "
+                 "per unit, widened to the minimum of one texel and sampled more densely across "
+                 "than along (chart %u: %lldx%lld texels)\n",
+                 name.c_str(), thin.size(), thin.size() == 1 ? " is" : "s are", cs.gamma,
+                 thin.front(), static_cast<long long>(r.width), static_cast<long long>(r.height));
+  }
+}
+
 void write_atlas(const AtlasResult& made, const AtlasOptions& options,
                  const nlohmann::json& input_report, const std::string& name, OutputDir& out,
                  Progress& progress, Clock::time_point start) {
   const chart::ChartSet& cs = made.charts;
   const atlas::Atlas& packed = made.atlas;
   const atlas::Metrics& m = made.metrics;
-  warn_if_coarse(made.mesh, options.cluster, m, name, made.refine.compared || made.refine.refined);
+  warn_about_density(cs, packed, options, name);
+  // A widened chart's SE says nothing about the triangles' size.
+  if (cs.stats.charts_widened.empty())
+    warn_if_coarse(made.mesh, options.cluster, m, name,
+                   made.refine.compared || made.refine.refined);
   // The preview, the geometry images and the GLB share one texture over one atlas: a per-chart
   // packing is laid out side by side for them.
   const atlas::Atlas single = atlas::side_by_side(packed);

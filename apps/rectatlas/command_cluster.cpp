@@ -97,7 +97,7 @@ int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
   Progress progress(global.quiet);
   opt.cluster.threads = usable_threads(opt.cluster.threads);
   LoadedInput in = load_input(opt.file, opt.repair, progress);
-  refine_input(in, opt.refine, opt.cluster);
+  refine_input(in, opt.refine, opt.cluster, global.quiet);
   cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, out, progress);
   out.finish();
   return 0;
@@ -138,7 +138,8 @@ LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repai
   return in;
 }
 
-void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options) {
+void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options,
+                  bool quiet) {
   if (!(refine > 0.0)) return;
   Mesh& mesh = in.repaired.mesh;
   const double max_edge = refine * cluster::chart_radius(mesh, options);
@@ -146,7 +147,8 @@ void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions&
   const mesh::RefineResult r = mesh::bisect_long_edges(
       mesh, {.max_length = max_edge, .max_faces = mesh::refine_face_budget(faces)});
   in.report["refined"] = refinement_json(max_edge, r, faces, mesh.num_faces());
-  warn_if_refinement_stopped(in.report["file"].get<std::string>(), max_edge, r, mesh.num_faces());
+  note_if_refinement_stopped(in.report["file"].get<std::string>(), max_edge, r, mesh.num_faces(),
+                             quiet);
 }
 
 nlohmann::json refinement_json(double max_edge, const mesh::RefineResult& split,
@@ -160,12 +162,12 @@ nlohmann::json refinement_json(double max_edge, const mesh::RefineResult& split,
           {"faces", faces}};
 }
 
-void warn_if_refinement_stopped(const std::string& name, double max_edge,
-                                const mesh::RefineResult& split, std::size_t faces) {
-  if (!split.stopped) return;
+void note_if_refinement_stopped(const std::string& name, double max_edge,
+                                const mesh::RefineResult& split, std::size_t faces, bool quiet) {
+  if (!split.stopped || quiet) return;
   std::fprintf(stderr,
-               "rectatlas: warning: %s: the refinement stopped at %zu faces (%zu times the "
-               "input's, at least %zu), with edges up to %.3g left of the %.3g asked for\n",
+               "rectatlas: note: %s: the refinement stopped at %zu faces, its limit (%zu times "
+               "the input's, at least %zu), with edges up to %.3g long left (%.3g asked for)\n",
                name.c_str(), faces, mesh::kRefineGrowth, mesh::kRefineFloor, split.longest_left,
                max_edge);
 }

@@ -44,15 +44,16 @@ LoadedInput load_input(const std::string& file, const mesh::RepairOptions& repai
 void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair);
 //! With refine > 0, bisects every edge of the input longer than refine × the chart radius
 //! (options.max_chart_radius × sqrt(area), or the default fraction without a cap), within
-//! mesh::refine_face_budget() faces, records it in the report under "refined", and warns on
-//! stderr when the budget stopped it. \throws UsageError as mesh::bisect_long_edges().
-void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options);
+//! mesh::refine_face_budget() faces, records it in the report under "refined", and notes on
+//! stderr when the budget stopped it (unless quiet). \throws UsageError as mesh::bisect_long_edges().
+void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options,
+                  bool quiet);
 //! The report's "refined": the bisection's edge length and what it did.
 nlohmann::json refinement_json(double max_edge, const mesh::RefineResult& split,
                                std::size_t faces_before, std::size_t faces);
-//! The warning for a refinement that stopped at its face budget.
-void warn_if_refinement_stopped(const std::string& name, double max_edge,
-                                const mesh::RefineResult& split, std::size_t faces);
+//! The note on stderr for a refinement that stopped at its face budget (none when quiet).
+void note_if_refinement_stopped(const std::string& name, double max_edge,
+                                const mesh::RefineResult& split, std::size_t faces, bool quiet);
 //! Adds --refine R (see refine_input()); with `auto_help`, also --refine auto, which sets
 //! rectatlas::kAutoRefine and is explained by that text.
 void add_refine_option(CLI::App& cmd, double& refine, const std::string& auto_help = {});

@@ -94,8 +94,15 @@ struct GammaChoice {
   bool length_capped = false;
 };
 
+//! Every rectangle side is at least one texel, so every chart has at least 2 × 2 samples: a
+//! chart narrower than half a texel at γ (its area × γ² over its longer side) is widened to
+//! that minimum, and sampled more densely across than along.
+inline constexpr double kWidenedBelowTexels = 0.5;
+
 struct ChartStats {
   GammaChoice gamma_choice;           //!< with texels_per_unit, only its gamma is set
+  //! The charts widened to the one-texel minimum (kWidenedBelowTexels), in chart order.
+  std::vector<Index> charts_widened;
   int gamma_attempts = 0;             //!< 1 when the first γ worked
   std::size_t vertices_inserted = 0;  //!< border fairing, corners and crossing-edge splits
   std::size_t vertices_faired = 0;    //!< border vertices whose wedge the fairing cut off

@@ -50,7 +50,7 @@ inline constexpr double kCoarseRatio = 0.2;
 //! The bisection kAutoRefine tries on a coarse mesh.
 inline constexpr double kAutoRefineRatio = 0.25;
 //! A coarse mesh whose atlas as it is reaches this SE is not refined by kAutoRefine.
-inline constexpr double kAutoRefineKeepSE = 0.9;
+inline constexpr double kAutoRefineKeepSE = 0.85;
 
 //! What the refinement did.
 struct RefineReport {
@@ -84,7 +84,11 @@ struct AtlasResult {
 
 //! Phase I (or `clustering` when given, made with options.cluster on this very mesh; no
 //! refinement then), Phase II and the packing, each checked against DESIGN.md's invariants.
-//! Deterministic: the same mesh and options give the same result on any thread count.
+//! Deterministic: the same mesh and options give the same result on any thread count. It all
+//! runs on the mesh moved and scaled into the unit cube, positions snapped to 2^-32 of it, so
+//! the same mesh scaled or moved gives the same charts, and coordinates near 1e300 or 1e-300
+//! work; the result is put back into the input's frame (the input's vertices keep their exact
+//! positions), its metrics as measured in the unit cube.
 //! \throws UsageError for invalid options; MethodError when a stage fails or an invariant does
 //! not hold (with kAutoRefine on a coarse mesh, only when both attempts fail).
 AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options = {},

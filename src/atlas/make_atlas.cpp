@@ -6,7 +6,10 @@
 #include <fmt/format.h>
 
 #include <exception>
+#include <optional>
 #include <utility>
+
+#include "atlas/canonical_frame.h"
 
 namespace rectatlas {
 namespace {
@@ -55,14 +58,10 @@ AtlasResult refined_atlas(const Mesh& mesh, double max_edge, const AtlasOptions&
   return r;
 }
 
-}  // namespace
-
-AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
-                       const cluster::Clustering* clustering) {
+// make_atlas() on a mesh in its canonical frame.
+AtlasResult atlas_in_frame(const Mesh& mesh, const AtlasOptions& options,
+                           const cluster::Clustering* clustering) {
   const double refine = options.refine;
-  if (!(refine == kAutoRefine || (refine >= 0.0 && refine <= 100.0)))
-    throw UsageError(
-        fmt::format("the refinement ratio {} must be kAutoRefine or in [0, 100]", refine));
   // What the choice saw, for every result; refined_atlas() fills in what the bisection did.
   RefineReport seen;
   seen.mean_longest_edge = mesh::mean_longest_edge(mesh);
@@ -84,11 +83,12 @@ AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
   if (!seen.coarse) return finish(atlas_of(mesh, options, nullptr));
 
   // Triangles large against the charts are Phase II's weakest case, and bisecting their long
-  // edges helps most such meshes (spot, a UV sphere, a polygon's fan of slivers) but not all (a
-  // fanned disc, a 12-triangle box; docs/chart.md). So the atlas as it is comes first; where its
-  // SE leaves little to gain, it is kept; else the refined one (of at most refine_face_budget()
-  // faces, so it costs a bounded multiple of the first) is made too, and the one of higher TE is
-  // kept. Either may fail on its own, only both failing fails.
+  // edges helps most such meshes (spot, a UV sphere, a polygon's fan of slivers: all below SE
+  // 0.82 as they are) but not all (a fanned disc at 0.86, a 12-triangle box at 1; docs/chart.md).
+  // So the atlas as it is comes first and is kept at kAutoRefineKeepSE or more; else the refined
+  // one (of at most refine_face_budget() faces, so it costs a bounded multiple of the first) is
+  // made too, and the one of higher TE is kept. Either may fail on its own, only both failing
+  // fails.
   std::optional<AtlasResult> plain, fine;
   std::exception_ptr failure;
   try {
@@ -108,6 +108,24 @@ AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
   const bool keep_fine =
       fine && (!plain || fine->metrics.texture_efficiency > plain->metrics.texture_efficiency);
   return finish(std::move(keep_fine ? *fine : *plain));
+}
+
+}  // namespace
+
+AtlasResult make_atlas(const Mesh& mesh, const AtlasOptions& options,
+                       const cluster::Clustering* clustering) {
+  const double refine = options.refine;
+  if (!(refine == kAutoRefine || (refine >= 0.0 && refine <= 100.0)))
+    throw UsageError(
+        fmt::format("the refinement ratio {} must be kAutoRefine or in [0, 100]", refine));
+  detail::CanonicalFrame frame = detail::canonical_frame(mesh);
+  const Mesh canonical = detail::to_canonical(mesh, frame);
+  std::optional<cluster::Clustering> given;
+  if (clustering != nullptr) given = detail::clustering_to_canonical(*clustering, frame);
+  AtlasResult r = atlas_in_frame(canonical, detail::options_to_canonical(options, frame),
+                                 given ? &*given : nullptr);
+  detail::from_canonical(r, mesh, frame);
+  return r;
 }
 
 }  // namespace rectatlas

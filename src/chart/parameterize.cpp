@@ -144,6 +144,21 @@ GammaChoice gamma_for_resolution(const Mesh& mesh, const cluster::Clustering& cl
   return c;
 }
 
+std::vector<Index> widened_charts(const ChartSet& cs) {
+  std::vector<double> area(cs.rectangles.size(), 0.0);
+  for (Face f : cs.mesh.faces())
+    area[cs.clustering.face_cluster[f.idx()]] += mesh::face_area(cs.mesh, f);
+  std::vector<Index> widened;
+  for (std::size_t k = 0; k < cs.rectangles.size(); ++k) {
+    const ChartRectangle& r = cs.rectangles[k];
+    const auto longer = static_cast<double>(std::max(r.width, r.height));
+    if (std::min(r.width, r.height) <= 1 &&
+        area[k] * cs.gamma * cs.gamma / longer < kWidenedBelowTexels)
+      widened.push_back(static_cast<Index>(k));
+  }
+  return widened;
+}
+
 }  // namespace
 
 ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
@@ -289,6 +304,7 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
     break;
   }
   out.stats.charts_split = out.rectangles.size() - clustering.clusters.size();
+  out.stats.charts_widened = widened_charts(out);
   out.stats.embeddings_reused = cache.hits;
   out.stats.stretch_embedded = embedded.summary();
 

@@ -39,8 +39,19 @@ std::vector<double> barycentric_areas(const Mesh& mesh) {
 double face_area(const Mesh& mesh, Face f) { return 0.5 * face_cross(mesh, f).norm(); }
 
 Eigen::Vector3d face_normal(const Mesh& mesh, Face f) {
-  const Eigen::Vector3d n = face_cross(mesh, f);
-  const double len = n.norm();
+  Eigen::Vector3d n = face_cross(mesh, f);
+  double len = n.norm();
+  if (!(len > 1e-280 && len < 1e280)) {
+    // Coordinates near 1e300 or 1e-300: the product of two edges overflows or underflows unless
+    // they are scaled to about 1 first.
+    const auto v = mesh.vertices(f);
+    const Eigen::Vector3d a = mesh.position(v[1]) - mesh.position(v[0]);
+    const Eigen::Vector3d b = mesh.position(v[2]) - mesh.position(v[0]);
+    const double s = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
+    if (!(s > 0.0) || !std::isfinite(s)) return Eigen::Vector3d::Zero();
+    n = (a / s).cross(b / s);
+    len = n.norm();
+  }
   return len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
 }
 

@@ -197,10 +197,12 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
       lo = lo.cwiseMin(mesh.position(v));
       hi = hi.cwiseMax(mesh.position(v));
     }
-  const Eigen::Vector3d centre = 0.5 * (lo + hi);
+  // Halved before the sum and the norm taken stably, so that coordinates near 1e300 do not
+  // overflow.
+  const Eigen::Vector3d centre = 0.5 * lo + 0.5 * hi;
   double radius = 0.0;
   for (Vertex v : mesh.vertices())
-    if (used[v.idx()]) radius = std::max(radius, (mesh.position(v) - centre).norm());
+    if (used[v.idx()]) radius = std::max(radius, (mesh.position(v) - centre).stableNorm());
   if (!std::isfinite(radius)) throw UsageError("render: the mesh has non-finite positions");
   if (radius <= 0.0) radius = 1.0;
 
