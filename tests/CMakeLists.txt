@@ -43,6 +43,7 @@ add_executable(rectatlas_tests
   test_atlas_outputs.cpp
   test_pipeline.cpp
   test_hard_inputs.cpp
+  test_cli_info.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)

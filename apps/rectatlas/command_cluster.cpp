@@ -200,7 +200,10 @@ void add_refine_option(CLI::App& cmd, double& refine, const std::string& auto_he
 
 void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair) {
   cmd.add_flag("--strict", repair.strict,
-               "Reject non-manifold edges and vertices (exit 3) instead of splitting them");
+               "Reject (exit 3) any repair that changes the surface: removed faces (repeated "
+               "vertex, zero area, duplicate), polygons only a fan covers, non-manifold splits, "
+               "re-orientation; triangulating polygons, --weld and dropping unreferenced vertices "
+               "are still done");
   cmd.add_option_function<double>(
          "--weld",
          [&repair](double tolerance) {
