@@ -57,13 +57,17 @@ nlohmann::json mesh_report(const Mesh& mesh, const mesh::RepairReport* repair) {
                   {"nonmanifold_vertices", in.nonmanifold_vertices},
                   {"inconsistent_edges", in.inconsistent_edges}};
     j["repairs"] = {{"triangles_from_polygons", repair->triangles_from_polygons},
+                    {"polygons_triangulated_as_fans", repair->polygons_triangulated_as_fans},
                     {"faces_removed", repair->faces_removed},
                     {"vertices_welded", repair->vertices_welded},
                     {"unreferenced_vertices_removed", repair->unreferenced_vertices_removed},
                     {"vertices_added_by_split", repair->vertices_added_by_split},
                     {"faces_flipped", repair->faces_flipped},
                     {"components_reoriented", repair->components_reoriented}};
+    // As in RepairReport: "warnings" holds every line, the reader's first, and "read_warnings"
+    // the reader's alone, so that a reader of the report can tell them from the repairs.
     j["warnings"] = repair->warnings;
+    j["read_warnings"] = repair->read_warnings;
   }
   return j;
 }
@@ -105,14 +109,16 @@ std::string format_report(const nlohmann::json& j) {
        fmt::format("min {:.4g}  mean {:.4g}  median {:.4g}  max {:.4g}", el["min"].get<double>(),
                    el["mean"].get<double>(), el["median"].get<double>(), el["max"].get<double>()));
   if (j.contains("warnings")) {
+    // The reader's notes (an unknown OBJ keyword) are not repairs: they get a line of their own.
     const auto& w = j["warnings"];
-    if (w.empty()) {
-      line("repairs", "none");
-    } else {
-      std::string joined;
-      for (const auto& s : w) joined += (joined.empty() ? "" : "; ") + s.get<std::string>();
-      line("repairs", joined);
+    const std::size_t read = j.contains("read_warnings") ? j["read_warnings"].size() : 0;
+    std::string notes, repairs;
+    for (std::size_t i = 0; i < w.size(); ++i) {
+      std::string& joined = i < read ? notes : repairs;
+      joined += (joined.empty() ? "" : "; ") + w[i].get<std::string>();
     }
+    if (!notes.empty()) line("warnings", notes);
+    line("repairs", repairs.empty() ? "none" : repairs);
   }
   if (j.contains("seconds")) {
     std::string times;
