@@ -44,6 +44,8 @@ add_executable(rectatlas_tests
   test_pipeline.cpp
   test_hard_inputs.cpp
   test_cli_info.cpp
+  test_geometry_scale.cpp
+  test_cli_info.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)

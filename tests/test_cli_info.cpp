@@ -1,9 +1,10 @@
 // `rectatlas info`: what --strict's help says, the report's repairs and the reader's warnings
-// (text and --json).
+// (text and --json), and its figures at scales near the ends of the doubles.
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -113,6 +114,31 @@ TEST_F(CliInfoReport, CleanFileHasNoWarningsLine) {
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_TRUE(report_lines(run.output, "warnings").empty()) << run.output;
   EXPECT_EQ(report_lines(run.output, "repairs"), std::vector<std::string>{"none"});
+}
+
+// A triangle near 1e300 had its diagonal and edge lengths reported as inf, near 1e-300 as 0:
+// their squares overflowed or underflowed. Its area, sqrt(3)/2 · 1e±600, is beyond the doubles
+// and is rightly inf (null in JSON) or 0; at 1e±150 it is a double and is reported.
+TEST_F(CliInfoReport, FiguresAtTheEndsOfTheDoubles) {
+  for (const std::string v : {"1e300", "1e-300", "1e150", "1e-150"}) {
+    SCOPED_TRACE(v);
+    const double s = std::stod(v);
+    std::ofstream(file_) << "v " + v + " 0 0\nv 0 " + v + " 0\nv 0 0 " + v + "\nf 1 2 3\n";
+    const CliRun run = stdout_of("-q info --json '" + file_ + "'");
+    ASSERT_EQ(run.exit_code, 0) << run.output;
+    const nlohmann::json j = nlohmann::json::parse(run.output);
+    EXPECT_NEAR(j.at("bounding_box").at("diagonal").get<double>() / (std::sqrt(3.0) * s), 1.0,
+                1e-12);
+    for (const char* k : {"min", "mean", "median", "max"})
+      EXPECT_NEAR(j.at("edge_length").at(k).get<double>() / (std::sqrt(2.0) * s), 1.0, 1e-12) << k;
+    const double area = std::sqrt(3.0) / 2.0 * s * s;
+    if (std::isinf(area))
+      EXPECT_TRUE(j.at("area").is_null()) << j.at("area");
+    else if (area == 0.0)
+      EXPECT_EQ(j.at("area").get<double>(), 0.0);
+    else
+      EXPECT_NEAR(j.at("area").get<double>() / area, 1.0, 1e-12);
+  }
 }
 
 }  // namespace

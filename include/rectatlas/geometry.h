@@ -10,10 +10,13 @@
 
 namespace rectatlas::mesh {
 
+//! Correct (to rounding) at any scale whose area a double holds: coordinates near 1e150 or
+//! 1e-150 are measured scaled, where the plain cross product overflows or underflows.
 double face_area(const Mesh& mesh, Face f);
 //! Unit normal (counter-clockwise orientation); zero for a degenerate face.
 Eigen::Vector3d face_normal(const Mesh& mesh, Face f);
 double total_area(const Mesh& mesh);
+//! Correct at any scale a double holds (coordinates near 1e300 or 1e-300 too).
 double edge_length(const Mesh& mesh, Edge e);
 //! The longest of a face's three edges.
 double longest_edge(const Mesh& mesh, Face f);
@@ -37,7 +40,8 @@ std::vector<double> mean_curvature(const Mesh& mesh);
 struct BoundingBox {
   Eigen::Vector3d min = Eigen::Vector3d::Zero();
   Eigen::Vector3d max = Eigen::Vector3d::Zero();
-  double diagonal() const { return (max - min).norm(); }
+  //! |max - min|, correct at any scale a double holds (coordinates near 1e300 or 1e-300 too).
+  double diagonal() const;
 };
 //! Box of the vertices that belong to a face (all vertices if none does).
 BoundingBox bounding_box(const Mesh& mesh);

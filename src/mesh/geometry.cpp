@@ -12,6 +12,31 @@
 namespace rectatlas::mesh {
 namespace {
 
+// Where the plain formulas may have overflowed or underflowed: a length or an area outside
+// (kTiny, kHuge) comes from squares beyond the normal doubles (about 1e±308, so lengths beyond
+// about 1e±154), and is then measured again scaled. Inside, the plain result is the answer.
+constexpr double kTiny = 1e-150;
+constexpr double kHuge = 1e150;
+
+bool plain_is_safe(double x) { return x > kTiny && x < kHuge; }
+
+// v times 2^-e, exactly (a power of two): scaled formulas give the plain ones' bits wherever
+// neither overflows nor underflows.
+Eigen::Vector3d scaled(const Eigen::Vector3d& v, int e) {
+  return {std::scalbn(v.x(), -e), std::scalbn(v.y(), -e), std::scalbn(v.z(), -e)};
+}
+
+// |v| with v scaled to a largest coordinate in [1, 2) when the plain norm's squares overflow or
+// underflow (coordinates near 1e300 or 1e-300).
+double safe_norm(const Eigen::Vector3d& v) {
+  const double plain = v.norm();
+  if (plain_is_safe(plain)) return plain;
+  const double s = v.cwiseAbs().maxCoeff();
+  if (!(s > 0.0) || !std::isfinite(s)) return plain;  // zero, or a difference that overflowed
+  const int e = std::ilogb(s);
+  return std::scalbn(scaled(v, e).norm(), e);
+}
+
 Eigen::Vector3d face_cross(const Mesh& mesh, Face f) {
   const auto v = mesh.vertices(f);
   const Eigen::Vector3d& p0 = mesh.position(v[0]);
@@ -36,7 +61,19 @@ std::vector<double> barycentric_areas(const Mesh& mesh) {
 
 }  // namespace
 
-double face_area(const Mesh& mesh, Face f) { return 0.5 * face_cross(mesh, f).norm(); }
+double face_area(const Mesh& mesh, Face f) {
+  const double plain = 0.5 * face_cross(mesh, f).norm();
+  if (plain_is_safe(plain)) return plain;
+  // The cross product of edges near 1e150 overflows, of edges near 1e-150 underflows: the
+  // edges are scaled to about 1 first (an area beyond the doubles stays inf or 0).
+  const auto v = mesh.vertices(f);
+  const Eigen::Vector3d a = mesh.position(v[1]) - mesh.position(v[0]);
+  const Eigen::Vector3d b = mesh.position(v[2]) - mesh.position(v[0]);
+  const double s = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
+  if (!(s > 0.0) || !std::isfinite(s)) return plain;
+  const int e = std::ilogb(s);
+  return std::scalbn(0.5 * scaled(a, e).cross(scaled(b, e)).norm(), 2 * e);
+}
 
 Eigen::Vector3d face_normal(const Mesh& mesh, Face f) {
   Eigen::Vector3d n = face_cross(mesh, f);
@@ -63,7 +100,7 @@ double total_area(const Mesh& mesh) {
 
 double edge_length(const Mesh& mesh, Edge e) {
   const Halfedge h = mesh.halfedge(e, 0);
-  return (mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h))).norm();
+  return safe_norm(mesh.position(mesh.to_vertex(h)) - mesh.position(mesh.from_vertex(h)));
 }
 
 double longest_edge(const Mesh& mesh, Face f) {
@@ -153,6 +190,8 @@ std::vector<double> mean_curvature(const Mesh& mesh) {
   return h;
 }
 
+double BoundingBox::diagonal() const { return safe_norm(max - min); }
+
 BoundingBox bounding_box(const Mesh& mesh) {
   BoundingBox box;
   bool any = false;
@@ -177,10 +216,17 @@ EdgeLengthStats edge_length_stats(const Mesh& mesh) {
   for (Edge e : mesh.edges()) lengths[e.idx()] = edge_length(mesh, e);
   double sum = 0.0;
   for (double l : lengths) sum += l;
-  stats.mean = sum / static_cast<double>(lengths.size());
+  const auto n = static_cast<double>(lengths.size());
+  stats.mean = sum / n;
   const auto [lo, hi] = std::minmax_element(lengths.begin(), lengths.end());
   stats.min = *lo;
   stats.max = *hi;
+  if (std::isinf(sum) && std::isfinite(stats.max)) {
+    // Finite lengths near 1e308 whose sum overflows: summed scaled down by 2^64 (exactly).
+    sum = 0.0;
+    for (double l : lengths) sum += std::scalbn(l, -64);
+    stats.mean = std::scalbn(sum / n, 64);
+  }
   const auto mid = lengths.begin() + static_cast<std::ptrdiff_t>(lengths.size() / 2);
   std::nth_element(lengths.begin(), mid, lengths.end());
   stats.median = *mid;
