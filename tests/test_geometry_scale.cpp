@@ -28,7 +28,7 @@ void expect_relative(double got, double want) {
 }
 
 // Near 1e300 the squares overflowed (inf), near 1e-300 and 1e-160 they underflowed (0, or a
-// subnormal a part in 1e4 off).
+// subnormal 6 parts in 1e6 off at 1e-160).
 TEST(GeometryScale, LengthsAndDiagonalAtAnyScale) {
   for (const double s : {1e300, 1e-300, 1e200, 1e-200, 1e-160, 1.5e-154, 1e160, 1e308, 1e-307}) {
     SCOPED_TRACE(s);
