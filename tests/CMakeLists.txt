@@ -45,6 +45,9 @@ add_executable(rectatlas_tests
   test_hard_inputs.cpp
   test_cli_info.cpp
   test_geometry_scale.cpp
+  test_cli_clusters_json.cpp
+  test_cli_info.cpp
+  test_geometry_scale.cpp
   test_cli_info.cpp
   atlas_checker.cpp
 )

@@ -8,9 +8,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
+#include "atlas_report.h"
 #include "commands.h"
 #include "mesh_report.h"
 #include "output_dir.h"
@@ -29,6 +31,7 @@ struct ClusterCommandOptions {
   bool overwrite = false;
 };
 
+// Everything in clusters.json but "seconds", "memory" and "input", which come last.
 nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::ClusterOptions& o) {
   nlohmann::json j;
   j["format"] = "rectatlas-clusters";
@@ -67,9 +70,6 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                  {"clusters_merged", s.clusters_merged},
                  {"faces_smoothed", s.faces_smoothed},
                  {"median_rectangularity", rect.empty() ? 0.0 : rect[rect.size() / 2]}};
-  j["seconds"] = {{"seeding", s.seconds_seeding},    {"growth", s.seconds_growth},
-                  {"realign", s.seconds_realign},    {"field", s.seconds_field},
-                  {"final_growth", s.seconds_final}, {"total", s.seconds_total}};
   j["options"] = {{"stretch_bound", o.stretch_bound},
                   {"smoothness_angle", o.smoothness_angle},
                   {"retry_smoothness_angle", o.retry_smoothness_angle},
@@ -92,13 +92,14 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
 }
 
 int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
+  const auto start = std::chrono::steady_clock::now();
   // Before any computing: a folder that cannot be written is a usage error found at once.
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
   opt.cluster.threads = usable_threads(opt.cluster.threads);
   LoadedInput in = load_input(opt.file, opt.repair, progress);
   refine_input(in, opt.refine, opt.cluster, global.quiet);
-  cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, out, progress);
+  cluster_and_write(in.repaired.mesh, opt.cluster, in.report, opt.file, out, progress, start);
   out.finish();
   return 0;
 }
@@ -235,9 +236,10 @@ cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions
 
 cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
                                       const nlohmann::json& input_report, const std::string& name,
-                                      OutputDir& out, Progress& progress) {
-  cluster::Clustering result = checked_clustering(mesh, std::move(options), progress);
-  // The folder is made only once there is something to write into it.
+                                      OutputDir& out, Progress& progress,
+                                      std::chrono::steady_clock::time_point start) {
+  cluster::Clustering result = checked_clustering(mesh, options, progress);
+  // OutputDir's working folder, made before the clustering: finish() moves the files in.
   const std::filesystem::path dir = out.path();
 
   progress.stage("writing");
@@ -247,10 +249,6 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
                                "in its frame (surface units)",
                                name, result.clusters.size()));
 
-  nlohmann::json report = cluster_json(result, options);
-  report["input"] = input_report;
-  write_text_file((dir / "clusters.json").string(), report.dump(2) + "\n");
-
   std::vector<Eigen::Vector3f> palette = render::distinct_colors(result.clusters.size());
   std::vector<Eigen::Vector3f> colors(mesh.num_faces());
   for (Face f : mesh.faces()) colors[f.idx()] = palette[result.face_cluster[f.idx()]];
@@ -258,6 +256,22 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
   for (const render::View& v : render::default_views(2))
     views.push_back(render::render_face_colors(mesh, colors, v));
   render::write_png((dir / "charts.png").string(), render::hconcat(views));
+
+  // Written last, so that its time (from the start of the run, reading included) and peak
+  // memory take in the pictures and the other files, as atlas.json's do.
+  nlohmann::json report = cluster_json(result, options);
+  report["input"] = input_report;
+  const cluster::ClusterStats& s = result.stats;
+  report["seconds"] = {
+      {"seeding", s.seconds_seeding},
+      {"growth", s.seconds_growth},
+      {"realign", s.seconds_realign},
+      {"field", s.seconds_field},
+      {"final_growth", s.seconds_final},
+      {"clustering", s.seconds_total},
+      {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+  report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
+  write_text_file((dir / "clusters.json").string(), report.dump(2) + "\n");
   progress.done();
 
   std::printf(

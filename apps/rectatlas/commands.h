@@ -12,6 +12,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <filesystem>
 
 #include <functional>
@@ -80,11 +81,13 @@ void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::jso
                      const cluster::Clustering* clustered = nullptr);
 //! Adds `atlas` (Phase I, Phase II, packing and the output contract of DESIGN.md).
 std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& global);
-//! Runs Phase I on a mesh and writes DIR/clusters.obj, clusters.json (with `input_report` under
-//! "input") and charts.png; prints a summary line. \throws MethodError if the result is invalid.
-cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
-                                      const nlohmann::json& input_report, const std::string& name,
-                                      OutputDir& out, Progress& progress);
+//! Runs Phase I on a mesh and writes DIR/clusters.obj, charts.png and, last, clusters.json (with
+//! `input_report` under "input", and the seconds since `start` and the peak memory so far);
+//! prints a summary line. \throws MethodError if the result is invalid.
+cluster::Clustering cluster_and_write(
+    const Mesh& mesh, cluster::ClusterOptions options, const nlohmann::json& input_report,
+    const std::string& name, OutputDir& out, Progress& progress,
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 
