@@ -348,7 +348,7 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& o) {
   // One thread count for every stage.
   cmd.add_option_function<int>(
          "--threads", [&o](int n) { o.chart.threads = o.cluster.threads = n; },
-         "Worker threads, 0 for all cores")
+         "Worker threads, 0 for all cores; more than the cores are cut down to them")
       ->check(CLI::Range(0, 1024))
       ->default_str("0");
 }

@@ -350,7 +350,8 @@ std::function<int()> add_cluster_command(CLI::App& app, const GlobalOptions& glo
   cmd->add_option("file", opt->file, "Mesh file (OBJ, PLY, OFF, STL)")->required();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   add_cluster_options(*cmd, opt->cluster);
-  cmd->add_option("--threads", opt->cluster.threads, "Worker threads, 0 for all cores")
+  cmd->add_option("--threads", opt->cluster.threads,
+                  "Worker threads, 0 for all cores; more than the cores are cut down to them")
       ->check(CLI::Range(0, 1024))
       ->capture_default_str();
   add_refine_option(*cmd, opt->refine);

@@ -21,6 +21,7 @@
 #include <limits>
 
 #include "mesh/row_span.h"
+#include "mesh/threads.h"
 
 namespace rectatlas::atlas {
 namespace {
@@ -320,7 +321,7 @@ GeometryImage sample_geometry(const chart::ChartSet& cs, const Atlas& atlas,
   out.height = atlas.height;
   const std::size_t pixels =
       static_cast<std::size_t>(atlas.width) * static_cast<std::size_t>(atlas.height);
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(mesh::arena_threads(options.threads));
   // Eigen's vectors start uninitialized: the images are zeroed in parallel, which spreads the
   // first touch of their pages (a 1024² atlas holds 48 MB) over the threads.
   out.positions.resize(pixels);

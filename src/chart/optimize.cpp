@@ -14,6 +14,7 @@
 
 #include "chart/cut_surface.h"
 #include "chart/loop_walk.h"
+#include "mesh/threads.h"
 
 namespace rectatlas::chart {
 namespace {
@@ -327,7 +328,7 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
   if (!(options.over_relaxation > 0.0 && options.over_relaxation < 2.0))
     throw UsageError("optimize_stretch: over_relaxation must be in (0, 2)");
   StretchOptimizationResult out;
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(mesh::arena_threads(options.threads));
   detail::CutSurface cut;
   arena.execute([&] { cut = detail::build_cut_surface(mesh, clustering); });
   std::vector<Vec2> uv(cut.num_nodes());

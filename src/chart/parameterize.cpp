@@ -14,6 +14,7 @@
 #include "chart/fair_borders.h"
 #include "chart/order_by_chart.h"
 #include "chart/split_chart.h"
+#include "mesh/threads.h"
 
 namespace rectatlas::chart {
 namespace {
@@ -198,7 +199,7 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
   detail::EmbeddingCache cache;
   Balance balance;
   StretchSums embedded;  // the whole mesh's, of the last round
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(mesh::arena_threads(options.threads));
   for (int round = 0;; ++round) {
     const auto t_borders = Clock::now();
     double gamma = gamma0;

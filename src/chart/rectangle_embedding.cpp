@@ -18,6 +18,7 @@
 #include "chart/embedding_cache.h"
 #include "chart/embedding_system.h"
 #include "chart/loop_walk.h"
+#include "mesh/threads.h"
 
 namespace rectatlas::chart {
 namespace {
@@ -192,7 +193,7 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
   if (options.threads < 0) throw UsageError("embed_charts: threads must be >= 0");
   RectangleEmbedding out;
   const std::size_t charts = borders.loops.size();
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(mesh::arena_threads(options.threads));
 
   // §5.3: split crossing edges, whose two ends would land on one side of the rectangle.
   detail::CutSurface cut;

@@ -27,6 +27,7 @@
 #include "cluster/straighten_borders.h"
 #include "cluster/territories.h"
 #include "mesh/renumber.h"
+#include "mesh/threads.h"
 
 namespace rectatlas::cluster {
 namespace {
@@ -406,7 +407,7 @@ double chart_radius(const Mesh& mesh, const ClusterOptions& options) {
 Clustering cluster(const Mesh& mesh, const ClusterOptions& options) {
   check_options(options);
   if (mesh.num_faces() == 0) return {};
-  tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
+  tbb::task_arena arena(mesh::arena_threads(options.threads));
   return arena.execute([&] {
     // The growth walks faces by adjacency: on a copy in spatial order it reads nearby memory
     // whatever the file's order (a shuffled horse took 1.8 times as long), and the result no
