@@ -47,12 +47,6 @@ add_executable(rectatlas_tests
   test_geometry_scale.cpp
   test_cli_clusters_json.cpp
   test_library_threads.cpp
-  test_cli_info.cpp
-  test_geometry_scale.cpp
-  test_cli_clusters_json.cpp
-  test_cli_info.cpp
-  test_geometry_scale.cpp
-  test_cli_info.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)
