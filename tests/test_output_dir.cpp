@@ -192,9 +192,11 @@ TEST_F(OutputFolder, InterruptedSwapEndsAsOneWholeSet) {
   old_set["notes.txt"] = "mine\n";
   std::map<std::string, std::string> new_set = contents(fresh);
   new_set["notes.txt"] = "mine\n";
+  // The time and the peak memory differ from run to run.
   const auto without_seconds = [](const std::string& text) {
     nlohmann::json j = nlohmann::json::parse(text);
     j.erase("seconds");
+    j.erase("memory");
     return j;
   };
   // 5 outputs aside, the commit, 3 outputs in.
