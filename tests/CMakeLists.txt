@@ -47,6 +47,7 @@ add_executable(rectatlas_tests
   test_geometry_scale.cpp
   test_cli_clusters_json.cpp
   test_library_threads.cpp
+  test_quality_floors.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)
