@@ -79,13 +79,35 @@ std::multiset<Corner> glb_corners(const fs::path& path, std::size_t& triangles) 
   return out;
 }
 
+// One CLI run per process on a 3000-face creature, shared by the tests below; the destructor
+// removes its folder.
+struct CreatureRun {
+  fs::path dir = scratch("creature");
+  fs::path out = dir / "out";
+  test::CliRun run;
+  CreatureRun() {
+    const fs::path input = dir / "creature.obj";
+    io::write_obj(input.string(), shapes::make_shape(shapes::Shape::kCreature, 3000));
+    run = test::run_cli("-q atlas '" + input.string() + "' -o '" + out.string() +
+                        "' --resolution 128 --geometry-image --glb");
+  }
+  CreatureRun(const CreatureRun&) = delete;
+  CreatureRun& operator=(const CreatureRun&) = delete;
+  ~CreatureRun() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
+};
+
+const CreatureRun& creature() {
+  static const CreatureRun run;
+  return run;
+}
+
 TEST(AtlasOutputs, GeometryImagesAndGlbOfTheCreature) {
-  const fs::path dir = scratch("creature");
-  const fs::path input = dir / "creature.obj";
-  io::write_obj(input.string(), shapes::make_shape(shapes::Shape::kCreature, 3000));
-  const fs::path out = dir / "out";
-  const test::CliRun run = test::run_cli("-q atlas '" + input.string() + "' -o '" + out.string() +
-                                         "' --resolution 128 --geometry-image --glb");
+  const CreatureRun& creature_run = creature();
+  const test::CliRun& run = creature_run.run;
+  const fs::path& out = creature_run.out;
   ASSERT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("positions.exr, normals.exr, mesh.glb"), std::string::npos)
       << run.output;
@@ -126,14 +148,16 @@ TEST(AtlasOutputs, GeometryImagesAndGlbOfTheCreature) {
   EXPECT_EQ(glb_triangles, obj_faces);
   EXPECT_GT(obj_faces, 2500U);
   EXPECT_TRUE(from_obj == from_glb) << "mesh.glb's corners differ from mesh.obj's";
+}
 
-  const test::ValidatorRun v = test::run_gltf_validator((out / "mesh.glb").string());
-  if (v.skipped.empty()) {
-    EXPECT_EQ(v.exit_code, 0) << v.output;
-  } else {
-    std::printf("glTF validation skipped: %s\n", v.skipped.c_str());
-  }
-  fs::remove_all(dir);
+TEST(AtlasOutputs, GlbOfTheCreaturePassesTheKhronosValidator) {
+  if (const std::string why = test::gltf_validator_missing(); !why.empty()) GTEST_SKIP() << why;
+  const CreatureRun& creature_run = creature();
+  ASSERT_EQ(creature_run.run.exit_code, 0) << creature_run.run.output;
+  const test::ValidatorRun v = test::run_gltf_validator((creature_run.out / "mesh.glb").string());
+  EXPECT_EQ(v.exit_code, 0) << v.output;
+  EXPECT_NE(v.output.find("\"errors\":0"), std::string::npos) << v.output;
+  EXPECT_NE(v.output.find("\"warnings\":0"), std::string::npos) << v.output;
 }
 
 TEST(AtlasOutputs, NoGeometryImagesOrGlbUnlessAsked) {

@@ -161,9 +161,9 @@ TEST(Gltf, ReadsBackWithTheMeshTheAtlasUvsAndTheTexture) {
 }
 
 TEST(Gltf, PassesTheKhronosValidator) {
+  if (const std::string why = test::gltf_validator_missing(); !why.empty()) GTEST_SKIP() << why;
   const TempGlb glb;
   const test::ValidatorRun run = test::run_gltf_validator(glb.path.string());
-  if (!run.skipped.empty()) GTEST_SKIP() << run.skipped;
   EXPECT_EQ(run.exit_code, 0) << run.output;
   EXPECT_NE(run.output.find("\"errors\":0"), std::string::npos) << run.output;
   EXPECT_NE(run.output.find("\"warnings\":0"), std::string::npos) << run.output;
