@@ -13,6 +13,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -109,8 +111,8 @@ TEST(GeometryImage, SharedBorderSamplesAreBitIdenticalInBothCharts) {
       ASSERT_EQ(g.mask[a[t]], 1) << "segment " << si << " offset " << t;
       ASSERT_EQ(g.mask[o[t]], 1) << "segment " << si << " offset " << t;
       EXPECT_TRUE(same_bits(g.positions[a[t]], g.positions[o[t]]))
-          << "segment " << si << " offset " << t << ": " << g.positions[a[t]].transpose()
-          << " vs " << g.positions[o[t]].transpose();
+          << "segment " << si << " offset " << t << ": " << g.positions[a[t]].transpose() << " vs "
+          << g.positions[o[t]].transpose();
       EXPECT_TRUE(same_bits(g.normals[a[t]], g.normals[o[t]])) << "segment " << si;
       ++pairs;
     }
@@ -122,23 +124,107 @@ TEST(GeometryImage, SharedBorderSamplesAreBitIdenticalInBothCharts) {
   EXPECT_GT(pairs, 200U);
 }
 
+// An open cylinder of n_around × n_along quads as one cluster, unrolled into a rectangle and cut
+// along its line of edges at angle 0: a chart that borders itself by construction. The quads are
+// planar rectangles of the chord's width, so the unrolling is isometric.
+struct UnrolledCylinder {
+  Mesh mesh;
+  cluster::Clustering clustering;
+};
+
+UnrolledCylinder unrolled_cylinder(std::size_t n_around, std::size_t n_along, double length) {
+  UnrolledCylinder c{shapes::cylinder(n_around, n_along, 1.0, length), {}};
+  const Mesh& mesh = c.mesh;
+  const double n = static_cast<double>(n_around);
+  const double chord = 2.0 * std::sin(3.141592653589793 / n);
+  const Vector2d extent(n * chord, length);
+  // The column of a vertex: its angle in steps of 2π / n_around.
+  const auto column = [&](Vertex v) {
+    const Vector3d& p = mesh.position(v);
+    const long i = std::lround(std::atan2(p.y(), p.x()) / (2.0 * 3.141592653589793) * n);
+    return i < 0 ? i + static_cast<long>(n_around) : i;
+  };
+  cluster::Clustering& cl = c.clustering;
+  cl.face_cluster.assign(mesh.num_faces(), 0);
+  cl.by_criteria.assign(mesh.num_faces(), 1);
+  cl.corner_uv.resize(mesh.num_faces());
+  cl.clusters.resize(1);
+  cluster::Cluster& k = cl.clusters[0];
+  double closest = std::numeric_limits<double>::infinity();
+  for (Face f : mesh.faces()) {
+    const auto vs = mesh.vertices(f);
+    std::array<long, 3> col{};
+    for (int j = 0; j < 3; ++j) col[j] = column(vs[j]);
+    // A face of the last column has its column-0 corners at the far end of the rectangle.
+    const bool wraps = *std::max_element(col.begin(), col.end()) == static_cast<long>(n_around) - 1;
+    std::array<Vector3d, 3> p;
+    for (int j = 0; j < 3; ++j) {
+      const long i = wraps && col[j] == 0 ? static_cast<long>(n_around) : col[j];
+      cl.corner_uv[f.idx()][j] =
+          Vector2d(static_cast<double>(i) * chord, mesh.position(vs[j]).z()) - 0.5 * extent;
+      p[j] = mesh.position(vs[j]);
+    }
+    k.faces.push_back(f);
+    k.area += mesh::face_area(mesh, f);
+    k.max_distortion = std::max(k.max_distortion, cluster::distortion(p, cl.corner_uv[f.idx()]));
+    const auto& u = cl.corner_uv[f.idx()];
+    const double d = ((u[0] + u[1] + u[2]) / 3.0).norm();
+    if (d < closest) {
+      closest = d;
+      k.frame.centre_face = f;
+    }
+  }
+  // The frame of a uniform rectangle: centred, axes along its sides, aspect sqrt(w / h).
+  k.frame.aspect = Vector2d(std::sqrt(extent.x() / extent.y()), std::sqrt(extent.y() / extent.x()));
+  k.extent = extent;
+  k.rectangularity = 1.0;
+  cl.edge_seam.assign(mesh.num_edges(), 0);
+  for (Edge e : mesh.edges()) {
+    const Halfedge h = mesh.halfedge(e, 0);
+    if (column(mesh.from_vertex(h)) == 0 && column(mesh.to_vertex(h)) == 0 &&
+        !mesh.is_boundary(h) && !mesh.is_boundary(mesh.opposite(h)))
+      cl.edge_seam[e.idx()] = 1;
+  }
+  return c;
+}
+
 TEST(GeometryImage, SeamOfAChartBorderingItselfIsBitIdentical) {
-  // A torus in few large charts with the paper's seam fallback: some chart wraps around the
-  // tube and borders itself.
-  const Built b = build(shapes::torus(32, 16), 96, 0.0, true);
+  const UnrolledCylinder cylinder = unrolled_cylinder(24, 12, 3.0);
+  ASSERT_EQ(cluster::check_clustering(cylinder.mesh, cylinder.clustering), "");
+  std::size_t cut = 0;
+  for (const std::uint8_t s : cylinder.clustering.edge_seam) cut += s;
+  ASSERT_EQ(cut, 12U);  // one edge per row of quads
+  chart::ChartOptions o;
+  o.resolution = 96;
+  Built b{chart::parameterize(cylinder.mesh, cylinder.clustering, o), {}};
+  b.atlas = atlas::pack(b.cs.rectangles);
+  ASSERT_EQ(chart::check_chart_set(b.cs), "");
+  ASSERT_EQ(atlas::check_atlas(b.cs.rectangles, b.atlas), "");
   const atlas::GeometryImage g = atlas::sample_geometry(b.cs, b.atlas);
-  std::size_t seams = 0;
+  std::size_t seams = 0, pairs = 0;
   for (Index si = 0; si < b.cs.borders.segments.size(); ++si) {
     const chart::Segment& s = b.cs.borders.segments[si];
     if (s.other_chart == kInvalidIndex) continue;
     seams += s.other_chart == s.chart ? 1 : 0;
     const std::vector<std::size_t> a = side_pixels(b, g, si, 0), o = side_pixels(b, g, si, 1);
+    ASSERT_EQ(a.size(), o.size());
     for (std::size_t t = 0; t < a.size(); ++t) {
+      ASSERT_EQ(g.mask[a[t]], 1) << "segment " << si << " offset " << t;
+      ASSERT_EQ(g.mask[o[t]], 1) << "segment " << si << " offset " << t;
+      // Two different samples of the atlas, the two sides of the cut.
+      EXPECT_NE(a[t], o[t]) << "segment " << si << " offset " << t;
       EXPECT_TRUE(same_bits(g.positions[a[t]], g.positions[o[t]])) << "segment " << si;
       EXPECT_TRUE(same_bits(g.normals[a[t]], g.normals[o[t]])) << "segment " << si;
+      // On the cut: the line at angle 0 of the unit cylinder.
+      EXPECT_NEAR(g.positions[a[t]].x(), 1.0, 1e-12) << "segment " << si;
+      EXPECT_NEAR(g.positions[a[t]].y(), 0.0, 1e-12) << "segment " << si;
+      ++pairs;
     }
+    EXPECT_TRUE(same_bits(g.positions[a.front()], b.cs.mesh.position(s.start)));
+    EXPECT_TRUE(same_bits(g.positions[a.back()], b.cs.mesh.position(s.end)));
   }
-  if (seams == 0) GTEST_SKIP() << "this clustering has no self-bordering chart";
+  EXPECT_GE(seams, 1U) << "no chart borders itself";
+  EXPECT_GT(pairs, 20U);  // the seam is 3 units long, about 45 texels at this resolution
 }
 
 TEST(GeometryImage, CoversEveryChartSampleAndNothingElse) {
