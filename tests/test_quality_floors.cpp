@@ -26,12 +26,13 @@ struct Measured {
   const char* name;    // ../shared/meshes/<name>.obj
   std::size_t charts;  // charts.rectangles.size()
   double se, pe, te;   // AtlasResult::metrics
-  bool under_asan;     // small enough to run in the ASan build (the large ones take minutes)
+  bool under_asan;     // run in the ASan build too (a few seconds there; the others 10–30 s)
 };
 
 // Measured 2026-12-23 on main at 75ccdce and again at 04d057d (the same figures), Release, with
 //   build/release/tests/rectatlas_tests --gtest_filter='*QualityFloors.*'
-// which prints each mesh's figures; they were identical at 1, 2 and all threads on every mesh.
+// which prints each mesh's figures; they were identical at 1, 2 and all threads on every mesh,
+// and in the clang ASan build.
 //   mesh                 charts  SE      PE      TE
 //   spot                     51  0.8512  0.9336  0.7947
 //   fandisk                  93  0.9105  0.9380  0.8540
@@ -44,7 +45,7 @@ struct Measured {
 const Measured kMeshes[] = {
     {"spot", 51, 0.8512, 0.9336, 0.7947, true},
     {"fandisk", 93, 0.9105, 0.9380, 0.8540, true},
-    {"demosthenes-low-res", 61, 0.8751, 0.9442, 0.8262, false},
+    {"demosthenes-low-res", 61, 0.8751, 0.9442, 0.8262, true},
     {"feline", 72, 0.8529, 0.9409, 0.8025, false},
     {"stanford-bunny", 55, 0.8687, 0.9383, 0.8151, false},
     {"horse", 69, 0.8374, 0.9435, 0.7900, false},
@@ -77,7 +78,8 @@ std::string why_not_here(const Measured& m) {
   if (!fs::exists(path))
     return path.string() + " is missing (../shared/meshes must sit beside the checkout)";
   if (RECTATLAS_TEST_ASAN && !m.under_asan)
-    return std::string("Release only: ") + m.name + " takes minutes under ASan";
+    return std::string("Release only: ") + m.name +
+           " takes 10-30 s under ASan; spot, fandisk and demosthenes-low-res run there";
   return {};
 }
 
