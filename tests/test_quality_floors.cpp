@@ -122,6 +122,9 @@ class QualityFloorsThreads : public testing::TestWithParam<Measured> {};
 TEST_P(QualityFloorsThreads, SameAtlasOnOneAndTwoThreads) {
   const Measured& want = GetParam();
   if (const std::string why = why_not_here(want); !why.empty()) GTEST_SKIP() << why;
+  if (RECTATLAS_TEST_ASAN)
+    GTEST_SKIP() << "Release only: 12-22 s under ASan, which finds no races; the floors above "
+                    "run there on all cores";
   const Mesh mesh = read(want);
   const AtlasResult a = on_threads(mesh, 1), b = on_threads(mesh, 2);
   EXPECT_EQ(a.metrics.stretch_efficiency, b.metrics.stretch_efficiency);
