@@ -43,6 +43,10 @@ add_executable(rectatlas_tests
   test_atlas_outputs.cpp
   test_pipeline.cpp
   test_hard_inputs.cpp
+  test_cli_info.cpp
+  test_geometry_scale.cpp
+  test_cli_clusters_json.cpp
+  test_library_threads.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)
