@@ -103,8 +103,8 @@ TEST(HardInputs, APolygonOfManySidesGetsGoodCharts) {
 TEST(HardInputs, ANeedleKeepsTheResolution) {
   // One valid triangle 1e7 times longer than wide: no chart longer than the resolution, and
   // the chart narrower than a texel gets the one-texel minimum width and is reported.
-  const Mesh needle = Mesh::from_triangles(
-      {{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.5, 1e-7, 0.0}}, std::vector<std::array<Index, 3>>{{0, 1, 2}});
+  const Mesh needle = Mesh::from_triangles({{0.0, 0.0, 0.0}, {1.0, 0.0, 0.0}, {0.5, 1e-7, 0.0}},
+                                           std::vector<std::array<Index, 3>>{{0, 1, 2}});
   AtlasOptions o;
   o.refine = 0.0;
   const AtlasResult r = make_atlas(needle, o);

@@ -110,8 +110,8 @@ TEST(MakeAtlas, FineMeshIsNotRefined) {
   const cluster::Clustering input_clusters = cluster::cluster(torus, o.cluster);
   const AtlasResult given = make_atlas(torus, o, &input_clusters);
   EXPECT_TRUE(given.charts.corner_uv ==
-              chart::parameterize(canonical,
-                                  detail::clustering_to_canonical(input_clusters, frame), o.chart)
+              chart::parameterize(canonical, detail::clustering_to_canonical(input_clusters, frame),
+                                  o.chart)
                   .corner_uv);
   // The output mesh is the input's, positions and all.
   for (Vertex v : torus.vertices()) EXPECT_EQ(r.charts.mesh.position(v), torus.position(v));

@@ -83,8 +83,8 @@ void report_refinement(const AtlasResult& made, nlohmann::json& report, const st
   const std::string bisected =
       fmt::format("bisecting the edges longer than {} x it", kAutoRefineRatio);
   const std::string what =
-      !r.compared ? fmt::format("the atlas as it is has SE {:.3f}, so it was kept",
-                                made.metrics.stretch_efficiency)
+      !r.compared  ? fmt::format("the atlas as it is has SE {:.3f}, so it was kept",
+                                 made.metrics.stretch_efficiency)
       : !r.refined ? std::string("bisecting the long edges did not raise TE, so they were kept")
       : r.te_unrefined
           ? fmt::format("{} raised TE from {:.3f} to {:.3f}", bisected, *r.te_unrefined,

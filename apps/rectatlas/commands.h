@@ -46,7 +46,8 @@ void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair);
 //! With refine > 0, bisects every edge of the input longer than refine × the chart radius
 //! (options.max_chart_radius × sqrt(area), or the default fraction without a cap), within
 //! mesh::refine_face_budget() faces, records it in the report under "refined", and notes on
-//! stderr when the budget stopped it (unless quiet). \throws UsageError as mesh::bisect_long_edges().
+//! stderr when the budget stopped it (unless quiet). \throws UsageError as
+//! mesh::bisect_long_edges().
 void refine_input(LoadedInput& in, double refine, const cluster::ClusterOptions& options,
                   bool quiet);
 //! The report's "refined": the bisection's edge length and what it did.

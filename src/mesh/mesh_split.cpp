@@ -188,8 +188,8 @@ Vertex Mesh::split_face(Face f, const Eigen::Vector3d& barycentric) {
 
 bool Mesh::flip_edge(Edge e) {
   if (e.idx() >= num_edges())
-    throw UsageError(fmt::format("flip_edge: edge {} does not exist ({} edges)", e.idx(),
-                                 num_edges()));
+    throw UsageError(
+        fmt::format("flip_edge: edge {} does not exist ({} edges)", e.idx(), num_edges()));
   const Halfedge h0 = halfedge(e, 0);  // a → b in f0 = (a, b, c), becomes d → c
   const Halfedge h1 = halfedge(e, 1);  // b → a in f1 = (b, a, d), becomes c → d
   if (is_boundary(h0) || is_boundary(h1)) return false;

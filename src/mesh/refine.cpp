@@ -99,8 +99,8 @@ class Refiner {
     if (!(std::atan2(n0.cross(n1).norm(), n0.dot(n1)) < kFlatAngle)) return false;
     const double at_c = angle_at(c, a, b), at_d = angle_at(d, b, a);
     if (!(at_c + at_d > std::numbers::pi + kDelaunayMargin)) return false;
-    const double thinnest = std::min({at_c, at_d, angle_at(a, b, c), angle_at(b, c, a),
-                                      angle_at(a, d, b), angle_at(b, a, d)});
+    const double thinnest = std::min(
+        {at_c, at_d, angle_at(a, b, c), angle_at(b, c, a), angle_at(a, d, b), angle_at(b, a, d)});
     if (!(thinnest < kSliverAngle)) return false;
     // The new triangles (d, c, a) and (c, d, b) must face the same way as the old ones.
     return (c - d).cross(a - d).dot(n0) > 0.0 && (d - c).cross(b - c).dot(n0) > 0.0;
@@ -114,8 +114,7 @@ class Refiner {
       flips_.pop_back();
       if (!should_flip(e)) continue;
       const Halfedge h0 = mesh_.halfedge(e, 0), h1 = mesh_.halfedge(e, 1);
-      const Halfedge around[4] = {mesh_.next(h0), mesh_.prev(h0), mesh_.next(h1),
-                                  mesh_.prev(h1)};
+      const Halfedge around[4] = {mesh_.next(h0), mesh_.prev(h0), mesh_.next(h1), mesh_.prev(h1)};
       if (!mesh_.flip_edge(e)) continue;
       --budget;
       ++result_.edges_flipped;
