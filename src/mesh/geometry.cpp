@@ -43,6 +43,19 @@ Eigen::Vector3d face_cross(const Mesh& mesh, Face f) {
   return (mesh.position(v[1]) - p0).cross(mesh.position(v[2]) - p0);
 }
 
+// face_cross() scaled by 2^-2e, its edges by 2^-e to about 1 first, so that it neither
+// overflows nor underflows; false for a face whose edges are zero or not finite.
+bool scaled_face_cross(const Mesh& mesh, Face f, Eigen::Vector3d& cross, int& e) {
+  const auto v = mesh.vertices(f);
+  const Eigen::Vector3d a = mesh.position(v[1]) - mesh.position(v[0]);
+  const Eigen::Vector3d b = mesh.position(v[2]) - mesh.position(v[0]);
+  const double s = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
+  if (!(s > 0.0) || !std::isfinite(s)) return false;
+  e = std::ilogb(s);
+  cross = scaled(a, e).cross(scaled(b, e));
+  return true;
+}
+
 // Angle at corner p between q and r, robust for small angles (atan2 of |cross| and dot).
 double corner_angle(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
   const Eigen::Vector3d a = q - p;
@@ -64,29 +77,20 @@ std::vector<double> barycentric_areas(const Mesh& mesh) {
 double face_area(const Mesh& mesh, Face f) {
   const double plain = 0.5 * face_cross(mesh, f).norm();
   if (plain_is_safe(plain)) return plain;
-  // The cross product of edges near 1e150 overflows, of edges near 1e-150 underflows: the
-  // edges are scaled to about 1 first (an area beyond the doubles stays inf or 0).
-  const auto v = mesh.vertices(f);
-  const Eigen::Vector3d a = mesh.position(v[1]) - mesh.position(v[0]);
-  const Eigen::Vector3d b = mesh.position(v[2]) - mesh.position(v[0]);
-  const double s = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
-  if (!(s > 0.0) || !std::isfinite(s)) return plain;
-  const int e = std::ilogb(s);
-  return std::scalbn(0.5 * scaled(a, e).cross(scaled(b, e)).norm(), 2 * e);
+  // The cross product of edges near 1e150 overflows, of edges near 1e-150 underflows (an area
+  // beyond the doubles stays inf or 0).
+  Eigen::Vector3d cross;
+  int e = 0;
+  if (!scaled_face_cross(mesh, f, cross, e)) return plain;
+  return std::scalbn(0.5 * cross.norm(), 2 * e);
 }
 
 Eigen::Vector3d face_normal(const Mesh& mesh, Face f) {
   Eigen::Vector3d n = face_cross(mesh, f);
   double len = n.norm();
-  if (!(len > 1e-280 && len < 1e280)) {
-    // Coordinates near 1e300 or 1e-300: the product of two edges overflows or underflows unless
-    // they are scaled to about 1 first.
-    const auto v = mesh.vertices(f);
-    const Eigen::Vector3d a = mesh.position(v[1]) - mesh.position(v[0]);
-    const Eigen::Vector3d b = mesh.position(v[2]) - mesh.position(v[0]);
-    const double s = std::max(a.cwiseAbs().maxCoeff(), b.cwiseAbs().maxCoeff());
-    if (!(s > 0.0) || !std::isfinite(s)) return Eigen::Vector3d::Zero();
-    n = (a / s).cross(b / s);
+  if (!plain_is_safe(len)) {
+    int e = 0;
+    if (!scaled_face_cross(mesh, f, n, e)) return Eigen::Vector3d::Zero();
     len = n.norm();
   }
   return len > 0.0 ? Eigen::Vector3d(n / len) : Eigen::Vector3d::Zero();
