@@ -49,7 +49,9 @@ TEST_F(CliClustersJson, TimeAndMemoryOfTheWholeRun) {
   const double reported_mb = j.at("memory").at("peak_rss_mb").get<double>();
   const double measured_mb = static_cast<double>(run.max_rss_kib()) / 1024.0;
   // The rest is writing clusters.json itself.
-  EXPECT_GE(reported_mb, 0.9 * measured_mb) << "measured " << measured_mb << " MB";
+  // Under ASan, LeakSanitizer's scan at exit comes on top, after the file was written.
+  EXPECT_GE(reported_mb, (RECTATLAS_TEST_ASAN ? 0.6 : 0.9) * measured_mb)
+      << "measured " << measured_mb << " MB";
   EXPECT_LE(reported_mb, measured_mb);
   const nlohmann::json& s = j.at("seconds");
   const double clustering = s.at("clustering").get<double>();

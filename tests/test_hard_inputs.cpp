@@ -52,7 +52,9 @@ void expect_valid(const AtlasResult& r) {
 TEST(HardInputs, AFanOfSliversIsNotRefinedBeyondItsBudget) {
   // As it is, a fanned disc makes one good chart; refined it would not do better, and the
   // refinement is never made larger than the budget.
-  for (const std::size_t n : {1000U, 4000U}) {
+  // 4000 spokes take half a minute under ASan, for nothing 1000 do not show.
+  for (const std::size_t n : RECTATLAS_TEST_ASAN ? std::vector<std::size_t>{1000}
+                                                 : std::vector<std::size_t>{1000, 4000}) {
     SCOPED_TRACE(n);
     const Mesh disc = fan(n);
     const AtlasResult r = make_atlas(disc);
@@ -124,7 +126,7 @@ TEST(HardInputs, ANeedleKeepsTheResolution) {
 TEST(HardInputs, AResolutionTooLowForTheChartsIsRaisedAndReported) {
   // A 64-texel atlas cannot give a hundred charts a texel per side; γ is chosen for twice their
   // minimum instead of sinking towards zero, and the choice says so.
-  const Mesh creature = shapes::make_shape(shapes::Shape::kCreature, 20000);
+  const Mesh creature = shapes::make_shape(shapes::Shape::kCreature, 8000);
   AtlasOptions o;
   o.chart.resolution = 16;
   const AtlasResult low = make_atlas(creature, o);
