@@ -3,10 +3,10 @@
 // scaling of Phase II on the built-in creature. Prints Markdown tables for BENCHMARKS.md.
 //   build/release/bench/bench_chart [--resolution N] [--skip-scaling] [--threads N]
 
-#include <rectatlas/atlas.h>
-#include <rectatlas/chart.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/atlas/atlas.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <chrono>
 #include <cstdio>

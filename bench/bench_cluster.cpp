@@ -2,9 +2,9 @@
 // built-in creature from 10K to 2M triangles. Prints Markdown tables for BENCHMARKS.md.
 //   build/release/bench/bench_cluster [--skip-scaling] [--max-triangles N]
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <algorithm>
 #include <chrono>

@@ -4,8 +4,9 @@
 // for comparison (it is not used by the library: see src/io/read_obj.cpp).
 //   build/release/bench/bench_io [--benchmark_filter=...]
 
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/io/write.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <benchmark/benchmark.h>
 #include <tiny_obj_loader.h>

@@ -8,9 +8,9 @@
 // sizes in DIR/MESH_RES.txt (written when missing, read when present) so that packer changes can
 // be measured in seconds. The sizes depend on Phase I and II only, never on the packer.
 
-#include <rectatlas/atlas.h>
-#include <rectatlas/chart.h>
-#include <rectatlas/io.h>
+#include <rectatlas/atlas/atlas.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/io/read.h>
 
 #define STBRP_STATIC
 #define STB_RECT_PACK_IMPLEMENTATION

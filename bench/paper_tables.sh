@@ -5,10 +5,16 @@
 #   bench/paper_tables.sh [extra rectatlas atlas options, e.g. --resolution 2048]
 # Each mesh runs RUNS times (default 3) and the fastest run is reported: the outputs do not
 # change between runs, and on a shared machine the slower runs measure the neighbours.
+# With extra options the table goes between markers of its own that name them, so the default
+# table stays. BUILD names a build folder to use as it is (default: build/release, built first).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/build.sh release >/dev/null
-cli=build/release/apps/rectatlas/rectatlas
+build=${BUILD:-}
+if [[ -z $build ]]; then
+  scripts/build.sh release >/dev/null
+  build=build/release
+fi
+cli=$build/apps/rectatlas/rectatlas
 out=build/paper-tables
 meshes=(stanford-bunny horse gargoyle feline dragon demosthenes-low-res fandisk spot)
 args=()
@@ -31,17 +37,21 @@ for m in "${meshes[@]}"; do
   args+=("$file" "$out/$m" "$best")
   echo "paper_tables: $m done" >&2
 done
-table=$(build/release/bench/paper_tables "${args[@]}")
-header="Measured $(date -u +%Y-%m-%d) on $(nproc) cores with \`bench/paper_tables.sh${*:+ $*}\` (default options: \`--resolution 1024\`); paper rows from its Tables 1–2 (2.0 GHz Athlon, its own gargoyle, feline and dragon). Every figure is from the fastest of $runs runs (the outputs are the same in each). End to end is the wall time of \`rectatlas atlas\`, reading the file to writing the pictures; peak memory is the process's peak RSS when atlas.json is written."
-begin='<!-- paper-tables:begin -->'
-finish='<!-- paper-tables:end -->'
-if ! grep -q "$begin" BENCHMARKS.md; then
-  printf '\n## The paper'"'"'s Tables 1–2, end to end\n\n%s\n%s\n' "$begin" "$finish" >> BENCHMARKS.md
+table=$("$build/bench/paper_tables" "${args[@]}")
+if ((runs == 1)); then fastest="one run"; else fastest="the fastest of $runs runs (the outputs are the same in each)"; fi
+header="Measured $(date -u +%Y-%m-%d) on $(nproc) cores with \`${RUNS:+RUNS=$RUNS }bench/paper_tables.sh${*:+ $*}\` (\`rectatlas atlas\` at its defaults${*:+ but $*}; they include \`--resolution 1024\` and \`--refine auto\`); paper rows from its Tables 1–2 (2.0 GHz Athlon, its own gargoyle, feline and dragon). Every figure is from $fastest. End to end is the wall time of \`rectatlas atlas\`, reading the file to writing the pictures; peak memory is the process's peak RSS when atlas.json is written."
+tag=paper-tables
+if [[ $# -gt 0 ]]; then tag+=" $(sed 's/--//g' <<<"$*")"; fi
+begin="<!-- $tag:begin -->"
+finish="<!-- $tag:end -->"
+if ! grep -qxF "$begin" BENCHMARKS.md; then
+  printf '\n## The paper'"'"'s Tables 1–2, end to end%s\n\n%s\n%s\n' "${*:+ ($*)}" "$begin" "$finish" >> BENCHMARKS.md
 fi
 tmp=$(mktemp)
 BODY="$header"$'\n\n'"$table" awk -v b="$begin" -v e="$finish" '
   $0 == b { print; print ENVIRON["BODY"]; skip = 1; next }
   $0 == e { skip = 0 }
   !skip { print }' BENCHMARKS.md > "$tmp"
-mv "$tmp" BENCHMARKS.md
+cat "$tmp" > BENCHMARKS.md
+rm "$tmp"
 echo "$table"

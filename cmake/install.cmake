@@ -1,8 +1,9 @@
-# `cmake --install` exports rectatlas::rectatlas so another project can find_package(rectatlas).
+# `cmake --install` exports rectatlas::rectatlas (and its layers, rectatlas::mesh ...) so another
+# project can find_package(rectatlas).
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-install(TARGETS rectatlas EXPORT rectatlasTargets
+install(TARGETS rectatlas ${RECTATLAS_LAYER_TARGETS} EXPORT rectatlasTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS rectatlas_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

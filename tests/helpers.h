@@ -1,9 +1,9 @@
 #pragma once
 // Tiny meshes and soups built in code for the tests, and their scratch folders.
 
-#include <rectatlas/error.h>
-#include <rectatlas/mesh.h>
-#include <rectatlas/soup.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/mesh.h>
+#include <rectatlas/mesh/soup.h>
 
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,9 +1,10 @@
 // End to end: `rectatlas atlas` on built-in and shared meshes, checked by the independent
 // reader of tests/atlas_checker.h against DESIGN.md's invariants 1–5.
 
-#include <rectatlas/chart.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/io/write.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

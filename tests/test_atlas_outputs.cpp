@@ -2,8 +2,8 @@
 // mesh.glb, read back here as a user would (tinyexr, tinygltf, a small OBJ parser) and checked
 // against atlas.json and mesh.obj.
 
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/io/write.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>

@@ -1,9 +1,9 @@
 // The atlas pictures: the stretch heat map's colours (paper Fig. 7: red over-, blue
 // under-sampled) and the layout's chart ids.
 
-#include <rectatlas/atlas.h>
-#include <rectatlas/atlas_pictures.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/atlas/atlas.h>
+#include <rectatlas/atlas/pictures.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include <rectatlas/mesh.h>
+#include <rectatlas/mesh/mesh.h>
 
 #include <gtest/gtest.h>
 

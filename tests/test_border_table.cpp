@@ -2,9 +2,9 @@
 // chart-boundary edge, seen from both charts through corner_uv alone, must lie in a run of the
 // table that maps its ends onto the other chart's coordinates of the same vertices.
 
-#include <rectatlas/chart_border_table.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/chart/border_table.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-#include <rectatlas/chart_borders.h>
-#include <rectatlas/cluster.h>
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
-#include <rectatlas/repair.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/chart/borders.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/repair.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-#include <rectatlas/chart_corners.h>
-#include <rectatlas/chart_embed.h>
-#include <rectatlas/cluster.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/chart/corners.h>
+#include <rectatlas/chart/embed.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-#include <rectatlas/chart_embed.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
-#include <rectatlas/stretch.h>
+#include <rectatlas/chart/embed.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
+#include <rectatlas/param/stretch.h>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
@@ -83,7 +83,7 @@ TEST(ChartEmbed, CubeSidesAreSquaresWithStretchEfficiencyOne) {
     EXPECT_EQ(r.width, 8);
     EXPECT_EQ(r.height, 8);
   }
-  const auto s = chart::stretch_summary(face_points(c.mesh), c.embedding.corner_uv);
+  const auto s = param::stretch_summary(face_points(c.mesh), c.embedding.corner_uv);
   EXPECT_NEAR(s.efficiency, 1.0, 1e-9);
   EXPECT_NEAR(s.max_linf, 1.0, 1e-9) << "after normalization an isometry up to scale";
 }
@@ -94,7 +94,7 @@ TEST(ChartEmbed, OrganicShapeHasNoFlipAndStaysInItsRectangles) {
   ASSERT_TRUE(c.corners.ok);
   expect_inside_rectangles(c);
   EXPECT_EQ(c.embedding.slivers, 0U);
-  const auto s = chart::stretch_summary(face_points(c.mesh), c.embedding.corner_uv);
+  const auto s = param::stretch_summary(face_points(c.mesh), c.embedding.corner_uv);
   EXPECT_EQ(s.flipped, 0U);
   // Before the stretch optimization of §5.4 coarse charts hold slivers along their sides, so SE
   // is low (0.07 here); only its finiteness is asserted until the optimization exists.
@@ -106,7 +106,7 @@ TEST(ChartEmbed, SharedMeshSpot) {
   const Charted c = chart_all(mesh, 400.0 / std::sqrt(mesh::total_area(mesh)));
   ASSERT_TRUE(c.corners.ok);
   expect_inside_rectangles(c);
-  const auto s = chart::stretch_summary(face_points(c.mesh), c.embedding.corner_uv);
+  const auto s = param::stretch_summary(face_points(c.mesh), c.embedding.corner_uv);
   EXPECT_EQ(s.flipped, 0U);
   EXPECT_GT(s.efficiency, 0.0);
 }

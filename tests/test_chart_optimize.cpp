@@ -1,8 +1,8 @@
 // §5.4: the per-vertex stretch optimization.
 
-#include <rectatlas/chart.h>
-#include <rectatlas/error.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 
@@ -22,10 +22,10 @@ Embedded embedded(const Mesh& mesh) {
 TEST(ChartOptimize, LowersStretchKeepsInvariantsAndFlipsNothing) {
   Embedded e = embedded(shapes::make_shape(shapes::Shape::kCreature, 5000));
   chart::ChartSet& cs = e.cs;
-  const chart::StretchSummary before = chart::chart_stretch(cs);
+  const param::StretchSummary before = chart::chart_stretch(cs);
   const chart::StretchOptimizationResult r =
       chart::optimize_stretch(cs.mesh, cs.clustering, cs.borders, cs.rectangles, cs.corner_uv);
-  const chart::StretchSummary after = chart::chart_stretch(cs);
+  const param::StretchSummary after = chart::chart_stretch(cs);
   EXPECT_GT(r.moves, 0U);
   EXPECT_LT(r.energy_after, r.energy_before);
   EXPECT_GT(after.efficiency, before.efficiency);

@@ -3,8 +3,8 @@
 // peak memory.
 
 #include <gtest/gtest.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/io/write.h>
+#include <rectatlas/mesh/shapes.h>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>

@@ -3,14 +3,14 @@
 //
 // Set RECTATLAS_TEST_VERBOSE=1 to print the measured values the thresholds below were chosen from.
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/io.h>
-#include <rectatlas/mesh.h>
-#include <rectatlas/repair.h>
-#include <rectatlas/shapes.h>
-#include <rectatlas/topology.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/mesh.h>
+#include <rectatlas/mesh/repair.h>
+#include <rectatlas/mesh/shapes.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <gtest/gtest.h>
 

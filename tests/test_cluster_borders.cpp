@@ -3,10 +3,10 @@
 // sticking out of a cluster are handed back (cluster/growth.h, cluster/straighten_borders.h,
 // cluster/smooth_borders.h).
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,10 +1,10 @@
 // Junction moves (cluster/move_junctions.h): where three clusters meet, the meeting point moves
 // to where the three are closer to rectangles.
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

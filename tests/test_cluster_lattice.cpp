@@ -1,9 +1,9 @@
 // Lattice seeds along a cross field (cluster/cross_field.h, cluster/lattice_seeds.h).
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
 // Small clusters merged into a neighbour (cluster/merge_small.h).
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
-#include <rectatlas/embedding.h>
-#include <rectatlas/error.h>
-#include <rectatlas/shapes.h>
-#include <rectatlas/stretch.h>
-#include <rectatlas/topology.h>
+#include <rectatlas/param/embedding.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/shapes.h>
+#include <rectatlas/param/stretch.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <gtest/gtest.h>
 
@@ -13,16 +13,16 @@
 #include <string>
 #include <vector>
 
-#include "chart/embedding_system.h"
+#include <rectatlas/param/embedding_system.h>
 #include "helpers.h"
 
 namespace rectatlas {
 namespace {
 
-using chart::embed_disk;
-using chart::EmbeddingOptions;
-using chart::EmbeddingResult;
-using chart::EmbeddingWeights;
+using param::embed_disk;
+using param::EmbeddingOptions;
+using param::EmbeddingResult;
+using param::EmbeddingWeights;
 
 constexpr EmbeddingWeights kAllWeights[] = {
     EmbeddingWeights::kShapePreserving, EmbeddingWeights::kMeanValue, EmbeddingWeights::kUniform};
@@ -147,7 +147,7 @@ TEST(Embedding, TerrainOnACircleHasNoFlips) {
       p.push_back({m.position(v[0]), m.position(v[1]), m.position(v[2])});
       t.push_back({r.uv[v[0].idx()], r.uv[v[1].idx()], r.uv[v[2].idx()]});
     }
-    const chart::StretchSummary s = chart::stretch_summary(p, t);
+    const param::StretchSummary s = param::stretch_summary(p, t);
     EXPECT_EQ(s.flipped, 0u);
     EXPECT_GE(s.l2, 1.0);
     EXPECT_GT(s.efficiency, 0.0);
@@ -239,7 +239,7 @@ TEST(Embedding, ReusedSystemSolvesAsEmbedDiskDoes) {
   divisors[2] = divisors[1];
   std::reverse(divisors[2].begin(), divisors[2].end());
   for (EmbeddingWeights w : kAllWeights) {
-    chart::detail::EmbeddingSystem system(m, b, uv, with(w));
+    param::detail::EmbeddingSystem system(m, b, uv, with(w));
     for (int pass = 0; pass < 2; ++pass)
       for (const std::vector<double>& d : divisors) {
         EmbeddingOptions o = with(w);

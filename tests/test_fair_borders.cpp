@@ -1,8 +1,8 @@
 // Border fairing before Phase II (src/chart/fair_borders.h).
 
-#include <rectatlas/chart.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

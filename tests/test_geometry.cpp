@@ -1,5 +1,5 @@
-#include <rectatlas/geometry.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

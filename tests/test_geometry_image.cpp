@@ -1,15 +1,15 @@
 // Geometry images (atlas::sample_geometry), the baked checker texture, the preview through it and
 // the OpenEXR writer.
 
-#include <rectatlas/atlas.h>
-#include <rectatlas/atlas_pictures.h>
-#include <rectatlas/atlas_texture.h>
-#include <rectatlas/chart.h>
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/geometry_image.h>
-#include <rectatlas/image_io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/atlas/atlas.h>
+#include <rectatlas/atlas/pictures.h>
+#include <rectatlas/atlas/texture.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/atlas/geometry_image.h>
+#include <rectatlas/writers/exr.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // plain formulas' squares overflow or underflow, and bit for bit the plain formulas elsewhere.
 
 #include <gtest/gtest.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <Eigen/Geometry>
 

@@ -3,10 +3,10 @@
 // and the same mesh at other scales. Each has bounds on the work it causes (faces, charts,
 // texels; never wall time) and on the quality it gets.
 
-#include <rectatlas/geometry.h>
-#include <rectatlas/pipeline.h>
-#include <rectatlas/repair.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/pipeline/make_atlas.h>
+#include <rectatlas/mesh/repair.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,9 +1,9 @@
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/mesh.h>
-#include <rectatlas/refine.h>
-#include <rectatlas/shapes.h>
-#include <rectatlas/topology.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/mesh.h>
+#include <rectatlas/mesh/refine.h>
+#include <rectatlas/mesh/shapes.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <gtest/gtest.h>
 

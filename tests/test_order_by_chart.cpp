@@ -1,7 +1,7 @@
 // The chart-ordered copy Phase II works on (src/chart/order_by_chart.h).
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

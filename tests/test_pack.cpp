@@ -3,12 +3,12 @@
 // gutter, allow_rotation and per_chart promise; known answers; rotated and per-texture UVs;
 // determinism; bad options; and the CLI's packing flags through the independent checker.
 
-#include <rectatlas/atlas.h>
-#include <rectatlas/chart.h>
-#include <rectatlas/cluster.h>
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/atlas/atlas.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/write.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,9 +1,9 @@
 // Phase II as one call: chart::parameterize and its invariant checker.
 
-#include <rectatlas/chart.h>
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // rectatlas::make_atlas: the whole method in one call, as the CLI's `atlas` runs it.
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/pipeline.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/pipeline/make_atlas.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 
@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "atlas/canonical_frame.h"
+#include "pipeline/canonical_frame.h"
 #include "helpers.h"
 
 namespace rectatlas {

@@ -3,8 +3,8 @@
 // measured on each mesh, so that a change which lowers the atlases' quality fails here instead
 // of passing the end-to-end tests' SE > 0.
 
-#include <rectatlas/io.h>
-#include <rectatlas/pipeline.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/pipeline/make_atlas.h>
 
 #include <gtest/gtest.h>
 

@@ -2,8 +2,8 @@
 // and every error message.
 
 #include <gtest/gtest.h>
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/read.h>
 
 #include <array>
 #include <cmath>

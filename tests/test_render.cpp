@@ -1,10 +1,10 @@
-#include <rectatlas/error.h>
-#include <rectatlas/render.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/render/render.h>
 
 #include <gtest/gtest.h>
 #include <png.h>
 
-#include "render/text.h"
+#include <rectatlas/render/text.h>
 
 #include <array>
 #include <cmath>

@@ -1,8 +1,8 @@
 // Renumbered copies of a mesh (src/mesh/renumber.h) and Phase I's independence of the input's
 // numbering, which follows from clustering such a copy (src/cluster/carry.h).
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
 
@@ -10,7 +10,7 @@
 #include <numeric>
 #include <random>
 
-#include "mesh/renumber.h"
+#include <rectatlas/mesh/renumber.h>
 
 namespace rectatlas {
 namespace {

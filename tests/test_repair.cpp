@@ -1,7 +1,7 @@
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/repair.h>
-#include <rectatlas/topology.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/repair.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <gtest/gtest.h>
 

@@ -2,9 +2,10 @@
 // PLY, ASCII PLY and OBJ.
 
 #include <gtest/gtest.h>
-#include <rectatlas/io.h>
-#include <rectatlas/mesh.h>
-#include <rectatlas/repair.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/io/write.h>
+#include <rectatlas/mesh/mesh.h>
+#include <rectatlas/mesh/repair.h>
 
 #include <array>
 #include <cmath>

@@ -2,10 +2,10 @@
 // shapes promise to the pipeline (resolution, topology, no degenerate or sliver triangles,
 // determinism).
 
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/shapes.h>
-#include <rectatlas/topology.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/shapes.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>

@@ -1,8 +1,8 @@
 // Every mesh in ../shared/meshes loads, validates and has the statistics its README lists.
 
-#include <rectatlas/geometry.h>
-#include <rectatlas/io.h>
-#include <rectatlas/topology.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <gtest/gtest.h>
 

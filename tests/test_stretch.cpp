@@ -1,6 +1,6 @@
-#include <rectatlas/error.h>
-#include <rectatlas/shapes.h>
-#include <rectatlas/stretch.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/shapes.h>
+#include <rectatlas/param/stretch.h>
 
 #include <gtest/gtest.h>
 
@@ -11,9 +11,9 @@
 namespace rectatlas {
 namespace {
 
-using chart::face_stretch;
-using chart::FaceStretch;
-using chart::stretch_summary;
+using param::face_stretch;
+using param::FaceStretch;
+using param::stretch_summary;
 using P3 = std::array<Eigen::Vector3d, 3>;
 using UV = std::array<Eigen::Vector2d, 3>;
 
@@ -61,7 +61,7 @@ TEST(Stretch, UniformScaleOfUvHalvesStretch) {
   // The summary first scales UV area to surface area, which undoes the factor 2.
   const std::vector<P3> p = {tilted()};
   const std::vector<UV> uv = {mapped(flat(), 2.0, 2.0)};
-  const chart::StretchSummary sum = stretch_summary(p, uv);
+  const param::StretchSummary sum = stretch_summary(p, uv);
   EXPECT_NEAR(sum.l2, 1.0, 1e-14);
   EXPECT_NEAR(sum.efficiency, 1.0, 1e-13);
   EXPECT_NEAR(sum.max_linf, 1.0, 1e-14);
@@ -82,7 +82,7 @@ TEST(Stretch, AnisotropicMapDirection) {
   // Normalized (UV area 1 → 1/2, a factor 1/sqrt(2) on lengths): L2 = sqrt(1.25), SE = 0.8.
   const std::vector<P3> ps = {p};
   const std::vector<UV> uvs = {uv};
-  const chart::StretchSummary sum = stretch_summary(ps, uvs);
+  const param::StretchSummary sum = stretch_summary(ps, uvs);
   EXPECT_NEAR(sum.l2, std::sqrt(1.25), 1e-14);
   EXPECT_NEAR(sum.efficiency, 0.8, 1e-14);
   EXPECT_NEAR(sum.max_linf, std::sqrt(2.0), 1e-14);
@@ -114,7 +114,7 @@ TEST(Stretch, FlippedAndDegenerateFaces) {
 
   const std::vector<P3> p = {tilted(), tilted()};
   const std::vector<UV> uv = {flat(), mirrored};
-  const chart::StretchSummary s = stretch_summary(p, uv);
+  const param::StretchSummary s = stretch_summary(p, uv);
   EXPECT_EQ(s.flipped, 1u);
   EXPECT_EQ(s.l2, std::numeric_limits<double>::infinity());
   EXPECT_EQ(s.efficiency, 0.0);
@@ -127,7 +127,7 @@ TEST(Stretch, ZeroSurfaceAreaFacesAreIgnored) {
   EXPECT_TRUE(std::isfinite(z.l2));
   const std::vector<P3> p = {tilted(), sliver};
   const std::vector<UV> uv = {flat(), mapped(flat(), 1e-3, 1e-3)};
-  const chart::StretchSummary s = stretch_summary(p, uv);
+  const param::StretchSummary s = stretch_summary(p, uv);
   EXPECT_NEAR(s.l2, 1.0, 1e-5);  // the sliver's tiny UV area barely changes the normalization
 }
 
@@ -148,7 +148,7 @@ TEST(Stretch, SummaryOfAFlatGridIsScaleInvariant) {
       p.push_back(tri);
       uv.push_back(t);
     }
-    const chart::StretchSummary s = stretch_summary(p, uv);
+    const param::StretchSummary s = stretch_summary(p, uv);
     EXPECT_NEAR(s.l2, std::sqrt(1.25), 1e-12) << scale;
     EXPECT_NEAR(s.efficiency, 0.8, 1e-12) << scale;
     EXPECT_EQ(s.flipped, 0u);
@@ -160,7 +160,7 @@ TEST(Stretch, NormalizedL2IsAtLeastOne) {
   // similarity. A non-uniform per-face scale gives strictly more.
   const std::vector<P3> p = {tilted(), tilted()};
   const std::vector<UV> uv = {flat(), mapped(flat(), 3.0, 3.0)};
-  const chart::StretchSummary s = stretch_summary(p, uv);
+  const param::StretchSummary s = stretch_summary(p, uv);
   EXPECT_GT(s.l2, 1.0 + 1e-3);
   EXPECT_LT(s.efficiency, 1.0);
 }
@@ -169,7 +169,7 @@ TEST(Stretch, SizeMismatchThrows) {
   const std::vector<P3> p = {tilted()};
   const std::vector<UV> uv;
   EXPECT_THROW(stretch_summary(p, uv), UsageError);
-  const chart::StretchSummary empty = stretch_summary({}, {});
+  const param::StretchSummary empty = stretch_summary({}, {});
   EXPECT_EQ(empty.efficiency, 0.0);
 }
 

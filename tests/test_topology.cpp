@@ -1,6 +1,6 @@
-#include <rectatlas/repair.h>
-#include <rectatlas/shapes.h>
-#include <rectatlas/topology.h>
+#include <rectatlas/mesh/repair.h>
+#include <rectatlas/mesh/shapes.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <gtest/gtest.h>
 

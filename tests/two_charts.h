@@ -2,9 +2,9 @@
 // A known Phase I result for the tests of Phase II: a mesh cut into two charts by a rule on the
 // face centroids, each face flattened by a given map of its corners.
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/mesh.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/mesh.h>
 
 #include <array>
 

@@ -11,6 +11,5 @@ add_executable(rectatlas_cli
   progress.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)
-target_include_directories(rectatlas_cli PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(rectatlas_cli PRIVATE rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json
                       fmt::fmt TBB::tbb rectatlas_build_flags)

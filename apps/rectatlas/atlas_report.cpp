@@ -1,6 +1,6 @@
 #include "atlas_report.h"
 
-#include <rectatlas/chart_border_table.h>
+#include <rectatlas/chart/border_table.h>
 
 #include <sys/resource.h>
 

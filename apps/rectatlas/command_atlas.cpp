@@ -1,13 +1,14 @@
-#include <rectatlas/atlas.h>
-#include <rectatlas/atlas_pictures.h>
-#include <rectatlas/atlas_texture.h>
-#include <rectatlas/chart.h>
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/geometry_image.h>
-#include <rectatlas/image_io.h>
-#include <rectatlas/io.h>
-#include <rectatlas/pipeline.h>
+#include <rectatlas/atlas/atlas.h>
+#include <rectatlas/atlas/pictures.h>
+#include <rectatlas/atlas/texture.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/atlas/geometry_image.h>
+#include <rectatlas/writers/exr.h>
+#include <rectatlas/writers/glb.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/pipeline/make_atlas.h>
 
 #include <fmt/format.h>
 #include <tbb/task_arena.h>

@@ -1,9 +1,9 @@
-#include <rectatlas/cluster.h>
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/io.h>
-#include <rectatlas/refine.h>
-#include <rectatlas/render.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/refine.h>
+#include <rectatlas/render/render.h>
 
 #include <fmt/format.h>
 

@@ -1,6 +1,6 @@
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/write.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <fmt/format.h>
 

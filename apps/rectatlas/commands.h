@@ -2,12 +2,12 @@
 // The subcommands of the rectatlas tool. Each returns the process exit code (DESIGN.md) and may
 // throw rectatlas exceptions, which main() turns into one line on stderr and an exit code.
 
-#include <rectatlas/atlas.h>
-#include <rectatlas/chart.h>
-#include <rectatlas/cluster.h>
-#include <rectatlas/pipeline.h>
-#include <rectatlas/refine.h>
-#include <rectatlas/repair.h>
+#include <rectatlas/atlas/atlas.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/pipeline/make_atlas.h>
+#include <rectatlas/mesh/refine.h>
+#include <rectatlas/mesh/repair.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>

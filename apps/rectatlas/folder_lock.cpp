@@ -1,6 +1,6 @@
 #include "folder_lock.h"
 
-#include <rectatlas/error.h>
+#include <rectatlas/mesh/error.h>
 
 #include <fmt/format.h>
 

@@ -3,7 +3,7 @@
 // Exit codes: 0 success, 1 internal failure, 2 usage error, 3 unreadable or invalid input,
 // 4 the input is valid but the method failed on it.
 
-#include <rectatlas/error.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/version.h>
 
 #include <CLI/CLI.hpp>

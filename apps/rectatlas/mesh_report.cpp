@@ -1,7 +1,7 @@
 #include "mesh_report.h"
 
-#include <rectatlas/geometry.h>
-#include <rectatlas/topology.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <fmt/format.h>
 

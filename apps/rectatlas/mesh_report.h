@@ -1,8 +1,8 @@
 #pragma once
 // The statistics `rectatlas info` and `rectatlas demo` report, as JSON and as text.
 
-#include <rectatlas/mesh.h>
-#include <rectatlas/repair.h>
+#include <rectatlas/mesh/mesh.h>
+#include <rectatlas/mesh/repair.h>
 
 #include <nlohmann/json.hpp>
 

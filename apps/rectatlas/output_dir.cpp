@@ -1,8 +1,8 @@
 #include "output_dir.h"
 
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/write.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <fmt/format.h>
 
@@ -16,7 +16,7 @@
 
 #include <stdlib.h>
 
-#include "io/file.h"
+#include <rectatlas/io/atomic_file.h>
 
 namespace rectatlas::cli {
 

@@ -1,7 +1,7 @@
 #pragma once
 // Output folders and small text outputs of the CLI.
 
-#include <rectatlas/mesh.h>
+#include <rectatlas/mesh/mesh.h>
 
 #include <CLI/CLI.hpp>
 

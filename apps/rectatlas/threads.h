@@ -1,7 +1,7 @@
 #pragma once
 // The thread count the commands hand to the library.
 
-#include "mesh/threads.h"
+#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::cli {
 

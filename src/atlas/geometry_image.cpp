@@ -2,10 +2,10 @@
 // chart that walks the segment, so shared samples are bit-identical; interior samples come from
 // rasterizing each face's UV triangle over the integer samples strictly inside its rectangle.
 
-#include <rectatlas/chart_embed.h>
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/geometry_image.h>
+#include <rectatlas/chart/embed.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/atlas/geometry_image.h>
 
 #include <fmt/format.h>
 
@@ -20,8 +20,8 @@
 #include <cmath>
 #include <limits>
 
-#include "mesh/row_span.h"
-#include "mesh/threads.h"
+#include <rectatlas/mesh/geometry2d.h>
+#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::atlas {
 namespace {

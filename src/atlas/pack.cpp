@@ -8,8 +8,8 @@
 // bound) and the smallest kept; then, for squares and powers of two, the smaller sizes are
 // tried as bins, with strips and MaxRects.
 
-#include <rectatlas/atlas.h>
-#include <rectatlas/error.h>
+#include <rectatlas/atlas/atlas.h>
+#include <rectatlas/mesh/error.h>
 
 #include <fmt/format.h>
 
@@ -403,7 +403,7 @@ std::vector<std::array<Eigen::Vector2d, 3>> atlas_uv(const chart::ChartSet& char
 
 Metrics metrics(const chart::ChartSet& charts, const Atlas& atlas) {
   Metrics m;
-  const chart::StretchSummary s = chart::chart_stretch(charts);
+  const param::StretchSummary s = chart::chart_stretch(charts);
   m.stretch_efficiency = s.efficiency;
   m.l2_stretch = s.l2;
   m.max_stretch = s.max_linf;

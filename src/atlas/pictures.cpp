@@ -1,9 +1,9 @@
-#include <rectatlas/atlas_pictures.h>
-#include <rectatlas/atlas_texture.h>
-#include <rectatlas/chart_border_table.h>
-#include <rectatlas/error.h>
-#include <rectatlas/geometry_image.h>
-#include <rectatlas/stretch.h>
+#include <rectatlas/atlas/pictures.h>
+#include <rectatlas/atlas/texture.h>
+#include <rectatlas/chart/border_table.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/atlas/geometry_image.h>
+#include <rectatlas/param/stretch.h>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
@@ -12,8 +12,8 @@
 #include <cmath>
 #include <string>
 
-#include "mesh/row_span.h"
-#include "render/text.h"
+#include <rectatlas/mesh/geometry2d.h>
+#include <rectatlas/render/text.h>
 
 namespace rectatlas::atlas {
 namespace {
@@ -203,7 +203,7 @@ render::Image stretch_picture(const chart::ChartSet& cs, const Atlas& atlas,
   double surface = 0.0, uv = 0.0;
   for (Face f : mesh.faces()) {
     const auto vs = mesh.vertices(f);
-    const chart::FaceStretch s = chart::face_stretch(
+    const param::FaceStretch s = param::face_stretch(
         {mesh.position(vs[0]), mesh.position(vs[1]), mesh.position(vs[2])}, cs.corner_uv[f.idx()]);
     ratio[f.idx()] = s.uv_area > 0.0 ? s.surface_area / s.uv_area : 1e9;
     surface += s.surface_area;

@@ -1,8 +1,8 @@
 // The baked checker texture and bilinear lookups in it.
 
-#include <rectatlas/atlas_texture.h>
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
+#include <rectatlas/atlas/texture.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>

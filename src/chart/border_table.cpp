@@ -1,5 +1,5 @@
-#include <rectatlas/chart_border_table.h>
-#include <rectatlas/error.h>
+#include <rectatlas/chart/border_table.h>
+#include <rectatlas/mesh/error.h>
 
 #include <fmt/format.h>
 

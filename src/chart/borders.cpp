@@ -1,5 +1,5 @@
-#include <rectatlas/chart_borders.h>
-#include <rectatlas/error.h>
+#include <rectatlas/chart/borders.h>
+#include <rectatlas/mesh/error.h>
 
 #include <fmt/format.h>
 

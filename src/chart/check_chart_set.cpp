@@ -1,4 +1,4 @@
-#include <rectatlas/chart.h>
+#include <rectatlas/chart/chart.h>
 
 #include <fmt/format.h>
 

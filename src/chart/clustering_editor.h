@@ -6,8 +6,8 @@
 // split faces are copied in and out: a copy of the whole mesh each way was a tenth of dragon's
 // Phase II, which edits the mesh twice a round for a few hundred splits.
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/mesh.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/mesh.h>
 
 namespace rectatlas::chart::detail {
 

@@ -1,6 +1,6 @@
-#include <rectatlas/chart_corners.h>
-#include <rectatlas/chart_embed.h>
-#include <rectatlas/error.h>
+#include <rectatlas/chart/corners.h>
+#include <rectatlas/chart/embed.h>
+#include <rectatlas/mesh/error.h>
 
 #include <fmt/format.h>
 

@@ -4,9 +4,9 @@
 // one chart joined across the chart's glued (non-seam) edges. A mesh vertex on a chart border
 // becomes one node per chart side it touches, so each chart's node set is a topological disk.
 
-#include <rectatlas/chart_borders.h>
-#include <rectatlas/cluster.h>
-#include <rectatlas/mesh.h>
+#include <rectatlas/chart/borders.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/mesh.h>
 
 #include <vector>
 

@@ -4,7 +4,7 @@
 // is a deterministic function of its disk (positions, triangles, boundary and its texel
 // positions), so a disk seen before gets the very UVs a new solve would give.
 
-#include <rectatlas/chart_embed.h>
+#include <rectatlas/chart/embed.h>
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
 #include "chart/fair_borders.h"
 
-#include <rectatlas/geometry.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <Eigen/Geometry>
 

@@ -9,8 +9,8 @@
 // midpoint polygon of a regular zigzag is a straight line. Only new vertices on existing edges
 // and new edges inside existing faces are made, so the surface stays the same.
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/mesh.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/mesh.h>
 
 #include <vector>
 

@@ -2,7 +2,7 @@
 // Walking a chart's boundary loop ℓ: its half-edges in order and the texel offset of each
 // boundary vertex along it (whole texels at segment ends, arc-length fractions inside).
 
-#include <rectatlas/chart_borders.h>
+#include <rectatlas/chart/borders.h>
 
 #include <vector>
 

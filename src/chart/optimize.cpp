@@ -1,6 +1,6 @@
-#include <rectatlas/chart_embed.h>
-#include <rectatlas/chart_optimize.h>
-#include <rectatlas/error.h>
+#include <rectatlas/chart/embed.h>
+#include <rectatlas/chart/optimize.h>
+#include <rectatlas/mesh/error.h>
 
 #include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
@@ -14,7 +14,7 @@
 
 #include "chart/cut_surface.h"
 #include "chart/loop_walk.h"
-#include "mesh/threads.h"
+#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::chart {
 namespace {

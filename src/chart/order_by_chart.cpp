@@ -1,7 +1,7 @@
 #include "chart/order_by_chart.h"
 
-#include "cluster/carry.h"
-#include "mesh/renumber.h"
+#include <rectatlas/cluster/carry.h>
+#include <rectatlas/mesh/renumber.h>
 
 namespace rectatlas::chart::detail {
 

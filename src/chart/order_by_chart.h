@@ -4,8 +4,8 @@
 // attributes are scattered over the whole mesh and its solve waits on the memory. The copy made
 // here numbers faces chart by chart (each chart's in their old order), and its edges follow.
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/mesh.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/mesh.h>
 
 #include <vector>
 

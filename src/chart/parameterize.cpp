@@ -1,6 +1,6 @@
-#include <rectatlas/chart.h>
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
+#include <rectatlas/chart/chart.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -14,7 +14,7 @@
 #include "chart/fair_borders.h"
 #include "chart/order_by_chart.h"
 #include "chart/split_chart.h"
-#include "mesh/threads.h"
+#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::chart {
 namespace {
@@ -198,7 +198,7 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
   if (eo.threads == 0) eo.threads = options.threads;
   detail::EmbeddingCache cache;
   Balance balance;
-  StretchSums embedded;  // the whole mesh's, of the last round
+  param::StretchSums embedded;  // the whole mesh's, of the last round
   tbb::task_arena arena(mesh::arena_threads(options.threads));
   for (int round = 0;; ++round) {
     const auto t_borders = Clock::now();
@@ -235,15 +235,15 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
     const std::size_t n = a.clustering.clusters.size();
     std::vector<Face> collapsed(n), worst(n);
     std::vector<double> worst_l2(n, 0.0);
-    std::vector<StretchSums> sums(n);
+    std::vector<param::StretchSums> sums(n);
     embedded = {};
-    std::vector<FaceStretch> stretch(a.mesh.num_faces());
+    std::vector<param::FaceStretch> stretch(a.mesh.num_faces());
     arena.execute([&] {
       tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(stretch.size()), 4096),
                         [&](const tbb::blocked_range<Index>& range) {
         for (Index i = range.begin(); i != range.end(); ++i) {
           const auto vs = a.mesh.vertices(Face(i));
-          stretch[i] = face_stretch(
+          stretch[i] = param::face_stretch(
               {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
               e.corner_uv[i]);
         }
@@ -252,7 +252,7 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
     // Summed in face order, so the sums do not depend on the threads.
     for (Face f : a.mesh.faces()) {
       const Index k = a.clustering.face_cluster[f.idx()];
-      const FaceStretch& fs = stretch[f.idx()];
+      const param::FaceStretch& fs = stretch[f.idx()];
       sums[k].add(fs);
       embedded.add(fs);
       if (fs.l2 > worst_l2[k]) {
@@ -321,13 +321,13 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
   return out;
 }
 
-StretchSummary chart_stretch(const ChartSet& c) {
+param::StretchSummary chart_stretch(const ChartSet& c) {
   std::vector<std::array<Eigen::Vector3d, 3>> p(c.mesh.num_faces());
   for (Face f : c.mesh.faces()) {
     const auto vs = c.mesh.vertices(f);
     for (int j = 0; j < 3; ++j) p[f.idx()][j] = c.mesh.position(vs[j]);
   }
-  return stretch_summary(p, c.corner_uv);
+  return param::stretch_summary(p, c.corner_uv);
 }
 
 }  // namespace rectatlas::chart

@@ -1,6 +1,6 @@
-#include <rectatlas/chart_embed.h>
-#include <rectatlas/error.h>
-#include <rectatlas/stretch.h>
+#include <rectatlas/chart/embed.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/param/stretch.h>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -16,9 +16,9 @@
 #include "chart/clustering_editor.h"
 #include "chart/cut_surface.h"
 #include "chart/embedding_cache.h"
-#include "chart/embedding_system.h"
+#include <rectatlas/param/embedding_system.h>
 #include "chart/loop_walk.h"
-#include "mesh/threads.h"
+#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::chart {
 namespace {
@@ -97,7 +97,7 @@ void build_disk_mesh(ChartDisk& d) {
   }
 }
 
-StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2d>& uv,
+param::StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2d>& uv,
                             std::vector<std::array<Eigen::Vector3d, 3>>& p,
                             std::vector<std::array<Eigen::Vector2d, 3>>& q) {
   p.resize(d.in.tris.size());
@@ -107,28 +107,28 @@ StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2
       p[i][j] = d.disk.position(Vertex(d.in.tris[i][j]));
       q[i][j] = uv[d.in.tris[i][j]];
     }
-  return stretch_summary(p, q);
+  return param::stretch_summary(p, q);
 }
 
 // §5.3 then the relaxation of Yoshizawa et al. 2004: re-solve with each neighbour's weight
 // divided by its local stretch, so under-sampled regions pull harder and grow; keep the best.
-EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOptions& o,
-                              const EmbeddingOptions& base, std::size_t& kept) {
-  detail::EmbeddingSystem system(d.disk, d.in.boundary, d.in.boundary_uv, base);
-  EmbeddingResult best = system.solve({});
+param::EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOptions& o,
+                              const param::EmbeddingOptions& base, std::size_t& kept) {
+  param::detail::EmbeddingSystem system(d.disk, d.in.boundary, d.in.boundary_uv, base);
+  param::EmbeddingResult best = system.solve({});
   std::vector<std::array<Eigen::Vector3d, 3>> p;
   std::vector<std::array<Eigen::Vector2d, 3>> q;
   // Solves compare by collapsed faces first (a region squeezed into a thin bay of the boundary
   // collapses numerically; the relaxation inflates it), then by L2 stretch.
-  const auto score = [&](const EmbeddingResult& e) {
+  const auto score = [&](const param::EmbeddingResult& e) {
     return std::pair<std::size_t, double>(e.degenerate.size(), disk_stretch(d, e.uv, p, q).l2);
   };
   auto best_score = score(best);
   if (o.relaxation_iterations <= 0 || best.interior_vertices == 0) return best;
   std::vector<double> divisor(d.disk.num_vertices(), 1.0);
   std::vector<double> num(d.disk.num_vertices()), den(d.disk.num_vertices());
-  const EmbeddingResult* current = &best;
-  EmbeddingResult trial;
+  const param::EmbeddingResult* current = &best;
+  param::EmbeddingResult trial;
   // While faces are collapsed, keep relaxing past the usual count, up to this many solves.
   for (int it = 0; it < 4 * o.relaxation_iterations; ++it) {
     if (it >= o.relaxation_iterations && best_score.first == 0) break;
@@ -137,7 +137,7 @@ EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOption
     for (std::size_t i = 0; i < d.in.tris.size(); ++i) {
       std::array<Eigen::Vector2d, 3> uv;
       for (int j = 0; j < 3; ++j) uv[j] = current->uv[d.in.tris[i][j]];
-      const FaceStretch s = face_stretch(p[i], uv);
+      const param::FaceStretch s = param::face_stretch(p[i], uv);
       if (s.surface_area <= 0.0) continue;
       // A collapsed face counts as very stretched: its vertices must spread out.
       const double l2 = std::isfinite(s.l2) ? s.l2 : 1e6;
@@ -258,13 +258,13 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
           continue;
         }
         build_disk_mesh(disks[k]);
-        EmbeddingResult e = embed_relaxed(disks[k], options, options.embedding, kept[k]);
+        param::EmbeddingResult e = embed_relaxed(disks[k], options, options.embedding, kept[k]);
         // Thin bays of a badly shaped chart can collapse numerically under the shape-preserving
         // weights; Tutte's uniform weights spread such regions more evenly.
-        if (!e.degenerate.empty() && options.embedding.weights != EmbeddingWeights::kUniform) {
-          EmbeddingOptions uniform = options.embedding;
-          uniform.weights = EmbeddingWeights::kUniform;
-          EmbeddingResult u = embed_relaxed(disks[k], options, uniform, kept[k]);
+        if (!e.degenerate.empty() && options.embedding.weights != param::EmbeddingWeights::kUniform) {
+          param::EmbeddingOptions uniform = options.embedding;
+          uniform.weights = param::EmbeddingWeights::kUniform;
+          param::EmbeddingResult u = embed_relaxed(disks[k], options, uniform, kept[k]);
           if (u.degenerate.size() < e.degenerate.size()) e = std::move(u);
         }
         for (std::size_t i = 0; i < faces.size(); ++i)

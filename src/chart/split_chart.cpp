@@ -1,12 +1,12 @@
 #include "chart/split_chart.h"
 
-#include <rectatlas/geometry.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <deque>
 #include <limits>
 
 #include "chart/cut_surface.h"
-#include "mesh/union_find.h"
+#include <rectatlas/mesh/union_find.h>
 
 namespace rectatlas::chart::detail {
 namespace {

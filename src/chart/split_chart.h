@@ -4,8 +4,8 @@
 // of the rectangle, where the convex-combination map squeezes it below floating-point
 // resolution. Cut off, the arm gets a rectangle of its own.
 
-#include <rectatlas/cluster.h>
-#include <rectatlas/mesh.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/mesh.h>
 
 namespace rectatlas::chart::detail {
 

@@ -4,7 +4,7 @@
 // the faces that change cluster. Shared by the border straightening, the junction moves and the
 // merging of small clusters.
 
-#include <rectatlas/cluster.h>
+#include <rectatlas/cluster/cluster.h>
 
 #include <array>
 #include <span>

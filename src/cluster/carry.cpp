@@ -1,4 +1,4 @@
-#include "cluster/carry.h"
+#include <rectatlas/cluster/carry.h>
 
 #include <algorithm>
 

@@ -1,10 +1,10 @@
-#include <rectatlas/cluster.h>
+#include <rectatlas/cluster/cluster.h>
 
 #include <fmt/format.h>
 
 #include <numeric>
 
-#include "mesh/union_find.h"
+#include <rectatlas/mesh/union_find.h>
 
 namespace rectatlas::cluster {
 namespace {

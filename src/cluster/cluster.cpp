@@ -1,6 +1,6 @@
-#include <rectatlas/cluster.h>
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
+#include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -16,7 +16,7 @@
 #include <numbers>
 #include <optional>
 
-#include "cluster/carry.h"
+#include <rectatlas/cluster/carry.h>
 #include "cluster/growth.h"
 #include "cluster/lattice_seeds.h"
 #include "cluster/merge_small.h"
@@ -26,8 +26,8 @@
 #include "cluster/smooth_borders.h"
 #include "cluster/straighten_borders.h"
 #include "cluster/territories.h"
-#include "mesh/renumber.h"
-#include "mesh/threads.h"
+#include <rectatlas/mesh/renumber.h>
+#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::cluster {
 namespace {

@@ -1,6 +1,6 @@
 #include "cluster/cross_field.h"
 
-#include <rectatlas/geometry.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <Eigen/Geometry>
 #include <Eigen/IterativeLinearSolvers>

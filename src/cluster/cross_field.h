@@ -4,7 +4,7 @@
 // squares of eq. (1) along it too (ClusterOptions::lattice_seeds), so that they tile more like a
 // grid than a honeycomb.
 
-#include <rectatlas/mesh.h>
+#include <rectatlas/mesh/mesh.h>
 
 #include <vector>
 

@@ -2,7 +2,7 @@
 // Spatial hash of half-edges in the parameter domains of clusters (the paper's quadtree, §4.3):
 // a uniform grid per cluster, keyed by (cluster, kind, cell), rebuilt for every growth.
 
-#include <rectatlas/handle.h>
+#include <rectatlas/mesh/handle.h>
 
 #include <Eigen/Core>
 

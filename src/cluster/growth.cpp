@@ -1,6 +1,6 @@
 #include "cluster/growth.h"
 
-#include <rectatlas/geometry.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <Eigen/Geometry>
 
@@ -9,7 +9,7 @@
 #include <limits>
 #include <utility>
 
-#include "mesh/union_find.h"
+#include <rectatlas/mesh/union_find.h>
 
 namespace rectatlas::cluster::detail {
 namespace {

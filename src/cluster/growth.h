@@ -2,7 +2,7 @@
 // The competitive growth of §4.2–§4.3: frontier faces are flattened into a cluster's parameter
 // domain (cases 1–3) and admitted under the candidacy criteria, nearest cluster first.
 
-#include <rectatlas/cluster.h>
+#include <rectatlas/cluster/cluster.h>
 
 #include <limits>
 #include <queue>

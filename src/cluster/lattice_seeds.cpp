@@ -1,7 +1,7 @@
 #include "cluster/lattice_seeds.h"
 
-#include <rectatlas/geometry.h>
-#include <rectatlas/topology.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <Eigen/Geometry>
 

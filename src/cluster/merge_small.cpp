@@ -1,6 +1,6 @@
 #include "cluster/merge_small.h"
 
-#include <rectatlas/geometry.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <algorithm>
 #include <map>

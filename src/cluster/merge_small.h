@@ -3,7 +3,7 @@
 // rectangle of a few texels, which stretches it badly (dragon's charts of under 100 faces hold
 // 2.5% of its area and 11% of its excess stretch).
 
-#include <rectatlas/cluster.h>
+#include <rectatlas/cluster/cluster.h>
 
 #include "cluster/growth.h"
 

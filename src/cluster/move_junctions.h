@@ -3,7 +3,7 @@
 // moves to where the three clusters are closer to rectangles, and the three borders from it
 // are redrawn as shortest paths.
 
-#include <rectatlas/cluster.h>
+#include <rectatlas/cluster/cluster.h>
 
 #include "cluster/growth.h"
 

@@ -2,7 +2,7 @@
 // Cluster re-alignment (§4.4): re-centring on the area-weighted centre of mass, re-orientation
 // along the principal axes of the covariance of eq. (2), and the aspect a from its eigenvalues.
 
-#include <rectatlas/cluster.h>
+#include <rectatlas/cluster/cluster.h>
 
 #include "cluster/growth.h"
 

@@ -2,7 +2,7 @@
 // Border smoothing after the final growth: faces that stick out of their cluster into a
 // neighbour move to that neighbour.
 
-#include <rectatlas/cluster.h>
+#include <rectatlas/cluster/cluster.h>
 
 #include "cluster/growth.h"
 

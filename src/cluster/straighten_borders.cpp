@@ -1,6 +1,6 @@
 #include "cluster/straighten_borders.h"
 
-#include <rectatlas/geometry.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>

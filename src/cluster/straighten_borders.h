@@ -2,7 +2,7 @@
 // Border straightening after the final growth: the border between two clusters is replaced by
 // the shortest edge path between its two ends, through the two clusters.
 
-#include <rectatlas/cluster.h>
+#include <rectatlas/cluster/cluster.h>
 
 #include "cluster/growth.h"
 

@@ -1,4 +1,4 @@
-#include <rectatlas/io.h>
+#include <rectatlas/io/read.h>
 
 namespace rectatlas::io {
 

@@ -3,8 +3,8 @@
 // property and element is skipped by its declared layout. There is no packaged PLY library on
 // Debian (DESIGN.md), and a hand-written one can check every count against the bytes left.
 
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/read.h>
 
 #include <algorithm>
 #include <bit>

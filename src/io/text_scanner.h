@@ -7,7 +7,7 @@
 // line whatever platform wrote the file. A UTF-8 byte-order mark at the start is skipped: editors
 // on Windows write one, and read as text it would glue itself to the first keyword.
 
-#include <rectatlas/error.h>
+#include <rectatlas/mesh/error.h>
 
 #include <charconv>
 #include <cmath>

@@ -1,11 +1,11 @@
-#include <rectatlas/io.h>
+#include <rectatlas/io/write.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <numeric>
 
-#include "io/file.h"
+#include <rectatlas/io/atomic_file.h>
 
 namespace rectatlas::io {
 namespace {

@@ -2,8 +2,8 @@
 // the positions bit for bit (binary, or ASCII with 17 significant digits).
 
 #include <fmt/format.h>
-#include <rectatlas/error.h>
-#include <rectatlas/io.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/io/write.h>
 
 #include <bit>
 #include <cstdint>
@@ -13,7 +13,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "io/file.h"
+#include <rectatlas/io/atomic_file.h>
 
 namespace rectatlas::io {
 namespace {

@@ -2,7 +2,7 @@
 // Groups the directed edges of a triangle list by undirected edge in O(#triangles), without
 // hashing: the building block of Mesh::from_triangles() and mesh::repair().
 
-#include <rectatlas/handle.h>
+#include <rectatlas/mesh/handle.h>
 
 #include <array>
 #include <span>

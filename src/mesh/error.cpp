@@ -1,4 +1,4 @@
-#include <rectatlas/error.h>
+#include <rectatlas/mesh/error.h>
 
 #include <utility>
 

@@ -1,4 +1,4 @@
-#include <rectatlas/geometry.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>

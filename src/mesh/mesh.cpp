@@ -1,5 +1,5 @@
-#include <rectatlas/error.h>
-#include <rectatlas/mesh.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/mesh.h>
 
 #include <fmt/format.h>
 

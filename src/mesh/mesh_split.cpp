@@ -1,8 +1,8 @@
 // Element creation, the two splits that insert vertices without changing the surface, and the
 // edge flip.
 
-#include <rectatlas/error.h>
-#include <rectatlas/mesh.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/mesh.h>
 
 #include <fmt/format.h>
 

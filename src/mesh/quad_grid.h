@@ -1,7 +1,7 @@
 #pragma once
 // Triangle building blocks shared by the procedural shapes.
 
-#include <rectatlas/handle.h>
+#include <rectatlas/mesh/handle.h>
 
 #include <Eigen/Core>
 

@@ -1,6 +1,6 @@
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/refine.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/refine.h>
 
 #include <fmt/format.h>
 

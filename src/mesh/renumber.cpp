@@ -1,4 +1,4 @@
-#include "mesh/renumber.h"
+#include <rectatlas/mesh/renumber.h>
 
 #include <algorithm>
 #include <cstdint>

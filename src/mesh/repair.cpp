@@ -1,5 +1,5 @@
-#include <rectatlas/error.h>
-#include <rectatlas/repair.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/repair.h>
 
 #include <fmt/format.h>
 #include <Eigen/Geometry>

@@ -1,7 +1,7 @@
 #pragma once
 // The steps of mesh::repair(), split so that each file holds one concern.
 
-#include <rectatlas/repair.h>
+#include <rectatlas/mesh/repair.h>
 
 #include <array>
 #include <string>

@@ -1,6 +1,6 @@
 // Duplicate faces, non-manifold edges and vertices, and orientation (mesh::repair()).
 
-#include <rectatlas/error.h>
+#include <rectatlas/mesh/error.h>
 
 #include <fmt/format.h>
 
@@ -9,7 +9,7 @@
 
 #include "mesh/edge_table.h"
 #include "mesh/repair_internal.h"
-#include "mesh/union_find.h"
+#include <rectatlas/mesh/union_find.h>
 
 namespace rectatlas::detail {
 namespace {

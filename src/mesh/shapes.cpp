@@ -6,8 +6,8 @@
 // of a second); keeping every displacement along a ray from a fixed centre (or a monotone shift)
 // keeps the surface free of self-intersections.
 
-#include <rectatlas/error.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <algorithm>
 #include <array>

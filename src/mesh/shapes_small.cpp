@@ -2,8 +2,8 @@
 // shared vertices and counter-clockwise (outward) orientation, then handed to
 // Mesh::from_triangles(), which checks that it is a consistent manifold.
 
-#include <rectatlas/error.h>
-#include <rectatlas/shapes.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/shapes.h>
 
 #include <array>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include <rectatlas/topology.h>
+#include <rectatlas/mesh/topology.h>
 
 #include <algorithm>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Triangulation of one polygon face for mesh::repair().
 
-#include <rectatlas/handle.h>
+#include <rectatlas/mesh/handle.h>
 
 #include <Eigen/Core>
 

@@ -1,9 +1,9 @@
 // Images: construction, side-by-side layout, colour helpers, PNG output, default views.
 
-#include <rectatlas/error.h>
-#include <rectatlas/render.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/render/render.h>
 
-#include "io/file.h"
+#include <rectatlas/io/atomic_file.h>
 
 #include <fmt/format.h>
 

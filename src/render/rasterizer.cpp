@@ -9,9 +9,9 @@
 // camera they equal the 3D barycentrics), and averages the s × s samples (weighted by those
 // counts, background included) in linear RGB before the sRGB encoding.
 
-#include <rectatlas/error.h>
-#include <rectatlas/geometry.h>
-#include <rectatlas/render.h>
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
+#include <rectatlas/render/render.h>
 
 #include <fmt/format.h>
 
@@ -23,7 +23,7 @@
 #include <limits>
 #include <vector>
 
-#include "mesh/row_span.h"
+#include <rectatlas/mesh/geometry2d.h>
 
 namespace rectatlas::render {
 namespace {

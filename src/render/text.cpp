@@ -1,4 +1,4 @@
-#include "render/text.h"
+#include <rectatlas/render/text.h>
 
 #include <algorithm>
 
