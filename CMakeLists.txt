@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(rectatlas VERSION 0.1.0
+project(rectatlas VERSION 0.2.0
         DESCRIPTION "Rectangular multi-chart geometry images"
         LANGUAGES CXX)
 
