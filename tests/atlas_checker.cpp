@@ -149,8 +149,9 @@ AtlasCheck check_atlas_output(const std::string& dir) {
   r.packing_efficiency = used / total;
 
   // Texel coordinates (i, j) of every texture index in the chart that uses it. No two charts
-  // share a vt (DESIGN.md: one vt per chart at a border vertex), not even with one texture per
-  // chart, where the same UV value can stand for texels of two textures.
+  // share a vt (one vt per chart at a border vertex: docs/architecture.md, "Output contract"),
+  // not even with one texture per chart, where the same UV value can stand for texels of two
+  // textures.
   std::vector<long> vt_chart(obj.vt.size(), -1);
   // Per vt: a vt in two charts fails above, so one texel each is enough.
   std::vector<std::array<double, 2>> texels(obj.vt.size(), {0.0, 0.0});
@@ -183,7 +184,7 @@ AtlasCheck check_atlas_output(const std::string& dir) {
       fail("chart " + std::to_string(k) + " has " + std::to_string(count[k]) +
            " faces in mesh.obj but atlas.json says " + std::to_string(rect[k].faces));
 
-  // Invariant 2 (faces), and SE of invariant 5 recomputed with DESIGN.md's formula.
+  // Invariant 2 (faces), and SE of invariant 5 recomputed with the formula of docs/architecture.md.
   double sum_l2 = 0.0, sum_a3 = 0.0, sum_uv = 0.0;
   for (std::size_t f = 0; f < obj.f.size(); ++f) {
     const Rect& p = rect[obj.chart[f]];

@@ -1,5 +1,5 @@
 #pragma once
-// An independent checker of DESIGN.md's output contract: it reads DIR/mesh.obj and
+// An independent checker of the output contract (docs/architecture.md): it reads DIR/mesh.obj and
 // DIR/atlas.json as a user would, with its own small parsers, and checks invariants 1–5 without
 // any of the library's data structures.
 

@@ -1,5 +1,5 @@
 // End to end: `rectatlas atlas` on built-in and shared meshes, checked by the independent
-// reader of tests/atlas_checker.h against DESIGN.md's invariants 1–5.
+// reader of tests/atlas_checker.h against invariants 1–5 of docs/architecture.md.
 
 #include <rectatlas/chart/chart.h>
 #include <rectatlas/io/read.h>

@@ -44,7 +44,7 @@ std::vector<std::array<Eigen::Vector3d, 3>> face_points(const Mesh& mesh) {
   return p;
 }
 
-// Invariant 2 of DESIGN.md for every chart: positive texel area, inside the rectangle.
+// Invariant 2 of docs/architecture.md for every chart: positive texel area, inside the rectangle.
 void expect_inside_rectangles(const Charted& c) {
   EXPECT_EQ(c.embedding.flipped, 0U);
   for (Face f : c.mesh.faces()) {

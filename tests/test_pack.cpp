@@ -328,9 +328,9 @@ const chart::ChartSet& creature() {
   return cs;
 }
 
-// Per face corner, the UV DESIGN.md's texel convention gives, written out here: unrotated
-// sample (i, j) at pixel (x + i, y + j), turned at (x + h − j, y + i), pixel centres over the
-// size of the chart's own texture.
+// Per face corner, the UV the texel convention of docs/architecture.md gives, written out here:
+// unrotated sample (i, j) at pixel (x + i, y + j), turned at (x + h − j, y + i), pixel centres over
+// the size of the chart's own texture.
 void expect_uv_convention(const chart::ChartSet& cs, const Atlas& a) {
   const auto uv = atlas::atlas_uv(cs, a);
   ASSERT_EQ(uv.size(), cs.corner_uv.size());

@@ -17,8 +17,8 @@
 namespace rectatlas {
 namespace {
 
-// Every output of make_atlas() holds DESIGN.md's invariants, and its metrics are those of
-// its charts and packing.
+// Every output of make_atlas() holds the invariants of docs/architecture.md, and its metrics are
+// those of its charts and packing.
 void expect_valid(const AtlasResult& r) {
   EXPECT_EQ(chart::check_chart_set(r.charts), "");
   EXPECT_EQ(atlas::check_atlas(r.charts.rectangles, r.atlas), "");

@@ -1,5 +1,5 @@
 #pragma once
-// atlas.json (DESIGN.md's output contract) from the results of the atlas pipeline.
+// atlas.json (the output contract, docs/atlas.md) from the results of the atlas pipeline.
 
 #include <nlohmann/json.hpp>
 

@@ -1,6 +1,6 @@
 #pragma once
-// The subcommands of the rectatlas tool. Each returns the process exit code (DESIGN.md) and may
-// throw rectatlas exceptions, which main() turns into one line on stderr and an exit code.
+// The subcommands of the rectatlas tool. Each returns the process exit code (docs/architecture.md)
+// and may throw rectatlas exceptions, which main() turns into one line on stderr and an exit code.
 
 #include <rectatlas/atlas/atlas.h>
 #include <rectatlas/chart/chart.h>
@@ -74,13 +74,13 @@ struct AtlasOptions : rectatlas::AtlasOptions {
 //! Adds the Phase I, Phase II and packing options to a subcommand.
 void add_atlas_options(CLI::App& cmd, AtlasOptions& options);
 //! Clusters, parameterizes and packs a mesh, checks the invariants and writes DIR/mesh.obj,
-//! atlas.json, atlas.png, stretch.png and preview.png (DESIGN.md's output contract).
+//! atlas.json, atlas.png, stretch.png and preview.png (the output contract, docs/atlas.md).
 //! `clustered`, when given, is used instead of clustering again (with options.cluster).
 //! \throws MethodError when a stage fails or an invariant does not hold.
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
                      const std::string& name, OutputDir& out, Progress& progress,
                      const cluster::Clustering* clustered = nullptr);
-//! Adds `atlas` (Phase I, Phase II, packing and the output contract of DESIGN.md).
+//! Adds `atlas` (Phase I, Phase II, packing and the output contract of docs/atlas.md).
 std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& global);
 //! Runs Phase I on a mesh and writes DIR/clusters.obj, charts.png and, last, clusters.json (with
 //! `input_report` under "input", and the seconds since `start` and the peak memory so far);

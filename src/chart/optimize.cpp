@@ -70,8 +70,9 @@ class Problem {
     }
   }
 
-  // A₃ L2² of face f with the current node positions (Sander et al. 2001; DESIGN.md formulas):
-  // L2² = |M|² / (8 A²) with M = Σ pᵢ eᵢᵀ, eᵢ the UV edge opposite corner i. +inf below min_area.
+  // A₃ L2² of face f with the current node positions (Sander et al. 2001; docs/architecture.md,
+  // invariant 5): L2² = |M|² / (8 A²) with M = Σ pᵢ eᵢᵀ, eᵢ the UV edge opposite corner i. +inf
+  // below min_area.
   double face_energy(Index f) const {
     const Vec2& q0 = q(f, 0);
     const Vec2& q1 = q(f, 1);

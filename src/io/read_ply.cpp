@@ -1,7 +1,8 @@
 // Stanford PLY reader: ASCII, binary little endian and binary big endian. Reads the `vertex`
 // element's x, y, z and the `face` element's vertex_indices (or vertex_index) list; every other
 // property and element is skipped by its declared layout. There is no packaged PLY library on
-// Debian (DESIGN.md), and a hand-written one can check every count against the bytes left.
+// Debian (README.md: dependencies are Debian packages), and a hand-written one can check every
+// count against the bytes left.
 
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>

@@ -33,7 +33,7 @@ AtlasResult atlas_of(const Mesh& mesh, const AtlasOptions& options,
   r.charts = chart::parameterize(mesh, clusters, options.chart);
   stage(options, "packing");
   r.atlas = atlas::pack(r.charts.rectangles, options.pack);
-  // Never hand out a broken atlas: invariants 1–4 of DESIGN.md first.
+  // Never hand out a broken atlas: invariants 1–4 of docs/architecture.md first.
   if (const std::string problem = chart::check_chart_set(r.charts); !problem.empty())
     throw MethodError("the charts break an invariant: " + problem);
   if (const std::string problem = atlas::check_atlas(r.charts.rectangles, r.atlas);

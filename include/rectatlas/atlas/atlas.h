@@ -1,8 +1,8 @@
 #pragma once
 //! \file atlas.h
 //! \brief Packing the charts' sample blocks into one atlas (or one texture per chart), the
-//! atlas texture coordinates of DESIGN.md's texel convention, and the quality metrics of
-//! invariant 5.
+//! atlas texture coordinates of the texel convention (docs/architecture.md), and the quality
+//! metrics of invariant 5.
 //!
 //! A chart of w × h texels owns the (w+1) × (h+1) block of samples (i, j), 0 ≤ i ≤ w,
 //! 0 ≤ j ≤ h; placed at (x, y) its sample (i, j) is pixel (x+i, y+j), whose centre is UV
@@ -127,7 +127,7 @@ std::string check_atlas(const std::vector<chart::ChartRectangle>& rectangles, co
 std::vector<std::array<Eigen::Vector2d, 3>> atlas_uv(const chart::ChartSet& charts,
                                                       const Atlas& atlas);
 
-//! DESIGN.md invariant 5 (Sander et al. 2001).
+//! Invariant 5 of docs/architecture.md (Sander et al. 2001).
 struct Metrics {
   double stretch_efficiency = 0.0;  //!< SE = 1 / L2², UV area scaled to surface area
   //! PE = Σ w·h / Σ texture areas: Σ w·h / (W·H) for a single atlas. With one texture per

@@ -4,14 +4,14 @@
 //! every chart sample of the atlas, positions and unit normals per pixel.
 //!
 //! Chart k's sample (i, j), 0 ≤ i ≤ w, 0 ≤ j ≤ h, is atlas pixel atlas_position(placement,
-//! rectangle, (i, j)) (DESIGN.md's texel convention). Samples strictly inside a rectangle are
-//! interpolated barycentrically in the face whose UV triangle holds them. Samples on a rectangle's
-//! sides are border samples: by invariant 3 the same surface point appears in every chart that
-//! shares the segment, so each is computed once from its segment (walking the segment as stored,
-//! interpolating along the edge that holds the texel offset) and copied bit for bit into every
-//! chart (both sides of a seam included). Fixed and corner vertices get exactly their vertex's
-//! position and normal. Hence a geometry image has no cracks: neighbouring charts hold identical
-//! values along their common borders.
+//! rectangle, (i, j)) (docs/architecture.md, "Texel convention"). Samples strictly inside a
+//! rectangle are interpolated barycentrically in the face whose UV triangle holds them. Samples on
+//! a rectangle's sides are border samples: by invariant 3 the same surface point appears in every
+//! chart that shares the segment, so each is computed once from its segment (walking the segment as
+//! stored, interpolating along the edge that holds the texel offset) and copied bit for bit into
+//! every chart (both sides of a seam included). Fixed and corner vertices get exactly their
+//! vertex's position and normal. Hence a geometry image has no cracks: neighbouring charts hold
+//! identical values along their common borders.
 
 #include <rectatlas/atlas/atlas.h>
 #include <rectatlas/chart/chart.h>

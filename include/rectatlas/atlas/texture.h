@@ -54,9 +54,9 @@ render::Image bake_checker_texture(const chart::ChartSet& charts, const Atlas& a
                                    const TextureOptions& options = {});
 
 //! Bilinear lookup at atlas UV `uv` (origin lower left, texel centres at ((x + 0.5) / W,
-//! (y + 0.5) / H), as DESIGN.md) in a texture baked as above, clamped at the edges. Texels are
-//! decoded from sRGB before they are blended, as a GPU does with an sRGB texture; the result is
-//! linear RGB (black for an empty texture).
+//! (y + 0.5) / H), as docs/architecture.md) in a texture baked as above, clamped at the edges.
+//! Texels are decoded from sRGB before they are blended, as a GPU does with an sRGB texture; the
+//! result is linear RGB (black for an empty texture).
 Eigen::Vector3f sample_bilinear(const render::Image& texture, const Eigen::Vector2d& uv);
 
 }  // namespace rectatlas::atlas

@@ -3,10 +3,10 @@
 //! \brief Which texels of which chart side meet which texels of which other side: what an image
 //! kernel needs to copy halos across chart borders with no mesh at hand (Carr et al. 2006, §6).
 //!
-//! Coordinates are the chart's own texel grid (DESIGN.md: samples (i, j), 0 ≤ i ≤ w,
-//! 0 ≤ j ≤ h), whatever the chart's placement in the atlas (atlas.h maps them to pixels). Along a
-//! side, `begin` counts texels in the direction of the side's axis: i on the bottom (j = 0) and
-//! top (j = h) sides, j on the left (i = 0) and right (i = w) sides.
+//! Coordinates are the chart's own texel grid (docs/architecture.md, "Texel convention":
+//! samples (i, j), 0 ≤ i ≤ w, 0 ≤ j ≤ h), whatever the chart's placement in the atlas (atlas.h
+//! maps them to pixels). Along a side, `begin` counts texels in the direction of the side's axis: i
+//! on the bottom (j = 0) and top (j = h) sides, j on the left (i = 0) and right (i = w) sides.
 
 #include <rectatlas/chart/chart.h>
 

@@ -132,7 +132,7 @@ struct ChartSet {
   //! Per chart: w, h and its corners.
   std::vector<ChartRectangle> rectangles;
   //! Per face of `mesh`, the texel coordinates of vertices(f)[k] in its chart's rectangle
-  //! [0, w] × [0, h] (DESIGN.md's texel convention before the atlas offset).
+  //! [0, w] × [0, h] (the texel convention of docs/architecture.md, before the atlas offset).
   std::vector<std::array<Eigen::Vector2d, 3>> corner_uv;
   double gamma = 0.0;  //!< the γ used in the end
   ChartStats stats;
@@ -144,12 +144,12 @@ struct ChartSet {
 ChartSet parameterize(const Mesh& mesh, const cluster::Clustering& clustering,
                       const ChartOptions& options = {});
 
-//! Stretch summary of a chart set (DESIGN.md invariant 5) over its mesh and corner_uv.
+//! Stretch summary of a chart set (docs/architecture.md, invariant 5) over its mesh and corner_uv.
 param::StretchSummary chart_stretch(const ChartSet& charts);
 
-//! Checks invariants 1–3 of DESIGN.md on a chart set: faces in one chart each; per face positive
-//! UV area inside its rectangle; boundary nodes on the rectangle's sides, corners at its four
-//! corners; both sides of every border edge at matching texel offsets. Empty when all hold,
+//! Checks invariants 1–3 of docs/architecture.md on a chart set: faces in one chart each; per face
+//! positive UV area inside its rectangle; boundary nodes on the rectangle's sides, corners at its
+//! four corners; both sides of every border edge at matching texel offsets. Empty when all hold,
 //! else the first violation.
 std::string check_chart_set(const ChartSet& charts);
 

@@ -9,8 +9,8 @@
 //! and no face around it gets a UV area below min_area; the L2 term itself grows without bound as
 //! a face degenerates). Interior vertices move freely; a vertex inside a border segment slides
 //! along its rectangle side, and its copy in the chart across the segment slides by the same
-//! texel offset (in the opposite loop direction), so both sides keep the same offsets (DESIGN.md
-//! invariant 3); fixed and corner vertices stay put.
+//! texel offset (in the opposite loop direction), so both sides keep the same offsets
+//! (docs/architecture.md, invariant 3); fixed and corner vertices stay put.
 
 #include <rectatlas/chart/corners.h>
 #include <rectatlas/cluster/cluster.h>

@@ -1,6 +1,7 @@
 #pragma once
 //! \file error.h
-//! \brief The exceptions rectatlas throws. The CLI alone maps them to exit codes (DESIGN.md).
+//! \brief The exceptions rectatlas throws. The CLI alone maps them to exit codes
+//! (docs/architecture.md, "Errors and exit codes").
 
 #include <cstddef>
 #include <stdexcept>

@@ -4,8 +4,8 @@
 //! Gortler, Hoppe 2001, "Texture mapping progressive meshes", §3).
 //!
 //! The map measured is the one from texture space to the surface, S(s, t) = p: its Jacobian
-//! columns are S_s = ∂p/∂s and S_t = ∂p/∂t (DESIGN.md, "Formulas"). Its singular values Γ ≥ γ
-//! are the largest and smallest lengths on the surface of a unit-length texture vector, so a
+//! columns are S_s = ∂p/∂s and S_t = ∂p/∂t (docs/architecture.md, invariant 5). Its singular values
+//! Γ ≥ γ are the largest and smallest lengths on the surface of a unit-length texture vector, so a
 //! stretch above 1 means a texel covers more surface than its own area (the surface is
 //! under-sampled there) and below 1 that it covers less. An isometry has Γ = γ = L2 = L∞ = 1.
 
@@ -36,14 +36,14 @@ struct FaceStretch {
 };
 
 //! Stretch of the triangle with 3D corners p[i] and texture coordinates uv[i] = (s, t)ᵢ, in the
-//! same corner order. Exact formula of DESIGN.md: A = signed UV area,
+//! same corner order. The formula of docs/architecture.md, invariant 5: A = signed UV area,
 //! S_s = Σ pᵢ (t_{i+1} − t_{i+2}) / 2A, S_t = Σ pᵢ (s_{i+2} − s_{i+1}) / 2A,
 //! a = S_s·S_s, b = S_s·S_t, c = S_t·S_t, Γ, γ = sqrt(((a+c) ± sqrt((a−c)² + 4b²)) / 2).
 //! A zero-area 3D triangle with a valid UV triangle has zero stretch. Never throws.
 FaceStretch face_stretch(const std::array<Eigen::Vector3d, 3>& p,
                          const std::array<Eigen::Vector2d, 3>& uv);
 
-//! Stretch over a whole parameterization (DESIGN.md invariant 5).
+//! Stretch over a whole parameterization (docs/architecture.md, invariant 5).
 struct StretchSummary {
   //! Mesh L2 stretch sqrt(Σ L2² A3 / Σ A3), measured after the UV coordinates are scaled so that
   //! the total UV area equals the total surface area. Scaling UV by k divides every face's L2 by

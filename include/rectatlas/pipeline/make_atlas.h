@@ -2,7 +2,7 @@
 //! \file pipeline.h
 //! \brief The whole method in one call, as `rectatlas atlas` runs it: an optional bisection of
 //! a coarse mesh's long edges, Phase I, Phase II, the packing, the invariant checks of
-//! DESIGN.md and the metrics.
+//! docs/architecture.md and the metrics.
 //!
 //! \code
 //!   const rectatlas::AtlasResult r = rectatlas::make_atlas(mesh);
@@ -83,7 +83,8 @@ struct AtlasResult {
 };
 
 //! Phase I (or `clustering` when given, made with options.cluster on this very mesh; no
-//! refinement then), Phase II and the packing, each checked against DESIGN.md's invariants.
+//! refinement then), Phase II and the packing, each checked against the invariants of
+//! docs/architecture.md.
 //! Deterministic: the same mesh and options give the same result on any thread count. It all
 //! runs on the mesh moved and scaled into the unit cube, positions snapped to 2^-32 of it, so
 //! the same mesh scaled or moved gives the same charts, and coordinates near 1e300 or 1e-300

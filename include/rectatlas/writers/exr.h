@@ -32,7 +32,8 @@ enum class GeometryChannel { kPositions, kNormals };
 
 //! One channel of a geometry image as a float image: RGB = the position (or unit normal) as
 //! 32-bit floats, A = the coverage mask (1 at chart samples, 0 elsewhere), atlas row y at image
-//! row H − 1 − y so that the atlas origin is the lower left corner of the picture (DESIGN.md).
+//! row H − 1 − y so that the atlas origin is the lower left corner of the picture
+//! (docs/architecture.md, "Texel convention").
 //! \throws UsageError when the geometry image is empty or larger than 2³¹ − 1 pixels a side.
 FloatImage geometry_float_image(const atlas::GeometryImage& image, GeometryChannel channel);
 
