@@ -7,6 +7,7 @@ add_executable(rectatlas_tests
   test_repair.cpp
   test_topology.cpp
   test_geometry.cpp
+  test_helpers.cpp
   test_shapes.cpp
   test_read_obj.cpp
   test_read_ply.cpp

@@ -56,13 +56,6 @@ bool scaled_face_cross(const Mesh& mesh, Face f, Eigen::Vector3d& cross, int& e)
   return true;
 }
 
-// Angle at corner p between q and r, robust for small angles (atan2 of |cross| and dot).
-double corner_angle(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
-  const Eigen::Vector3d a = q - p;
-  const Eigen::Vector3d b = r - p;
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
 std::vector<double> barycentric_areas(const Mesh& mesh) {
   std::vector<double> area(mesh.num_vertices(), 0.0);
   for (Face f : mesh.faces()) {

@@ -5,10 +5,24 @@
 #include <rectatlas/mesh/mesh.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
+#include <cmath>
 #include <vector>
 
 namespace rectatlas::mesh {
+
+//! The unsigned angle between a and b in [0, π], accurate near 0 and near π too: atan2 of
+//! |a × b| and a · b, where acos of the normalized dot product loses half the digits.
+inline double angle_between(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b));
+}
+
+//! The angle at corner p of triangle (p, q, r): angle_between(q - p, r - p).
+inline double corner_angle(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                           const Eigen::Vector3d& r) {
+  return angle_between(q - p, r - p);
+}
 
 //! Correct (to rounding) at any scale whose area a double holds: coordinates near 1e150 or
 //! 1e-150 are measured scaled, where the plain cross product overflows or underflows.
