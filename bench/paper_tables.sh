@@ -41,7 +41,10 @@ table=$("$build/bench/paper_tables" "${args[@]}")
 if ((runs == 1)); then fastest="one run"; else fastest="the fastest of $runs runs (the outputs are the same in each)"; fi
 header="Measured $(date -u +%Y-%m-%d) on $(nproc) cores with \`${RUNS:+RUNS=$RUNS }bench/paper_tables.sh${*:+ $*}\` (\`rectatlas atlas\` at its defaults${*:+ but $*}; they include \`--resolution 1024\` and \`--refine auto\`); paper rows from its Tables 1–2 (2.0 GHz Athlon, its own gargoyle, feline and dragon). Every figure is from $fastest. End to end is the wall time of \`rectatlas atlas\`, reading the file to writing the pictures; peak memory is the process's peak RSS when atlas.json is written."
 tag=paper-tables
-if [[ $# -gt 0 ]]; then tag+=" $(sed 's/--//g' <<<"$*")"; fi
+if [[ $# -gt 0 ]]; then
+  options="$*"
+  tag+=" ${options//--/}"
+fi
 begin="<!-- $tag:begin -->"
 finish="<!-- $tag:end -->"
 if ! grep -qxF "$begin" BENCHMARKS.md; then
