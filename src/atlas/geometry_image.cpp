@@ -2,10 +2,10 @@
 // chart that walks the segment, so shared samples are bit-identical; interior samples come from
 // rasterizing each face's UV triangle over the integer samples strictly inside its rectangle.
 
+#include <rectatlas/atlas/geometry_image.h>
 #include <rectatlas/chart/embed.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
-#include <rectatlas/atlas/geometry_image.h>
 
 #include <fmt/format.h>
 
@@ -37,11 +37,6 @@ struct Sample {
 Vector3d unit_or_zero(const Vector3d& n) {
   const double len = n.norm();
   return len > 0.0 && std::isfinite(len) ? Vector3d(n / len) : Vector3d::Zero();
-}
-
-// Twice the signed area of (a, b, p).
-double cross(const Vector2d& a, const Vector2d& b, const Vector2d& p) {
-  return (b.x() - a.x()) * (p.y() - a.y()) - (b.y() - a.y()) * (p.x() - a.x());
 }
 
 Vector2d corner_uv(const chart::ChartSet& cs, Face f, Vertex v) {
@@ -110,8 +105,8 @@ std::vector<Sample> segment_samples(const chart::ChartSet& cs, const std::vector
 
 // The barycentric weights of the point of triangle u nearest to p (p itself when inside).
 Vector3d nearest_barycentric(const std::array<Vector2d, 3>& u, const Vector2d& p) {
-  const double area2 = cross(u[0], u[1], u[2]);
-  Vector3d l(cross(u[1], u[2], p) / area2, cross(u[2], u[0], p) / area2, 0.0);
+  const double area2 = mesh::orient2(u[0], u[1], u[2]);
+  Vector3d l(mesh::orient2(u[1], u[2], p) / area2, mesh::orient2(u[2], u[0], p) / area2, 0.0);
   l.z() = 1.0 - l.x() - l.y();
   if (l.minCoeff() >= 0.0) return l;
   Vector3d best = Vector3d::Zero();
@@ -182,7 +177,7 @@ struct ChartSampler {
     const std::vector<Face>& faces = cs.clustering.clusters[k].faces;
     for (Face f : faces) {
       const auto& u = cs.corner_uv[f.idx()];
-      const double area2 = cross(u[0], u[1], u[2]);
+      const double area2 = mesh::orient2(u[0], u[1], u[2]);
       if (!(area2 > 0.0)) continue;
       const auto range = [&](double lo, double hi, std::int64_t max) {
         return std::pair<std::int64_t, std::int64_t>(
@@ -235,8 +230,8 @@ struct ChartSampler {
       bool held = false;
       if (face[at] != kInvalidIndex) {
         const auto& u = cs.corner_uv[face[at]];
-        const double area2 = cross(u[0], u[1], u[2]);
-        bary = {cross(u[1], u[2], p) / area2, cross(u[2], u[0], p) / area2, 0.0};
+        const double area2 = mesh::orient2(u[0], u[1], u[2]);
+        bary = {mesh::orient2(u[1], u[2], p) / area2, mesh::orient2(u[2], u[0], p) / area2, 0.0};
         bary.z() = 1.0 - bary.x() - bary.y();
         held = bary.minCoeff() >= 0.0 || distance_to_triangle(u, p) <= gap;
       }

@@ -1,8 +1,8 @@
+#include <rectatlas/atlas/geometry_image.h>
 #include <rectatlas/atlas/pictures.h>
 #include <rectatlas/atlas/texture.h>
 #include <rectatlas/chart/border_table.h>
 #include <rectatlas/mesh/error.h>
-#include <rectatlas/atlas/geometry_image.h>
 #include <rectatlas/param/stretch.h>
 
 #include <fmt/format.h>
@@ -19,7 +19,6 @@ namespace rectatlas::atlas {
 namespace {
 
 using Color = Eigen::Vector3f;
-
 
 // Atlas pixels scaled into a picture of at most max_side pixels a side, row 0 at the top.
 struct Canvas {
@@ -40,26 +39,34 @@ struct Canvas {
   }
   void fill_box(double x0, double y0, double x1, double y1, const std::array<std::uint8_t, 4>& c) {
     const Eigen::Vector2d a = to_image(x0, y1), b = to_image(x1, y0);
-    for (int y = std::max(0, static_cast<int>(a.y())); y < std::min(image.height, static_cast<int>(std::ceil(b.y()))); ++y)
-      for (int x = std::max(0, static_cast<int>(a.x())); x < std::min(image.width, static_cast<int>(std::ceil(b.x()))); ++x)
+    for (int y = std::max(0, static_cast<int>(a.y()));
+         y < std::min(image.height, static_cast<int>(std::ceil(b.y()))); ++y)
+      for (int x = std::max(0, static_cast<int>(a.x()));
+           x < std::min(image.width, static_cast<int>(std::ceil(b.x()))); ++x)
         image.set(x, y, c);
   }
   // Fills pixels whose centres lie in the triangle (atlas pixel coordinates).
-  void fill_triangle(const std::array<Eigen::Vector2d, 3>& t, const std::array<std::uint8_t, 4>& c) {
+  void fill_triangle(const std::array<Eigen::Vector2d, 3>& t,
+                     const std::array<std::uint8_t, 4>& c) {
     std::array<Eigen::Vector2d, 3> q;
     for (int k = 0; k < 3; ++k) q[k] = to_image(t[k].x(), t[k].y());
-    const double lx = std::min({q[0].x(), q[1].x(), q[2].x()}), hx = std::max({q[0].x(), q[1].x(), q[2].x()});
-    const double ly = std::min({q[0].y(), q[1].y(), q[2].y()}), hy = std::max({q[0].y(), q[1].y(), q[2].y()});
+    const double lx = std::min({q[0].x(), q[1].x(), q[2].x()}),
+                 hx = std::max({q[0].x(), q[1].x(), q[2].x()});
+    const double ly = std::min({q[0].y(), q[1].y(), q[2].y()}),
+                 hy = std::max({q[0].y(), q[1].y(), q[2].y()});
     const auto edge = [](const Eigen::Vector2d& a, const Eigen::Vector2d& b, double x, double y) {
-      return (b.x() - a.x()) * (y - a.y()) - (b.y() - a.y()) * (x - a.x());
+      return mesh::orient2(a, b, Eigen::Vector2d(x, y));
     };
     const double area = edge(q[0], q[1], q[2].x(), q[2].y());
     if (area == 0.0) return;
-    for (int y = std::max(0, static_cast<int>(std::floor(ly))); y <= std::min(image.height - 1, static_cast<int>(hy)); ++y) {
+    for (int y = std::max(0, static_cast<int>(std::floor(ly)));
+         y <= std::min(image.height - 1, static_cast<int>(hy)); ++y) {
       // Only the pixels of the row near the triangle: a sliver's bounding box may be a chart.
       const auto [lo, hi] = detail::triangle_row_span(q, y + 0.5);
-      const int first = std::max({0, static_cast<int>(std::floor(lx)), static_cast<int>(std::floor(lo - 1.5))});
-      const int last = std::min({image.width - 1, static_cast<int>(hx), static_cast<int>(std::ceil(hi + 0.5))});
+      const int first =
+          std::max({0, static_cast<int>(std::floor(lx)), static_cast<int>(std::floor(lo - 1.5))});
+      const int last =
+          std::min({image.width - 1, static_cast<int>(hx), static_cast<int>(std::ceil(hi + 0.5))});
       for (int x = first; x <= last; ++x) {
         const double px = x + 0.5, py = y + 0.5;
         const double e0 = edge(q[1], q[2], px, py) / area, e1 = edge(q[2], q[0], px, py) / area;
@@ -72,7 +79,8 @@ struct Canvas {
 
 // Each face's corners in atlas pixel coordinates, shifted by half a pixel so samples sit at
 // pixel centres.
-std::array<Eigen::Vector2d, 3> face_pixels(const chart::ChartSet& cs, const Atlas& a, std::size_t f) {
+std::array<Eigen::Vector2d, 3> face_pixels(const chart::ChartSet& cs, const Atlas& a,
+                                           std::size_t f) {
   const Index k = cs.clustering.face_cluster[f];
   std::array<Eigen::Vector2d, 3> out;
   for (int c = 0; c < 3; ++c)
@@ -86,7 +94,8 @@ void outline_blocks(Canvas& canvas, const chart::ChartSet& cs, const Atlas& a) {
   const double t = 1.0 / canvas.scale;  // one picture pixel, in atlas pixels
   for (std::size_t k = 0; k < cs.rectangles.size(); ++k) {
     const auto size = block_size(a.charts[k], cs.rectangles[k]);
-    const double x0 = static_cast<double>(a.charts[k].x) + 0.5, y0 = static_cast<double>(a.charts[k].y) + 0.5;
+    const double x0 = static_cast<double>(a.charts[k].x) + 0.5,
+                 y0 = static_cast<double>(a.charts[k].y) + 0.5;
     const double x1 = x0 + static_cast<double>(size[0] - 1);
     const double y1 = y0 + static_cast<double>(size[1] - 1);
     canvas.fill_box(x0, y0, x1, y0 + t, dark);
@@ -150,8 +159,9 @@ render::Image render_views(const chart::ChartSet& cs, const render::Shader& shad
   const std::vector<render::View> view = render::default_views(o.views);
   // The rasterizer is single-threaded; the views are drawn side by side.
   std::vector<render::Image> views(view.size());
-  tbb::parallel_for(std::size_t{0}, view.size(),
-                    [&](std::size_t i) { views[i] = render::render(cs.mesh, shader, view[i], ro); });
+  tbb::parallel_for(std::size_t{0}, view.size(), [&](std::size_t i) {
+    views[i] = render::render(cs.mesh, shader, view[i], ro);
+  });
   return render::hconcat(views);
 }
 
@@ -165,7 +175,8 @@ render::Shader texel_checker(const chart::ChartSet& cs, const PictureOptions& o)
     const Index k = cs.clustering.face_cluster[f.idx()];
     const Eigen::Vector2d t = b.x() * u[0] + b.y() * u[1] + b.z() * u[2];
     const long parity = (static_cast<long>(std::floor(t.x() / cell)) +
-                         static_cast<long>(std::floor(t.y() / cell))) & 1L;
+                         static_cast<long>(std::floor(t.y() / cell))) &
+                        1L;
     const Color tint = palette[k] * 0.35f + Color::Constant(0.65f);
     return parity != 0 ? Color(tint * 0.25f) : tint;
   };
@@ -187,7 +198,8 @@ render::Image layout_picture(const chart::ChartSet& cs, const Atlas& atlas,
                     static_cast<double>(a.charts[k].y + size[1]), render::opaque_srgb8(tint));
   }
   for (std::size_t f = 0; f < cs.corner_uv.size(); ++f)
-    canvas.fill_triangle(face_pixels(cs, a, f), render::opaque_srgb8(palette[cs.clustering.face_cluster[f]]));
+    canvas.fill_triangle(face_pixels(cs, a, f),
+                         render::opaque_srgb8(palette[cs.clustering.face_cluster[f]]));
   outline_blocks(canvas, cs, a);
   mark_border_runs(canvas, cs, a);
   label_charts(canvas, cs, a);
@@ -211,7 +223,8 @@ render::Image stretch_picture(const chart::ChartSet& cs, const Atlas& atlas,
   }
   const double mean = uv > 0.0 ? surface / uv : 1.0;
   for (Face f : mesh.faces()) {
-    const float x = static_cast<float>(std::clamp(std::log2(ratio[f.idx()] / mean) / 2.0, -1.0, 1.0));
+    const float x =
+        static_cast<float>(std::clamp(std::log2(ratio[f.idx()] / mean) / 2.0, -1.0, 1.0));
     // White at 1; as the paper's Fig. 7, blue (x > 0: a texel covers more surface than average,
     // under-sampled) or red (x < 0, over-sampled) as |x| grows.
     const Color c = x > 0.0f ? Color(1.0f - x, 1.0f - x, 1.0f) : Color(1.0f, 1.0f + x, 1.0f + x);

@@ -1,4 +1,5 @@
 #include <rectatlas/chart/chart.h>
+#include <rectatlas/mesh/geometry2d.h>
 
 #include <fmt/format.h>
 
@@ -13,10 +14,18 @@ namespace {
 // 1 right, 2 top, 3 left), and its distance from that side's line.
 double side_offset(const Eigen::Vector2d& u, int side, double w, double h, double& off_line) {
   switch (side) {
-    case 0: off_line = std::abs(u.y()); return u.x();
-    case 1: off_line = std::abs(u.x() - w); return w + u.y();
-    case 2: off_line = std::abs(u.y() - h); return w + h + (w - u.x());
-    default: off_line = std::abs(u.x()); return 2.0 * w + h + (h - u.y());
+    case 0:
+      off_line = std::abs(u.y());
+      return u.x();
+    case 1:
+      off_line = std::abs(u.x() - w);
+      return w + u.y();
+    case 2:
+      off_line = std::abs(u.y() - h);
+      return w + h + (w - u.x());
+    default:
+      off_line = std::abs(u.x());
+      return 2.0 * w + h + (h - u.y());
   }
 }
 
@@ -51,9 +60,9 @@ std::string check_chart_set(const ChartSet& cs) {
     const double w = static_cast<double>(cs.rectangles[k].width);
     const double h = static_cast<double>(cs.rectangles[k].height);
     const double tol = 1e-9 * std::max(w, h);
-    const double a2 =
-        (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
-    if (!(a2 > 0.0)) return fmt::format("face {} (chart {}) has UV area {:.3g}", f.idx(), k, a2 / 2);
+    const double a2 = mesh::orient2(u[0], u[1], u[2]);
+    if (!(a2 > 0.0))
+      return fmt::format("face {} (chart {}) has UV area {:.3g}", f.idx(), k, a2 / 2);
     for (const auto& x : u)
       if (!(x.x() >= -tol && x.x() <= w + tol && x.y() >= -tol && x.y() <= h + tol))
         return fmt::format("face {} (chart {}) leaves its {}x{} rectangle at ({}, {})", f.idx(), k,
@@ -71,8 +80,10 @@ std::string check_chart_set(const ChartSet& cs) {
   // Corners at the rectangle's corners.
   for (Index k = 0; k < charts; ++k) {
     const ChartRectangle& r = cs.rectangles[k];
-    const Eigen::Vector2d want[4] = {
-        {0.0, 0.0}, {double(r.width), 0.0}, {double(r.width), double(r.height)}, {0.0, double(r.height)}};
+    const Eigen::Vector2d want[4] = {{0.0, 0.0},
+                                     {double(r.width), 0.0},
+                                     {double(r.width), double(r.height)},
+                                     {0.0, double(r.height)}};
     const auto& loop = cs.borders.loops[k];
     for (int q = 0; q < 4; ++q) {
       const LoopStep& st = loop[r.corner_step[q]];
@@ -134,8 +145,8 @@ std::string check_chart_set(const ChartSet& cs) {
       double d = std::abs(off[0][j] + off[1][j] - sum);
       d = std::min({d, std::abs(d - pa), std::abs(d - pb)});
       if (d > 1e-6)
-        return fmt::format("segment {}: vertex {} sits {:.3g} texels apart in charts {} and {}",
-                           si, j, d, s.chart, s.other_chart);
+        return fmt::format("segment {}: vertex {} sits {:.3g} texels apart in charts {} and {}", si,
+                           j, d, s.chart, s.other_chart);
     }
   }
   return {};

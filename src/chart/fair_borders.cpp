@@ -1,6 +1,7 @@
 #include "chart/fair_borders.h"
 
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/geometry2d.h>
 
 #include <Eigen/Geometry>
 
@@ -15,8 +16,6 @@ namespace {
 
 using Vec2 = Eigen::Vector2d;
 constexpr double kPi = 3.14159265358979323846;
-
-double cross2(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // The 3D angle of face(out) at from_vertex(out).
 double angle_at(const Mesh& mesh, Halfedge out) {
@@ -115,7 +114,7 @@ class PolarMap {
  private:
   // The counter-clockwise angle from a to b, in [0, 2π).
   static double ccw_angle(const Vec2& a, const Vec2& b) {
-    const double t = std::atan2(cross2(a, b), a.dot(b));
+    const double t = std::atan2(mesh::cross2(a, b), a.dot(b));
     return t < 0.0 ? t + 2.0 * kPi : t;
   }
   Vec2 x0_, y0_;

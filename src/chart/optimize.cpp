@@ -1,20 +1,21 @@
 #include <rectatlas/chart/embed.h>
 #include <rectatlas/chart/optimize.h>
 #include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry2d.h>
 
-#include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
 
+#include <rectatlas/mesh/parallel.h>
 #include "chart/cut_surface.h"
 #include "chart/loop_walk.h"
-#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::chart {
 namespace {
@@ -22,8 +23,6 @@ namespace {
 using Vec2 = Eigen::Vector2d;
 using Vec3 = Eigen::Vector3d;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
 
 // The rectangle side holding loop offset o: the direction a point on it moves as o grows, and
 // the loop offsets [lo, hi] of its ends.
@@ -77,7 +76,7 @@ class Problem {
     const Vec2& q0 = q(f, 0);
     const Vec2& q1 = q(f, 1);
     const Vec2& q2 = q(f, 2);
-    const double area = 0.5 * cross(q1 - q0, q2 - q0);
+    const double area = 0.5 * mesh::cross2(q1 - q0, q2 - q0);
     if (!(area > min_area_)) return kInf;
     const auto& p = p_[f];
     const Eigen::Matrix2d m =
@@ -93,7 +92,7 @@ class Problem {
     const Vec2& qk = q(f, k);
     const Vec2& q1 = q(f, i1);
     const Vec2& q2 = q(f, i2);
-    const double area = 0.5 * cross(q1 - qk, q2 - qk);
+    const double area = 0.5 * mesh::cross2(q1 - qk, q2 - qk);
     if (!(area > min_area_)) return {kInf, Vec2::Zero(), Eigen::Matrix2d::Zero()};
     const auto& p = p_[f];
     const Vec2 u = p[i1] - p[i2];
@@ -333,7 +332,8 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
   detail::CutSurface cut;
   arena.execute([&] { cut = detail::build_cut_surface(mesh, clustering); });
   std::vector<Vec2> uv(cut.num_nodes());
-  for (Index c = 0; c < cut.corner_node.size(); ++c) uv[cut.corner_node[c]] = corner_uv[c / 3][c % 3];
+  for (Index c = 0; c < cut.corner_node.size(); ++c)
+    uv[cut.corner_node[c]] = corner_uv[c / 3][c % 3];
 
   // Node roles: on a loop at a segment end (fixed, corner), inside a segment (slides), interior.
   std::vector<std::uint8_t> on_loop(cut.num_nodes(), 0);
@@ -401,7 +401,8 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
     if (done) break;
   }
   out.energy_after = energy;
-  for (Index c = 0; c < cut.corner_node.size(); ++c) corner_uv[c / 3][c % 3] = uv[cut.corner_node[c]];
+  for (Index c = 0; c < cut.corner_node.size(); ++c)
+    corner_uv[c / 3][c % 3] = uv[cut.corner_node[c]];
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

@@ -1,5 +1,6 @@
 #include <rectatlas/chart/embed.h>
 #include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry2d.h>
 #include <rectatlas/param/stretch.h>
 
 #include <fmt/format.h>
@@ -13,12 +14,12 @@
 #include <exception>
 #include <utility>
 
+#include <rectatlas/mesh/parallel.h>
+#include <rectatlas/param/embedding_system.h>
 #include "chart/clustering_editor.h"
 #include "chart/cut_surface.h"
 #include "chart/embedding_cache.h"
-#include <rectatlas/param/embedding_system.h>
 #include "chart/loop_walk.h"
-#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::chart {
 namespace {
@@ -98,8 +99,8 @@ void build_disk_mesh(ChartDisk& d) {
 }
 
 param::StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::Vector2d>& uv,
-                            std::vector<std::array<Eigen::Vector3d, 3>>& p,
-                            std::vector<std::array<Eigen::Vector2d, 3>>& q) {
+                                   std::vector<std::array<Eigen::Vector3d, 3>>& p,
+                                   std::vector<std::array<Eigen::Vector2d, 3>>& q) {
   p.resize(d.in.tris.size());
   q.resize(d.in.tris.size());
   for (std::size_t i = 0; i < d.in.tris.size(); ++i)
@@ -113,7 +114,7 @@ param::StretchSummary disk_stretch(const ChartDisk& d, const std::vector<Eigen::
 // §5.3 then the relaxation of Yoshizawa et al. 2004: re-solve with each neighbour's weight
 // divided by its local stretch, so under-sampled regions pull harder and grow; keep the best.
 param::EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddingOptions& o,
-                              const param::EmbeddingOptions& base, std::size_t& kept) {
+                                     const param::EmbeddingOptions& base, std::size_t& kept) {
   param::detail::EmbeddingSystem system(d.disk, d.in.boundary, d.in.boundary_uv, base);
   param::EmbeddingResult best = system.solve({});
   std::vector<std::array<Eigen::Vector3d, 3>> p;
@@ -261,7 +262,8 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
         param::EmbeddingResult e = embed_relaxed(disks[k], options, options.embedding, kept[k]);
         // Thin bays of a badly shaped chart can collapse numerically under the shape-preserving
         // weights; Tutte's uniform weights spread such regions more evenly.
-        if (!e.degenerate.empty() && options.embedding.weights != param::EmbeddingWeights::kUniform) {
+        if (!e.degenerate.empty() &&
+            options.embedding.weights != param::EmbeddingWeights::kUniform) {
           param::EmbeddingOptions uniform = options.embedding;
           uniform.weights = param::EmbeddingWeights::kUniform;
           param::EmbeddingResult u = embed_relaxed(disks[k], options, uniform, kept[k]);
@@ -295,7 +297,7 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
 
   for (Face f : mesh.faces()) {
     const auto& u = out.corner_uv[f.idx()];
-    const double a2 = (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
+    const double a2 = mesh::orient2(u[0], u[1], u[2]);
     if (!(a2 > 0.0)) {
       ++out.flipped;
     } else if (a2 < 2e-3) {

@@ -1,4 +1,5 @@
 #include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/geometry2d.h>
 
 #include <fmt/format.h>
 
@@ -24,8 +25,7 @@ std::string check_clustering(const Mesh& mesh, const Clustering& c) {
     if (k >= c.clusters.size()) return fmt::format("face {} is in no cluster", f.idx());
     ++counted[k];
     const auto& u = c.corner_uv[f.idx()];
-    const double area2 =
-        (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
+    const double area2 = mesh::orient2(u[0], u[1], u[2]);
     if (!(area2 > 0.0))
       return fmt::format("face {} is flipped or degenerate in the flattening of cluster {}",
                          f.idx(), k);

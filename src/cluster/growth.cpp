@@ -1,6 +1,7 @@
 #include "cluster/growth.h"
 
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/geometry2d.h>
 
 #include <Eigen/Geometry>
 
@@ -14,14 +15,10 @@
 namespace rectatlas::cluster::detail {
 namespace {
 
-double orient(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-}
-
 bool segments_cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
                     const Eigen::Vector2d& d) {
-  const double d1 = orient(a, b, c), d2 = orient(a, b, d);
-  const double d3 = orient(c, d, a), d4 = orient(c, d, b);
+  const double d1 = mesh::orient2(a, b, c), d2 = mesh::orient2(a, b, d);
+  const double d3 = mesh::orient2(c, d, a), d4 = mesh::orient2(c, d, b);
   return ((d1 > 0 && d2 < 0) || (d1 < 0 && d2 > 0)) && ((d3 > 0 && d4 < 0) || (d3 < 0 && d4 > 0));
 }
 
@@ -244,7 +241,7 @@ bool Growth::flatten_case1(Index c, Face f, int k, Candidate& out, bool lookahea
   out.uv[k2] = sum / count;
   out.distance = chessboard(c, centroid(out.uv));
   // The average can flip the face where the rigid unfolding never does; keep the rigid one then.
-  if (orient(out.uv[0], out.uv[1], out.uv[2]) <= 0.0) {
+  if (mesh::orient2(out.uv[0], out.uv[1], out.uv[2]) <= 0.0) {
     out.uv[k2] = rigid;
     out.distance = chessboard(c, centroid(out.uv));
   }

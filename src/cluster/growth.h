@@ -3,6 +3,7 @@
 // domain (cases 1–3) and admitted under the candidacy criteria, nearest cluster first.
 
 #include <rectatlas/cluster/cluster.h>
+#include <rectatlas/mesh/geometry2d.h>
 
 #include <limits>
 #include <queue>
@@ -54,7 +55,7 @@ struct UvBox {
       hi = hi.cwiseMax(x);
     }
     const Eigen::Vector2d e1 = u[1] - u[0], e2 = u[2] - u[0];
-    area += 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
+    area += 0.5 * mesh::cross2(e1, e2);
   }
   //! Area over the rectangle's area; 0 for an empty or flat rectangle.
   double rectangularity() const {

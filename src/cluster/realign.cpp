@@ -1,5 +1,7 @@
 #include "cluster/realign.h"
 
+#include <rectatlas/mesh/geometry2d.h>
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -21,10 +23,6 @@ double box_area(const std::vector<Eigen::Vector2d>& points, double angle) {
   return (hi - lo).prod();
 }
 
-double cross(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
-}
-
 // Drops the points strictly inside the octagon of the extreme points in eight directions (Akl
 // and Toussaint 1978): none of them is a hull vertex, and most of a cluster's points lie there.
 void drop_interior(std::vector<Eigen::Vector2d>& points) {
@@ -41,7 +39,7 @@ void drop_interior(std::vector<Eigen::Vector2d>& points) {
     for (int k = 0; k < 8; ++k) {
       const Eigen::Vector2d& a = extreme[k];
       const Eigen::Vector2d& b = extreme[(k + 1) % 8];
-      if (a != b && !(cross(a, b, p) > 0.0)) return false;
+      if (a != b && !(mesh::orient2(a, b, p) > 0.0)) return false;
     }
     return true;
   };
@@ -58,11 +56,11 @@ double min_box_angle(std::vector<Eigen::Vector2d> points) {
   std::vector<Eigen::Vector2d> hull(2 * points.size());
   std::size_t k = 0;
   for (std::size_t i = 0; i < points.size(); ++i) {
-    while (k >= 2 && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    while (k >= 2 && mesh::orient2(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
     hull[k++] = points[i];
   }
   for (std::size_t i = points.size() - 1, t = k + 1; i-- > 0;) {
-    while (k >= t && cross(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
+    while (k >= t && mesh::orient2(hull[k - 2], hull[k - 1], points[i]) <= 0) --k;
     hull[k++] = points[i];
   }
   hull.resize(k > 1 ? k - 1 : k);
@@ -163,9 +161,7 @@ void realign(const MeshCache& cache, const std::vector<Face>& faces, std::vector
   for (Face f : faces) {
     const Uv3& u = uv[f.idx()];
     const auto side = [&](int i) {
-      const Eigen::Vector2d& a = u[i];
-      const Eigen::Vector2d& b = u[(i + 1) % 3];
-      return a.x() * b.y() - a.y() * b.x();  // orientation of (a, b, origin)
+      return mesh::cross2(u[i], u[(i + 1) % 3]);  // orientation of (u[i], u[i + 1], origin)
     };
     if (side(0) >= 0.0 && side(1) >= 0.0 && side(2) >= 0.0) {
       best = f;

@@ -1,5 +1,7 @@
 #include "mesh/triangulate.h"
 
+#include <rectatlas/mesh/geometry2d.h>
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -8,13 +10,10 @@
 namespace rectatlas::detail {
 namespace {
 
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
-  return (b - a).x() * (c - a).y() - (b - a).y() * (c - a).x();
-}
-
 bool inside_triangle(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const Eigen::Vector2d& b,
                      const Eigen::Vector2d& c) {
-  return cross2(a, b, p) >= 0.0 && cross2(b, c, p) >= 0.0 && cross2(c, a, p) >= 0.0;
+  return mesh::orient2(a, b, p) >= 0.0 && mesh::orient2(b, c, p) >= 0.0 &&
+         mesh::orient2(c, a, p) >= 0.0;
 }
 
 }  // namespace
@@ -51,7 +50,7 @@ bool triangulate_polygon(std::span<const Eigen::Vector3d> points,
   while (ring.size() > 3 && guard < 2 * ring.size()) {
     const std::size_t m = ring.size();
     const Index a = ring[(i + m - 1) % m], b = ring[i % m], c = ring[(i + 1) % m];
-    bool ear = cross2(p[a], p[b], p[c]) > 0.0;
+    bool ear = mesh::orient2(p[a], p[b], p[c]) > 0.0;
     for (std::size_t k = 0; ear && k < m; ++k) {
       const Index q = ring[k];
       if (q != a && q != b && q != c && inside_triangle(p[q], p[a], p[b], p[c])) ear = false;

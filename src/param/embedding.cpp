@@ -1,5 +1,6 @@
-#include <rectatlas/param/embedding.h>
 #include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry2d.h>
+#include <rectatlas/param/embedding.h>
 
 #include <Eigen/Geometry>
 #include <Eigen/OrderingMethods>
@@ -23,10 +24,6 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 std::string vertex_name(std::size_t i, Vertex v) {
   return "boundary[" + std::to_string(i) + "] (vertex " + std::to_string(v.idx()) + ")";
-}
-
-double cross2(const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return a.x() * b.y() - a.y() * b.x();
 }
 
 // Unsigned angle between a and b, accurate for small and near-π angles (atan2, not acos).
@@ -117,7 +114,7 @@ void check_convex(std::span<const Eigen::Vector2d> b, double tolerance) {
   for (std::size_t i = 0; i < n; ++i) {
     const Eigen::Vector2d e0 = b[i] - b[(i + n - 1) % n];
     const Eigen::Vector2d e1 = b[(i + 1) % n] - b[i];
-    const double c = cross2(e0, e1);
+    const double c = mesh::cross2(e0, e1);
     if (c < -tolerance * e0.norm() * e1.norm()) {
       throw UsageError("embed_disk: boundary_uv is not convex counter-clockwise at boundary[" +
                        std::to_string(i) + "] (a right turn)");
@@ -236,7 +233,7 @@ bool shape_preserving_weights(Ring& ring) {
     const Eigen::Vector2d& b = q[r0];
     const Eigen::Vector2d& c = q[r1];
     // Barycentric coordinates of the origin: sub-triangle areas over the triangle's area.
-    double mu[3] = {cross2(b, c), cross2(c, a), cross2(a, b)};
+    double mu[3] = {mesh::cross2(b, c), mesh::cross2(c, a), mesh::cross2(a, b)};
     // Rounding can leave a coordinate slightly negative when the origin is on an edge.
     for (double& m : mu) m = std::max(m, 0.0);
     const double sum = mu[0] + mu[1] + mu[2];
@@ -320,7 +317,7 @@ EmbeddingSystem::EmbeddingSystem(const Mesh& disk, std::span<const Vertex> bound
   Eigen::Vector2d lo = boundary_uv[0], hi = boundary_uv[0];
   for (std::size_t i = 0; i < boundary.size(); ++i) {
     boundary_uv_[boundary[i].idx()] = boundary_uv[i];
-    polygon_area_ += 0.5 * cross2(boundary_uv[i], boundary_uv[(i + 1) % boundary.size()]);
+    polygon_area_ += 0.5 * mesh::cross2(boundary_uv[i], boundary_uv[(i + 1) % boundary.size()]);
     lo = lo.cwiseMin(boundary_uv[i]);
     hi = hi.cwiseMax(boundary_uv[i]);
   }
@@ -465,7 +462,7 @@ EmbeddingResult EmbeddingSystem::solve(std::span<const double> divisor) {
   for (Face f : disk_.faces()) {
     const auto v = disk_.vertices(f);
     const Eigen::Vector2d& a = result.uv[v[0].idx()];
-    const double area = 0.5 * cross2(result.uv[v[1].idx()] - a, result.uv[v[2].idx()] - a);
+    const double area = 0.5 * mesh::cross2(result.uv[v[1].idx()] - a, result.uv[v[2].idx()] - a);
     if (area <= min_area) {
       result.degenerate.push_back(f);
       if (area < -min_area) ++result.flipped;

@@ -1,4 +1,5 @@
 #include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry2d.h>
 #include <rectatlas/param/stretch.h>
 
 #include <Eigen/Geometry>
@@ -21,7 +22,7 @@ FaceStretch face_stretch(const std::array<Eigen::Vector3d, 3>& p,
   r.surface_area = 0.5 * (p[1] - p[0]).cross(p[2] - p[0]).norm();
   const Eigen::Vector2d e1 = uv[1] - uv[0];
   const Eigen::Vector2d e2 = uv[2] - uv[0];
-  const double area = 0.5 * (e1.x() * e2.y() - e1.y() * e2.x());
+  const double area = 0.5 * mesh::cross2(e1, e2);
   r.uv_area = area;
   r.flipped = area < 0.0;
   if (!(area > 0.0)) {  // flipped, zero or NaN: the texture→surface map does not exist
