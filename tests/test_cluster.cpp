@@ -4,9 +4,9 @@
 // Set RECTATLAS_TEST_VERBOSE=1 to print the measured values the thresholds below were chosen from.
 
 #include <rectatlas/cluster/cluster.h>
+#include <rectatlas/io/read.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
-#include <rectatlas/io/read.h>
 #include <rectatlas/mesh/mesh.h>
 #include <rectatlas/mesh/repair.h>
 #include <rectatlas/mesh/shapes.h>
@@ -108,10 +108,10 @@ void expect_valid(const Mesh& mesh, const Clustering& c, const ClusterOptions& o
     EXPECT_TRUE(std::isfinite(d)) << "face " << f.idx();
     const cluster::Cluster& k = c.clusters[c.face_cluster[f.idx()]];
     EXPECT_LE(d, k.max_distortion + 1e-9) << "face " << f.idx();
-    if (c.by_criteria[f.idx()] == 1 && !(d <= options.stretch_bound + 1e-9)) {
+    if (c.by_criteria[f.idx()] == 1 && !(d <= options.criteria.stretch_bound + 1e-9)) {
       if (over++ < 5)
         ADD_FAILURE() << "face " << f.idx() << " was admitted by the criteria with distortion " << d
-                      << " > " << options.stretch_bound;
+                      << " > " << options.criteria.stretch_bound;
     }
   }
   EXPECT_EQ(over, 0U);
@@ -197,22 +197,22 @@ TEST(ClusterOptions, InvalidOptionsThrowUsageError) {
   const Mesh mesh = shapes::tetrahedron();
   {
     ClusterOptions o;
-    o.stretch_bound = 0.5;
+    o.criteria.stretch_bound = 0.5;
     EXPECT_THROW(cluster::cluster(mesh, o), UsageError);
   }
   {
     ClusterOptions o;
-    o.feature_angle = 0.0;
+    o.criteria.feature_angle = 0.0;
     EXPECT_THROW(cluster::cluster(mesh, o), UsageError);
   }
   {
     ClusterOptions o;
-    o.max_iterations = 0;
+    o.kmeans.max_iterations = 0;
     EXPECT_THROW(cluster::cluster(mesh, o), UsageError);
   }
   {
     ClusterOptions o;
-    o.stretch_bound = std::numeric_limits<double>::quiet_NaN();
+    o.criteria.stretch_bound = std::numeric_limits<double>::quiet_NaN();
     EXPECT_THROW(cluster::cluster(mesh, o), UsageError);
   }
   {
@@ -222,10 +222,10 @@ TEST(ClusterOptions, InvalidOptionsThrowUsageError) {
   }
   // The boundary values are accepted.
   ClusterOptions ok;
-  ok.stretch_bound = 1.0;
-  ok.feature_angle = 180.0;
-  ok.max_iterations = 1;
-  ok.settle_iterations = 0;
+  ok.criteria.stretch_bound = 1.0;
+  ok.criteria.feature_angle = 180.0;
+  ok.kmeans.max_iterations = 1;
+  ok.kmeans.settle_iterations = 0;
   EXPECT_NO_THROW(cluster::cluster(mesh, ok));
 }
 
@@ -435,9 +435,9 @@ TEST(ClusterShapes, SplitGrowthAgreesWithOneGrowth) {
   const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 30000);
   ASSERT_GE(mesh.num_faces(), 20000U);
   ClusterOptions o;
-  o.split_growth = false;
+  o.kmeans.split_growth = false;
   const Clustering whole = cluster_and_check("creature 30K, one growth", mesh, o);
-  o.split_growth = true;
+  o.kmeans.split_growth = true;
   const Clustering split = cluster_and_check("creature 30K, split growth", mesh, o);
   ASSERT_GE(whole.clusters.size(), 32U);
   EXPECT_NE(whole.face_cluster, split.face_cluster);
@@ -453,14 +453,14 @@ TEST(ClusterShapes, LooserRetryLeavesLessToTheFinalGrowth) {
   // growth, which tests nothing; every cluster stays valid (the stretch bound included).
   const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj").mesh;
   ClusterOptions o;
-  o.retry_smoothness_angle = o.smoothness_angle;
+  o.criteria.retry_smoothness_angle = o.criteria.smoothness_angle;
   const Clustering strict = cluster_and_check("spot, retry at 80°", mesh, o);
-  o.retry_smoothness_angle = 30.0;
+  o.criteria.retry_smoothness_angle = 30.0;
   const Clustering loose = cluster_and_check("spot, retry at 30°", mesh, o);
   EXPECT_LT(loose.stats.faces_in_final_growth, strict.stats.faces_in_final_growth);
   EXPECT_LT(loose.stats.unassigned_fraction_before_final,
             0.5 * strict.stats.unassigned_fraction_before_final);
-  o.retry_smoothness_angle = 181.0;
+  o.criteria.retry_smoothness_angle = 181.0;
   try {
     cluster::cluster(mesh, o);
     ADD_FAILURE() << "retry_smoothness_angle 181 was accepted";
@@ -520,7 +520,7 @@ TEST(ClusterShapes, StretchBoundIsHonoured) {
   // A tighter bound than the default still holds for every face admitted by the criteria.
   const Mesh mesh = shapes::make_shape(shapes::Shape::kCreature, 5000);
   ClusterOptions o;
-  o.stretch_bound = 1.25;
+  o.criteria.stretch_bound = 1.25;
   const Clustering tight = cluster_and_check("creature 5K, stretch 1.25", mesh, o);
   const Clustering loose = cluster_and_check("creature 5K, stretch 2", mesh);
   // A tighter bound cannot give fewer charts.
@@ -663,11 +663,11 @@ TEST(ClusterShape, ChessboardDriverGivesSquarishClusters) {
   const Mesh mesh = shapes::grid(n, n, 1.0, 1.0);
   ClusterOptions o;
   o.max_chart_radius = 0.2;  // sqrt(area) = 1: R = 0.2
-  o.max_iterations = 1;
-  o.settle_iterations = 0;
+  o.kmeans.max_iterations = 1;
+  o.kmeans.settle_iterations = 0;
   // The shape the growth gives, before shortest paths replace its borders and junctions move.
-  o.straighten_borders = false;
-  o.junction_passes = 0;
+  o.borders.straighten_borders = false;
+  o.borders.junction_passes = 0;
   const Clustering c = cluster_and_check("grid 120x120, radius 0.2", mesh, o);
   ASSERT_GE(c.clusters.size(), 2U);
   std::size_t largest = 0;

@@ -4,8 +4,8 @@
 // cluster/smooth_borders.h).
 
 #include <rectatlas/cluster/cluster.h>
-#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cluster/cluster_state.h"
 #include "cluster/growth.h"
 #include "cluster/smooth_borders.h"
 #include "cluster/straighten_borders.h"
@@ -22,6 +23,8 @@
 
 namespace rectatlas {
 namespace {
+
+using cluster::detail::ClusterState;
 
 // Runs of cluster c around v, cyclically: 1 for a cluster touching v along one fan; 2 or more
 // when it touches itself there (a pinch).
@@ -108,11 +111,15 @@ TEST(ClusterSmoothBorders, SpikeFaceGoesBack) {
   face_cluster[spike.idx()] = 0;
   const std::vector<std::uint8_t> seam(mesh.num_edges(), 0);
   std::vector<std::uint8_t> by_criteria(mesh.num_faces(), 1);
-  EXPECT_EQ(cluster::detail::smooth_borders(cache, face_cluster, uv, seam, by_criteria), 1U);
+  EXPECT_EQ(
+      cluster::detail::smooth_borders(ClusterState{cache, face_cluster, uv, seam, by_criteria}),
+      1U);
   EXPECT_EQ(face_cluster, straight);
   EXPECT_EQ(by_criteria[spike.idx()], 0);
   // Already straight: nothing moves.
-  EXPECT_EQ(cluster::detail::smooth_borders(cache, face_cluster, uv, seam, by_criteria), 0U);
+  EXPECT_EQ(
+      cluster::detail::smooth_borders(ClusterState{cache, face_cluster, uv, seam, by_criteria}),
+      0U);
 }
 
 // Total length of the edges between two clusters.
@@ -142,10 +149,10 @@ void staircase(const cluster::detail::MeshCache& cache, std::vector<Index>& face
 }
 
 TEST(ClusterStraightenBorders, StaircaseBecomesShortestPath) {
-  // The staircase is 28 long. The shortest edge path between its ends through the two clusters follows the
-  // grid's diagonals: 12 vertical edges and 4 diagonals, 12 + 4√2 = 17.66 (in one of several
-  // orders). On a flat grid the conformal continuation of a flattening is the flattening: the
-  // moved faces land where they are.
+  // The staircase is 28 long. The shortest edge path between its ends through the two clusters
+  // follows the grid's diagonals: 12 vertical edges and 4 diagonals, 12 + 4√2 = 17.66 (in one of
+  // several orders). On a flat grid the conformal continuation of a flattening is the flattening:
+  // the moved faces land where they are.
   const Mesh mesh = shapes::grid(16, 16, 16.0, 16.0);
   const cluster::detail::MeshCache cache(mesh, 80.0, 0.0);
   cluster::Clustering c;
@@ -153,8 +160,8 @@ TEST(ClusterStraightenBorders, StaircaseBecomesShortestPath) {
   EXPECT_NEAR(border_length(mesh, c.face_cluster), 28.0, 1e-9);
   c.edge_seam.assign(mesh.num_edges(), 0);
   c.by_criteria.assign(mesh.num_faces(), 1);
-  const auto result = cluster::detail::straighten_borders(cache, c.face_cluster, c.corner_uv,
-                                                          c.edge_seam, c.by_criteria, 4.0);
+  const auto result = cluster::detail::straighten_borders(
+      ClusterState{cache, c.face_cluster, c.corner_uv, c.edge_seam, c.by_criteria}, 4.0);
   EXPECT_EQ(result.borders, 1U);
   EXPECT_GT(result.faces, 0U);
   EXPECT_NEAR(border_length(mesh, c.face_cluster), 12.0 + 4.0 * std::sqrt(2.0), 1e-9);
@@ -172,8 +179,8 @@ TEST(ClusterStraightenBorders, StaircaseBecomesShortestPath) {
   EXPECT_EQ(cluster::check_clustering(mesh, c), "");
   // Already a shortest path: nothing moves.
   const std::vector<Index> straight = c.face_cluster;
-  EXPECT_EQ(cluster::detail::straighten_borders(cache, c.face_cluster, c.corner_uv, c.edge_seam,
-                                                c.by_criteria, 4.0)
+  EXPECT_EQ(cluster::detail::straighten_borders(
+                ClusterState{cache, c.face_cluster, c.corner_uv, c.edge_seam, c.by_criteria}, 4.0)
                 .borders,
             0U);
   EXPECT_EQ(c.face_cluster, straight);
@@ -197,9 +204,10 @@ TEST(ClusterStraightenBorders, SeamedClustersAreLeftAlone) {
   }
   std::vector<std::uint8_t> by_criteria(mesh.num_faces(), 1);
   const std::vector<Index> before = face_cluster;
-  EXPECT_EQ(
-      cluster::detail::straighten_borders(cache, face_cluster, uv, seam, by_criteria, 4.0).borders,
-      0U);
+  EXPECT_EQ(cluster::detail::straighten_borders(
+                ClusterState{cache, face_cluster, uv, seam, by_criteria}, 4.0)
+                .borders,
+            0U);
   EXPECT_EQ(face_cluster, before);
 }
 
@@ -209,9 +217,9 @@ TEST(ClusterStraightenBorders, ShorterBordersOnGargoyle) {
   const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/gargoyle.obj").mesh;
   // Junction moves lengthen the borders again (they trade length for rectangularity).
   cluster::ClusterOptions o;
-  o.junction_passes = 0;
+  o.borders.junction_passes = 0;
   const cluster::Clustering straight = cluster::cluster(mesh, o);
-  o.straighten_borders = false;
+  o.borders.straighten_borders = false;
   const cluster::Clustering grown = cluster::cluster(mesh, o);
   EXPECT_EQ(cluster::check_clustering(mesh, straight), "");
   EXPECT_GT(straight.stats.borders_straightened, 100U);

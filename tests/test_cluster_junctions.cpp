@@ -2,8 +2,8 @@
 // to where the three are closer to rectangles.
 
 #include <rectatlas/cluster/cluster.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "cluster/cluster_state.h"
 #include "cluster/growth.h"
 #include "cluster/move_junctions.h"
 #include "helpers.h"
@@ -20,6 +21,7 @@
 namespace rectatlas {
 namespace {
 
+using cluster::detail::ClusterState;
 using cluster::detail::Uv3;
 
 // A 24 × 24 grid of unit squares: cluster 0 left of x = 12, and the right half cut between
@@ -80,8 +82,8 @@ TEST(ClusterJunctions, SlantedJunctionSlidesToTheCorner) {
   EXPECT_LT(rectangularity(c, 2), 0.85);
   int passes = 0;
   for (; passes < 20; ++passes) {
-    const auto moved = cluster::detail::move_junctions(cache, c.face_cluster, c.corner_uv,
-                                                       c.edge_seam, c.by_criteria, 4.0);
+    const auto moved = cluster::detail::move_junctions(
+        ClusterState{cache, c.face_cluster, c.corner_uv, c.edge_seam, c.by_criteria}, 4.0);
     if (moved.junctions == 0) break;
     EXPECT_EQ(moved.junctions, 1U);
     EXPECT_GT(moved.faces, 0U);
@@ -107,8 +109,8 @@ TEST(ClusterJunctions, RectanglesStayAsTheyAre) {
   const cluster::detail::MeshCache cache(mesh, 80.0, 0.0);
   cluster::Clustering c = three_clusters(cache, [](double, double y) { return y < 12.0; });
   const std::vector<Index> before = c.face_cluster;
-  const auto moved = cluster::detail::move_junctions(cache, c.face_cluster, c.corner_uv,
-                                                     c.edge_seam, c.by_criteria, 4.0);
+  const auto moved = cluster::detail::move_junctions(
+      ClusterState{cache, c.face_cluster, c.corner_uv, c.edge_seam, c.by_criteria}, 4.0);
   EXPECT_EQ(moved.junctions, 0U);
   EXPECT_EQ(c.face_cluster, before);
 }
@@ -128,8 +130,8 @@ TEST(ClusterJunctions, SeamedClustersAreLeftAlone) {
     }
   }
   const std::vector<Index> before = c.face_cluster;
-  EXPECT_EQ(cluster::detail::move_junctions(cache, c.face_cluster, c.corner_uv, c.edge_seam,
-                                            c.by_criteria, 4.0)
+  EXPECT_EQ(cluster::detail::move_junctions(
+                ClusterState{cache, c.face_cluster, c.corner_uv, c.edge_seam, c.by_criteria}, 4.0)
                 .junctions,
             0U);
   EXPECT_EQ(c.face_cluster, before);
@@ -147,9 +149,9 @@ TEST(ClusterJunctions, RaiseRectangularityOnSpot) {
   // one pass (29 junctions moved).
   const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj").mesh;
   cluster::ClusterOptions o;
-  o.merge_below = 0.0;  // the same clusters either way
+  o.borders.merge_below = 0.0;  // the same clusters either way
   const cluster::Clustering moved = cluster::cluster(mesh, o);
-  o.junction_passes = 0;
+  o.borders.junction_passes = 0;
   const cluster::Clustering still = cluster::cluster(mesh, o);
   EXPECT_EQ(cluster::check_clustering(mesh, moved), "");
   EXPECT_EQ(still.stats.junctions_moved, 0U);
@@ -161,7 +163,7 @@ TEST(ClusterJunctions, RaiseRectangularityOnSpot) {
 
 TEST(ClusterJunctions, BadPassCountIsRejected) {
   cluster::ClusterOptions o;
-  o.junction_passes = -1;
+  o.borders.junction_passes = -1;
   test::expect_usage_error([&] { (void)cluster::cluster(shapes::cube(2), o); },
                            "cluster options: junction_passes -1 must be >= 0");
 }

@@ -1,8 +1,8 @@
 // Lattice seeds along a cross field (cluster/cross_field.h, cluster/lattice_seeds.h).
 
 #include <rectatlas/cluster/cluster.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
@@ -132,7 +132,7 @@ TEST(ClusterLattice, SeedsOfAFlatGridLieOnASquareLattice) {
 TEST(ClusterLattice, ClusteringIsValidAndTheSameOnAnyThreadCount) {
   const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/fandisk.obj").mesh;
   cluster::ClusterOptions o;
-  o.lattice_seeds = true;
+  o.seeding.lattice_seeds = true;
   o.threads = 1;
   const cluster::Clustering one = cluster::cluster(mesh, o);
   o.threads = 2;
@@ -149,7 +149,7 @@ TEST(ClusterLattice, ClusteringIsValidAndTheSameOnAnyThreadCount) {
 TEST(ClusterLattice, BadSmoothingIsRefused) {
   const Mesh mesh = shapes::grid(4, 4, 1.0, 1.0);
   cluster::ClusterOptions o;
-  o.field_smoothing = -1.0;
+  o.seeding.field_smoothing = -1.0;
   try {
     (void)cluster::cluster(mesh, o);
     FAIL() << "no error";

@@ -1,8 +1,8 @@
 // Small clusters merged into a neighbour (cluster/merge_small.h).
 
 #include <rectatlas/cluster/cluster.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>
@@ -11,12 +11,15 @@
 #include <string>
 #include <vector>
 
+#include "cluster/cluster_state.h"
 #include "cluster/growth.h"
 #include "cluster/merge_small.h"
 #include "helpers.h"
 
 namespace rectatlas {
 namespace {
+
+using cluster::detail::ClusterState;
 
 // A 24 × 24 grid of unit squares: cluster 0 left of x = 12, 1 right of it, and 2 the 2 × 2
 // block [12, 14] × [10, 12] on the border, which shares 6 units of border with 1 and 2 with 0;
@@ -50,9 +53,11 @@ TEST(ClusterMerge, SmallBlockJoinsTheNeighbourWithTheLongestBorder) {
   Layout l = block_on_the_border(cache);
   ASSERT_EQ(l.small_faces, 8U);
   // Below the bound only the block (area 4; the halves have 284 and 288).
-  EXPECT_EQ(cluster::detail::merge_small_clusters(cache, l.c.face_cluster, l.c.corner_uv,
-                                                  l.c.edge_seam, l.c.by_criteria, 4.0, 10.0),
-            1U);
+  EXPECT_EQ(
+      cluster::detail::merge_small_clusters(
+          ClusterState{cache, l.c.face_cluster, l.c.corner_uv, l.c.edge_seam, l.c.by_criteria}, 4.0,
+          10.0),
+      1U);
   std::size_t right = 0, unmarked = 0;
   for (Face f : mesh.faces()) {
     const auto p = cache.points(f);
@@ -67,9 +72,11 @@ TEST(ClusterMerge, SmallBlockJoinsTheNeighbourWithTheLongestBorder) {
   EXPECT_EQ(right, 576U);
   EXPECT_GE(unmarked, l.small_faces);
   // Nothing is small any more.
-  EXPECT_EQ(cluster::detail::merge_small_clusters(cache, l.c.face_cluster, l.c.corner_uv,
-                                                  l.c.edge_seam, l.c.by_criteria, 4.0, 10.0),
-            0U);
+  EXPECT_EQ(
+      cluster::detail::merge_small_clusters(
+          ClusterState{cache, l.c.face_cluster, l.c.corner_uv, l.c.edge_seam, l.c.by_criteria}, 4.0,
+          10.0),
+      0U);
 }
 
 TEST(ClusterMerge, SeamedAndLargeClustersStay) {
@@ -78,9 +85,11 @@ TEST(ClusterMerge, SeamedAndLargeClustersStay) {
   Layout l = block_on_the_border(cache);
   const std::vector<Index> before = l.c.face_cluster;
   // A bound below the block's area: nothing is small.
-  EXPECT_EQ(cluster::detail::merge_small_clusters(cache, l.c.face_cluster, l.c.corner_uv,
-                                                  l.c.edge_seam, l.c.by_criteria, 4.0, 3.9),
-            0U);
+  EXPECT_EQ(
+      cluster::detail::merge_small_clusters(
+          ClusterState{cache, l.c.face_cluster, l.c.corner_uv, l.c.edge_seam, l.c.by_criteria}, 4.0,
+          3.9),
+      0U);
   EXPECT_EQ(l.c.face_cluster, before);
   // A seam inside the block: it keeps its cut flattening and stays.
   for (Edge e : mesh.edges()) {
@@ -91,23 +100,25 @@ TEST(ClusterMerge, SeamedAndLargeClustersStay) {
       break;
     }
   }
-  EXPECT_EQ(cluster::detail::merge_small_clusters(cache, l.c.face_cluster, l.c.corner_uv,
-                                                  l.c.edge_seam, l.c.by_criteria, 4.0, 10.0),
-            0U);
+  EXPECT_EQ(
+      cluster::detail::merge_small_clusters(
+          ClusterState{cache, l.c.face_cluster, l.c.corner_uv, l.c.edge_seam, l.c.by_criteria}, 4.0,
+          10.0),
+      0U);
   EXPECT_EQ(l.c.face_cluster, before);
 }
 
 TEST(ClusterMerge, BadFractionIsRejected) {
   cluster::ClusterOptions o;
-  o.merge_below = 1.5;
+  o.borders.merge_below = 1.5;
   test::expect_usage_error([&] { (void)cluster::cluster(shapes::cube(2), o); },
                            "cluster options: merge_below 1.5 must be in [0, 1]");
 }
 
 #if !RECTATLAS_TEST_ASAN
 std::size_t under(const cluster::Clustering& c, std::size_t faces) {
-  return static_cast<std::size_t>(std::count_if(c.clusters.begin(), c.clusters.end(),
-                                                [&](const auto& k) { return k.faces.size() < faces; }));
+  return static_cast<std::size_t>(std::count_if(
+      c.clusters.begin(), c.clusters.end(), [&](const auto& k) { return k.faces.size() < faces; }));
 }
 
 TEST(ClusterMerge, DragonLosesItsSmallestClusters) {
@@ -115,7 +126,7 @@ TEST(ClusterMerge, DragonLosesItsSmallestClusters) {
   // median area, leaving 384 clusters, 5 of under 20 faces.
   const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/dragon.obj").mesh;
   cluster::ClusterOptions o;
-  o.merge_below = 0.0;
+  o.borders.merge_below = 0.0;
   const cluster::Clustering kept = cluster::cluster(mesh, o);
   const cluster::Clustering merged = cluster::cluster(mesh);
   EXPECT_EQ(cluster::check_clustering(mesh, merged), "");

@@ -85,21 +85,15 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, cons
   j["segments"] = segments;
   j["borders"] = borders_json(chart::border_table(cs));
   const chart::GammaChoice& g = s.gamma_choice;
-  j["parameterization"] = {{"gamma_attempts", s.gamma_attempts},
-                           {"gamma_first", g.gamma},
-                           {"requested_texels", g.requested_texels},
-                           {"minimum_texels", g.minimum_texels},
-                           {"resolution_raised", g.resolution_raised},
-                           {"length_capped", g.length_capped},
-                           {"charts_widened", s.charts_widened},
-                           {"vertices_faired", s.vertices_faired},
-                           {"vertices_inserted", s.vertices_inserted},
-                           {"crossing_edges_split", s.crossing_edges_split},
-                           {"split_rounds", s.split_rounds},
-                           {"charts_split", s.charts_split},
-                           {"embeddings_reused", s.embeddings_reused},
-                           {"faces", cs.mesh.num_faces()},
-                           {"vertices", cs.mesh.num_vertices()}};
+  j["parameterization"] = {
+      {"gamma_attempts", s.gamma_attempts},       {"gamma_first", g.gamma},
+      {"requested_texels", g.requested_texels},   {"minimum_texels", g.minimum_texels},
+      {"resolution_raised", g.resolution_raised}, {"length_capped", g.length_capped},
+      {"charts_widened", s.charts_widened},       {"vertices_faired", s.vertices_faired},
+      {"vertices_inserted", s.vertices_inserted}, {"crossing_edges_split", s.crossing_edges_split},
+      {"split_rounds", s.split_rounds},           {"charts_split", s.charts_split},
+      {"embeddings_reused", s.embeddings_reused}, {"faces", cs.mesh.num_faces()},
+      {"vertices", cs.mesh.num_vertices()}};
   j["options"] = {{"resolution", o.chart.resolution},
                   {"texels_per_unit", o.chart.texels_per_unit},
                   {"relaxation_iterations", o.chart.embedding.relaxation_iterations},
@@ -117,11 +111,11 @@ nlohmann::json atlas_json(const chart::ChartSet& cs, const atlas::Atlas& a, cons
                   {"max_aspect", o.pack.max_aspect},
                   {"per_chart_textures", o.pack.per_chart},
                   {"chart_size", o.cluster.max_chart_radius},
-                  {"stretch_bound", o.cluster.stretch_bound},
-                  {"feature_angle", o.cluster.feature_angle},
-                  {"min_crease_length", o.cluster.min_crease_length},
-                  {"smoothness_angle", o.cluster.smoothness_angle},
-                  {"retry_smoothness_angle", o.cluster.retry_smoothness_angle}};
+                  {"stretch_bound", o.cluster.criteria.stretch_bound},
+                  {"feature_angle", o.cluster.criteria.feature_angle},
+                  {"min_crease_length", o.cluster.criteria.min_crease_length},
+                  {"smoothness_angle", o.cluster.criteria.smoothness_angle},
+                  {"retry_smoothness_angle", o.cluster.criteria.retry_smoothness_angle}};
   return j;
 }
 

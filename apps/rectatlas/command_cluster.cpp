@@ -1,7 +1,7 @@
 #include <rectatlas/cluster/cluster.h>
+#include <rectatlas/io/read.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
-#include <rectatlas/io/read.h>
 #include <rectatlas/mesh/refine.h>
 #include <rectatlas/render/render.h>
 
@@ -70,24 +70,24 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
                  {"clusters_merged", s.clusters_merged},
                  {"faces_smoothed", s.faces_smoothed},
                  {"median_rectangularity", rect.empty() ? 0.0 : rect[rect.size() / 2]}};
-  j["options"] = {{"stretch_bound", o.stretch_bound},
-                  {"smoothness_angle", o.smoothness_angle},
-                  {"retry_smoothness_angle", o.retry_smoothness_angle},
-                  {"feature_angle", o.feature_angle},
-                  {"min_crease_length", o.min_crease_length},
+  j["options"] = {{"stretch_bound", o.criteria.stretch_bound},
+                  {"smoothness_angle", o.criteria.smoothness_angle},
+                  {"retry_smoothness_angle", o.criteria.retry_smoothness_angle},
+                  {"feature_angle", o.criteria.feature_angle},
+                  {"min_crease_length", o.criteria.min_crease_length},
                   {"max_chart_radius", o.max_chart_radius},
                   {"seam_fallback", o.seam_fallback},
-                  {"straighten_borders", o.straighten_borders},
-                  {"junction_passes", o.junction_passes},
-                  {"merge_below", o.merge_below},
-                  {"lattice_seeds", o.lattice_seeds},
-                  {"field_smoothing", o.field_smoothing},
-                  {"split_growth", o.split_growth},
-                  {"max_unassigned_fraction", o.max_unassigned_fraction},
-                  {"max_gap_fraction", o.max_gap_fraction},
-                  {"min_seed_gap_fraction", o.min_seed_gap_fraction},
-                  {"settle_iterations", o.settle_iterations},
-                  {"max_iterations", o.max_iterations}};
+                  {"straighten_borders", o.borders.straighten_borders},
+                  {"junction_passes", o.borders.junction_passes},
+                  {"merge_below", o.borders.merge_below},
+                  {"lattice_seeds", o.seeding.lattice_seeds},
+                  {"field_smoothing", o.seeding.field_smoothing},
+                  {"split_growth", o.kmeans.split_growth},
+                  {"max_unassigned_fraction", o.seeding.max_unassigned_fraction},
+                  {"max_gap_fraction", o.seeding.max_gap_fraction},
+                  {"min_seed_gap_fraction", o.seeding.min_seed_gap_fraction},
+                  {"settle_iterations", o.kmeans.settle_iterations},
+                  {"max_iterations", o.kmeans.max_iterations}};
   return j;
 }
 
@@ -285,23 +285,23 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
 }
 
 void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
-  cmd.add_option("--stretch-bound", c.stretch_bound,
+  cmd.add_option("--stretch-bound", c.criteria.stretch_bound,
                  "Largest distortion max(Γ, 1/γ) a face may have when it joins a cluster")
       ->check(CLI::Range(1.0, 1e6))
       ->capture_default_str();
-  cmd.add_option("--smoothness-angle", c.smoothness_angle,
+  cmd.add_option("--smoothness-angle", c.criteria.smoothness_angle,
                  "Boundary smoothness angle α of §4.3, degrees")
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
-  cmd.add_option("--retry-smoothness-angle", c.retry_smoothness_angle,
+  cmd.add_option("--retry-smoothness-angle", c.criteria.retry_smoothness_angle,
                  "The same angle in the retry of the frontier before the final growth")
       ->check(CLI::Range(0.0, 180.0))
       ->capture_default_str();
-  cmd.add_option("--feature-angle", c.feature_angle,
+  cmd.add_option("--feature-angle", c.criteria.feature_angle,
                  "Dihedral angle (degrees) above which an edge is a crease clusters never cross")
       ->check(CLI::Range(1.0, 180.0))
       ->capture_default_str();
-  cmd.add_option("--min-crease", c.min_crease_length,
+  cmd.add_option("--min-crease", c.criteria.min_crease_length,
                  "Shortest crease line that counts, as a multiple of the chart radius; 0 keeps "
                  "every sharp edge")
       ->check(CLI::Range(0.0, 1000.0))
@@ -311,35 +311,35 @@ void add_cluster_options(CLI::App& cmd, cluster::ClusterOptions& c) {
                  "gives more charts, 0 lets distortion alone decide")
       ->check(CLI::Range(0.0, 10.0))
       ->capture_default_str();
-  cmd.add_option("--max-iterations", c.max_iterations, "Cap on growth iterations")
+  cmd.add_option("--max-iterations", c.kmeans.max_iterations, "Cap on growth iterations")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
   cmd.add_flag(
       "--seam-fallback", c.seam_fallback,
       "Let faces join through seams: a face that fails as case 2 joins as case 1, and the final "
       "growth attaches leftovers that way (the paper's rule)");
-  cmd.add_flag("!--no-straighten", c.straighten_borders,
+  cmd.add_flag("!--no-straighten", c.borders.straighten_borders,
                "Keep the borders the growth drew instead of shortest paths between their ends");
-  cmd.add_option("--junction-passes", c.junction_passes,
+  cmd.add_option("--junction-passes", c.borders.junction_passes,
                  "Passes that move junctions of three clusters to where the three are closer to "
                  "rectangles; 0 for none")
       ->check(CLI::Range(0, 100))
       ->capture_default_str();
-  cmd.add_option("--merge-below", c.merge_below,
+  cmd.add_option("--merge-below", c.borders.merge_below,
                  "Merge clusters smaller than this fraction of the median cluster into a "
                  "neighbour; 0 for none")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  cmd.add_flag("--lattice-seeds", c.lattice_seeds,
+  cmd.add_flag("--lattice-seeds", c.seeding.lattice_seeds,
                "Seed the clusters on a lattice along a cross field: fewer, more grid-like "
                "charts (better on CAD-like and smooth meshes, not on every scan)");
-  cmd.add_option("--field-smoothing", c.field_smoothing,
+  cmd.add_option("--field-smoothing", c.seeding.field_smoothing,
                  "With --lattice-seeds: the cross field follows the curvature over this multiple "
                  "of the chart radius and is smooth below it")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   cmd.add_flag(
-      "!--no-split-growth", c.split_growth,
+      "!--no-split-growth", c.kmeans.split_growth,
       "Regrow all clusters in one growth per iteration instead of two halves side by side");
 }
 

@@ -10,8 +10,9 @@
 
 namespace rectatlas::cluster::detail {
 
-std::vector<std::uint8_t> seamed_clusters(const Mesh& mesh, const std::vector<Index>& face_cluster,
-                                          const std::vector<std::uint8_t>& seam) {
+std::vector<std::uint8_t> seamed_clusters(const ClusterState& state) {
+  const Mesh& mesh = state.mesh();
+  const std::vector<Index>& face_cluster = state.face_cluster;
   const std::size_t clusters = face_cluster.empty()
                                    ? 0
                                    : 1 + static_cast<std::size_t>(*std::max_element(
@@ -19,30 +20,28 @@ std::vector<std::uint8_t> seamed_clusters(const Mesh& mesh, const std::vector<In
   std::vector<std::uint8_t> seamed(clusters, 0);
   for (Edge e : mesh.edges()) {
     const Face f = mesh.face(mesh.halfedge(e, 0));
-    if (seam[e.idx()] != 0 && f.is_valid()) seamed[face_cluster[f.idx()]] = 1;
+    if (state.seam[e.idx()] != 0 && f.is_valid()) seamed[face_cluster[f.idx()]] = 1;
   }
   return seamed;
 }
 
-void commit(const Redrawn& r, const ClusterGroup& g, std::vector<Index>& face_cluster,
-            std::vector<Uv3>& uv, std::vector<std::uint8_t>& by_criteria) {
+void commit(const Redrawn& r, const ClusterGroup& g, ClusterState& state) {
   for (int m = 0; m < g.size(); ++m) {
     const auto i = static_cast<std::size_t>(m);
     for (std::size_t k = 0; k < r.faces[i].size(); ++k) {
       const Face f = r.faces[i][k];
-      uv[f.idx()] = r.uv[i][k];
-      face_cluster[f.idx()] = g[m];
-      by_criteria[f.idx()] = 0;
+      state.uv[f.idx()] = r.uv[i][k];
+      state.face_cluster[f.idx()] = g[m];
+      state.by_criteria[f.idx()] = 0;
     }
   }
 }
 
-BorderEditor::BorderEditor(const MeshCache& cache, const std::vector<Index>& face_cluster,
-                           const std::vector<Uv3>& uv, double max_distortion)
-    : cache_(cache),
-      mesh_(cache.mesh),
-      cluster_(face_cluster),
-      uv_(uv),
+BorderEditor::BorderEditor(const ClusterState& state, double max_distortion)
+    : cache_(state.cache),
+      mesh_(state.mesh()),
+      cluster_(state.face_cluster),
+      uv_(state.uv),
       max_distortion_(max_distortion),
       dist_(mesh_.num_vertices(), std::numeric_limits<double>::infinity()),
       via_(mesh_.num_vertices(), kInvalidIndex),

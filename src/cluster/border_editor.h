@@ -9,14 +9,13 @@
 #include <array>
 #include <span>
 
-#include "cluster/growth.h"
+#include "cluster/cluster_state.h"
 
 namespace rectatlas::cluster::detail {
 
 //! Per cluster (ids 0 to the largest in face_cluster), 1 when one of its edges is a seam: the
 //! border edits leave such clusters alone.
-std::vector<std::uint8_t> seamed_clusters(const Mesh& mesh, const std::vector<Index>& face_cluster,
-                                          const std::vector<std::uint8_t>& seam);
+std::vector<std::uint8_t> seamed_clusters(const ClusterState& state);
 
 //! Two or three clusters whose common borders are redrawn (c is kInvalidIndex for two).
 struct ClusterGroup {
@@ -37,8 +36,7 @@ struct Redrawn {
 //! Writes a redrawn group into the clustering: the faces listed for each member take that
 //! member and their new flattenings, and lose their by-criteria mark (a re-flattened face may
 //! stretch beyond the criteria's bound).
-void commit(const Redrawn& r, const ClusterGroup& g, std::vector<Index>& face_cluster,
-            std::vector<Uv3>& uv, std::vector<std::uint8_t>& by_criteria);
+void commit(const Redrawn& r, const ClusterGroup& g, ClusterState& state);
 
 //! The shortest paths from one vertex to every vertex of a group (BorderEditor::grow_tree).
 struct PathTree {
@@ -54,8 +52,7 @@ struct PathTree {
 class BorderEditor {
  public:
   //! max_distortion bounds the distortion of a re-flattened face.
-  BorderEditor(const MeshCache& cache, const std::vector<Index>& face_cluster,
-               const std::vector<Uv3>& uv, double max_distortion);
+  BorderEditor(const ClusterState& state, double max_distortion);
 
   Index cluster_across(Halfedge h) const {
     const Face g = mesh_.face(h);

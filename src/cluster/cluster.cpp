@@ -17,6 +17,9 @@
 #include <optional>
 
 #include <rectatlas/cluster/carry.h>
+#include <rectatlas/mesh/parallel.h>
+#include <rectatlas/mesh/renumber.h>
+#include "cluster/cluster_state.h"
 #include "cluster/growth.h"
 #include "cluster/lattice_seeds.h"
 #include "cluster/merge_small.h"
@@ -26,8 +29,6 @@
 #include "cluster/smooth_borders.h"
 #include "cluster/straighten_borders.h"
 #include "cluster/territories.h"
-#include <rectatlas/mesh/renumber.h>
-#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::cluster {
 namespace {
@@ -41,40 +42,41 @@ double cos_degrees(double degrees) { return std::cos(degrees * std::numbers::pi 
 
 void check_options(const ClusterOptions& o) {
   const auto fail = [](const std::string& what) { throw UsageError("cluster options: " + what); };
-  if (!(o.stretch_bound >= 1.0))
-    fail(fmt::format("stretch_bound {} must be >= 1", o.stretch_bound));
-  if (!(o.smoothness_angle >= 0.0 && o.smoothness_angle <= 180.0))
-    fail(fmt::format("smoothness_angle {} must be in [0, 180] degrees", o.smoothness_angle));
-  if (!(o.retry_smoothness_angle >= 0.0 && o.retry_smoothness_angle <= 180.0))
+  if (!(o.criteria.stretch_bound >= 1.0))
+    fail(fmt::format("stretch_bound {} must be >= 1", o.criteria.stretch_bound));
+  if (!(o.criteria.smoothness_angle >= 0.0 && o.criteria.smoothness_angle <= 180.0))
+    fail(fmt::format("smoothness_angle {} must be in [0, 180] degrees",
+                     o.criteria.smoothness_angle));
+  if (!(o.criteria.retry_smoothness_angle >= 0.0 && o.criteria.retry_smoothness_angle <= 180.0))
     fail(fmt::format("retry_smoothness_angle {} must be in [0, 180] degrees",
-                     o.retry_smoothness_angle));
-  if (!(o.feature_angle > 0.0 && o.feature_angle <= 180.0))
-    fail(fmt::format("feature_angle {} must be in (0, 180] degrees", o.feature_angle));
+                     o.criteria.retry_smoothness_angle));
+  if (!(o.criteria.feature_angle > 0.0 && o.criteria.feature_angle <= 180.0))
+    fail(fmt::format("feature_angle {} must be in (0, 180] degrees", o.criteria.feature_angle));
   if (!(o.max_chart_radius >= 0.0)) fail("max_chart_radius must be >= 0");
-  if (!(o.min_crease_length >= 0.0) || !std::isfinite(o.min_crease_length))
+  if (!(o.criteria.min_crease_length >= 0.0) || !std::isfinite(o.criteria.min_crease_length))
     fail("min_crease_length must be >= 0 and finite");
-  if (!(o.max_unassigned_fraction >= 0.0 && o.max_unassigned_fraction < 1.0))
+  if (!(o.seeding.max_unassigned_fraction >= 0.0 && o.seeding.max_unassigned_fraction < 1.0))
     fail("max_unassigned_fraction must be in [0, 1)");
-  if (!(o.max_gap_fraction >= 0.0)) fail("max_gap_fraction must be >= 0");
-  if (!(o.min_seed_gap_fraction >= 0.0)) fail("min_seed_gap_fraction must be >= 0");
+  if (!(o.seeding.max_gap_fraction >= 0.0)) fail("max_gap_fraction must be >= 0");
+  if (!(o.seeding.min_seed_gap_fraction >= 0.0)) fail("min_seed_gap_fraction must be >= 0");
   if (o.threads < 0) fail("threads must be >= 0");
-  if (o.settle_iterations < 0 || o.max_iterations < 1)
+  if (o.kmeans.settle_iterations < 0 || o.kmeans.max_iterations < 1)
     fail("settle_iterations must be >= 0 and max_iterations >= 1");
-  if (o.junction_passes < 0)
-    fail(fmt::format("junction_passes {} must be >= 0", o.junction_passes));
-  if (!(o.merge_below >= 0.0 && o.merge_below <= 1.0))
-    fail(fmt::format("merge_below {} must be in [0, 1]", o.merge_below));
-  if (!(o.field_smoothing > 0.0 && std::isfinite(o.field_smoothing)))
-    fail(fmt::format("field_smoothing {} must be positive and finite", o.field_smoothing));
+  if (o.borders.junction_passes < 0)
+    fail(fmt::format("junction_passes {} must be >= 0", o.borders.junction_passes));
+  if (!(o.borders.merge_below >= 0.0 && o.borders.merge_below <= 1.0))
+    fail(fmt::format("merge_below {} must be in [0, 1]", o.borders.merge_below));
+  if (!(o.seeding.field_smoothing > 0.0 && std::isfinite(o.seeding.field_smoothing)))
+    fail(fmt::format("field_smoothing {} must be positive and finite", o.seeding.field_smoothing));
 }
 
 // The crease length, in surface units, below which sharp edges are not features.
 double min_crease_length(const Mesh& mesh, const ClusterOptions& o) {
-  return o.min_crease_length * chart_radius(mesh, o);
+  return o.criteria.min_crease_length * chart_radius(mesh, o);
 }
 
 // Fewest clusters and faces for which an iteration's growth is split in two
-// (ClusterOptions::split_growth); a growth of fewer faces takes under 20 ms.
+// (KMeansOptions::split_growth); a growth of fewer faces takes under 20 ms.
 constexpr std::size_t kMinSplitClusters = 32;
 constexpr std::size_t kMinSplitFaces = 20000;
 
@@ -89,7 +91,7 @@ class Driver {
  public:
   Driver(const Mesh& mesh, const ClusterOptions& options)
       : options_(options),
-        cache_(mesh, options.feature_angle, min_crease_length(mesh, options)),
+        cache_(mesh, options.criteria.feature_angle, min_crease_length(mesh, options)),
         growth_(cache_, growth_options()),
         other_(cache_, growth_options()) {}
 
@@ -98,8 +100,8 @@ class Driver {
  private:
   detail::GrowthOptions growth_options() const {
     detail::GrowthOptions g;
-    g.stretch_bound = options_.stretch_bound;
-    g.cos_smoothness = cos_degrees(options_.smoothness_angle);
+    g.stretch_bound = options_.criteria.stretch_bound;
+    g.cos_smoothness = cos_degrees(options_.criteria.smoothness_angle);
     g.max_radius = options_.max_chart_radius * std::sqrt(cache_.total_area);
     g.seam_fallback = options_.seam_fallback;
     return g;
@@ -113,6 +115,31 @@ class Driver {
   double median_cluster_area() const;
   //! Drops the clusters that have no face left, renumbering the others in order.
   void drop_empty_clusters();
+  //! Unassigned area as a fraction of the surface.
+  double unassigned_fraction(const detail::Gaps& gaps) const {
+    return cache_.total_area > 0.0 ? gaps.unassigned_area / cache_.total_area : 0.0;
+  }
+  detail::ClusterState state() {
+    return {cache_, growth_.face_cluster, growth_.uv, growth_.seam, growth_.by_criteria};
+  }
+
+  // The steps of run(), in order.
+  void make_cross_field(Clock::time_point start);
+  //! The first seeds, then k-means iterations until the gaps are seeded and the clusters have
+  //! settled (§4.4–§4.6).
+  void iterate();
+  //! One iteration: regrow, re-align, seed the gaps; false when the clusters have settled or
+  //! the progress callback stops them.
+  bool iteration(int it, int& settled);
+  //! Seeds the gaps the iteration left; how many seeds were added.
+  std::size_t seed_gaps(const detail::Gaps& gaps, double unassigned);
+  void retry_frontier();
+  //! Gives every face a cluster (§4.6): the final growth, then clusters of their own for the
+  //! pieces no cluster takes.
+  void final_growth();
+  //! The border straightening, the junction moves, the merging and the smoothing.
+  void edit_borders();
+  Clustering result() const;
 
   ClusterOptions options_;
   detail::MeshCache cache_;
@@ -227,71 +254,81 @@ std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool 
   return seeds.size();
 }
 
-Clustering Driver::run() {
-  const auto start = Clock::now();
-  const double total = cache_.total_area;
+void Driver::make_cross_field(Clock::time_point start) {
   // The lattice's spacing follows the size cap, so it needs one.
-  if (options_.lattice_seeds && options_.max_chart_radius > 0.0) {
-    field_ = detail::cross_field(cache_, options_.field_smoothing * growth_options().max_radius);
+  if (options_.seeding.lattice_seeds && options_.max_chart_radius > 0.0) {
+    field_ =
+        detail::cross_field(cache_, options_.seeding.field_smoothing * growth_options().max_radius);
     stats_.seconds_field = since(start);
   }
+}
+
+void Driver::iterate() {
   // With a size cap the charts' area is known in advance: seed them all at once by farthest-point
   // sampling (about one per square of side 2R, less what borders and creases take); otherwise one
   // seed per component first, and its grown area sets the spacing of the next seeds (§4.5).
   const double radius = growth_options().max_radius;
   add_seeds(0.0, radius > 0.0 ? 0.6 * 4.0 * radius * radius : 0.0, false);
   int settled = 0;
-  for (int it = 0; it < options_.max_iterations; ++it) {
-    const auto t = Clock::now();
-    // The first iteration regrows the seeds' clusters whole (splitting it too cost 0.002–0.006
-    // of mean SE over the shared meshes at three chart sizes). With few clusters most of them
-    // would touch the frozen border between the groups (a 32 × 16 torus without a size cap:
-    // 13 clusters instead of 6), so they grow as one.
-    const bool split = options_.split_growth && it > 0 && frames_.size() >= kMinSplitClusters &&
-                       cache_.mesh.num_faces() >= kMinSplitFaces;
-    regrow(split ? (it - 1) % 3 : -1);
-    stats_.seconds_growth += since(t);
-    realign(0);
-    stats_.iterations = it + 1;
+  for (int it = 0; it < options_.kmeans.max_iterations; ++it)
+    if (!iteration(it, settled)) break;
+}
 
-    // §4.6, automated: seed every gap larger than a fraction of the median cluster, spacing the
-    // seeds by the median cluster area, until no such gap is left; then let the clusters settle.
-    const detail::Gaps gaps = detail::measure_gaps(cache_, growth_.face_cluster);
-    const double median_area = median_cluster_area();
-    const double unassigned = total > 0.0 ? gaps.unassigned_area / total : 0.0;
-    if (options_.progress && !options_.progress(it, frames_.size(), unassigned)) break;
-    const bool gappy = unassigned > options_.max_unassigned_fraction ||
-                       gaps.largest_region_area > options_.max_gap_fraction * median_area;
-    std::size_t added =
-        gappy ? add_seeds(options_.max_gap_fraction * median_area, median_area, false) : 0;
-    // Gaps left by the criteria on bumpy scans are many thin slivers, none that large; while
-    // their area is above the bound, every sliver region of some size gets a seed too (§4.5's
-    // feature-driven seeding, scaled down). Gargoyle and dragon get about the paper's counts.
-    if (added == 0 && unassigned > options_.max_unassigned_fraction)
-      added = add_seeds(options_.min_seed_gap_fraction * median_area, median_area, false);
-    if (added > 0) {
-      settled = 0;
-    } else if (++settled > options_.settle_iterations) {
-      break;
-    }
-  }
-
-  {
-    const auto t = Clock::now();
-    // Each retry admits faces the last one made reachable; a few rounds take nearly all. The
-    // faces it turns down go to the final growth, which tests nothing: its smoothness test is
-    // looser, so that more of them join under the stretch and fold-over tests.
-    const double cos_retry = cos_degrees(options_.retry_smoothness_angle);
-    for (int round = 0; round < 4; ++round) {
-      const std::size_t before = growth_.faces_added();
-      growth_.retry_frontier(cos_retry);
-      if (growth_.faces_added() == before) break;
-    }
-    stats_.seconds_growth += since(t);
-  }
-  const detail::Gaps before = detail::measure_gaps(cache_, growth_.face_cluster);
-  stats_.unassigned_fraction_before_final = total > 0.0 ? before.unassigned_area / total : 0.0;
+bool Driver::iteration(int it, int& settled) {
   const auto t = Clock::now();
+  // The first iteration regrows the seeds' clusters whole (splitting it too cost 0.002–0.006
+  // of mean SE over the shared meshes at three chart sizes). With few clusters most of them
+  // would touch the frozen border between the groups (a 32 × 16 torus without a size cap:
+  // 13 clusters instead of 6), so they grow as one.
+  const bool split = options_.kmeans.split_growth && it > 0 &&
+                     frames_.size() >= kMinSplitClusters &&
+                     cache_.mesh.num_faces() >= kMinSplitFaces;
+  regrow(split ? (it - 1) % 3 : -1);
+  stats_.seconds_growth += since(t);
+  realign(0);
+  stats_.iterations = it + 1;
+
+  const detail::Gaps gaps = detail::measure_gaps(cache_, growth_.face_cluster);
+  const double unassigned = unassigned_fraction(gaps);
+  if (options_.progress && !options_.progress(it, frames_.size(), unassigned)) return false;
+  if (seed_gaps(gaps, unassigned) > 0) {
+    settled = 0;
+    return true;
+  }
+  return ++settled <= options_.kmeans.settle_iterations;
+}
+
+std::size_t Driver::seed_gaps(const detail::Gaps& gaps, double unassigned) {
+  // §4.6, automated: seed every gap larger than a fraction of the median cluster, spacing the
+  // seeds by the median cluster area, until no such gap is left; then let the clusters settle.
+  const SeedingOptions& o = options_.seeding;
+  const double median_area = median_cluster_area();
+  const bool gappy = unassigned > o.max_unassigned_fraction ||
+                     gaps.largest_region_area > o.max_gap_fraction * median_area;
+  std::size_t added = gappy ? add_seeds(o.max_gap_fraction * median_area, median_area, false) : 0;
+  // Gaps left by the criteria on bumpy scans are many thin slivers, none that large; while
+  // their area is above the bound, every sliver region of some size gets a seed too (§4.5's
+  // feature-driven seeding, scaled down). Gargoyle and dragon get about the paper's counts.
+  if (added == 0 && unassigned > o.max_unassigned_fraction)
+    added = add_seeds(o.min_seed_gap_fraction * median_area, median_area, false);
+  return added;
+}
+
+void Driver::retry_frontier() {
+  const auto t = Clock::now();
+  // Each retry admits faces the last one made reachable; a few rounds take nearly all. The
+  // faces it turns down go to the final growth, which tests nothing: its smoothness test is
+  // looser, so that more of them join under the stretch and fold-over tests.
+  const double cos_retry = cos_degrees(options_.criteria.retry_smoothness_angle);
+  for (int round = 0; round < 4; ++round) {
+    const std::size_t before = growth_.faces_added();
+    growth_.retry_frontier(cos_retry);
+    if (growth_.faces_added() == before) break;
+  }
+  stats_.seconds_growth += since(t);
+}
+
+void Driver::final_growth() {
   std::size_t unassigned_faces = 0;
   for (Index c : growth_.face_cluster) unassigned_faces += c == kInvalidIndex ? 1 : 0;
   stats_.faces_in_final_growth = unassigned_faces;
@@ -313,38 +350,37 @@ Clustering Driver::run() {
     add_seeds(0.0, 0.0, false);
     growth_.grow(true);
   }
-  if (options_.straighten_borders) {
-    // Re-flattened faces may stretch more than the criteria allow, as final-growth faces do;
-    // three times the bound keeps the borders that would swap a jagged edge for a squashed cap.
-    const auto straightened =
-        detail::straighten_borders(cache_, growth_.face_cluster, growth_.uv, growth_.seam,
-                                   growth_.by_criteria, 3.0 * options_.stretch_bound);
+}
+
+void Driver::edit_borders() {
+  const BorderEditOptions& o = options_.borders;
+  // Re-flattened faces may stretch more than the criteria allow, as final-growth faces do;
+  // three times the bound keeps the borders that would swap a jagged edge for a squashed cap.
+  const double max_distortion = 3.0 * options_.criteria.stretch_bound;
+  if (o.straighten_borders) {
+    const auto straightened = detail::straighten_borders(state(), max_distortion);
     stats_.borders_straightened = straightened.borders;
     stats_.faces_straightened = straightened.faces;
   }
-  for (int pass = 0; pass < options_.junction_passes; ++pass) {
+  for (int pass = 0; pass < o.junction_passes; ++pass) {
     // The moves are judged by each cluster's box in its frame: bring the frames up to date.
     realign(0);
-    const auto moved =
-        detail::move_junctions(cache_, growth_.face_cluster, growth_.uv, growth_.seam,
-                               growth_.by_criteria, 3.0 * options_.stretch_bound);
+    const auto moved = detail::move_junctions(state(), max_distortion);
     stats_.junctions_moved += moved.junctions;
     stats_.faces_moved_at_junctions += moved.faces;
     if (moved.junctions == 0) break;
   }
-  if (options_.merge_below > 0.0) {
+  if (o.merge_below > 0.0) {
     // A chart of a few faces gets a rectangle of a few texels and stretches badly; the border
     // edits above leave fewer pinches, so most such clusters can now join a neighbour.
-    stats_.clusters_merged = detail::merge_small_clusters(
-        cache_, growth_.face_cluster, growth_.uv, growth_.seam, growth_.by_criteria,
-        3.0 * options_.stretch_bound, options_.merge_below * median_cluster_area());
+    stats_.clusters_merged = detail::merge_small_clusters(state(), max_distortion,
+                                                          o.merge_below * median_cluster_area());
     if (stats_.clusters_merged > 0) drop_empty_clusters();
   }
-  stats_.faces_smoothed = detail::smooth_borders(cache_, growth_.face_cluster, growth_.uv,
-                                                 growth_.seam, growth_.by_criteria);
-  stats_.seconds_final = since(t);
-  realign(0);
+  stats_.faces_smoothed = detail::smooth_borders(state());
+}
 
+Clustering Driver::result() const {
   Clustering out;
   out.face_cluster = growth_.face_cluster;
   out.corner_uv = growth_.uv;
@@ -366,6 +402,22 @@ Clustering Driver::run() {
     k.extent = box.hi - box.lo;
     k.rectangularity = std::min(1.0, box.rectangularity());
   }
+  return out;
+}
+
+Clustering Driver::run() {
+  const auto start = Clock::now();
+  make_cross_field(start);
+  iterate();
+  retry_frontier();
+  stats_.unassigned_fraction_before_final =
+      unassigned_fraction(detail::measure_gaps(cache_, growth_.face_cluster));
+  const auto t = Clock::now();
+  final_growth();
+  edit_borders();
+  stats_.seconds_final = since(t);
+  realign(0);
+  Clustering out = result();
   stats_.seconds_total = since(start);
   out.stats = stats_;
   return out;

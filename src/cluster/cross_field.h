@@ -1,7 +1,7 @@
 #pragma once
 // A smooth cross field (4-direction field) over the faces, following the principal curvature
 // directions where those are clear. Phase I can seed its clusters on a lattice along it, their
-// squares of eq. (1) along it too (ClusterOptions::lattice_seeds), so that they tile more like a
+// squares of eq. (1) along it too (SeedingOptions::lattice_seeds), so that they tile more like a
 // grid than a honeycomb.
 
 #include <rectatlas/mesh/mesh.h>

@@ -10,18 +10,16 @@
 
 namespace rectatlas::cluster::detail {
 
-std::size_t merge_small_clusters(const MeshCache& cache, std::vector<Index>& face_cluster,
-                                 std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                                 std::vector<std::uint8_t>& by_criteria, double max_distortion,
-                                 double min_area) {
-  const Mesh& mesh = cache.mesh;
+std::size_t merge_small_clusters(ClusterState state, double max_distortion, double min_area) {
+  const Mesh& mesh = state.mesh();
+  const std::vector<Index>& face_cluster = state.face_cluster;
   if (face_cluster.empty()) return 0;
-  const std::vector<std::uint8_t> seamed = seamed_clusters(mesh, face_cluster, seam);
+  const std::vector<std::uint8_t> seamed = seamed_clusters(state);
   const std::size_t clusters = seamed.size();
   std::vector<std::vector<Face>> groups = members(face_cluster, clusters);
   std::vector<double> area(clusters, 0.0);
-  for (Face f : mesh.faces()) area[face_cluster[f.idx()]] += cache.area[f.idx()];
-  BorderEditor editor(cache, face_cluster, uv, max_distortion);
+  for (Face f : mesh.faces()) area[face_cluster[f.idx()]] += state.cache.area[f.idx()];
+  BorderEditor editor(state, max_distortion);
   std::size_t merged = 0;
   for (std::size_t c = 0; c < clusters; ++c) {
     if (groups[c].empty() || !(area[c] < min_area) || seamed[c] != 0) continue;
@@ -43,7 +41,7 @@ std::size_t merge_small_clusters(const MeshCache& cache, std::vector<Index>& fac
       if (editor.merge(small, into) == 0) continue;
       Redrawn r;
       if (!editor.flatten(r)) continue;
-      commit(r, editor.group(), face_cluster, uv, by_criteria);
+      commit(r, editor.group(), state);
       groups[into].insert(groups[into].end(), groups[c].begin(), groups[c].end());
       groups[c].clear();
       area[into] += area[c];

@@ -5,7 +5,7 @@
 
 #include <rectatlas/cluster/cluster.h>
 
-#include "cluster/growth.h"
+#include "cluster/cluster_state.h"
 
 namespace rectatlas::cluster::detail {
 
@@ -13,9 +13,6 @@ namespace rectatlas::cluster::detail {
 //! longest border with among those that can take it: the union a disk that touches itself
 //! nowhere, no crease inside, no seam in either, its re-flattened faces within max_distortion.
 //! Merged clusters are left empty (the caller renumbers); returns how many.
-std::size_t merge_small_clusters(const MeshCache& cache, std::vector<Index>& face_cluster,
-                                 std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                                 std::vector<std::uint8_t>& by_criteria, double max_distortion,
-                                 double min_area);
+std::size_t merge_small_clusters(ClusterState state, double max_distortion, double min_area);
 
 }  // namespace rectatlas::cluster::detail

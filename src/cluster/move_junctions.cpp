@@ -39,18 +39,19 @@ struct LocalMap {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   Eigen::Vector2d uv = Eigen::Vector2d::Zero();
   Eigen::Matrix<double, 2, 3> jacobian = Eigen::Matrix<double, 2, 3>::Zero();
-  Eigen::Vector2d operator()(const Eigen::Vector3d& p) const { return uv + jacobian * (p - origin); }
+  Eigen::Vector2d operator()(const Eigen::Vector3d& p) const {
+    return uv + jacobian * (p - origin);
+  }
 };
 
 class JunctionMover {
  public:
-  JunctionMover(const MeshCache& cache, const std::vector<Index>& face_cluster,
-                const std::vector<Uv3>& uv, double max_distortion)
-      : editor_(cache, face_cluster, uv, max_distortion),
-        cache_(cache),
-        mesh_(cache.mesh),
-        cluster_(face_cluster),
-        uv_(uv),
+  JunctionMover(const ClusterState& state, double max_distortion)
+      : editor_(state, max_distortion),
+        cache_(state.cache),
+        mesh_(state.mesh()),
+        cluster_(state.face_cluster),
+        uv_(state.uv),
         redrawn_stamp_(mesh_.num_faces(), 0),
         redrawn_uv_(mesh_.num_faces()) {}
 
@@ -140,7 +141,7 @@ std::optional<Junction> JunctionMover::find(Vertex v,
     if (borders < 3) {
       j.arms[static_cast<std::size_t>(borders)] = e;
       j.pairs[static_cast<std::size_t>(borders)] = {editor_.cluster_across(h),
-                                                     editor_.cluster_across(mesh_.opposite(h))};
+                                                    editor_.cluster_across(mesh_.opposite(h))};
     }
     ++borders;
   });
@@ -295,10 +296,12 @@ double JunctionMover::move(const Junction& j, Redrawn& best) {
         redrawn_stamp_[r.faces[m][k].idx()] = stamp_;
         redrawn_uv_[r.faces[m][k].idx()] = r.uv[m][k];
       }
-    const double gain = rectangularity(true, [&](Face f, Index) -> const Uv3& {
-                          return redrawn_stamp_[f.idx()] == stamp_ ? redrawn_uv_[f.idx()]
-                                                                   : uv_[f.idx()];
-                        }) -
+    const double gain = rectangularity(true,
+                                       [&](Face f, Index) -> const Uv3& {
+                                         return redrawn_stamp_[f.idx()] == stamp_
+                                                    ? redrawn_uv_[f.idx()]
+                                                    : uv_[f.idx()];
+                                       }) -
                         before;
     if (gain > std::max(best_gain, kMinGain)) {
       best_gain = gain;
@@ -310,15 +313,13 @@ double JunctionMover::move(const Junction& j, Redrawn& best) {
 
 }  // namespace
 
-JunctionResult move_junctions(const MeshCache& cache, std::vector<Index>& face_cluster,
-                              std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                              std::vector<std::uint8_t>& by_criteria, double max_distortion) {
-  const Mesh& mesh = cache.mesh;
+JunctionResult move_junctions(ClusterState state, double max_distortion) {
+  const Mesh& mesh = state.mesh();
   JunctionResult result;
-  if (face_cluster.empty()) return result;
+  if (state.face_cluster.empty()) return result;
   tbb::enumerable_thread_specific<JunctionMover> workers(
-      [&] { return JunctionMover(cache, face_cluster, uv, max_distortion); });
-  const std::vector<std::uint8_t> seamed = seamed_clusters(mesh, face_cluster, seam);
+      [&] { return JunctionMover(state, max_distortion); });
+  const std::vector<std::uint8_t> seamed = seamed_clusters(state);
   const std::size_t clusters = seamed.size();
   JunctionMover& first = workers.local();
   std::vector<Vertex> pending;
@@ -349,12 +350,11 @@ JunctionResult move_junctions(const MeshCache& cache, std::vector<Index>& face_c
     pending = std::move(later);
     moves.assign(wave.size(), Redrawn{});
     gains.assign(wave.size(), 0.0);
-    tbb::parallel_for(std::size_t{0}, wave.size(), [&](std::size_t w) {
-      gains[w] = workers.local().move(wave[w], moves[w]);
-    });
+    tbb::parallel_for(std::size_t{0}, wave.size(),
+                      [&](std::size_t w) { gains[w] = workers.local().move(wave[w], moves[w]); });
     for (std::size_t w = 0; w < wave.size(); ++w) {
       if (!(gains[w] > 0.0) || moves[w].moved == 0) continue;
-      commit(moves[w], wave[w].group, face_cluster, uv, by_criteria);
+      commit(moves[w], wave[w].group, state);
       ++result.junctions;
       result.faces += moves[w].moved;
     }

@@ -5,7 +5,7 @@
 
 #include <rectatlas/cluster/cluster.h>
 
-#include "cluster/growth.h"
+#include "cluster/cluster_state.h"
 
 namespace rectatlas::cluster::detail {
 
@@ -25,8 +25,6 @@ struct JunctionResult {
 //! faces get flattenings continued from their new cluster's, with a distortion of at most
 //! max_distortion, and are no longer by_criteria. Junctions with disjoint clusters are worked
 //! on side by side; the result does not depend on the thread count.
-JunctionResult move_junctions(const MeshCache& cache, std::vector<Index>& face_cluster,
-                              std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                              std::vector<std::uint8_t>& by_criteria, double max_distortion);
+JunctionResult move_junctions(ClusterState state, double max_distortion);
 
 }  // namespace rectatlas::cluster::detail

@@ -8,14 +8,13 @@ namespace {
 
 class Smoother {
  public:
-  Smoother(const MeshCache& cache, std::vector<Index>& face_cluster, std::vector<Uv3>& uv,
-           const std::vector<std::uint8_t>& seam, std::vector<std::uint8_t>& by_criteria)
-      : cache_(cache),
-        mesh_(cache.mesh),
-        cluster_(face_cluster),
-        uv_(uv),
-        seam_(seam),
-        by_criteria_(by_criteria),
+  explicit Smoother(const ClusterState& state)
+      : cache_(state.cache),
+        mesh_(state.mesh()),
+        cluster_(state.face_cluster),
+        uv_(state.uv),
+        seam_(state.seam),
+        by_criteria_(state.by_criteria),
         moved_(mesh_.num_faces(), 0) {
     for (Index c : cluster_)
       if (c != kInvalidIndex) {
@@ -58,9 +57,8 @@ class Smoother {
     int k = 0;
     for (Halfedge h : mesh_.halfedges(f)) {
       const Face g = mesh_.face(mesh_.opposite(h));
-      across[k++] = g.is_valid() && cache_.feature[mesh_.edge(h).idx()] == 0
-                        ? cluster_[g.idx()]
-                        : kInvalidIndex;
+      across[k++] = g.is_valid() && cache_.feature[mesh_.edge(h).idx()] == 0 ? cluster_[g.idx()]
+                                                                             : kInvalidIndex;
     }
     const Index c = cluster_[f.idx()];
     for (int j = 0; j < 3; ++j)
@@ -156,10 +154,6 @@ class Smoother {
 
 }  // namespace
 
-std::size_t smooth_borders(const MeshCache& cache, std::vector<Index>& face_cluster,
-                           std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                           std::vector<std::uint8_t>& by_criteria) {
-  return Smoother(cache, face_cluster, uv, seam, by_criteria).straighten();
-}
+std::size_t smooth_borders(ClusterState state) { return Smoother(state).straighten(); }
 
 }  // namespace rectatlas::cluster::detail

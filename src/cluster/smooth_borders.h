@@ -4,7 +4,7 @@
 
 #include <rectatlas/cluster/cluster.h>
 
-#include "cluster/growth.h"
+#include "cluster/cluster_state.h"
 
 namespace rectatlas::cluster::detail {
 
@@ -15,8 +15,6 @@ namespace rectatlas::cluster::detail {
 //! its alone, or along two around a vertex inner to the cluster), never across a crease or next
 //! to a seam, and at most once; its flattening is continued from its new cluster's (§4.2 cases
 //! 1 and 2). Faces are visited in index order, so it is deterministic. Returns the moves.
-std::size_t smooth_borders(const MeshCache& cache, std::vector<Index>& face_cluster,
-                           std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                           std::vector<std::uint8_t>& by_criteria);
+std::size_t smooth_borders(ClusterState state);
 
 }  // namespace rectatlas::cluster::detail

@@ -24,9 +24,8 @@ struct Chain {
 // them (see BorderEditor).
 class Straightener {
  public:
-  Straightener(const MeshCache& cache, const std::vector<Index>& face_cluster,
-               const std::vector<Uv3>& uv, double max_distortion)
-      : editor_(cache, face_cluster, uv, max_distortion), mesh_(cache.mesh) {}
+  Straightener(const ClusterState& state, double max_distortion)
+      : editor_(state, max_distortion), mesh_(state.mesh()) {}
 
   //! The borders between two clusters, junction to junction, in the order of their first edge.
   std::vector<Chain> find_chains() const;
@@ -87,14 +86,11 @@ void Straightener::straighten(const Chain& chain, Redrawn& move) {
 
 }  // namespace
 
-StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& face_cluster,
-                                    std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                                    std::vector<std::uint8_t>& by_criteria, double max_distortion) {
-  const Mesh& mesh = cache.mesh;
+StraightenResult straighten_borders(ClusterState state, double max_distortion) {
   tbb::enumerable_thread_specific<Straightener> workers(
-      [&] { return Straightener(cache, face_cluster, uv, max_distortion); });
+      [&] { return Straightener(state, max_distortion); });
   std::vector<Chain> chains = workers.local().find_chains();
-  const std::vector<std::uint8_t> seamed = seamed_clusters(mesh, face_cluster, seam);
+  const std::vector<std::uint8_t> seamed = seamed_clusters(state);
   const std::size_t clusters = seamed.size();
   std::map<std::pair<Index, Index>, int> per_pair;
   for (const Chain& c : chains) ++per_pair[std::minmax(c.a, c.b)];
@@ -129,7 +125,7 @@ StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& 
       done[wave[w]] = 1;
       --left;
       if (m.moved == 0) continue;
-      commit(m, ClusterGroup{chain.a, chain.b}, face_cluster, uv, by_criteria);
+      commit(m, ClusterGroup{chain.a, chain.b}, state);
       ++result.borders;
       result.faces += m.moved;
     }

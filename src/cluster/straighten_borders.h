@@ -4,7 +4,7 @@
 
 #include <rectatlas/cluster/cluster.h>
 
-#include "cluster/growth.h"
+#include "cluster/cluster_state.h"
 
 namespace rectatlas::cluster::detail {
 
@@ -24,8 +24,6 @@ struct StraightenResult {
 //! no longer marked by_criteria. Chains are taken in the order of their first edge; borders of
 //! disjoint cluster pairs are worked on side by side (oneTBB) with the same result, so it is
 //! deterministic on any number of threads.
-StraightenResult straighten_borders(const MeshCache& cache, std::vector<Index>& face_cluster,
-                                    std::vector<Uv3>& uv, const std::vector<std::uint8_t>& seam,
-                                    std::vector<std::uint8_t>& by_criteria, double max_distortion);
+StraightenResult straighten_borders(ClusterState state, double max_distortion);
 
 }  // namespace rectatlas::cluster::detail

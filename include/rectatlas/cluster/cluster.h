@@ -24,7 +24,8 @@
 
 namespace rectatlas::cluster {
 
-struct ClusterOptions {
+//! The candidacy criteria of the growth (§4.3), and the creases it never crosses.
+struct GrowthCriteria {
   //! Distortion bound of Sorkine et al. 2002: max(Γ, 1/γ) of a face's flattening (1 = isometric).
   double stretch_bound = 2.0;
   //! Boundary smoothness angle α of §4.3, degrees: a frontier face whose centroid lies within α
@@ -41,13 +42,14 @@ struct ClusterOptions {
   //! and seeds keep away from them. 180 disables.
   double feature_angle = 80.0;
   //! ... when they lie on a crease line (sharp edges chained at vertices) at least this long, as
-  //! a multiple of the chart radius below (of its default when that is 0). Scans have many short
-  //! sharp runs that are noise; every chart would wrap around them. 0: every sharp edge counts.
+  //! a multiple of the chart radius (ClusterOptions::max_chart_radius, its default when that is
+  //! 0). Scans have many short sharp runs that are noise; every chart would wrap around them.
+  //! 0: every sharp edge counts.
   double min_crease_length = 1.0;
-  //! Chart-size hint: the largest chessboard radius of a cluster, as a fraction of
-  //! sqrt(surface area). Smaller gives more charts; the default gives about the paper's counts
-  //! (bunny 66 vs 64). 0: no limit, distortion alone bounds the charts (few, large, irregular).
-  double max_chart_radius = 0.09;
+};
+
+//! Where new clusters start (§4.5), and when seeding stops (§4.6, automated).
+struct SeedingOptions {
   //! Seeding stops when the unassigned area is below this fraction of the surface...
   double max_unassigned_fraction = 0.02;
   //! ... and no unassigned region is larger than this fraction of the median cluster area.
@@ -56,12 +58,36 @@ struct ClusterOptions {
   //! (thin slivers between clusters, typical of bumpy scans), regions of at least this fraction
   //! of the median cluster area are seeded as well. 0 seeds every region.
   double min_seed_gap_fraction = 0.05;
-  //! The paper's fallback (§4.2): a case-2/3 face that fails joins as case 1 about the edge it
-  //! shares with the most recent face, cutting a seam into the cluster; and the final growth
-  //! attaches the faces it cannot place otherwise through seams. Off by default: a slit is
-  //! squashed in Phase II and keeps its cluster's grown borders, so those faces become clusters
-  //! of their own instead, and no cluster has a seam.
-  bool seam_fallback = false;
+  //! Seed the clusters on a lattice along a smooth cross field (spacing 1.6 × the chart
+  //! radius, straight walks on the surface), each new cluster's square along the field, instead
+  //! of by farthest-point sampling: the clusters tile more like a grid and leave fewer gaps to
+  //! seed. Off by default: at 1024 it gives fandisk SE 0.917 with 61 charts (0.906 with 93
+  //! without), spot 0.864 (0.851; both with the CLI's --refine auto), a height field 0.916 (0.898),
+  //! a flat square sheet 0.990 (0.933), the bunny 0.878 (0.869), the same on the horse, lower on
+  //! feline, demosthenes, gargoyle and dragon (docs/cluster.md).
+  bool lattice_seeds = false;
+  //! With lattice_seeds, the length over which the cross field follows the curvature
+  //! directions, as a multiple of the chart radius; it is smooth below that.
+  double field_smoothing = 2.0;
+};
+
+//! The k-means iterations of §4.4–§4.5.
+struct KMeansOptions {
+  //! Each k-means iteration after the first, on meshes of 20K faces or more with 32 clusters or
+  //! more, splits the clusters into two groups by where their centre faces lie (along the mesh's
+  //! x, y, z axes in turn) and regrows the groups side by side, each in its own territory: the
+  //! faces the other group had stand still, so the borders between the groups keep their last
+  //! place for that iteration. About 30% faster on two cores; the result does not depend on the
+  //! thread count. Off: one growth per iteration, as in the paper.
+  bool split_growth = true;
+  //! k-means iterations after the last seed was added, to let the clusters settle.
+  int settle_iterations = 2;
+  //! Hard cap on growth iterations (each regrows every cluster).
+  int max_iterations = 12;
+};
+
+//! The border edits after the final growth, in the order they run.
+struct BorderEditOptions {
   //! After the final growth, replace each border between two clusters by the shortest edge path
   //! between its ends through them, where both stay disks (see docs/cluster.md).
   bool straighten_borders = true;
@@ -78,28 +104,23 @@ struct ClusterOptions {
   //! three chart sizes and two resolutions) and at most two on the other shared meshes
   //! (docs/cluster.md). 0: none.
   double merge_below = 0.1;
-  //! Seed the clusters on a lattice along a smooth cross field (spacing 1.6 × the chart
-  //! radius, straight walks on the surface), each new cluster's square along the field, instead
-  //! of by farthest-point sampling: the clusters tile more like a grid and leave fewer gaps to
-  //! seed. Off by default: at 1024 it gives fandisk SE 0.917 with 61 charts (0.906 with 93
-  //! without), spot 0.864 (0.851; both with the CLI's --refine auto), a height field 0.916 (0.898),
-  //! a flat square sheet 0.990 (0.933), the bunny 0.878 (0.869), the same on the horse, lower on
-  //! feline, demosthenes, gargoyle and dragon (docs/cluster.md).
-  bool lattice_seeds = false;
-  //! With lattice_seeds, the length over which the cross field follows the curvature
-  //! directions, as a multiple of the chart radius; it is smooth below that.
-  double field_smoothing = 2.0;
-  //! Each k-means iteration after the first, on meshes of 20K faces or more with 32 clusters or
-  //! more, splits the clusters into two groups by where their centre faces lie (along the mesh's
-  //! x, y, z axes in turn) and regrows the groups side by side, each in its own territory: the
-  //! faces the other group had stand still, so the borders between the groups keep their last
-  //! place for that iteration. About 30% faster on two cores; the result does not depend on the
-  //! thread count. Off: one growth per iteration, as in the paper.
-  bool split_growth = true;
-  //! k-means iterations after the last seed was added, to let the clusters settle.
-  int settle_iterations = 2;
-  //! Hard cap on growth iterations (each regrows every cluster).
-  int max_iterations = 12;
+};
+
+struct ClusterOptions {
+  //! Chart-size hint: the largest chessboard radius of a cluster, as a fraction of
+  //! sqrt(surface area). Smaller gives more charts; the default gives about the paper's counts
+  //! (bunny 66 vs 64). 0: no limit, distortion alone bounds the charts (few, large, irregular).
+  double max_chart_radius = 0.09;
+  //! The paper's fallback (§4.2): a case-2/3 face that fails joins as case 1 about the edge it
+  //! shares with the most recent face, cutting a seam into the cluster; and the final growth
+  //! attaches the faces it cannot place otherwise through seams. Off by default: a slit is
+  //! squashed in Phase II and keeps its cluster's grown borders, so those faces become clusters
+  //! of their own instead, and no cluster has a seam.
+  bool seam_fallback = false;
+  GrowthCriteria criteria;    //!< which faces a cluster admits (§4.3)
+  SeedingOptions seeding;     //!< where clusters start and when seeding stops (§4.5, §4.6)
+  KMeansOptions kmeans;       //!< the iterations (§4.4)
+  BorderEditOptions borders;  //!< the edits after the final growth
   //! Worker threads (0: all cores). Results never depend on it.
   int threads = 0;
   //! Called after each iteration with (iteration, clusters, unassigned fraction); return false
