@@ -234,6 +234,282 @@ class CornerSearch {
   double best_ = 0.0;
 };
 
+// One chart's loop positions (loop_walk.h) as targets of its corners, in texel offsets from the
+// loop's start along its perimeter p.
+class LoopTargets {
+ public:
+  LoopTargets(const std::vector<Position>& pos, std::int64_t p) : pos_(pos), p_(p) {
+    // Offsets grow along the loop, so the step holding a target is found by bisection among the
+    // step starts instead of a scan of the loop for each of up to 32 × 14 targets.
+    for (std::size_t i = 0; i < pos.size(); ++i)
+      if (pos[i].j == 0) starts_.push_back(i);
+  }
+
+  std::int64_t wrap(std::int64_t t) const { return ((t % p_) + p_) % p_; }
+  //! The loop position of the start of the step that holds texel offset `target`.
+  std::size_t step_holding(std::int64_t target) const {
+    const auto after =
+        std::upper_bound(starts_.begin(), starts_.end(), static_cast<double>(target) + 1e-9,
+                         [&](double t, std::size_t i) { return t < pos_[i].offset; });
+    return after == starts_.begin() ? std::size_t{0} : *(after - 1);
+  }
+  //! A corner target is placeable at a step start, or inside a segment that has a vertex.
+  bool placeable(std::int64_t target) const {
+    const std::size_t step_pos = step_holding(target);
+    return std::llround(pos_[step_pos].offset) == target ||
+           (step_pos + 1 < pos_.size() && pos_[step_pos + 1].j != 0);
+  }
+  //! Whether a corner at `target` lands on a loop vertex: the start of its step, or one inside
+  //! the step within a texel of it (the placement moves that one there).
+  bool on_vertex(std::int64_t target) const {
+    const double t = static_cast<double>(target);
+    const std::size_t step_pos = step_holding(target);
+    if (std::llround(pos_[step_pos].offset) == target) return true;
+    auto i = std::lower_bound(pos_.begin() + static_cast<std::ptrdiff_t>(step_pos) + 1, pos_.end(),
+                              t - 1.0, [](const Position& q, double x) { return q.offset < x; });
+    for (; i != pos_.end() && i->j != 0 && i->offset <= t + 1.0; ++i)
+      if (i->step == pos_[step_pos].step) return true;
+    return false;
+  }
+
+ private:
+  const std::vector<Position>& pos_;
+  std::int64_t p_;
+  std::vector<std::size_t> starts_;
+};
+
+// A loop vertex as the lower-left corner: its distance to the nearest corner of the Phase I
+// box, and which corner that is (0 lower-left, then counter-clockwise).
+struct Candidate {
+  double distance;
+  std::size_t index;
+  int corner;
+};
+
+// The bounding box of chart k's Phase I flattening, in its frame. The face list predates
+// place_corners()' insertions, whose faces lie inside the faces they split.
+std::array<Eigen::Vector2d, 2> phase1_box(const cluster::Clustering& clustering,
+                                          const detail::ClusteringEditor& editor, Index k) {
+  Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector2d hi = -lo;
+  for (Face f : clustering.clusters[k].faces)
+    for (int j = 0; j < 3; ++j) {
+      lo = lo.cwiseMin(editor.corner_uv(f, j));
+      hi = hi.cwiseMax(editor.corner_uv(f, j));
+    }
+  return {lo, hi};
+}
+
+// Lower-left candidates: boundary vertices by distance to the nearest corner of the box. The
+// side leaving a corner counter-clockwise is the box's bottom from its lower-left, its right
+// side from the lower-right, and so on, which sets the aspect α of w = ⌊p / (2 + 2α)⌋.
+std::vector<Candidate> lower_left_candidates(const std::vector<Eigen::Vector2d>& phase1,
+                                             const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) {
+  const Eigen::Vector2d box[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
+  std::vector<Candidate> candidates;
+  for (std::size_t i = 0; i < phase1.size(); ++i) {
+    Candidate c{std::numeric_limits<double>::infinity(), i, 0};
+    for (int b = 0; b < 4; ++b) {
+      const double d = (phase1[i] - box[b]).squaredNorm();
+      if (d < c.distance) c = {d, i, b};
+    }
+    candidates.push_back(c);
+  }
+  std::stable_sort(candidates.begin(), candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
+  return candidates;
+}
+
+// w = ⌊p / (2 + 2α)⌋ with α the aspect of the box (its size) seen from box corner `corner`.
+std::int64_t formula_width(const Eigen::Vector2d& size, std::int64_t p, int corner) {
+  const double side = corner % 2 == 0 ? size.x() : size.y();
+  const double other = corner % 2 == 0 ? size.y() : size.x();
+  const double aspect = side > 0.0 ? other / side : 1.0;
+  return static_cast<std::int64_t>(
+      std::floor(static_cast<double>(p) / (2.0 + 2.0 * aspect) + 1e-9));
+}
+
+struct Placement {
+  std::size_t lower_left = kInvalidIndex;  //!< loop position of the lower-left corner
+  std::int64_t width = 0;
+};
+
+// The upper-right corner sits at p/2 past the lower-left, the lower-right at w and the
+// upper-left at p/2 + w: the nearest candidates first, and w within three texels of the
+// formula, until all three land where a vertex can take them.
+Placement first_placement(const std::vector<Candidate>& candidates, const LoopTargets& loop,
+                          const std::vector<Position>& pos, std::int64_t p,
+                          const Eigen::Vector2d& size) {
+  for (std::size_t n = 0; n < std::min<std::size_t>(candidates.size(), 32); ++n) {
+    const Candidate& c = candidates[n];
+    const std::int64_t w0 = formula_width(size, p, c.corner);
+    const std::int64_t base = loop.wrap(std::llround(pos[c.index].offset));
+    if (!loop.placeable(loop.wrap(base + p / 2))) continue;
+    for (std::int64_t d = 0; d <= 3; ++d)
+      for (std::int64_t cand : {w0 - d, w0 + d}) {
+        if (cand < 1 || p / 2 - cand < 1) continue;
+        if (loop.placeable(loop.wrap(base + cand)) &&
+            loop.placeable(loop.wrap(base + p / 2 + cand)))
+          return {c.index, cand};
+      }
+  }
+  return {};
+}
+
+// Where chart k's lower-left corner goes, by §5.2 and the corner search of CornerOptions; its
+// lower_left is invalid when no placement lands every corner where a vertex can take it.
+Placement choose_placement(const std::vector<Position>& pos, std::int64_t p,
+                           const std::vector<Candidate>& candidates,
+                           std::vector<Eigen::Vector2d> phase1, const Eigen::Vector2d& size,
+                           const CornerOptions& options) {
+  const LoopTargets loop(pos, p);
+  Placement at = first_placement(candidates, loop, pos, p, size);
+  if (at.lower_left == kInvalidIndex || options.lower_left_candidates == 0 || p / 2 < 2) return at;
+  std::vector<std::pair<std::size_t, std::int64_t>> seeds;
+  for (std::size_t n = 0; n < std::min(candidates.size(), options.lower_left_candidates); ++n)
+    seeds.emplace_back(candidates[n].index, formula_width(size, p, candidates[n].corner));
+  CornerSearch search(
+      pos, std::move(phase1), p, [&loop](std::int64_t t) { return loop.placeable(t); },
+      [&loop](std::int64_t t) { return loop.on_vertex(t); }, at.lower_left, at.width);
+  search.run(seeds, options);
+  return {search.lower_left(), search.width()};
+}
+// Moves a lower-left corner inside a segment to a vertex: splits the segment there at the
+// nearest whole texel, strictly inside it. Returns the lower-left's loop position in the new
+// positions of chart k's loop, `pos`: the nearest step start (also when the split rounded to an
+// end of the segment).
+std::size_t split_at_lower_left(Mesh& mesh, Borders& borders, Index k, std::vector<Position>& pos,
+                                std::size_t ll) {
+  const Position at = pos[ll];
+  double seg_start = 0.0;
+  for (std::size_t i = 0; i < at.step; ++i)
+    seg_start += static_cast<double>(borders.segments[borders.loops[k][i].segment].texels);
+  const std::int64_t texels = borders.segments[borders.loops[k][at.step].segment].texels;
+  const std::int64_t first = std::llround(at.offset - seg_start);
+  if (first >= 1 && first <= texels - 1) split_step(mesh, borders, k, at.step, at.j, first);
+  pos = positions(mesh, borders, k);
+  double gap = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    if (pos[i].j == 0 && std::abs(pos[i].offset - at.offset) < gap) {
+      gap = std::abs(pos[i].offset - at.offset);
+      ll = i;
+    }
+  return ll;
+}
+
+// No vertex within a texel of the target (§5.2's rare case): inserts one on the border edge
+// that holds the target, at its arc-length fraction, into the step that starts at loop
+// position step_pos (texel offset `start`). Returns its loop position in the new `pos`;
+// kInvalidIndex when it is not found there.
+std::size_t insert_corner(Mesh& mesh, detail::ClusteringEditor& editor, Borders& borders, Index k,
+                          std::vector<Position>& pos, std::size_t step_pos, std::int64_t start,
+                          std::int64_t target) {
+  const auto& loop = borders.loops[k];
+  std::size_t edge_pos = step_pos;
+  for (std::size_t i = step_pos + 1; i < pos.size() && pos[i].j != 0; ++i)
+    if (pos[i].offset <= static_cast<double>(target)) edge_pos = i;
+  const double a = pos[edge_pos].offset;
+  const double z =
+      edge_pos + 1 < pos.size() && pos[edge_pos + 1].j != 0
+          ? pos[edge_pos + 1].offset
+          : static_cast<double>(start + borders.segments[loop[pos[step_pos].step].segment].texels);
+  const double t = std::clamp((static_cast<double>(target) - a) / (z - a), 0.05, 0.95);
+  const std::size_t target_step = pos[step_pos].step;
+  const Vertex m = insert_on_border(mesh, editor, borders, loop[pos[edge_pos].step].segment,
+                                    pos[edge_pos].out, t);
+  pos = positions(mesh, borders, k);
+  // On a seam the chart walks the split edge twice; the corner is the copy in this step.
+  std::size_t pick = kInvalidIndex;
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    if (pos[i].vertex == m && pos[i].step == target_step && pos[i].j != 0) pick = i;
+  return pick;
+}
+
+// Puts a corner at texel offset `target` of chart k's loop (which starts at its lower-left):
+// the step holding it is split at the vertex nearest it, or at one inserted there. False when
+// an inserted vertex is not found where it was inserted.
+bool place_corner(Mesh& mesh, detail::ClusteringEditor& editor, Borders& borders, Index k,
+                  std::int64_t target) {
+  std::vector<Position> pos = positions(mesh, borders, k);
+  // The step containing the target: the last step start at or before it.
+  std::size_t step_pos = 0;
+  for (std::size_t i = 0; i < pos.size(); ++i)
+    if (pos[i].j == 0 && pos[i].offset <= static_cast<double>(target) + 1e-9) step_pos = i;
+  const std::int64_t start = std::llround(pos[step_pos].offset);
+  if (start == target) return true;  // a fixed vertex is there already
+  std::size_t pick = kInvalidIndex;
+  double err = std::numeric_limits<double>::infinity();
+  for (std::size_t i = step_pos + 1; i < pos.size() && pos[i].j != 0; ++i) {
+    const double e = std::abs(pos[i].offset - static_cast<double>(target));
+    if (e < err) {
+      err = e;
+      pick = i;
+    }
+  }
+  if (pick == kInvalidIndex || err > 1.0) {
+    pick = insert_corner(mesh, editor, borders, k, pos, step_pos, start, target);
+    if (pick == kInvalidIndex) return false;
+  }
+  split_step(mesh, borders, k, pos[pick].step, pos[pick].j, target - start);
+  return true;
+}
+
+// Chart k's rectangle w × h and its corners on its loop (§5.2), which then starts at the
+// lower-left corner; empty, or why it failed.
+std::string place_chart(Mesh& mesh, const cluster::Clustering& clustering, Borders& borders,
+                        Index k, const CornerOptions& options, detail::ClusteringEditor& editor,
+                        ChartRectangle& rectangle) {
+  const std::int64_t p = perimeter(borders, k);
+  const auto [lo, hi] = phase1_box(clustering, editor, k);
+  std::vector<Position> pos = positions(mesh, borders, k);
+  // The loop's vertices in the Phase I flattening, for the candidates and the search.
+  std::vector<Eigen::Vector2d> phase1(pos.size());
+  for (std::size_t i = 0; i < pos.size(); ++i) phase1[i] = uv_at(mesh, editor, pos[i].out);
+  const std::vector<Candidate> candidates = lower_left_candidates(phase1, lo, hi);
+  const Eigen::Vector2d size = hi - lo;
+  Placement at = choose_placement(pos, p, candidates, std::move(phase1), size, options);
+  if (p / 2 < 2) return fmt::format("a side would get no texel (perimeter {})", p);
+  if (at.lower_left == kInvalidIndex) {
+    // Nowhere without inserting a vertex: take the nearest candidate and insert (below).
+    const Candidate& c = candidates.front();
+    at.lower_left = c.index;
+    at.width = std::clamp<std::int64_t>(formula_width(size, p, c.corner), 1, p / 2 - 1);
+  }
+  if (pos[at.lower_left].j > 0)
+    at.lower_left = split_at_lower_left(mesh, borders, k, pos, at.lower_left);
+  // From here on ℓ starts at the lower-left corner; later splits only insert steps after it.
+  auto& loop = borders.loops[k];
+  std::rotate(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(pos[at.lower_left].step),
+              loop.end());
+  const std::int64_t w = at.width, h = p / 2 - w;
+  for (std::int64_t target : {w, w + h, 2 * w + h})
+    if (!place_corner(mesh, editor, borders, k, target))
+      return "an inserted corner vertex is not on the border it was inserted on";
+  rectangle.width = w;
+  rectangle.height = h;
+  return {};
+}
+
+// The steps where chart k's corners start, at offsets 0, w, w + h and 2w + h; false when one
+// is not at a step start. Found only after every chart is placed: a later chart's split can
+// insert steps into the loop of a chart placed before it (never ahead of its lower-left step,
+// and never moving an offset).
+bool find_corner_steps(const Borders& borders, Index k, ChartRectangle& r) {
+  const auto& loop = borders.loops[k];
+  const std::int64_t want[4] = {0, r.width, r.width + r.height, 2 * r.width + r.height};
+  std::int64_t offset = 0;
+  int found = 0;
+  for (std::size_t i = 0; i < loop.size() && found < 4; ++i) {
+    if (offset == want[found]) {
+      r.corner_step[found] = i;
+      r.corners[found] = step_start(borders, loop[i]);
+      ++found;
+    }
+    offset += borders.segments[loop[i].segment].texels;
+  }
+  return found == 4;
+}
+
 }  // namespace
 
 CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders& borders,
@@ -253,209 +529,13 @@ CornerResult place_corners(Mesh& mesh, cluster::Clustering& clustering, Borders&
     return result;
   };
   for (Index k = 0; k < charts; ++k) {
-    const std::int64_t p = perimeter(borders, k);
-    // Bounding box of the Phase I flattening, in its frame. The face list predates this call's
-    // insertions, whose faces lie inside the faces they split.
-    Eigen::Vector2d lo = Eigen::Vector2d::Constant(std::numeric_limits<double>::infinity());
-    Eigen::Vector2d hi = -lo;
-    for (Face f : clustering.clusters[k].faces)
-      for (int j = 0; j < 3; ++j) {
-        lo = lo.cwiseMin(editor.corner_uv(f, j));
-        hi = hi.cwiseMax(editor.corner_uv(f, j));
-      }
-    const Eigen::Vector2d size = hi - lo;
-    std::vector<Position> pos = positions(mesh, borders, k);
-    const auto wrap = [p](std::int64_t t) { return ((t % p) + p) % p; };
-    // Offsets grow along the loop, so the step holding a target is found by bisection among the
-    // step starts instead of a scan of the loop for each of up to 32 × 14 targets.
-    std::vector<std::size_t> starts;
-    for (std::size_t i = 0; i < pos.size(); ++i)
-      if (pos[i].j == 0) starts.push_back(i);
-    // The loop position of the start of the step that holds texel offset `target`.
-    const auto step_holding = [&](std::int64_t target) {
-      const auto after =
-          std::upper_bound(starts.begin(), starts.end(), static_cast<double>(target) + 1e-9,
-                           [&](double t, std::size_t i) { return t < pos[i].offset; });
-      return after == starts.begin() ? std::size_t{0} : *(after - 1);
-    };
-    // A corner target is placeable at a step start, or inside a segment that has a vertex.
-    const auto placeable = [&](std::int64_t target) {
-      const std::size_t step_pos = step_holding(target);
-      return std::llround(pos[step_pos].offset) == target ||
-             (step_pos + 1 < pos.size() && pos[step_pos + 1].j != 0);
-    };
-
-    // Lower-left candidates: boundary vertices by distance to the nearest corner of the box. The
-    // side leaving a corner counter-clockwise is the box's bottom from its lower-left, its right
-    // side from the lower-right, and so on, which sets the aspect α of w = ⌊p / (2 + 2α)⌋.
-    const Eigen::Vector2d box[4] = {lo, {hi.x(), lo.y()}, hi, {lo.x(), hi.y()}};
-    struct Candidate {
-      double distance;
-      std::size_t index;
-      int corner;
-    };
-    // The loop's vertices in the Phase I flattening, for the candidates and the search.
-    std::vector<Eigen::Vector2d> phase1(pos.size());
-    for (std::size_t i = 0; i < pos.size(); ++i) phase1[i] = uv_at(mesh, editor, pos[i].out);
-    std::vector<Candidate> candidates;
-    for (std::size_t i = 0; i < pos.size(); ++i) {
-      Candidate c{std::numeric_limits<double>::infinity(), i, 0};
-      for (int b = 0; b < 4; ++b) {
-        const double d = (phase1[i] - box[b]).squaredNorm();
-        if (d < c.distance) c = {d, i, b};
-      }
-      candidates.push_back(c);
-    }
-    std::stable_sort(
-        candidates.begin(), candidates.end(),
-        [](const Candidate& a, const Candidate& b) { return a.distance < b.distance; });
-    // The upper-right corner sits at p/2 past the lower-left, the lower-right at w and the
-    // upper-left at p/2 + w: try the nearest candidates, and w within three texels of the
-    // formula, until all three land where a vertex can take them.
-    std::size_t ll = kInvalidIndex;
-    std::int64_t w = 0;
-    // w = ⌊p / (2 + 2α)⌋ with α the box's aspect seen from box corner `corner`.
-    const auto formula_width = [&](int corner) {
-      const double side = corner % 2 == 0 ? size.x() : size.y();
-      const double other = corner % 2 == 0 ? size.y() : size.x();
-      const double aspect = side > 0.0 ? other / side : 1.0;
-      return static_cast<std::int64_t>(
-          std::floor(static_cast<double>(p) / (2.0 + 2.0 * aspect) + 1e-9));
-    };
-    for (std::size_t n = 0; n < std::min<std::size_t>(candidates.size(), 32) && ll == kInvalidIndex;
-         ++n) {
-      const Candidate& c = candidates[n];
-      const std::int64_t w0 = formula_width(c.corner);
-      const std::int64_t base = wrap(std::llround(pos[c.index].offset));
-      if (!placeable(wrap(base + p / 2))) continue;
-      for (std::int64_t d = 0; d <= 3 && ll == kInvalidIndex; ++d)
-        for (std::int64_t cand : {w0 - d, w0 + d}) {
-          if (ll != kInvalidIndex || cand < 1 || p / 2 - cand < 1) continue;
-          if (placeable(wrap(base + cand)) && placeable(wrap(base + p / 2 + cand))) {
-            ll = c.index;
-            w = cand;
-          }
-        }
-    }
-    if (ll != kInvalidIndex && options.lower_left_candidates > 0 && p / 2 >= 2) {
-      std::vector<std::pair<std::size_t, std::int64_t>> seeds;
-      for (std::size_t n = 0; n < std::min(candidates.size(), options.lower_left_candidates); ++n)
-        seeds.emplace_back(candidates[n].index, formula_width(candidates[n].corner));
-      // Whether a corner at `target` lands on a loop vertex: the start of its step, or one
-      // inside the step within a texel of it (the placement below moves that one there).
-      const auto on_vertex = [&](std::int64_t target) {
-        const double t = static_cast<double>(target);
-        const std::size_t step_pos = step_holding(target);
-        if (std::llround(pos[step_pos].offset) == target) return true;
-        auto i =
-            std::lower_bound(pos.begin() + static_cast<std::ptrdiff_t>(step_pos) + 1, pos.end(),
-                             t - 1.0, [](const Position& q, double x) { return q.offset < x; });
-        for (; i != pos.end() && i->j != 0 && i->offset <= t + 1.0; ++i)
-          if (i->step == pos[step_pos].step) return true;
-        return false;
-      };
-      CornerSearch search(pos, std::move(phase1), p, placeable, on_vertex, ll, w);
-      search.run(seeds, options);
-      ll = search.lower_left();
-      w = search.width();
-    }
-    if (p / 2 < 2) return fail(k, fmt::format("a side would get no texel (perimeter {})", p));
-    if (ll == kInvalidIndex) {
-      // Nowhere without inserting a vertex: take the nearest candidate and insert (below).
-      const Candidate& c = candidates.front();
-      ll = c.index;
-      w = std::clamp<std::int64_t>(formula_width(c.corner), 1, p / 2 - 1);
-    }
-
-    if (pos[ll].j > 0) {
-      // Inside a segment: split there at the nearest whole texel, strictly inside the segment.
-      const Position at = pos[ll];
-      double seg_start = 0.0;
-      for (std::size_t i = 0; i < at.step; ++i)
-        seg_start += static_cast<double>(borders.segments[borders.loops[k][i].segment].texels);
-      const std::int64_t texels = borders.segments[borders.loops[k][at.step].segment].texels;
-      const std::int64_t first = std::llround(at.offset - seg_start);
-      if (first >= 1 && first <= texels - 1) split_step(mesh, borders, k, at.step, at.j, first);
-      // After the split (or when it rounded to an end) the lower-left is the nearest step start.
-      pos = positions(mesh, borders, k);
-      double gap = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < pos.size(); ++i)
-        if (pos[i].j == 0 && std::abs(pos[i].offset - at.offset) < gap) {
-          gap = std::abs(pos[i].offset - at.offset);
-          ll = i;
-        }
-    }
-    // From here on ℓ starts at the lower-left corner; later splits only insert steps after it.
-    auto& loop = borders.loops[k];
-    std::rotate(loop.begin(), loop.begin() + static_cast<std::ptrdiff_t>(pos[ll].step), loop.end());
-    const std::int64_t h = p / 2 - w;
-
-    for (std::int64_t target : {w, w + h, 2 * w + h}) {
-      pos = positions(mesh, borders, k);
-      // The step containing the target: the last step start at or before it.
-      std::size_t step_pos = 0;
-      for (std::size_t i = 0; i < pos.size(); ++i)
-        if (pos[i].j == 0 && pos[i].offset <= static_cast<double>(target) + 1e-9) step_pos = i;
-      const std::int64_t start = std::llround(pos[step_pos].offset);
-      if (start == target) continue;  // a fixed vertex is there already
-      std::size_t pick = kInvalidIndex;
-      double err = std::numeric_limits<double>::infinity();
-      for (std::size_t i = step_pos + 1; i < pos.size() && pos[i].j != 0; ++i) {
-        const double e = std::abs(pos[i].offset - static_cast<double>(target));
-        if (e < err) {
-          err = e;
-          pick = i;
-        }
-      }
-      if (pick == kInvalidIndex || err > 1.0) {
-        // No vertex within a texel of the target (§5.2's rare case): insert one on the border
-        // edge that holds the target, at its arc-length fraction.
-        std::size_t edge_pos = step_pos;
-        for (std::size_t i = step_pos + 1; i < pos.size() && pos[i].j != 0; ++i)
-          if (pos[i].offset <= static_cast<double>(target)) edge_pos = i;
-        const double a = pos[edge_pos].offset;
-        const double z =
-            edge_pos + 1 < pos.size() && pos[edge_pos + 1].j != 0
-                ? pos[edge_pos + 1].offset
-                : static_cast<double>(start +
-                                      borders.segments[loop[pos[step_pos].step].segment].texels);
-        const double t = std::clamp((static_cast<double>(target) - a) / (z - a), 0.05, 0.95);
-        const std::size_t target_step = pos[step_pos].step;
-        const Vertex m = insert_on_border(mesh, editor, borders, loop[pos[edge_pos].step].segment,
-                                          pos[edge_pos].out, t);
-        pos = positions(mesh, borders, k);
-        // On a seam the chart walks the split edge twice; the corner is the copy in this step.
-        pick = kInvalidIndex;
-        for (std::size_t i = 0; i < pos.size(); ++i)
-          if (pos[i].vertex == m && pos[i].step == target_step && pos[i].j != 0) pick = i;
-        if (pick == kInvalidIndex)
-          return fail(k, "an inserted corner vertex is not on the border it was inserted on");
-      }
-      split_step(mesh, borders, k, pos[pick].step, pos[pick].j, target - start);
-    }
-
-    result.charts[k].width = w;
-    result.charts[k].height = h;
+    std::string why = place_chart(mesh, clustering, borders, k, options, editor, result.charts[k]);
+    if (!why.empty()) return fail(k, std::move(why));
   }
   editor.commit();
-  // Corner steps are found only now: a later chart's split can insert steps into the loop of a
-  // chart visited before it (never ahead of its lower-left step, and never moving an offset).
-  for (Index k = 0; k < charts; ++k) {
-    ChartRectangle& r = result.charts[k];
-    const auto& loop = borders.loops[k];
-    const std::int64_t want[4] = {0, r.width, r.width + r.height, 2 * r.width + r.height};
-    std::int64_t offset = 0;
-    int found = 0;
-    for (std::size_t i = 0; i < loop.size() && found < 4; ++i) {
-      if (offset == want[found]) {
-        r.corner_step[found] = i;
-        r.corners[found] = step_start(borders, loop[i]);
-        ++found;
-      }
-      offset += borders.segments[loop[i].segment].texels;
-    }
-    if (found != 4) return fail(k, "the corners could not be placed at whole texels");
-  }
+  for (Index k = 0; k < charts; ++k)
+    if (!find_corner_steps(borders, k, result.charts[k]))
+      return fail(k, "the corners could not be placed at whole texels");
   result.ok = true;
   return result;
 }

@@ -10,17 +10,19 @@
 #include <chrono>
 #include <cmath>
 
+#include <rectatlas/mesh/parallel.h>
 #include "chart/embedding_cache.h"
 #include "chart/fair_borders.h"
 #include "chart/order_by_chart.h"
 #include "chart/split_chart.h"
-#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::chart {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 void validate(const ChartOptions& o) {
   if (!(o.texels_per_unit >= 0.0) || !std::isfinite(o.texels_per_unit))
@@ -160,142 +162,183 @@ std::vector<Index> widened_charts(const ChartSet& cs) {
   return widened;
 }
 
-}  // namespace
-
-ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
-                      const ChartOptions& options) {
-  const auto start = Clock::now();
-  validate(options);
-  if (clustering.face_cluster.size() != input.num_faces())
-    throw UsageError("parameterize: the clustering is not of this mesh");
-  const auto progress = [&](const std::string& s) {
-    if (options.progress) options.progress(s);
-  };
-  ChartSet out;
-  // From here on `mesh` is the input with its faces in chart order and its borders faired, and
-  // input_face maps its faces back.
-  detail::ChartOrderedMesh ordered = detail::order_by_chart(input, clustering);
-  cluster::Clustering& charts = ordered.clustering;
-  std::vector<Face>& input_face = ordered.source;
-  if (options.fair_borders) {
-    progress("fairing borders");
-    detail::FairBordersResult fair = detail::fair_borders(
-        ordered.mesh, charts, {.min_turn_degrees = options.fair_min_turn_degrees});
-    out.stats.vertices_faired = fair.vertices_cut;
-    for (Face& f : fair.source) f = input_face[f.idx()];
-    input_face = std::move(fair.source);
+// Phase II's steps (§5.1–§5.4) on one clustering, in the order parameterize() runs them; the
+// rounds that split collapsed charts share the embedding cache, the texel-density balance and
+// the task arena.
+class Parameterizer {
+ public:
+  Parameterizer(const Mesh& input, const cluster::Clustering& clustering,
+                const ChartOptions& options)
+      : input_(input),
+        options_(options),
+        ordered_(detail::order_by_chart(input, clustering)),
+        arena_(mesh::arena_threads(options.threads)) {
+    embedding_ = options.embedding;
+    if (embedding_.threads == 0) embedding_.threads = options.threads;
   }
-  const Mesh& mesh = ordered.mesh;
+
+  //! The charts of the input's clustering, each mapped to its rectangle, before §5.4.
+  ChartSet charts();
+
+ private:
+  void progress(const std::string& s) const {
+    if (options_.progress) options_.progress(s);
+  }
+  // The input with its faces in chart order, its borders faired; `ordered_.source` maps its
+  // faces back to the input's.
+  void fair_borders(ChartStats& stats);
+  // The corners of every chart at γ, raising γ until every chart has them (§5.2).
+  Attempt place_at_rising_gamma(double& gamma, ChartStats& stats);
+  RectangleEmbedding embed(Attempt& a, ChartStats& stats);
+  // Per chart, the input face to split it at: where its embedding collapsed, or its worst face
+  // when its own SE is too low; invalid for a chart that stays. Leaves the whole mesh's stretch
+  // sums in embedded_.
+  std::vector<Face> collapsed_charts(const Attempt& a, const RectangleEmbedding& e, double gamma);
+  // Splits the collapsed charts of round `round`; whether any was split.
+  bool split_collapsed(const std::vector<Face>& collapsed, int round);
+
+  const Mesh& input_;
+  const ChartOptions& options_;
+  detail::ChartOrderedMesh ordered_;
+  RectangleEmbeddingOptions embedding_;
+  detail::EmbeddingCache cache_;
+  Balance balance_;
+  param::StretchSums embedded_;  // the whole mesh's, of the last round
+  tbb::task_arena arena_;
+};
+
+void Parameterizer::fair_borders(ChartStats& stats) {
+  if (!options_.fair_borders) return;
+  progress("fairing borders");
+  detail::FairBordersResult fair = detail::fair_borders(
+      ordered_.mesh, ordered_.clustering, {.min_turn_degrees = options_.fair_min_turn_degrees});
+  stats.vertices_faired = fair.vertices_cut;
+  for (Face& f : fair.source) f = ordered_.source[f.idx()];
+  ordered_.source = std::move(fair.source);
+}
+
+Attempt Parameterizer::place_at_rising_gamma(double& gamma, ChartStats& stats) {
+  for (int attempt = 1;; ++attempt) {
+    // Every attempt starts from the last round's balance.
+    Balance tried = balance_;
+    Attempt a = place(ordered_.mesh, ordered_.clustering, gamma, options_, tried);
+    if (a.corners.ok) balance_ = std::move(tried);
+    stats.gamma_attempts = attempt;
+    if (a.corners.ok) return a;
+    if (attempt >= options_.max_gamma_attempts)
+      throw MethodError(fmt::format(
+          "chart {}: cannot be mapped to a rectangle ({}) even at {:.6g} texels per unit",
+          a.corners.failed_chart, a.corners.reason, gamma));
+    progress(fmt::format("chart {} at {:.4g} texels per unit: {}; raising it",
+                         a.corners.failed_chart, gamma, a.corners.reason));
+    gamma *= options_.gamma_growth;
+  }
+}
+
+RectangleEmbedding Parameterizer::embed(Attempt& a, ChartStats& stats) {
+  progress("embedding charts");
+  const auto t_embed = Clock::now();
+  RectangleEmbedding e =
+      detail::embed_charts_cached(a.mesh, a.clustering, a.borders, a.corners, embedding_,
+                                  options_.reuse_embeddings ? &cache_ : nullptr);
+  stats.crossing_edges_split = e.crossing_edges_split;
+  stats.vertices_inserted = a.mesh.num_vertices() - input_.num_vertices();
+  stats.seconds_embedding += since(t_embed);
+  return e;
+}
+
+std::vector<Face> Parameterizer::collapsed_charts(const Attempt& a, const RectangleEmbedding& e,
+                                                  double gamma) {
+  const std::size_t n = a.clustering.clusters.size();
+  std::vector<Face> collapsed(n), worst(n);
+  std::vector<double> worst_l2(n, 0.0);
+  std::vector<param::StretchSums> sums(n);
+  embedded_ = {};
+  std::vector<param::FaceStretch> stretch(a.mesh.num_faces());
+  arena_.execute([&] {
+    tbb::parallel_for(
+        tbb::blocked_range<Index>(0, static_cast<Index>(stretch.size()), 4096),
+        [&](const tbb::blocked_range<Index>& range) {
+          for (Index i = range.begin(); i != range.end(); ++i) {
+            const auto vs = a.mesh.vertices(Face(i));
+            stretch[i] = param::face_stretch(
+                {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
+                e.corner_uv[i]);
+          }
+        });
+  });
+  // Summed in face order, so the sums do not depend on the threads.
+  for (Face f : a.mesh.faces()) {
+    const Index k = a.clustering.face_cluster[f.idx()];
+    const param::FaceStretch& fs = stretch[f.idx()];
+    sums[k].add(fs);
+    embedded_.add(fs);
+    if (fs.l2 > worst_l2[k]) {
+      worst_l2[k] = fs.l2;
+      worst[k] = Face(a.source[f]);
+    }
+    // Collapsed: the UV area, or the UV width in some direction (the largest singular value
+    // Γ of the texel → surface map against 1/γ), shrunk by 1/collapse_ratio or more.
+    if (!collapsed[k].is_valid() &&
+        (fs.uv_area < options_.collapse_ratio * gamma * gamma * fs.surface_area ||
+         fs.linf * gamma > 1.0 / options_.collapse_ratio))
+      collapsed[k] = Face(a.source[f]);
+  }
+  // The chart's own SE: its stretch at its own texel density, 1 for an isometry.
+  for (Index k = 0; k < n; ++k)
+    if (!collapsed[k].is_valid() &&
+        a.clustering.clusters[k].faces.size() >= options_.split_min_faces &&
+        sums[k].summary().efficiency < options_.split_below_se)
+      collapsed[k] = worst[k];
+  return collapsed;
+}
+
+bool Parameterizer::split_collapsed(const std::vector<Face>& collapsed, int round) {
+  cluster::Clustering& charts = ordered_.clustering;
+  bool split = false;
+  // Only the two parts of a split chart balance their texel density again (from the
+  // parent's factor); every other chart keeps its own.
+  balance_.settled.assign(collapsed.size(), 1);
+  if (round < options_.max_split_rounds)
+    for (Index k = 0; k < collapsed.size(); ++k)
+      if (collapsed[k].is_valid() && charts.face_cluster[collapsed[k].idx()] == k) {
+        const bool done = detail::split_chart(ordered_.mesh, charts, k, collapsed[k]);
+        if (done) {
+          balance_.settled[k] = 0;
+          balance_.settled.push_back(0);
+          if (!balance_.factor.empty()) balance_.factor.push_back(balance_.factor[k]);
+        }
+        progress(fmt::format("chart {} collapses at face {}: {}", k, collapsed[k].idx(),
+                             done ? "split in two" : "cannot be split into two disks"));
+        split = done || split;
+      }
+  return split;
+}
+
+ChartSet Parameterizer::charts() {
+  ChartSet out;
+  fair_borders(out.stats);
   progress("placing corners");
   GammaChoice choice;
-  if (options.texels_per_unit > 0.0)
-    choice.gamma = options.texels_per_unit;
+  if (options_.texels_per_unit > 0.0)
+    choice.gamma = options_.texels_per_unit;
   else
-    choice = gamma_for_resolution(mesh, charts, options);
+    choice = gamma_for_resolution(ordered_.mesh, ordered_.clustering, options_);
   out.stats.gamma_choice = choice;
-  const double gamma0 = choice.gamma;
-  RectangleEmbeddingOptions eo = options.embedding;
-  if (eo.threads == 0) eo.threads = options.threads;
-  detail::EmbeddingCache cache;
-  Balance balance;
-  param::StretchSums embedded;  // the whole mesh's, of the last round
-  tbb::task_arena arena(mesh::arena_threads(options.threads));
+  // A chart whose embedding collapsed somewhere is split in two and everything is redone
+  // (split_chart.h says why); the split works on the input faces the collapsed ones came from.
   for (int round = 0;; ++round) {
     const auto t_borders = Clock::now();
-    double gamma = gamma0;
-    Attempt a;
-    for (int attempt = 1;; ++attempt) {
-      // Every attempt starts from the last round's balance.
-      Balance tried = balance;
-      a = place(mesh, charts, gamma, options, tried);
-      if (a.corners.ok) balance = std::move(tried);
-      out.stats.gamma_attempts = attempt;
-      if (a.corners.ok) break;
-      if (attempt >= options.max_gamma_attempts)
-        throw MethodError(fmt::format(
-            "chart {}: cannot be mapped to a rectangle ({}) even at {:.6g} texels per unit",
-            a.corners.failed_chart, a.corners.reason, gamma));
-      progress(fmt::format("chart {} at {:.4g} texels per unit: {}; raising it",
-                           a.corners.failed_chart, gamma, a.corners.reason));
-      gamma *= options.gamma_growth;
-    }
+    double gamma = choice.gamma;
+    Attempt a = place_at_rising_gamma(gamma, out.stats);
     out.stats.seconds_borders += since(t_borders);
-
-    progress("embedding charts");
-    const auto t_embed = Clock::now();
-    RectangleEmbedding e =
-        detail::embed_charts_cached(a.mesh, a.clustering, a.borders, a.corners, eo,
-                                    options.reuse_embeddings ? &cache : nullptr);
-    out.stats.crossing_edges_split = e.crossing_edges_split;
-    out.stats.vertices_inserted = a.mesh.num_vertices() - input.num_vertices();
-    out.stats.seconds_embedding += since(t_embed);
-
-    // A chart whose embedding collapsed somewhere is split in two and everything is redone
-    // (split_chart.h says why); the split works on the input faces the collapsed ones came from.
-    const std::size_t n = a.clustering.clusters.size();
-    std::vector<Face> collapsed(n), worst(n);
-    std::vector<double> worst_l2(n, 0.0);
-    std::vector<param::StretchSums> sums(n);
-    embedded = {};
-    std::vector<param::FaceStretch> stretch(a.mesh.num_faces());
-    arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(stretch.size()), 4096),
-                        [&](const tbb::blocked_range<Index>& range) {
-        for (Index i = range.begin(); i != range.end(); ++i) {
-          const auto vs = a.mesh.vertices(Face(i));
-          stretch[i] = param::face_stretch(
-              {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
-              e.corner_uv[i]);
-        }
-      });
-    });
-    // Summed in face order, so the sums do not depend on the threads.
-    for (Face f : a.mesh.faces()) {
-      const Index k = a.clustering.face_cluster[f.idx()];
-      const param::FaceStretch& fs = stretch[f.idx()];
-      sums[k].add(fs);
-      embedded.add(fs);
-      if (fs.l2 > worst_l2[k]) {
-        worst_l2[k] = fs.l2;
-        worst[k] = Face(a.source[f]);
-      }
-      // Collapsed: the UV area, or the UV width in some direction (the largest singular value
-      // Γ of the texel → surface map against 1/γ), shrunk by 1/collapse_ratio or more.
-      if (!collapsed[k].is_valid() &&
-          (fs.uv_area < options.collapse_ratio * gamma * gamma * fs.surface_area ||
-           fs.linf * gamma > 1.0 / options.collapse_ratio))
-        collapsed[k] = Face(a.source[f]);
-    }
-    // The chart's own SE: its stretch at its own texel density, 1 for an isometry.
-    for (Index k = 0; k < n; ++k)
-      if (!collapsed[k].is_valid() &&
-          a.clustering.clusters[k].faces.size() >= options.split_min_faces &&
-          sums[k].summary().efficiency < options.split_below_se)
-        collapsed[k] = worst[k];
-    bool split = false;
-    // Only the two parts of a split chart balance their texel density again (from the
-    // parent's factor); every other chart keeps its own.
-    balance.settled.assign(n, 1);
-    if (round < options.max_split_rounds)
-      for (Index k = 0; k < collapsed.size(); ++k)
-        if (collapsed[k].is_valid() && charts.face_cluster[collapsed[k].idx()] == k) {
-          const bool done = detail::split_chart(mesh, charts, k, collapsed[k]);
-          if (done) {
-            balance.settled[k] = 0;
-            balance.settled.push_back(0);
-            if (!balance.factor.empty()) balance.factor.push_back(balance.factor[k]);
-          }
-          progress(fmt::format("chart {} collapses at face {}: {}", k, collapsed[k].idx(),
-                               done ? "split in two" : "cannot be split into two disks"));
-          split = done || split;
-        }
-    if (split) {
+    RectangleEmbedding e = embed(a, out.stats);
+    if (split_collapsed(collapsed_charts(a, e, gamma), round)) {
       ++out.stats.split_rounds;
       continue;
     }
-
     out.source_face.reserve(a.mesh.num_faces());
-    for (Face f : a.mesh.faces()) out.source_face.push_back(input_face[a.source[f]]);
+    for (Face f : a.mesh.faces()) out.source_face.push_back(ordered_.source[a.source[f]]);
     out.mesh = std::move(a.mesh);
     out.clustering = std::move(a.clustering);
     out.borders = std::move(a.borders);
@@ -304,12 +347,24 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
     out.gamma = gamma;
     break;
   }
+  out.stats.embeddings_reused = cache_.hits;
+  out.stats.stretch_embedded = embedded_.summary();
+  return out;
+}
+
+}  // namespace
+
+ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
+                      const ChartOptions& options) {
+  const auto start = Clock::now();
+  validate(options);
+  if (clustering.face_cluster.size() != input.num_faces())
+    throw UsageError("parameterize: the clustering is not of this mesh");
+  ChartSet out = Parameterizer(input, clustering, options).charts();
   out.stats.charts_split = out.rectangles.size() - clustering.clusters.size();
   out.stats.charts_widened = widened_charts(out);
-  out.stats.embeddings_reused = cache.hits;
-  out.stats.stretch_embedded = embedded.summary();
 
-  progress("optimizing stretch");
+  if (options.progress) options.progress("optimizing stretch");
   const auto t_opt = Clock::now();
   StretchOptimizationOptions so = options.optimization;
   if (so.threads == 0) so.threads = options.threads;

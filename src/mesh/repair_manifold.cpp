@@ -7,9 +7,9 @@
 #include <numeric>
 #include <unordered_map>
 
+#include <rectatlas/mesh/union_find.h>
 #include "mesh/edge_table.h"
 #include "mesh/repair_internal.h"
-#include <rectatlas/mesh/union_find.h>
 
 namespace rectatlas::detail {
 namespace {
@@ -38,17 +38,11 @@ void drop_removed(EdgeTable& table, const std::vector<char>& removed) {
   table.start = std::move(start);
 }
 
-}  // namespace
-
-ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
-                             const mesh::RepairOptions& options, mesh::RepairReport& report) {
-  auto& tv = tris.vertices;
-  mesh::ValidationReport& found = report.input;
-  const std::string& src = options.source;
-  EdgeTable table = build_edge_table(tv, num_vertices, tris.removed);
-
-  // Same vertex set as an earlier triangle: both share all three edges, so compare the third
-  // vertex of every pair on an edge. Keep the earlier one.
+// Same vertex set as an earlier triangle: both share all three edges, so compare the third
+// vertex of every pair on an edge. Keeps the earlier one, marking the later removed.
+void remove_duplicates(RepairTriangles& tris, EdgeTable& table, const mesh::RepairOptions& options,
+                       mesh::ValidationReport& found) {
+  const auto& tv = tris.vertices;
   Index first_duplicate = kInvalidIndex, first_original = kInvalidIndex;
   for (std::size_t e = 0; e < table.num_edges(); ++e) {
     const auto inc = table.edge(e);
@@ -70,16 +64,21 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
       }
   }
   if (options.strict && first_duplicate != kInvalidIndex)
-    throw InputError(src, 0, fmt::format("face {}", tris.source_face[first_duplicate]),
+    throw InputError(options.source, 0, fmt::format("face {}", tris.source_face[first_duplicate]),
                      fmt::format("triangle ({}, {}, {}) repeats face {} (duplicate; rejected by "
                                  "--strict)",
                                  tv[first_duplicate][0], tv[first_duplicate][1],
                                  tv[first_duplicate][2], tris.source_face[first_original]));
   if (found.duplicate_faces > 0) drop_removed(table, tris.removed);
+}
 
-  // partner[c]: the other corner-edge of c's edge when that edge is manifold.
-  const std::size_t nt = tv.size();
-  std::vector<Index> partner(3 * nt, kInvalidIndex);
+// partner[c]: the other corner-edge of c's edge when that edge is manifold. Counts the
+// inconsistent and the non-manifold edges.
+std::vector<Index> pair_manifold_edges(const RepairTriangles& tris, const EdgeTable& table,
+                                       const mesh::RepairOptions& options,
+                                       mesh::ValidationReport& found) {
+  const auto& tv = tris.vertices;
+  std::vector<Index> partner(3 * tv.size(), kInvalidIndex);
   for (std::size_t e = 0; e < table.num_edges(); ++e) {
     const auto inc = table.edge(e);
     if (inc.size() == 2) {
@@ -89,15 +88,24 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
     } else if (inc.size() > 2) {
       ++found.nonmanifold_edges;
       if (options.strict)
-        throw InputError(src, 0, fmt::format("face {}", tris.source_face[inc[0] / 3]),
+        throw InputError(options.source, 0, fmt::format("face {}", tris.source_face[inc[0] / 3]),
                          fmt::format("edge ({}, {}) is shared by {} faces (non-manifold; "
                                      "rejected by --strict)",
                                      edge_from(tv, inc[0]), edge_to(tv, inc[0]), inc.size()));
     }
   }
+  return partner;
+}
 
-  // Orientation: breadth-first over manifold edges; a neighbour whose shared edge runs the same
-  // way must flip relative to its parent. A contradiction means the component is non-orientable.
+// Orientation: breadth-first over manifold edges; a neighbour whose shared edge runs the same
+// way must flip relative to its parent. A contradiction means the component is non-orientable.
+// Per triangle, 1 where it is flipped: each component keeps the orientation most of its faces
+// already have.
+std::vector<char> orient_components(const RepairTriangles& tris, const std::vector<Index>& partner,
+                                    const mesh::RepairOptions& options,
+                                    mesh::RepairReport& report) {
+  const auto& tv = tris.vertices;
+  const std::size_t nt = tv.size();
   std::vector<char> flip(nt, 0), visited(nt, 0);
   std::vector<Index> component_faces;
   for (std::size_t seed = 0; seed < nt; ++seed) {
@@ -120,13 +128,12 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
           flipped += static_cast<std::size_t>(want);
           component_faces.push_back(u);
         } else if (flip[u] != want) {
-          throw InputError(src, 0, fmt::format("face {}", tris.source_face[u]),
+          throw InputError(options.source, 0, fmt::format("face {}", tris.source_face[u]),
                            "the surface is non-orientable (a Moebius-like band); rectatlas "
                            "needs an orientable surface");
         }
       }
     }
-    // Keep the orientation most faces already have.
     if (2 * flipped > component_faces.size()) {
       for (Index t : component_faces) flip[t] = static_cast<char>(flip[t] ^ 1);
       flipped = component_faces.size() - flipped;
@@ -136,19 +143,34 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
       ++report.components_reoriented;
     }
   }
-  for (std::size_t t = 0; t < nt; ++t)
+  return flip;
+}
+
+void apply_flips(RepairTriangles& tris, const std::vector<char>& flip,
+                 const mesh::RepairOptions& options) {
+  for (std::size_t t = 0; t < flip.size(); ++t)
     if (flip[t] != 0) {
       if (options.strict)
-        throw InputError(src, 0, fmt::format("face {}", tris.source_face[t]),
+        throw InputError(options.source, 0, fmt::format("face {}", tris.source_face[t]),
                          "its orientation disagrees with the rest of its component and would be "
                          "flipped (rejected by --strict)");
-      std::swap(tv[t][1], tv[t][2]);
+      std::swap(tris.vertices[t][1], tris.vertices[t][2]);
       std::swap(tris.corners[t][1], tris.corners[t][2]);
     }
+}
 
-  // Fans: join the corners of a vertex across each manifold edge; a vertex whose corners form
-  // several sets is a bow-tie (or sits on a cut non-manifold edge) and gets a copy per extra set.
-  UnionFind fans(3 * nt);
+// Fans: the corners of a vertex joined across each manifold edge. A vertex whose corners form
+// several sets is a bow-tie (or sits on a cut non-manifold edge); `split` marks those.
+struct Fans {
+  UnionFind corners;
+  std::vector<char> split;  // per vertex
+};
+
+Fans find_fans(const RepairTriangles& tris, const EdgeTable& table, std::size_t num_vertices,
+               const mesh::RepairOptions& options, mesh::ValidationReport& found) {
+  const auto& tv = tris.vertices;
+  const std::size_t nt = tv.size();
+  Fans fans{UnionFind(3 * nt), std::vector<char>(num_vertices, 0)};
   std::vector<Index> corner_count(num_vertices, 0), merges(num_vertices, 0);
   for (std::size_t t = 0; t < nt; ++t)
     if (tris.removed[t] == 0)
@@ -159,20 +181,28 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
     const Index t0 = inc[0] / 3, t1 = inc[1] / 3;
     for (Index v : {edge_from(tv, inc[0]), edge_to(tv, inc[0])}) {
       // edge_from/edge_to read the flipped triangles: the pair is the same set of two vertices.
-      if (fans.unite(3 * t0 + position_of(tv[t0], v), 3 * t1 + position_of(tv[t1], v))) ++merges[v];
+      if (fans.corners.unite(3 * t0 + position_of(tv[t0], v), 3 * t1 + position_of(tv[t1], v)))
+        ++merges[v];
     }
   }
-  std::vector<char> split(num_vertices, 0);
   for (std::size_t v = 0; v < num_vertices; ++v)
     if (corner_count[v] > 0 && corner_count[v] - merges[v] > 1) {
       ++found.nonmanifold_vertices;
-      split[v] = 1;
+      fans.split[v] = 1;
       if (options.strict)
-        throw InputError(src, 0, fmt::format("vertex {}", v),
+        throw InputError(options.source, 0, fmt::format("vertex {}", v),
                          "several fans of faces meet only at this vertex (non-manifold; "
                          "rejected by --strict)");
     }
+  return fans;
+}
 
+// The kept triangles on compacted vertex indices (unreferenced vertices dropped), a split
+// vertex getting a copy for each fan after its first.
+ManifoldResult build_output(const RepairTriangles& tris, std::size_t num_vertices, Fans& fans,
+                            mesh::RepairReport& report) {
+  const auto& tv = tris.vertices;
+  const std::size_t nt = tv.size();
   ManifoldResult out;
   std::vector<Index> new_index(num_vertices, kInvalidIndex);
   for (std::size_t t = 0; t < nt; ++t)
@@ -197,8 +227,8 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
     for (Index k = 0; k < 3; ++k) {
       const Index v = tv[t][k];
       tri[k] = new_index[v];
-      if (split[v] == 0) continue;
-      const Index root = fans.find(static_cast<Index>(3 * t) + k);
+      if (fans.split[v] == 0) continue;
+      const Index root = fans.corners.find(static_cast<Index>(3 * t) + k);
       if (first_fan[v] == kInvalidIndex) first_fan[v] = root;
       if (root == first_fan[v]) continue;
       const auto [it, added] = fan_copy.emplace(root, static_cast<Index>(out.source_vertex.size()));
@@ -213,6 +243,18 @@ ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
     out.source_face.push_back(tris.source_face[t]);
   }
   return out;
+}
+
+}  // namespace
+
+ManifoldResult make_manifold(RepairTriangles& tris, std::size_t num_vertices,
+                             const mesh::RepairOptions& options, mesh::RepairReport& report) {
+  EdgeTable table = build_edge_table(tris.vertices, num_vertices, tris.removed);
+  remove_duplicates(tris, table, options, report.input);
+  const std::vector<Index> partner = pair_manifold_edges(tris, table, options, report.input);
+  apply_flips(tris, orient_components(tris, partner, options, report), options);
+  Fans fans = find_fans(tris, table, num_vertices, options, report.input);
+  return build_output(tris, num_vertices, fans, report);
 }
 
 }  // namespace rectatlas::detail

@@ -174,22 +174,21 @@ void rasterize_face(Buffers& buf, Index f, std::array<std::int64_t, 3> x,
   }
 }
 
-}  // namespace
-
-Image render(const Mesh& mesh, const Shader& shader, const View& view,
-             const RenderOptions& options) {
-  check_options(options);
-  if (!shader) throw UsageError("render: empty shader");
-  const Frame frame = make_frame(view);
-  const int ss = options.supersample;
-  const auto& bg8 = options.background;
-  Image image(options.width, options.height, {bg8[0], bg8[1], bg8[2], 255});
-  if (mesh.empty()) return image;
-
-  // Bounding sphere of the face vertices: box centre, farthest vertex.
+// Per vertex, 1 when a face uses it: only those are framed and projected.
+std::vector<char> used_vertices(const Mesh& mesh) {
   std::vector<char> used(mesh.num_vertices(), 0);
   for (Face f : mesh.faces())
     for (Vertex v : mesh.vertices(f)) used[v.idx()] = 1;
+  return used;
+}
+
+struct Sphere {
+  Eigen::Vector3d centre;
+  double radius;
+};
+
+// Bounding sphere of the face vertices: box centre, farthest vertex.
+Sphere bounding_sphere(const Mesh& mesh, const std::vector<char>& used) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
   Eigen::Vector3d hi = -lo;
   for (Vertex v : mesh.vertices())
@@ -205,91 +204,108 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
     if (used[v.idx()]) radius = std::max(radius, (mesh.position(v) - centre).stableNorm());
   if (!std::isfinite(radius)) throw UsageError("render: the mesh has non-finite positions");
   if (radius <= 0.0) radius = 1.0;
+  return {centre, radius};
+}
 
-  // Project the vertices to fixed-point sample coordinates (y down) and normalized depth.
-  Buffers buf;
-  buf.w = options.width * ss;
-  const int frame_h = options.height * ss;
-  const double scale = 0.5 * std::min(buf.w, frame_h) / (radius * (1.0 + options.margin));
+// The vertices in fixed-point sample coordinates (y down) and normalized depth.
+struct Projected {
+  std::vector<std::int64_t> x, y;
+  std::vector<float> z;
+};
+
+Projected project(const Mesh& mesh, const std::vector<char>& used, const Sphere& sphere,
+                  const Frame& frame, int frame_w, int frame_h, double margin) {
+  const double scale = 0.5 * std::min(frame_w, frame_h) / (sphere.radius * (1.0 + margin));
   const std::size_t nv = mesh.num_vertices();
-  std::vector<std::int64_t> sx(nv), sy(nv);
-  std::vector<float> sz(nv);
+  Projected out{std::vector<std::int64_t>(nv), std::vector<std::int64_t>(nv),
+                std::vector<float>(nv)};
   for (Vertex v : mesh.vertices()) {
     if (!used[v.idx()]) continue;
-    const Eigen::Vector3d d = mesh.position(v) - centre;
-    const double x = 0.5 * buf.w + scale * d.dot(frame.right);
+    const Eigen::Vector3d d = mesh.position(v) - sphere.centre;
+    const double x = 0.5 * frame_w + scale * d.dot(frame.right);
     const double y = 0.5 * frame_h - scale * d.dot(frame.up);
-    sx[v.idx()] = static_cast<std::int64_t>(std::llround(x * static_cast<double>(kSubOne)));
-    sy[v.idx()] = static_cast<std::int64_t>(std::llround(y * static_cast<double>(kSubOne)));
-    sz[v.idx()] = static_cast<float>(d.dot(frame.forward) / radius);
+    out.x[v.idx()] = static_cast<std::int64_t>(std::llround(x * static_cast<double>(kSubOne)));
+    out.y[v.idx()] = static_cast<std::int64_t>(std::llround(y * static_cast<double>(kSubOne)));
+    out.z[v.idx()] = static_cast<float>(d.dot(frame.forward) / sphere.radius);
   }
+  return out;
+}
 
-  // The frame is drawn in bands of kBandPixels pixel rows whose buffers stay in cache and are
-  // reused, instead of one W·H·ss² buffer per view (13 MB at 640² and 2 × 2 samples, most of
-  // whose cost was its first touch). Each band draws the faces that reach its rows in face
-  // order, so depth ties resolve as in one pass over the whole frame.
-  constexpr int kBandPixels = 16;
-  const int band_rows = kBandPixels * ss;
-  const auto bands = static_cast<std::size_t>((frame_h + band_rows - 1) / band_rows);
+// The faces that reach each band of sample rows, in face order: band b's are
+// faces[start[b]] .. faces[start[b + 1] - 1].
+struct Bands {
+  std::size_t count = 0;
+  std::vector<std::size_t> start;
+  std::vector<Index> faces;
+};
+
+Bands bin_faces(const Mesh& mesh, const Projected& at, int frame_h, int band_rows) {
+  Bands bands;
+  bands.count = static_cast<std::size_t>((frame_h + band_rows - 1) / band_rows);
   const auto face_bands = [&](Face f) {
     const auto v = mesh.vertices(f);
     const std::int64_t lo = std::max<std::int64_t>(
-        0, first_sample(std::min({sy[v[0].idx()], sy[v[1].idx()], sy[v[2].idx()]})));
+        0, first_sample(std::min({at.y[v[0].idx()], at.y[v[1].idx()], at.y[v[2].idx()]})));
     const std::int64_t hi = std::min<std::int64_t>(
-        frame_h - 1, last_sample(std::max({sy[v[0].idx()], sy[v[1].idx()], sy[v[2].idx()]})));
+        frame_h - 1, last_sample(std::max({at.y[v[0].idx()], at.y[v[1].idx()], at.y[v[2].idx()]})));
     return lo > hi ? std::pair<std::size_t, std::size_t>(1, 0)
                    : std::pair<std::size_t, std::size_t>(static_cast<std::size_t>(lo / band_rows),
                                                          static_cast<std::size_t>(hi / band_rows));
   };
-  std::vector<std::size_t> band_start(bands + 1, 0);
+  bands.start.assign(bands.count + 1, 0);
   for (Face f : mesh.faces()) {
     const auto [b0, b1] = face_bands(f);
-    for (std::size_t b = b0; b <= b1; ++b) ++band_start[b + 1];
+    for (std::size_t b = b0; b <= b1; ++b) ++bands.start[b + 1];
   }
-  for (std::size_t b = 0; b < bands; ++b) band_start[b + 1] += band_start[b];
-  std::vector<Index> band_faces(band_start[bands]);
-  {
-    std::vector<std::size_t> fill(band_start.begin(), band_start.end() - 1);
-    for (Face f : mesh.faces()) {
-      const auto [b0, b1] = face_bands(f);
-      for (std::size_t b = b0; b <= b1; ++b) band_faces[fill[b]++] = f.idx();
-    }
-  }
-  buf.depth.resize(static_cast<std::size_t>(buf.w) * static_cast<std::size_t>(band_rows));
-  buf.face.resize(buf.depth.size());
-
-  // Lighting: headlight along the view direction, two-sided (the normal is turned to face the
-  // camera using the face normal's side).
-  const std::size_t nf = mesh.num_faces();
-  std::vector<Eigen::Vector3f> face_normals(nf);
-  std::vector<float> face_side(nf, 1.0F);  // -1 where the face's own normal points away
+  for (std::size_t b = 0; b < bands.count; ++b) bands.start[b + 1] += bands.start[b];
+  bands.faces.resize(bands.start[bands.count]);
+  std::vector<std::size_t> fill(bands.start.begin(), bands.start.end() - 1);
   for (Face f : mesh.faces()) {
-    Eigen::Vector3d n = mesh::face_normal(mesh, f);
-    if (n.dot(frame.forward) > 0.0) {
-      n = -n;
-      face_side[f.idx()] = -1.0F;
-    }
-    face_normals[f.idx()] = n.cast<float>();
+    const auto [b0, b1] = face_bands(f);
+    for (std::size_t b = b0; b <= b1; ++b) bands.faces[fill[b]++] = f.idx();
   }
-  std::vector<Eigen::Vector3f> vertex_normals;
-  if (options.smooth_shading) {
-    const std::vector<Eigen::Vector3d> vn = mesh::vertex_normals(mesh);
-    vertex_normals.resize(nv);
-    for (std::size_t i = 0; i < nv; ++i) vertex_normals[i] = vn[i].cast<float>();
-  }
-  const Eigen::Vector3f to_light = (-frame.forward).cast<float>();
-  const float ambient = static_cast<float>(options.ambient);
-  const float outline_half = static_cast<float>(0.5 * options.outline_width * ss);
-  const float outline_keep = static_cast<float>(1.0 - options.outline_darkness);
-  const Eigen::Vector3f bg(srgb8_to_linear(bg8[0]), srgb8_to_linear(bg8[1]),
-                           srgb8_to_linear(bg8[2]));
+  return bands;
+}
 
-  // (px, py): a point in fixed-point sample coordinates inside face f.
-  auto shade = [&](Face f, double px, double py) -> Eigen::Vector3f {
-    const auto v = mesh.vertices(f);
-    const std::int64_t x0 = sx[v[0].idx()], y0 = sy[v[0].idx()];
-    const std::int64_t x1 = sx[v[1].idx()], y1 = sy[v[1].idx()];
-    const std::int64_t x2 = sx[v[2].idx()], y2 = sy[v[2].idx()];
+// Lighting: headlight along the view direction, two-sided (the normal is turned to face the
+// camera using the face normal's side), and the shader's albedo.
+class Shading {
+ public:
+  Shading(const Mesh& mesh, const Shader& shader, const Frame& frame, const Projected& at,
+          const RenderOptions& options)
+      : mesh_(mesh),
+        shader_(shader),
+        at_(at),
+        smooth_(options.smooth_shading),
+        outline_(options.outline_faces),
+        face_normals_(mesh.num_faces()),
+        face_side_(mesh.num_faces(), 1.0F),
+        to_light_((-frame.forward).cast<float>()),
+        ambient_(static_cast<float>(options.ambient)),
+        outline_half_(static_cast<float>(0.5 * options.outline_width * options.supersample)),
+        outline_keep_(static_cast<float>(1.0 - options.outline_darkness)) {
+    for (Face f : mesh.faces()) {
+      Eigen::Vector3d n = mesh::face_normal(mesh, f);
+      if (n.dot(frame.forward) > 0.0) {
+        n = -n;
+        face_side_[f.idx()] = -1.0F;
+      }
+      face_normals_[f.idx()] = n.cast<float>();
+    }
+    if (smooth_) {
+      const std::vector<Eigen::Vector3d> vn = mesh::vertex_normals(mesh);
+      vertex_normals_.resize(mesh.num_vertices());
+      for (std::size_t i = 0; i < vertex_normals_.size(); ++i)
+        vertex_normals_[i] = vn[i].cast<float>();
+    }
+  }
+
+  //! The colour of face f at (px, py), a point in fixed-point sample coordinates inside it.
+  Eigen::Vector3f operator()(Face f, double px, double py) const {
+    const auto v = mesh_.vertices(f);
+    const std::int64_t x0 = at_.x[v[0].idx()], y0 = at_.y[v[0].idx()];
+    const std::int64_t x1 = at_.x[v[1].idx()], y1 = at_.y[v[1].idx()];
+    const std::int64_t x2 = at_.x[v[2].idx()], y2 = at_.y[v[2].idx()];
     const double area2 = static_cast<double>(edge(x0, y0, x1, y1, x2, y2));
     auto edge_at = [&](std::int64_t ax, std::int64_t ay, std::int64_t bx, std::int64_t by) {
       return static_cast<double>(bx - ax) * (py - static_cast<double>(ay)) -
@@ -299,21 +315,8 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
     bary = bary.cwiseMax(0.0).cwiseMin(1.0);  // inside by construction: only guards rounding
     bary.z() = std::max(0.0, 1.0 - bary.x() - bary.y());
 
-    const Eigen::Vector3f& nf_dir = face_normals[f.idx()];
-    float lambert = 0.0F;
-    if (options.smooth_shading) {
-      // Interpolated, and turned to the camera as its face's normal was.
-      const Eigen::Vector3f n =
-          face_side[f.idx()] * (static_cast<float>(bary.x()) * vertex_normals[v[0].idx()] +
-                                static_cast<float>(bary.y()) * vertex_normals[v[1].idx()] +
-                                static_cast<float>(bary.z()) * vertex_normals[v[2].idx()]);
-      const float len = n.norm();
-      lambert = len > 0.0F ? std::max(0.0F, n.dot(to_light) / len) : nf_dir.dot(to_light);
-    } else {
-      lambert = std::max(0.0F, nf_dir.dot(to_light));
-    }
-    float light = ambient + (1.0F - ambient) * lambert;
-    if (options.outline_faces) {
+    float light = ambient_ + (1.0F - ambient_) * lambert(f, bary);
+    if (outline_) {
       // Screen distance (in samples) to the nearest edge: weight × height over that edge.
       const double ex[3] = {static_cast<double>(x2 - x1), static_cast<double>(x0 - x2),
                             static_cast<double>(x1 - x0)};
@@ -324,77 +327,148 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
         const double len = std::hypot(ex[k], ey[k]);
         if (len > 0.0) dist = std::min(dist, bary[k] * std::abs(area2) / len);
       }
-      if (dist / static_cast<double>(kSubOne) < outline_half) light *= outline_keep;
+      if (dist / static_cast<double>(kSubOne) < outline_half_) light *= outline_keep_;
     }
-    const Eigen::Vector3f albedo = shader(f, bary);
+    const Eigen::Vector3f albedo = shader_(f, bary);
     Eigen::Vector3f c = albedo * light;
     for (int k = 0; k < 3; ++k)
       if (!(c[k] >= 0.0F)) c[k] = 0.0F;  // also maps NaN to 0
     return c.cwiseMin(1.0F);
-  };
+  }
 
-  // Multisampling: the coverage and depth test run per sample, but each face seen in a pixel is
-  // shaded once, at the centroid of its samples there (inside the face: a convex combination of
-  // inside points), and weighted by their count. Most pixels see one face, so the shader runs
-  // about once per pixel instead of ss² times.
+ private:
+  float lambert(Face f, const Eigen::Vector3d& bary) const {
+    const Eigen::Vector3f& nf_dir = face_normals_[f.idx()];
+    if (!smooth_) return std::max(0.0F, nf_dir.dot(to_light_));
+    // Interpolated, and turned to the camera as its face's normal was.
+    const auto v = mesh_.vertices(f);
+    const Eigen::Vector3f n =
+        face_side_[f.idx()] * (static_cast<float>(bary.x()) * vertex_normals_[v[0].idx()] +
+                               static_cast<float>(bary.y()) * vertex_normals_[v[1].idx()] +
+                               static_cast<float>(bary.z()) * vertex_normals_[v[2].idx()]);
+    const float len = n.norm();
+    return len > 0.0F ? std::max(0.0F, n.dot(to_light_) / len) : nf_dir.dot(to_light_);
+  }
+
+  const Mesh& mesh_;
+  const Shader& shader_;
+  const Projected& at_;
+  bool smooth_, outline_;
+  std::vector<Eigen::Vector3f> face_normals_;
+  std::vector<float> face_side_;  // -1 where the face's own normal points away
+  std::vector<Eigen::Vector3f> vertex_normals_;
+  Eigen::Vector3f to_light_;
+  float ambient_, outline_half_, outline_keep_;
+};
+
+// Pass 1 on band b: its faces' samples into the band's buffers.
+void draw_band(Buffers& buf, const Mesh& mesh, const Projected& at, const Bands& bands,
+               std::size_t b) {
+  const std::size_t used = static_cast<std::size_t>(buf.w) * static_cast<std::size_t>(buf.h);
+  std::fill_n(buf.depth.begin(), used, std::numeric_limits<float>::infinity());
+  std::fill_n(buf.face.begin(), used, kInvalidIndex);
+  for (std::size_t i = bands.start[b]; i < bands.start[b + 1]; ++i) {
+    const auto v = mesh.vertices(Face(bands.faces[i]));
+    rasterize_face(buf, bands.faces[i], {at.x[v[0].idx()], at.x[v[1].idx()], at.x[v[2].idx()]},
+                   {at.y[v[0].idx()], at.y[v[1].idx()], at.y[v[2].idx()]},
+                   {at.z[v[0].idx()], at.z[v[1].idx()], at.z[v[2].idx()]});
+  }
+}
+
+// A face seen in an output pixel: its samples there, and their sum in sample indices.
+struct Hit {
+  Index face;
+  int count;
+  std::int64_t sum_x, sum_y;
+};
+
+// Pass 2 on the band in `buf`: its output pixels that see a face. Multisampling: the coverage
+// and depth test run per sample, but each face seen in a pixel is shaded once, at the centroid
+// of its samples there (inside the face: a convex combination of inside points), and weighted by
+// their count. Most pixels see one face, so the shader runs about once per pixel instead of ss²
+// times.
+void shade_band(const Buffers& buf, int ss, const Shading& shade, const Eigen::Vector3f& bg,
+                std::vector<Hit>& hits, Image& image) {
   const float inv_count = 1.0F / static_cast<float>(ss * ss);
-  struct Hit {
-    Index face;
-    int count;
-    std::int64_t sum_x, sum_y;
-  };
+  for (int y = buf.row0 / ss; y < (buf.row0 + buf.h) / ss; ++y) {
+    for (int x = 0; x < image.width; ++x) {
+      hits.clear();
+      int background = 0;
+      for (int dj = 0; dj < ss; ++dj) {
+        const int sj = y * ss + dj;
+        for (int di = 0; di < ss; ++di) {
+          const int si = x * ss + di;
+          const Index f =
+              buf.face[static_cast<std::size_t>(sj - buf.row0) * static_cast<std::size_t>(buf.w) +
+                       static_cast<std::size_t>(si)];
+          if (f == kInvalidIndex) {
+            ++background;
+            continue;
+          }
+          auto it =
+              std::find_if(hits.begin(), hits.end(), [f](const Hit& h) { return h.face == f; });
+          if (it == hits.end()) it = hits.insert(hits.end(), Hit{f, 0, 0, 0});
+          ++it->count;
+          it->sum_x += si;
+          it->sum_y += sj;
+        }
+      }
+      if (hits.empty()) continue;  // already the background
+      Eigen::Vector3f sum = static_cast<float>(background) * bg;
+      for (const Hit& h : hits) {
+        const double n = static_cast<double>(h.count);
+        const double px = (static_cast<double>(h.sum_x) / n) * static_cast<double>(kSubOne) +
+                          static_cast<double>(kSubHalf);
+        const double py = (static_cast<double>(h.sum_y) / n) * static_cast<double>(kSubOne) +
+                          static_cast<double>(kSubHalf);
+        sum += static_cast<float>(h.count) * shade(Face(h.face), px, py);
+      }
+      sum *= inv_count;
+      std::uint8_t* p = image.pixel(x, y);
+      for (int c = 0; c < 3; ++c) p[c] = linear_to_srgb8(sum[c]);
+    }
+  }
+}
+
+}  // namespace
+
+Image render(const Mesh& mesh, const Shader& shader, const View& view,
+             const RenderOptions& options) {
+  check_options(options);
+  if (!shader) throw UsageError("render: empty shader");
+  const Frame frame = make_frame(view);
+  const int ss = options.supersample;
+  const auto& bg8 = options.background;
+  Image image(options.width, options.height, {bg8[0], bg8[1], bg8[2], 255});
+  if (mesh.empty()) return image;
+
+  const std::vector<char> used = used_vertices(mesh);
+  Buffers buf;
+  buf.w = options.width * ss;
+  const int frame_h = options.height * ss;
+  const Projected at =
+      project(mesh, used, bounding_sphere(mesh, used), frame, buf.w, frame_h, options.margin);
+
+  // The frame is drawn in bands of kBandPixels pixel rows whose buffers stay in cache and are
+  // reused, instead of one W·H·ss² buffer per view (13 MB at 640² and 2 × 2 samples, most of
+  // whose cost was its first touch). Each band draws the faces that reach its rows in face
+  // order, so depth ties resolve as in one pass over the whole frame.
+  constexpr int kBandPixels = 16;
+  const int band_rows = kBandPixels * ss;
+  const Bands bands = bin_faces(mesh, at, frame_h, band_rows);
+  buf.depth.resize(static_cast<std::size_t>(buf.w) * static_cast<std::size_t>(band_rows));
+  buf.face.resize(buf.depth.size());
+
+  const Shading shading(mesh, shader, frame, at, options);
+  const Eigen::Vector3f bg(srgb8_to_linear(bg8[0]), srgb8_to_linear(bg8[1]),
+                           srgb8_to_linear(bg8[2]));
   std::vector<Hit> hits;
   hits.reserve(static_cast<std::size_t>(ss * ss));
-  for (std::size_t b = 0; b < bands; ++b) {
+  for (std::size_t b = 0; b < bands.count; ++b) {
     buf.row0 = static_cast<int>(b) * band_rows;
     buf.h = std::min(band_rows, frame_h - buf.row0);
-    const std::size_t used = static_cast<std::size_t>(buf.w) * static_cast<std::size_t>(buf.h);
-    std::fill_n(buf.depth.begin(), used, std::numeric_limits<float>::infinity());
-    std::fill_n(buf.face.begin(), used, kInvalidIndex);
-    for (std::size_t i = band_start[b]; i < band_start[b + 1]; ++i) {
-      const auto v = mesh.vertices(Face(band_faces[i]));
-      rasterize_face(buf, band_faces[i], {sx[v[0].idx()], sx[v[1].idx()], sx[v[2].idx()]},
-                     {sy[v[0].idx()], sy[v[1].idx()], sy[v[2].idx()]},
-                     {sz[v[0].idx()], sz[v[1].idx()], sz[v[2].idx()]});
-    }
-    for (int y = buf.row0 / ss; y < (buf.row0 + buf.h) / ss; ++y) {
-      for (int x = 0; x < options.width; ++x) {
-        hits.clear();
-        int background = 0;
-        for (int dj = 0; dj < ss; ++dj) {
-          const int sj = y * ss + dj;
-          for (int di = 0; di < ss; ++di) {
-            const int si = x * ss + di;
-            const Index f =
-                buf.face[static_cast<std::size_t>(sj - buf.row0) * static_cast<std::size_t>(buf.w) +
-                         static_cast<std::size_t>(si)];
-            if (f == kInvalidIndex) {
-              ++background;
-              continue;
-            }
-            auto it =
-                std::find_if(hits.begin(), hits.end(), [f](const Hit& h) { return h.face == f; });
-            if (it == hits.end()) it = hits.insert(hits.end(), Hit{f, 0, 0, 0});
-            ++it->count;
-            it->sum_x += si;
-            it->sum_y += sj;
-          }
-        }
-        if (hits.empty()) continue;  // already the background
-        Eigen::Vector3f sum = static_cast<float>(background) * bg;
-        for (const Hit& h : hits) {
-          const double n = static_cast<double>(h.count);
-          const double px = (static_cast<double>(h.sum_x) / n) * static_cast<double>(kSubOne) +
-                            static_cast<double>(kSubHalf);
-          const double py = (static_cast<double>(h.sum_y) / n) * static_cast<double>(kSubOne) +
-                            static_cast<double>(kSubHalf);
-          sum += static_cast<float>(h.count) * shade(Face(h.face), px, py);
-        }
-        sum *= inv_count;
-        std::uint8_t* p = image.pixel(x, y);
-        for (int c = 0; c < 3; ++c) p[c] = linear_to_srgb8(sum[c]);
-      }
-    }
+    draw_band(buf, mesh, at, bands, b);
+    shade_band(buf, ss, shading, bg, hits, image);
   }
   return image;
 }
