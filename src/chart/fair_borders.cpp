@@ -19,10 +19,9 @@ constexpr double kPi = 3.14159265358979323846;
 
 // The 3D angle of face(out) at from_vertex(out).
 double angle_at(const Mesh& mesh, Halfedge out) {
-  const Eigen::Vector3d& p = mesh.position(mesh.from_vertex(out));
-  const Eigen::Vector3d a = mesh.position(mesh.to_vertex(out)) - p;
-  const Eigen::Vector3d b = mesh.position(mesh.from_vertex(mesh.prev(out))) - p;
-  return std::atan2(a.cross(b).norm(), a.dot(b));
+  return mesh::corner_angle(mesh.position(mesh.from_vertex(out)),
+                            mesh.position(mesh.to_vertex(out)),
+                            mesh.position(mesh.from_vertex(mesh.prev(out))));
 }
 
 // The two wedges at v, when exactly two charts meet there in one run of faces each and no edge

@@ -29,11 +29,6 @@ constexpr double kSliverAngle = std::numbers::pi / 9.0;
 // are instead of flipping back and forth on round-off.
 constexpr double kDelaunayMargin = 1e-9;
 
-double angle_at(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r) {
-  const Eigen::Vector3d a = q - p, b = r - p;
-  return std::atan2(a.cross(b).norm(), a.dot(b));
-}
-
 // Longest-edge bisection with Delaunay flips inside flat regions.
 class Refiner {
  public:
@@ -96,11 +91,11 @@ class Refiner {
     const Eigen::Vector3d& c = mesh_.position(mesh_.to_vertex(mesh_.next(h0)));
     const Eigen::Vector3d& d = mesh_.position(mesh_.to_vertex(mesh_.next(h1)));
     const Eigen::Vector3d n0 = (b - a).cross(c - a), n1 = (a - b).cross(d - b);
-    if (!(std::atan2(n0.cross(n1).norm(), n0.dot(n1)) < kFlatAngle)) return false;
-    const double at_c = angle_at(c, a, b), at_d = angle_at(d, b, a);
+    if (!(angle_between(n0, n1) < kFlatAngle)) return false;
+    const double at_c = corner_angle(c, a, b), at_d = corner_angle(d, b, a);
     if (!(at_c + at_d > std::numbers::pi + kDelaunayMargin)) return false;
-    const double thinnest = std::min(
-        {at_c, at_d, angle_at(a, b, c), angle_at(b, c, a), angle_at(a, d, b), angle_at(b, a, d)});
+    const double thinnest = std::min({at_c, at_d, corner_angle(a, b, c), corner_angle(b, c, a),
+                                      corner_angle(a, d, b), corner_angle(b, a, d)});
     if (!(thinnest < kSliverAngle)) return false;
     // The new triangles (d, c, a) and (c, d, b) must face the same way as the old ones.
     return (c - d).cross(a - d).dot(n0) > 0.0 && (d - c).cross(b - c).dot(n0) > 0.0;

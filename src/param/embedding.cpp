@@ -1,4 +1,5 @@
 #include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/geometry2d.h>
 #include <rectatlas/param/embedding.h>
 
@@ -24,11 +25,6 @@ constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
 std::string vertex_name(std::size_t i, Vertex v) {
   return "boundary[" + std::to_string(i) + "] (vertex " + std::to_string(v.idx()) + ")";
-}
-
-// Unsigned angle between a and b, accurate for small and near-π angles (atan2, not acos).
-double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-  return std::atan2(a.cross(b).norm(), a.dot(b));
 }
 
 // Validates the topology: the list is the mesh's one boundary loop in face order, and the mesh
@@ -192,7 +188,7 @@ bool shape_preserving_weights(Ring& ring) {
   double total = 0.0;
   for (std::size_t j = 0; j < d; ++j) {
     if (!(ring.edge[j].squaredNorm() > 0.0)) return false;
-    theta[j] = angle(ring.edge[j], ring.edge[(j + 1) % d]);
+    theta[j] = mesh::angle_between(ring.edge[j], ring.edge[(j + 1) % d]);
     total += theta[j];
   }
   if (!(total > 0.0)) return false;
