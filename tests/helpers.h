@@ -10,8 +10,9 @@
 
 #include <array>
 #include <filesystem>
-#include <string>
 #include <initializer_list>
+#include <numbers>
+#include <string>
 #include <vector>
 
 // 1 in the ASan+UBSan build, where the slowest cases on the large shared meshes are skipped.
@@ -75,7 +76,7 @@ inline Mesh tetra() {
 inline PolygonSoup moebius(int n = 8) {
   PolygonSoup soup;
   for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * 3.141592653589793 * i / n;
+    const double a = 2.0 * std::numbers::pi * i / n;
     const double twist = a / 2.0;
     for (int s : {-1, 1}) {
       const double r = 1.0 + 0.3 * s * std::cos(twist);

@@ -11,6 +11,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -96,7 +97,7 @@ TEST(AtlasCli, CoarseMeshGetsAWarningDenseOneDoesNot) {
   const Index n = 64;
   for (const double z : {0.0, 3.0})
     for (Index i = 0; i < n; ++i) {
-      const double a = 2.0 * 3.141592653589793 * i / n;
+      const double a = 2.0 * std::numbers::pi * i / n;
       p.emplace_back(std::cos(a), std::sin(a), z);
     }
   p.emplace_back(0.0, 0.0, 0.0);

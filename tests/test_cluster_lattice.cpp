@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -72,7 +73,7 @@ TEST(ClusterLattice, StraightWalkAroundACylinderComesBack) {
   const auto q = cache.points(start);
   const Eigen::Vector3d n = (q[1] - q[0]).cross(q[2] - q[0]).normalized();
   const Eigen::Vector3d d = Eigen::Vector3d::UnitZ().cross(n).normalized();
-  const double perimeter = 96.0 * 2.0 * std::sin(3.141592653589793 / 96.0);
+  const double perimeter = 96.0 * 2.0 * std::sin(std::numbers::pi / 96.0);
   const cluster::detail::Walk w = cluster::detail::walk_straight(cache, start, p, d, perimeter);
   ASSERT_TRUE(w.ok);
   EXPECT_LT((w.point - p).norm(), 1e-9);
@@ -87,7 +88,7 @@ TEST(ClusterLattice, FieldOnAFlatSheetFollowsItsOutline) {
   for (Face f : mesh.faces()) {
     const Eigen::Vector3d& d = field.direction[f.idx()];
     EXPECT_NEAR(d.norm(), 1.0, 1e-9);
-    EXPECT_GT(std::max(std::abs(d.x()), std::abs(d.y())), std::cos(5.0 * 3.141592653589793 / 180.0))
+    EXPECT_GT(std::max(std::abs(d.x()), std::abs(d.y())), std::cos(5.0 * std::numbers::pi / 180.0))
         << "face " << f.idx() << ": " << d.transpose();
   }
 }

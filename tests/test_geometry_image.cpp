@@ -20,6 +20,7 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <numbers>
 
 #include "exr_reader.h"
 #include "helpers.h"
@@ -136,12 +137,12 @@ UnrolledCylinder unrolled_cylinder(std::size_t n_around, std::size_t n_along, do
   UnrolledCylinder c{shapes::cylinder(n_around, n_along, 1.0, length), {}};
   const Mesh& mesh = c.mesh;
   const double n = static_cast<double>(n_around);
-  const double chord = 2.0 * std::sin(3.141592653589793 / n);
+  const double chord = 2.0 * std::sin(std::numbers::pi / n);
   const Vector2d extent(n * chord, length);
   // The column of a vertex: its angle in steps of 2π / n_around.
   const auto column = [&](Vertex v) {
     const Vector3d& p = mesh.position(v);
-    const long i = std::lround(std::atan2(p.y(), p.x()) / (2.0 * 3.141592653589793) * n);
+    const long i = std::lround(std::atan2(p.y(), p.x()) / (2.0 * std::numbers::pi) * n);
     return i < 0 ? i + static_cast<long>(n_around) : i;
   };
   cluster::Clustering& cl = c.clustering;

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <string>
 
 #include "helpers.h"
@@ -59,7 +60,7 @@ TEST(Parameterize, FannedDiscIsOneChart) {
   std::vector<std::array<Index, 3>> t;
   const int n = 256;
   for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * 3.141592653589793 * i / n;
+    const double a = 2.0 * std::numbers::pi * i / n;
     p.emplace_back(std::cos(a), std::sin(a), 0.0);
     t.push_back({0, static_cast<Index>(1 + i), static_cast<Index>(1 + (i + 1) % n)});
   }
@@ -76,7 +77,7 @@ Mesh cylinder_strip(int n_around, int n_along) {
   std::vector<std::array<Index, 3>> t;
   for (int j = 0; j <= n_along; ++j)
     for (int i = 0; i <= n_around; ++i) {
-      const double a = 0.5 * 3.141592653589793 * i / n_around;
+      const double a = 0.5 * std::numbers::pi * i / n_around;
       p.emplace_back(std::cos(a), std::sin(a), 1.5 * j / n_along);
     }
   const auto id = [&](int i, int j) { return static_cast<Index>(j * (n_around + 1) + i); };

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <string>
 #include <utility>
@@ -198,7 +199,7 @@ TEST(Render, FanHasNoCracks) {
   const int n = 97;
   t.reserve(n);
   for (int i = 0; i < n; ++i) {
-    const double a = 2.0 * 3.141592653589793 * i / n;
+    const double a = 2.0 * std::numbers::pi * i / n;
     p.emplace_back(std::cos(a), std::sin(a), 0.0);
   }
   for (int i = 0; i < n; ++i)

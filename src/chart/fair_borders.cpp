@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <numbers>
 
 #include "chart/clustering_editor.h"
 
@@ -15,7 +16,6 @@ namespace rectatlas::chart::detail {
 namespace {
 
 using Vec2 = Eigen::Vector2d;
-constexpr double kPi = 3.14159265358979323846;
 
 // The 3D angle of face(out) at from_vertex(out).
 double angle_at(const Mesh& mesh, Halfedge out) {
@@ -95,9 +95,9 @@ class PolarMap {
         scalek_(yk.norm() / xk.norm()) {}
   // A wedge below π on both sides, neither more than three times the other.
   bool valid() const {
-    return angle_x_ > 0.0 && angle_x_ < kPi && angle_y_ > 0.0 && angle_y_ < kPi &&
-           angle_y_ < 3.0 * angle_x_ && angle_x_ < 3.0 * angle_y_ && std::isfinite(scale0_) &&
-           std::isfinite(scalek_);
+    return angle_x_ > 0.0 && angle_x_ < std::numbers::pi && angle_y_ > 0.0 &&
+           angle_y_ < std::numbers::pi && angle_y_ < 3.0 * angle_x_ && angle_x_ < 3.0 * angle_y_ &&
+           std::isfinite(scale0_) && std::isfinite(scalek_);
   }
   Vec2 operator()(const Vec2& d) const {
     const double r = d.norm();
@@ -114,7 +114,7 @@ class PolarMap {
   // The counter-clockwise angle from a to b, in [0, 2π).
   static double ccw_angle(const Vec2& a, const Vec2& b) {
     const double t = std::atan2(mesh::cross2(a, b), a.dot(b));
-    return t < 0.0 ? t + 2.0 * kPi : t;
+    return t < 0.0 ? t + 2.0 * std::numbers::pi : t;
   }
   Vec2 x0_, y0_;
   double angle_x_, angle_y_, scale0_, scalek_;
@@ -125,8 +125,8 @@ class PolarMap {
 FairBordersResult fair_borders(Mesh& mesh, cluster::Clustering& c,
                                const FairBordersOptions& options) {
   FairBordersResult result;
-  const double max_angle = kPi - options.min_turn_degrees * kPi / 180.0;
-  const double max_dihedral = options.max_dihedral_degrees * kPi / 180.0;
+  const double max_angle = std::numbers::pi - options.min_turn_degrees * std::numbers::pi / 180.0;
+  const double max_dihedral = options.max_dihedral_degrees * std::numbers::pi / 180.0;
 
   // Decide on the input: which vertices to cut, and which chart's wedge.
   const auto chart_in = [&](Face f) { return c.face_cluster[f.idx()]; };

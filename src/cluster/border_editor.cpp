@@ -1,5 +1,7 @@
 #include "cluster/border_editor.h"
 
+#include <rectatlas/mesh/geometry2d.h>
+
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
@@ -397,7 +399,7 @@ bool BorderEditor::solve_conformal(const std::vector<Face>& faces,
   for (std::size_t i = 0; i < faces.size(); ++i) {
     const Uv3 local = flatten_alone(cache_.points(faces[i]));
     const Eigen::Vector2d e1 = local[1] - local[0], e2 = local[2] - local[0];
-    const double twice_area = e1.x() * e2.y() - e1.y() * e2.x();
+    const double twice_area = mesh::cross2(e1, e2);
     if (!(twice_area > 0.0)) return false;
     const double weight = std::sqrt(0.5 * twice_area);
     const auto vs = mesh_.vertices(faces[i]);

@@ -1,6 +1,7 @@
 #include <rectatlas/cluster/cluster.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/geometry2d.h>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -432,8 +433,7 @@ double distortion(const std::array<Eigen::Vector3d, 3>& p,
   const Eigen::Vector3d e2 = p[2] - p[0];
   const double l1 = e1.norm();
   const double cross = e1.cross(e2).norm();
-  const double uv_area =
-      (u[1] - u[0]).x() * (u[2] - u[0]).y() - (u[1] - u[0]).y() * (u[2] - u[0]).x();
+  const double uv_area = mesh::orient2(u[0], u[1], u[2]);
   if (!(l1 > 0.0) || !(cross > 0.0) || !(uv_area > 0.0))
     return std::numeric_limits<double>::infinity();
   Eigen::Matrix2d local;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <utility>
 
 #include <rectatlas/mesh/union_find.h>
@@ -57,7 +58,7 @@ MeshCache::MeshCache(const Mesh& m, double feature_angle_degrees, double min_cre
   for (Vertex v : m.vertices())
     if (m.valence(v) >= kPoleValence) poles.push_back(v);
   feature.assign(m.num_edges(), 0);
-  const double limit = feature_angle_degrees * 3.141592653589793 / 180.0;
+  const double limit = feature_angle_degrees * std::numbers::pi / 180.0;
   double length = 0.0;
   for (Edge e : m.edges()) {
     length += mesh::edge_length(m, e);

@@ -6,6 +6,7 @@
 #include <rectatlas/mesh/geometry2d.h>
 
 #include <limits>
+#include <numbers>
 #include <queue>
 #include <unordered_set>
 
@@ -70,7 +71,7 @@ Uv3 flatten_alone(const std::array<Eigen::Vector3d, 3>& p);
 
 struct GrowthOptions {
   double stretch_bound = 2.0;
-  double cos_smoothness = std::cos(80.0 * 3.141592653589793 / 180.0);
+  double cos_smoothness = std::cos(80.0 * std::numbers::pi / 180.0);
   double max_radius = 0.0;     //!< chessboard radius cap in surface units; 0: none
   bool seam_fallback = false;  //!< case 2/3 faces that fail may join as case 1 (cutting a seam)
 };

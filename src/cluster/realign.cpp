@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace rectatlas::cluster::detail {
 namespace {
@@ -67,7 +68,7 @@ double min_box_angle(std::vector<Eigen::Vector2d> points) {
   // Trying every hull edge costs O(h²); the hull of a ragged cluster has thousands of vertices,
   // so edges are grouped by direction (modulo 90°) into bins of 0.25° and each bin tried once.
   constexpr int kBins = 360;
-  const double half_pi = 0.5 * 3.141592653589793;
+  const double half_pi = 0.5 * std::numbers::pi;
   std::vector<double> bin_angle(kBins, std::numeric_limits<double>::quiet_NaN());
   for (std::size_t i = 0; i < hull.size(); ++i) {
     const Eigen::Vector2d e = hull[(i + 1) % hull.size()] - hull[i];
@@ -140,14 +141,14 @@ void realign(const MeshCache& cache, const std::vector<Face>& faces, std::vector
   const double hull_phi = min_box_angle(points);
   if (box_area(points, hull_phi) < 0.99 * pca_box) phi = hull_phi;
   // Keep the axis direction stable between iterations (an axis has two directions).
-  phi = std::remainder(phi, 3.141592653589793);
+  phi = std::remainder(phi, std::numbers::pi);
   const double c = std::cos(phi), s = std::sin(phi);
   for (Face f : faces)
     for (auto& x : uv[f.idx()]) {
       const Eigen::Vector2d d = x - mean;
       x = Eigen::Vector2d(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
     }
-  frame.theta = std::remainder(frame.theta + phi, 2.0 * 3.141592653589793);
+  frame.theta = std::remainder(frame.theta + phi, 2.0 * std::numbers::pi);
   // Side ratio of a uniform rectangle is sqrt(C_uu/C_vv) in its own frame; split it so that
   // a_u·a_v = 1 (§4.4).
   const Eigen::Vector2d u_axis(c, s), v_axis(-s, c);
