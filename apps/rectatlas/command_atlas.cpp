@@ -1,21 +1,21 @@
 #include <rectatlas/atlas/atlas.h>
+#include <rectatlas/atlas/geometry_image.h>
 #include <rectatlas/atlas/pictures.h>
 #include <rectatlas/atlas/texture.h>
 #include <rectatlas/chart/chart.h>
+#include <rectatlas/io/read.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
-#include <rectatlas/atlas/geometry_image.h>
+#include <rectatlas/mesh/stopwatch.h>
+#include <rectatlas/pipeline/make_atlas.h>
 #include <rectatlas/writers/exr.h>
 #include <rectatlas/writers/glb.h>
-#include <rectatlas/io/read.h>
-#include <rectatlas/pipeline/make_atlas.h>
 
 #include <fmt/format.h>
 #include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <optional>
@@ -38,11 +38,6 @@ struct AtlasCommandOptions {
   bool overwrite = false;
 };
 
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 // rectatlas::make_atlas with progress on stderr; its failures name the file.
 AtlasResult made_atlas(const Mesh& mesh, AtlasOptions options, const std::string& name,
                        Progress& progress, const cluster::Clustering* clustered) {
@@ -59,7 +54,7 @@ AtlasResult made_atlas(const Mesh& mesh, AtlasOptions options, const std::string
 
 void write_atlas(const AtlasResult& made, const AtlasOptions& options,
                  const nlohmann::json& input_report, const std::string& name, OutputDir& out,
-                 Progress& progress, Clock::time_point start);
+                 Progress& progress, mesh::Stopwatch start);
 
 // What the refinement did, in the report's "input" (under "refined" and "auto_refine"), and a
 // note on stderr when --refine auto compared the two atlases.
@@ -98,7 +93,7 @@ void report_refinement(const AtlasResult& made, nlohmann::json& report, const st
 }
 
 int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
-  const auto start = Clock::now();
+  const mesh::Stopwatch start;
   // Before any computing: a folder that cannot be written is a usage error found at once.
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
@@ -205,7 +200,7 @@ void warn_about_density(const chart::ChartSet& cs, const atlas::Atlas& packed,
 
 void write_atlas(const AtlasResult& made, const AtlasOptions& options,
                  const nlohmann::json& input_report, const std::string& name, OutputDir& out,
-                 Progress& progress, Clock::time_point start) {
+                 Progress& progress, mesh::Stopwatch start) {
   const chart::ChartSet& cs = made.charts;
   const atlas::Atlas& packed = made.atlas;
   const atlas::Metrics& m = made.metrics;
@@ -276,12 +271,12 @@ void write_atlas(const AtlasResult& made, const AtlasOptions& options,
                        {"parameterize_embedding", cs.stats.seconds_embedding},
                        {"parameterize_optimization", cs.stats.seconds_optimization},
                        {"pack", packed.seconds},
-                       {"total", since(start)}};
+                       {"total", start.seconds()}};
   report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   write_text_file((dir / "atlas.json").string(), report.dump(2) + "\n");
   out.finish();
   progress.done();
-  report_written(cs, packed, m, since(start), out.folder(), written);
+  report_written(cs, packed, m, start.seconds(), out.folder(), written);
 }
 
 }  // namespace
@@ -289,7 +284,7 @@ void write_atlas(const AtlasResult& made, const AtlasOptions& options,
 void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
                      const std::string& name, OutputDir& out, Progress& progress,
                      const cluster::Clustering* clustered) {
-  const auto start = Clock::now();
+  const mesh::Stopwatch start;
   write_atlas(made_atlas(mesh, options, name, progress, clustered), options, input_report, name,
               out, progress, start);
 }

@@ -3,12 +3,12 @@
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/refine.h>
+#include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/render/render.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <filesystem>
 
@@ -92,7 +92,7 @@ nlohmann::json cluster_json(const cluster::Clustering& c, const cluster::Cluster
 }
 
 int run_cluster(ClusterCommandOptions& opt, const GlobalOptions& global) {
-  const auto start = std::chrono::steady_clock::now();
+  const mesh::Stopwatch start;
   // Before any computing: a folder that cannot be written is a usage error found at once.
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
@@ -236,8 +236,7 @@ cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions
 
 cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
                                       const nlohmann::json& input_report, const std::string& name,
-                                      OutputDir& out, Progress& progress,
-                                      std::chrono::steady_clock::time_point start) {
+                                      OutputDir& out, Progress& progress, mesh::Stopwatch start) {
   cluster::Clustering result = checked_clustering(mesh, options, progress);
   // OutputDir's working folder, made before the clustering: finish() moves the files in.
   const std::filesystem::path dir = out.path();
@@ -262,14 +261,10 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions 
   nlohmann::json report = cluster_json(result, options);
   report["input"] = input_report;
   const cluster::ClusterStats& s = result.stats;
-  report["seconds"] = {
-      {"seeding", s.seconds_seeding},
-      {"growth", s.seconds_growth},
-      {"realign", s.seconds_realign},
-      {"field", s.seconds_field},
-      {"final_growth", s.seconds_final},
-      {"clustering", s.seconds_total},
-      {"total", std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()}};
+  report["seconds"] = {{"seeding", s.seconds_seeding},    {"growth", s.seconds_growth},
+                       {"realign", s.seconds_realign},    {"field", s.seconds_field},
+                       {"final_growth", s.seconds_final}, {"clustering", s.seconds_total},
+                       {"total", start.seconds()}};
   report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   write_text_file((dir / "clusters.json").string(), report.dump(2) + "\n");
   progress.done();

@@ -5,14 +5,14 @@
 #include <rectatlas/atlas/atlas.h>
 #include <rectatlas/chart/chart.h>
 #include <rectatlas/cluster/cluster.h>
-#include <rectatlas/pipeline/make_atlas.h>
 #include <rectatlas/mesh/refine.h>
 #include <rectatlas/mesh/repair.h>
+#include <rectatlas/mesh/stopwatch.h>
+#include <rectatlas/pipeline/make_atlas.h>
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include <chrono>
 #include <filesystem>
 
 #include <functional>
@@ -85,10 +85,10 @@ std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& globa
 //! Runs Phase I on a mesh and writes DIR/clusters.obj, charts.png and, last, clusters.json (with
 //! `input_report` under "input", and the seconds since `start` and the peak memory so far);
 //! prints a summary line. \throws MethodError if the result is invalid.
-cluster::Clustering cluster_and_write(
-    const Mesh& mesh, cluster::ClusterOptions options, const nlohmann::json& input_report,
-    const std::string& name, OutputDir& out, Progress& progress,
-    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now());
+cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
+                                      const nlohmann::json& input_report, const std::string& name,
+                                      OutputDir& out, Progress& progress,
+                                      mesh::Stopwatch start = {});
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 

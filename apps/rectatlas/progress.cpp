@@ -6,15 +6,13 @@
 
 namespace rectatlas::cli {
 
-Progress::Progress(bool quiet)
-    : enabled_(!quiet && isatty(STDERR_FILENO) != 0), start_(std::chrono::steady_clock::now()) {}
+Progress::Progress(bool quiet) : enabled_(!quiet && isatty(STDERR_FILENO) != 0) {}
 
 Progress::~Progress() { done(); }
 
 double Progress::stage(const std::string& name) {
   const double seconds = done();
   name_ = name;
-  start_ = std::chrono::steady_clock::now();
   if (enabled_) {
     std::fprintf(stderr, "\r\033[K%s ...", name_.c_str());
     std::fflush(stderr);
@@ -23,14 +21,12 @@ double Progress::stage(const std::string& name) {
 }
 
 double Progress::done() {
-  const auto now = std::chrono::steady_clock::now();
-  const double seconds = std::chrono::duration<double>(now - start_).count();
+  const double seconds = stage_time_.lap();
   if (enabled_ && !name_.empty()) {
     std::fprintf(stderr, "\r\033[K");
     std::fflush(stderr);
   }
   name_.clear();
-  start_ = now;
   return seconds;
 }
 

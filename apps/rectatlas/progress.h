@@ -1,7 +1,8 @@
 #pragma once
 // Stage-by-stage progress on stderr, shown only when stderr is a terminal and not --quiet.
 
-#include <chrono>
+#include <rectatlas/mesh/stopwatch.h>
+
 #include <string>
 
 namespace rectatlas::cli {
@@ -20,7 +21,7 @@ class Progress {
  private:
   bool enabled_;
   std::string name_;
-  std::chrono::steady_clock::time_point start_;
+  mesh::Stopwatch stage_time_;
 };
 
 }  // namespace rectatlas::cli

@@ -6,6 +6,7 @@
 #include <rectatlas/chart/embed.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/stopwatch.h>
 
 #include <fmt/format.h>
 
@@ -16,7 +17,6 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -309,7 +309,7 @@ void check_inputs(const chart::ChartSet& cs, const Atlas& atlas, const GeometryI
 
 GeometryImage sample_geometry(const chart::ChartSet& cs, const Atlas& atlas,
                               const GeometryImageOptions& options) {
-  const auto started = std::chrono::steady_clock::now();
+  const mesh::Stopwatch started;
   check_inputs(cs, atlas, options);
   GeometryImage out;
   out.width = atlas.width;
@@ -361,7 +361,7 @@ GeometryImage sample_geometry(const chart::ChartSet& cs, const Atlas& atlas,
   for (const auto& s : segment) out.border_samples += s.size();
   for (std::size_t f : fallbacks) out.nearest_face_fallbacks += f;
   for (std::uint8_t m : out.mask) out.samples += m;
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  out.seconds = started.seconds();
   return out;
 }
 

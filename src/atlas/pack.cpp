@@ -10,12 +10,12 @@
 
 #include <rectatlas/atlas/atlas.h>
 #include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/stopwatch.h>
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <numeric>
 #include <optional>
@@ -302,7 +302,7 @@ TextureSize texture_size(const Atlas& atlas, const Placement& placement) {
 }
 
 Atlas pack(const std::vector<chart::ChartRectangle>& rectangles, const PackOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const mesh::Stopwatch start;
   validate(rectangles, options);
   Atlas atlas;
   if (options.per_chart) {
@@ -313,7 +313,7 @@ Atlas pack(const std::vector<chart::ChartRectangle>& rectangles, const PackOptio
       blocks.push_back({r.width + 1 + options.gutter, r.height + 1 + options.gutter});
     atlas = Search(blocks, options).run();
   }
-  atlas.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  atlas.seconds = start.seconds();
   return atlas;
 }
 

@@ -2,6 +2,7 @@
 #include <rectatlas/chart/optimize.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry2d.h>
+#include <rectatlas/mesh/stopwatch.h>
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -9,7 +10,6 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -319,7 +319,7 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
                                            const std::vector<ChartRectangle>& rectangles,
                                            std::vector<std::array<Vec2, 3>>& corner_uv,
                                            const StretchOptimizationOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
+  const mesh::Stopwatch start;
   if (corner_uv.size() != mesh.num_faces() || rectangles.size() != borders.loops.size() ||
       clustering.face_cluster.size() != mesh.num_faces())
     throw UsageError("optimize_stretch: sizes of the mesh, clustering, rectangles and UVs differ");
@@ -403,7 +403,7 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
   out.energy_after = energy;
   for (Index c = 0; c < cut.corner_node.size(); ++c)
     corner_uv[c / 3][c % 3] = uv[cut.corner_node[c]];
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = start.seconds();
   return out;
 }
 

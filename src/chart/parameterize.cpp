@@ -1,13 +1,13 @@
 #include <rectatlas/chart/chart.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/stopwatch.h>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <chrono>
 #include <cmath>
 
 #include <rectatlas/mesh/parallel.h>
@@ -18,11 +18,6 @@
 
 namespace rectatlas::chart {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 void validate(const ChartOptions& o) {
   if (!(o.texels_per_unit >= 0.0) || !std::isfinite(o.texels_per_unit))
@@ -237,13 +232,13 @@ Attempt Parameterizer::place_at_rising_gamma(double& gamma, ChartStats& stats) {
 
 RectangleEmbedding Parameterizer::embed(Attempt& a, ChartStats& stats) {
   progress("embedding charts");
-  const auto t_embed = Clock::now();
+  const mesh::Stopwatch t_embed;
   RectangleEmbedding e =
       detail::embed_charts_cached(a.mesh, a.clustering, a.borders, a.corners, embedding_,
                                   options_.reuse_embeddings ? &cache_ : nullptr);
   stats.crossing_edges_split = e.crossing_edges_split;
   stats.vertices_inserted = a.mesh.num_vertices() - input_.num_vertices();
-  stats.seconds_embedding += since(t_embed);
+  stats.seconds_embedding += t_embed.seconds();
   return e;
 }
 
@@ -328,10 +323,10 @@ ChartSet Parameterizer::charts() {
   // A chart whose embedding collapsed somewhere is split in two and everything is redone
   // (split_chart.h says why); the split works on the input faces the collapsed ones came from.
   for (int round = 0;; ++round) {
-    const auto t_borders = Clock::now();
+    const mesh::Stopwatch t_borders;
     double gamma = choice.gamma;
     Attempt a = place_at_rising_gamma(gamma, out.stats);
-    out.stats.seconds_borders += since(t_borders);
+    out.stats.seconds_borders += t_borders.seconds();
     RectangleEmbedding e = embed(a, out.stats);
     if (split_collapsed(collapsed_charts(a, e, gamma), round)) {
       ++out.stats.split_rounds;
@@ -356,7 +351,7 @@ ChartSet Parameterizer::charts() {
 
 ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
                       const ChartOptions& options) {
-  const auto start = Clock::now();
+  const mesh::Stopwatch start;
   validate(options);
   if (clustering.face_cluster.size() != input.num_faces())
     throw UsageError("parameterize: the clustering is not of this mesh");
@@ -365,14 +360,14 @@ ChartSet parameterize(const Mesh& input, const cluster::Clustering& clustering,
   out.stats.charts_widened = widened_charts(out);
 
   if (options.progress) options.progress("optimizing stretch");
-  const auto t_opt = Clock::now();
+  const mesh::Stopwatch t_opt;
   StretchOptimizationOptions so = options.optimization;
   if (so.threads == 0) so.threads = options.threads;
   optimize_stretch(out.mesh, out.clustering, out.borders, out.rectangles, out.corner_uv, so);
   out.stats.stretch_optimized = chart_stretch(out);
-  out.stats.seconds_optimization = since(t_opt);
+  out.stats.seconds_optimization = t_opt.seconds();
 
-  out.stats.seconds_total = since(start);
+  out.stats.seconds_total = start.seconds();
   return out;
 }
 

@@ -1,6 +1,7 @@
 #include <rectatlas/chart/embed.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry2d.h>
+#include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/param/stretch.h>
 
 #include <fmt/format.h>
@@ -9,7 +10,6 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <utility>
@@ -189,7 +189,7 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
                                        const Borders& borders, const CornerResult& corners,
                                        const RectangleEmbeddingOptions& options,
                                        EmbeddingCache* cache) {
-  const auto start = std::chrono::steady_clock::now();
+  const mesh::Stopwatch start;
   if (!corners.ok) throw UsageError("embed_charts: the corners were not placed: " + corners.reason);
   if (options.threads < 0) throw UsageError("embed_charts: threads must be >= 0");
   RectangleEmbedding out;
@@ -304,7 +304,7 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
       ++out.slivers;
     }
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = start.seconds();
   return out;
 }
 

@@ -2,6 +2,7 @@
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/geometry2d.h>
+#include <rectatlas/mesh/stopwatch.h>
 
 #include <fmt/format.h>
 #include <tbb/blocked_range.h>
@@ -11,7 +12,6 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -33,11 +33,6 @@
 
 namespace rectatlas::cluster {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 double cos_degrees(double degrees) { return std::cos(degrees * std::numbers::pi / 180.0); }
 
@@ -125,7 +120,7 @@ class Driver {
   }
 
   // The steps of run(), in order.
-  void make_cross_field(Clock::time_point start);
+  void make_cross_field(mesh::Stopwatch start);
   //! The first seeds, then k-means iterations until the gaps are seeded and the clusters have
   //! settled (§4.4–§4.6).
   void iterate();
@@ -173,7 +168,7 @@ void Driver::drop_empty_clusters() {
 }
 
 void Driver::realign(std::size_t first) {
-  const auto t = Clock::now();
+  const mesh::Stopwatch t;
   const auto groups = detail::members(growth_.face_cluster, frames_.size());
   // Each cluster moves only its own faces' flattenings: the result is the same on any thread.
   tbb::parallel_for(tbb::blocked_range<std::size_t>(first, frames_.size()),
@@ -181,7 +176,7 @@ void Driver::realign(std::size_t first) {
                       for (std::size_t c = r.begin(); c != r.end(); ++c)
                         detail::realign(cache_, groups[c], growth_.uv, frames_[c]);
                     });
-  stats_.seconds_realign += since(t);
+  stats_.seconds_realign += t.seconds();
 }
 
 void Driver::regrow(int axis) {
@@ -220,7 +215,7 @@ void Driver::regrow(int axis) {
 }
 
 std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool ignore_criteria) {
-  auto t = Clock::now();
+  mesh::Stopwatch t;
   std::vector<Face> seeds;
   if (field_ && !lattice_done_) {
     lattice_done_ = true;
@@ -231,8 +226,7 @@ std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool 
   } else {
     seeds = detail::find_seeds(cache_, growth_.face_cluster, min_region_area, spacing_area);
   }
-  stats_.seconds_seeding += since(t);
-  t = Clock::now();
+  stats_.seconds_seeding += t.lap();
   const std::size_t first = frames_.size();
   for (Face s : seeds) {
     ClusterFrame frame;
@@ -249,18 +243,18 @@ std::size_t Driver::add_seeds(double min_region_area, double spacing_area, bool 
     growth_.plant(c, s, uv, Eigen::Vector2d::Ones());
   }
   growth_.grow(ignore_criteria);
-  stats_.seconds_growth += since(t);
+  stats_.seconds_growth += t.seconds();
   realign(first);
   stats_.seeds_added += seeds.size();
   return seeds.size();
 }
 
-void Driver::make_cross_field(Clock::time_point start) {
+void Driver::make_cross_field(mesh::Stopwatch start) {
   // The lattice's spacing follows the size cap, so it needs one.
   if (options_.seeding.lattice_seeds && options_.max_chart_radius > 0.0) {
     field_ =
         detail::cross_field(cache_, options_.seeding.field_smoothing * growth_options().max_radius);
-    stats_.seconds_field = since(start);
+    stats_.seconds_field = start.seconds();
   }
 }
 
@@ -276,7 +270,7 @@ void Driver::iterate() {
 }
 
 bool Driver::iteration(int it, int& settled) {
-  const auto t = Clock::now();
+  const mesh::Stopwatch t;
   // The first iteration regrows the seeds' clusters whole (splitting it too cost 0.002–0.006
   // of mean SE over the shared meshes at three chart sizes). With few clusters most of them
   // would touch the frozen border between the groups (a 32 × 16 torus without a size cap:
@@ -285,7 +279,7 @@ bool Driver::iteration(int it, int& settled) {
                      frames_.size() >= kMinSplitClusters &&
                      cache_.mesh.num_faces() >= kMinSplitFaces;
   regrow(split ? (it - 1) % 3 : -1);
-  stats_.seconds_growth += since(t);
+  stats_.seconds_growth += t.seconds();
   realign(0);
   stats_.iterations = it + 1;
 
@@ -316,7 +310,7 @@ std::size_t Driver::seed_gaps(const detail::Gaps& gaps, double unassigned) {
 }
 
 void Driver::retry_frontier() {
-  const auto t = Clock::now();
+  const mesh::Stopwatch t;
   // Each retry admits faces the last one made reachable; a few rounds take nearly all. The
   // faces it turns down go to the final growth, which tests nothing: its smoothness test is
   // looser, so that more of them join under the stretch and fold-over tests.
@@ -326,7 +320,7 @@ void Driver::retry_frontier() {
     growth_.retry_frontier(cos_retry);
     if (growth_.faces_added() == before) break;
   }
-  stats_.seconds_growth += since(t);
+  stats_.seconds_growth += t.seconds();
 }
 
 void Driver::final_growth() {
@@ -407,19 +401,19 @@ Clustering Driver::result() const {
 }
 
 Clustering Driver::run() {
-  const auto start = Clock::now();
+  const mesh::Stopwatch start;
   make_cross_field(start);
   iterate();
   retry_frontier();
   stats_.unassigned_fraction_before_final =
       unassigned_fraction(detail::measure_gaps(cache_, growth_.face_cluster));
-  const auto t = Clock::now();
+  const mesh::Stopwatch t;
   final_growth();
   edit_borders();
-  stats_.seconds_final = since(t);
+  stats_.seconds_final = t.seconds();
   realign(0);
   Clustering out = result();
-  stats_.seconds_total = since(start);
+  stats_.seconds_total = start.seconds();
   out.stats = stats_;
   return out;
 }

@@ -1,6 +1,7 @@
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/geometry2d.h>
+#include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/param/embedding.h>
 
 #include <Eigen/Geometry>
@@ -10,7 +11,6 @@
 #include <Eigen/SparseLU>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -289,7 +289,7 @@ EmbeddingSystem::EmbeddingSystem(const Mesh& disk, std::span<const Vertex> bound
       weights_(options.weights),
       degenerate_area_ratio_(options.degenerate_area_ratio),
       max_relative_residual_(options.max_relative_residual) {
-  const auto start = std::chrono::steady_clock::now();
+  const mesh::Stopwatch start;
   if (boundary.size() != boundary_uv.size()) {
     throw UsageError("embed_disk: " + std::to_string(boundary.size()) + " boundary vertices but " +
                      std::to_string(boundary_uv.size()) + " boundary positions");
@@ -341,11 +341,11 @@ EmbeddingSystem::EmbeddingSystem(const Mesh& disk, std::span<const Vertex> bound
     }
     offset_[k + 1] = nbr_.size();
   }
-  setup_seconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  setup_seconds_ = start.seconds();
 }
 
 EmbeddingResult EmbeddingSystem::solve(std::span<const double> divisor) {
-  const auto start = std::chrono::steady_clock::now();
+  const mesh::Stopwatch start;
   const std::size_t nv = disk_.num_vertices();
   if (!divisor.empty()) {
     if (divisor.size() != nv) {
@@ -464,8 +464,7 @@ EmbeddingResult EmbeddingSystem::solve(std::span<const double> divisor) {
       if (area < -min_area) ++result.flipped;
     }
   }
-  result.seconds = setup_seconds_ +
-                   std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = setup_seconds_ + start.seconds();
   setup_seconds_ = 0.0;
   return result;
 }
