@@ -6,13 +6,13 @@
 #include <rectatlas/io/read.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/parallel.h>
 #include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/pipeline/make_atlas.h>
 #include <rectatlas/writers/exr.h>
 #include <rectatlas/writers/glb.h>
 
 #include <fmt/format.h>
-#include <tbb/task_arena.h>
 #include <tbb/task_group.h>
 
 #include <algorithm>
@@ -226,10 +226,8 @@ void write_atlas(const AtlasResult& made, const AtlasOptions& options,
   // mesh.obj and the two layout pictures depend on nothing else written here: they are made
   // beside atlas.json's content and the preview (and the sampled outputs), within --threads. The
   // pictures lay a per-chart packing out as `single` does; given it, they do not pack again.
-  tbb::task_arena arena(options.chart.threads > 0 ? options.chart.threads
-                                                  : tbb::task_arena::automatic);
   nlohmann::json report;
-  arena.execute([&] {
+  mesh::in_arena(options.chart.threads, [&] {
     tbb::task_group side;
     side.run([&] {
       write_charts_obj(

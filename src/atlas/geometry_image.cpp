@@ -10,8 +10,6 @@
 
 #include <fmt/format.h>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
 #include <tbb/task_arena.h>
 
@@ -326,13 +324,10 @@ GeometryImage sample_geometry(const chart::ChartSet& cs, const Atlas& atlas,
   arena.execute([&] {
     tbb::parallel_invoke(
         [&] {
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pixels, 1 << 16),
-                            [&](const auto& r) {
-                              for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                                out.positions[i].setZero();
-                                if (options.normals) out.normals[i].setZero();
-                              }
-                            });
+          mesh::parallel_for(pixels, 1 << 16, [&](std::size_t i) {
+            out.positions[i].setZero();
+            if (options.normals) out.normals[i].setZero();
+          });
         },
         [&] {
           if (options.normals) vn = mesh::vertex_normals(cs.mesh);
@@ -346,17 +341,13 @@ GeometryImage sample_geometry(const chart::ChartSet& cs, const Atlas& atlas,
   // Every segment and every chart is written by one task into its own slots (blocks do not
   // overlap), so the result is the same for any number of threads.
   arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n_segments, 16), [&](const auto& r) {
-      for (std::size_t si = r.begin(); si != r.end(); ++si)
-        segment[si] = segment_samples(cs, vn, static_cast<Index>(si));
+    mesh::parallel_for(n_segments, 16, [&](std::size_t si) {
+      segment[si] = segment_samples(cs, vn, static_cast<Index>(si));
     });
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, cs.rectangles.size(), 1),
-                      [&](const auto& r) {
-                        for (std::size_t k = r.begin(); k != r.end(); ++k) {
-                          fallbacks[k] = sampler.interior(static_cast<Index>(k));
-                          sampler.border(static_cast<Index>(k));
-                        }
-                      });
+    mesh::parallel_for(cs.rectangles.size(), 1, [&](std::size_t k) {
+      fallbacks[k] = sampler.interior(static_cast<Index>(k));
+      sampler.border(static_cast<Index>(k));
+    });
   });
   for (const auto& s : segment) out.border_samples += s.size();
   for (std::size_t f : fallbacks) out.nearest_face_fallbacks += f;

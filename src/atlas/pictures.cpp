@@ -6,13 +6,13 @@
 #include <rectatlas/param/stretch.h>
 
 #include <fmt/format.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
 #include <rectatlas/mesh/geometry2d.h>
+#include <rectatlas/mesh/parallel.h>
 #include <rectatlas/render/text.h>
 
 namespace rectatlas::atlas {
@@ -159,7 +159,7 @@ render::Image render_views(const chart::ChartSet& cs, const render::Shader& shad
   const std::vector<render::View> view = render::default_views(o.views);
   // The rasterizer is single-threaded; the views are drawn side by side.
   std::vector<render::Image> views(view.size());
-  tbb::parallel_for(std::size_t{0}, view.size(), [&](std::size_t i) {
+  mesh::parallel_for(view.size(), 1, [&](std::size_t i) {
     views[i] = render::render(cs.mesh, shader, view[i], ro);
   });
   return render::hconcat(views);

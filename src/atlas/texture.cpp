@@ -3,9 +3,9 @@
 #include <rectatlas/atlas/texture.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/parallel.h>
 
 #include <fmt/format.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -56,7 +56,7 @@ void dilate_once(render::Image& image) {
     Color c;
   };
   std::vector<std::vector<Write>> writes(static_cast<std::size_t>(image.height));
-  tbb::parallel_for(0, image.height, [&](int y) {
+  mesh::parallel_for(0, image.height, 1, [&](int y) {
     for (int x = 0; x < image.width; ++x) {
       if (image.pixel(x, y)[3] != 0) continue;
       Color sum = Color::Zero();
@@ -112,7 +112,7 @@ render::Image bake_checker_texture(const chart::ChartSet& cs, const Atlas& atlas
 
   // Each chart writes only its own sample block (blocks do not overlap), so the charts are baked
   // in parallel with the same result for any number of threads.
-  tbb::parallel_for(std::size_t{0}, cs.rectangles.size(), [&](std::size_t k) {
+  mesh::parallel_for(cs.rectangles.size(), 1, [&](std::size_t k) {
     const chart::ChartRectangle& r = cs.rectangles[k];
     const Color chart_tint = Color::Constant(1.0F - tint) + tint * palette[k];
     for (std::int64_t j = 0; j <= r.height; ++j)

@@ -1,7 +1,6 @@
 #include "chart/cut_surface.h"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
+#include <rectatlas/mesh/parallel.h>
 
 #include <algorithm>
 
@@ -20,15 +19,14 @@ CutSurface build_cut_surface(const Mesh& mesh, const cluster::Clustering& c) {
   // joined across glued edges, so each vertex's fan is walked on its own (in parallel); a union
   // over the glued edges of the whole mesh was 5% of dragon's run time, built once a round.
   std::vector<Index> lowest(corners, kInvalidIndex);
-  tbb::parallel_for(
-      tbb::blocked_range<Index>(0, static_cast<Index>(mesh.num_vertices()), 2048),
-      [&](const tbb::blocked_range<Index>& range) {
+  mesh::parallel_for_chunks(
+      Index{0}, static_cast<Index>(mesh.num_vertices()), 2048, [&](Index begin, Index end) {
         // Per fan entry i (outgoing half-edge fan[i], counter-clockwise): its corner 3f + k, or
         // invalid at a boundary gap, and whether edge(fan[i]) glues its face to the one before
         // (the face of opposite(fan[i]) is that of fan[i - 1]: ccw_rotated is opposite ∘ prev).
         std::vector<Index> corner;
         std::vector<char> joined;
-        for (Index vi = range.begin(); vi != range.end(); ++vi) {
+        for (Index vi = begin; vi != end; ++vi) {
           const Vertex v(vi);
           corner.clear();
           joined.clear();

@@ -4,8 +4,6 @@
 #include <rectatlas/mesh/geometry2d.h>
 #include <rectatlas/mesh/stopwatch.h>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #include <Eigen/Geometry>
 
@@ -144,7 +142,7 @@ class Problem {
   double total_energy() const {
     constexpr std::size_t kBlock = 4096;
     std::vector<double> block((p_.size() + kBlock - 1) / kBlock, 0.0);
-    tbb::parallel_for(std::size_t{0}, block.size(), [&](std::size_t b) {
+    mesh::parallel_for(block.size(), 1, [&](std::size_t b) {
       const std::size_t end = std::min(p_.size(), (b + 1) * kBlock);
       for (std::size_t f = b * kBlock; f < end; ++f) block[b] += face_energy(static_cast<Index>(f));
     });
@@ -376,22 +374,17 @@ StretchOptimizationResult optimize_stretch(const Mesh& mesh, const cluster::Clus
   for (int sweep = 0; sweep < options.sweeps; ++sweep) {
     std::fill(moved.begin(), moved.end(), 0);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<std::size_t>(0, interior.size(), 1),
-                        [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t k = r.begin(); k != r.end(); ++k)
-                            for (Index n : interior[k])
-                              moved[k] += move_interior(pb, n, omega) ? 1 : 0;
-                        });
+      mesh::parallel_for(interior.size(), 1, [&](std::size_t k) {
+        for (Index n : interior[k]) moved[k] += move_interior(pb, n, omega) ? 1 : 0;
+      });
     });
     for (std::size_t m : moved) out.moves += m;
     if (options.move_border)
       arena.execute([&] {
         for (const std::vector<std::size_t>& group : groups)
-          tbb::parallel_for(tbb::blocked_range<std::size_t>(0, group.size(), 64),
-                            [&](const tbb::blocked_range<std::size_t>& r) {
-                              for (std::size_t i = r.begin(); i != r.end(); ++i)
-                                slid[group[i]] = border.slide(sliders[group[i]]) ? 1 : 0;
-                            });
+          mesh::parallel_for(group.size(), 64, [&](std::size_t i) {
+            slid[group[i]] = border.slide(sliders[group[i]]) ? 1 : 0;
+          });
       });
     for (std::uint8_t s : slid) out.moves += s;
     ++out.sweeps;

@@ -4,8 +4,6 @@
 #include <rectatlas/mesh/stopwatch.h>
 
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <cmath>
@@ -251,16 +249,11 @@ std::vector<Face> Parameterizer::collapsed_charts(const Attempt& a, const Rectan
   embedded_ = {};
   std::vector<param::FaceStretch> stretch(a.mesh.num_faces());
   arena_.execute([&] {
-    tbb::parallel_for(
-        tbb::blocked_range<Index>(0, static_cast<Index>(stretch.size()), 4096),
-        [&](const tbb::blocked_range<Index>& range) {
-          for (Index i = range.begin(); i != range.end(); ++i) {
-            const auto vs = a.mesh.vertices(Face(i));
-            stretch[i] = param::face_stretch(
-                {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])},
-                e.corner_uv[i]);
-          }
-        });
+    mesh::parallel_for(static_cast<Index>(stretch.size()), 4096, [&](Index i) {
+      const auto vs = a.mesh.vertices(Face(i));
+      stretch[i] = param::face_stretch(
+          {a.mesh.position(vs[0]), a.mesh.position(vs[1]), a.mesh.position(vs[2])}, e.corner_uv[i]);
+    });
   });
   // Summed in face order, so the sums do not depend on the threads.
   for (Face f : a.mesh.faces()) {

@@ -5,8 +5,6 @@
 #include <rectatlas/param/stretch.h>
 
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
 #include <algorithm>
@@ -231,56 +229,48 @@ RectangleEmbedding embed_charts_cached(Mesh& mesh, cluster::Clustering& clusteri
     // A node is in one chart, so the charts' disks fill disjoint entries of `local`.
     std::vector<Index> local(cut.num_nodes(), kInvalidIndex);
     arena.execute([&] {
-      tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(charts), 1),
-                        [&](const tbb::blocked_range<Index>& range) {
-                          for (Index k = range.begin(); k != range.end(); ++k) {
-                            disks[k] = make_disk(mesh, clustering, borders, cut, offset,
-                                                 corners.charts[k], k, local);
-                            if (cache == nullptr) continue;
-                            hashes[k] = hash_of(disks[k].in);
-                            reused[k] = cache->find(disks[k].in, hashes[k]);
-                          }
-                        });
+      mesh::parallel_for(static_cast<Index>(charts), 1, [&](Index k) {
+        disks[k] = make_disk(mesh, clustering, borders, cut, offset, corners.charts[k], k, local);
+        if (cache == nullptr) return;
+        hashes[k] = hash_of(disks[k].in);
+        reused[k] = cache->find(disks[k].in, hashes[k]);
+      });
     });
   }
   out.corner_uv.assign(mesh.num_faces(), {});
   std::vector<std::size_t> kept(charts, 0);
   std::vector<std::exception_ptr> errors(charts);
   std::vector<std::vector<Eigen::Vector2d>> solved_uv(hashes.size());
-  const auto solve = [&](const tbb::blocked_range<std::size_t>& range) {
-    for (std::size_t k = range.begin(); k != range.end(); ++k) {
-      try {
-        const auto& faces = clustering.clusters[k].faces;
-        if (reused[k] != nullptr) {
-          kept[k] = reused[k]->relaxation_steps_kept;
-          for (std::size_t i = 0; i < faces.size(); ++i)
-            for (int j = 0; j < 3; ++j)
-              out.corner_uv[faces[i].idx()][j] = reused[k]->uv[disks[k].in.tris[i][j]];
-          continue;
-        }
-        build_disk_mesh(disks[k]);
-        param::EmbeddingResult e = embed_relaxed(disks[k], options, options.embedding, kept[k]);
-        // Thin bays of a badly shaped chart can collapse numerically under the shape-preserving
-        // weights; Tutte's uniform weights spread such regions more evenly.
-        if (!e.degenerate.empty() &&
-            options.embedding.weights != param::EmbeddingWeights::kUniform) {
-          param::EmbeddingOptions uniform = options.embedding;
-          uniform.weights = param::EmbeddingWeights::kUniform;
-          param::EmbeddingResult u = embed_relaxed(disks[k], options, uniform, kept[k]);
-          if (u.degenerate.size() < e.degenerate.size()) e = std::move(u);
-        }
+  const auto solve = [&](std::size_t k) {
+    try {
+      const auto& faces = clustering.clusters[k].faces;
+      if (reused[k] != nullptr) {
+        kept[k] = reused[k]->relaxation_steps_kept;
         for (std::size_t i = 0; i < faces.size(); ++i)
           for (int j = 0; j < 3; ++j)
-            out.corner_uv[faces[i].idx()][j] = e.uv[disks[k].in.tris[i][j]];
-        if (cache != nullptr) solved_uv[k] = std::move(e.uv);
-      } catch (const Error& e) {
-        errors[k] = std::make_exception_ptr(MethodError(fmt::format("chart {}: {}", k, e.what())));
-      } catch (...) {
-        errors[k] = std::current_exception();
+            out.corner_uv[faces[i].idx()][j] = reused[k]->uv[disks[k].in.tris[i][j]];
+        return;
       }
+      build_disk_mesh(disks[k]);
+      param::EmbeddingResult e = embed_relaxed(disks[k], options, options.embedding, kept[k]);
+      // Thin bays of a badly shaped chart can collapse numerically under the shape-preserving
+      // weights; Tutte's uniform weights spread such regions more evenly.
+      if (!e.degenerate.empty() && options.embedding.weights != param::EmbeddingWeights::kUniform) {
+        param::EmbeddingOptions uniform = options.embedding;
+        uniform.weights = param::EmbeddingWeights::kUniform;
+        param::EmbeddingResult u = embed_relaxed(disks[k], options, uniform, kept[k]);
+        if (u.degenerate.size() < e.degenerate.size()) e = std::move(u);
+      }
+      for (std::size_t i = 0; i < faces.size(); ++i)
+        for (int j = 0; j < 3; ++j) out.corner_uv[faces[i].idx()][j] = e.uv[disks[k].in.tris[i][j]];
+      if (cache != nullptr) solved_uv[k] = std::move(e.uv);
+    } catch (const Error& e) {
+      errors[k] = std::make_exception_ptr(MethodError(fmt::format("chart {}: {}", k, e.what())));
+    } catch (...) {
+      errors[k] = std::current_exception();
     }
   };
-  arena.execute([&] { tbb::parallel_for(tbb::blocked_range<std::size_t>(0, charts, 1), solve); });
+  arena.execute([&] { mesh::parallel_for(charts, 1, solve); });
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
   for (std::size_t x : kept) out.relaxation_steps_kept += x;

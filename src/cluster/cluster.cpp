@@ -5,10 +5,7 @@
 #include <rectatlas/mesh/stopwatch.h>
 
 #include <fmt/format.h>
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <tbb/parallel_invoke.h>
-#include <tbb/task_arena.h>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -171,11 +168,9 @@ void Driver::realign(std::size_t first) {
   const mesh::Stopwatch t;
   const auto groups = detail::members(growth_.face_cluster, frames_.size());
   // Each cluster moves only its own faces' flattenings: the result is the same on any thread.
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(first, frames_.size()),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-                      for (std::size_t c = r.begin(); c != r.end(); ++c)
-                        detail::realign(cache_, groups[c], growth_.uv, frames_[c]);
-                    });
+  mesh::parallel_for(first, frames_.size(), 1, [&](std::size_t c) {
+    detail::realign(cache_, groups[c], growth_.uv, frames_[c]);
+  });
   stats_.seconds_realign += t.seconds();
 }
 
@@ -453,8 +448,7 @@ double chart_radius(const Mesh& mesh, const ClusterOptions& options) {
 Clustering cluster(const Mesh& mesh, const ClusterOptions& options) {
   check_options(options);
   if (mesh.num_faces() == 0) return {};
-  tbb::task_arena arena(mesh::arena_threads(options.threads));
-  return arena.execute([&] {
+  return mesh::in_arena(options.threads, [&] {
     // The growth walks faces by adjacency: on a copy in spatial order it reads nearby memory
     // whatever the file's order (a shuffled horse took 1.8 times as long), and the result no
     // longer depends on that order. It is carried back to the input's numbering.

@@ -1,7 +1,8 @@
 #include "cluster/move_junctions.h"
 
+#include <rectatlas/mesh/parallel.h>
+
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -350,8 +351,8 @@ JunctionResult move_junctions(ClusterState state, double max_distortion) {
     pending = std::move(later);
     moves.assign(wave.size(), Redrawn{});
     gains.assign(wave.size(), 0.0);
-    tbb::parallel_for(std::size_t{0}, wave.size(),
-                      [&](std::size_t w) { gains[w] = workers.local().move(wave[w], moves[w]); });
+    mesh::parallel_for(wave.size(), 1,
+                       [&](std::size_t w) { gains[w] = workers.local().move(wave[w], moves[w]); });
     for (std::size_t w = 0; w < wave.size(); ++w) {
       if (!(gains[w] > 0.0) || moves[w].moved == 0) continue;
       commit(moves[w], wave[w].group, state);

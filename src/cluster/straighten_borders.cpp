@@ -1,9 +1,9 @@
 #include "cluster/straighten_borders.h"
 
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/parallel.h>
 
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <map>
@@ -116,7 +116,7 @@ StraightenResult straighten_borders(ClusterState state, double max_distortion) {
       busy[a] = busy[b] = 1;  // a later border of a or b waits for this one
     }
     moves.assign(wave.size(), Redrawn{});
-    tbb::parallel_for(std::size_t{0}, wave.size(), [&](std::size_t w) {
+    mesh::parallel_for(wave.size(), 1, [&](std::size_t w) {
       workers.local().straighten(chains[wave[w]], moves[w]);
     });
     for (std::size_t w = 0; w < wave.size(); ++w) {

@@ -1,7 +1,6 @@
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/parallel.h>
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -118,16 +117,12 @@ std::vector<Eigen::Vector3d> vertex_normals(const Mesh& mesh) {
   // The corner angles (an atan2 each, most of the cost) in parallel; the sums in face order, so
   // the normals do not depend on the threads.
   std::vector<std::array<double, 3>> angle(mesh.num_faces());
-  tbb::parallel_for(tbb::blocked_range<Index>(0, static_cast<Index>(mesh.num_faces()), 4096),
-                    [&](const tbb::blocked_range<Index>& r) {
-                      for (Index fi = r.begin(); fi != r.end(); ++fi) {
-                        const auto v = mesh.vertices(Face(fi));
-                        for (int k = 0; k < 3; ++k)
-                          angle[fi][static_cast<std::size_t>(k)] =
-                              corner_angle(mesh.position(v[k]), mesh.position(v[(k + 1) % 3]),
-                                           mesh.position(v[(k + 2) % 3]));
-                      }
-                    });
+  parallel_for(static_cast<Index>(mesh.num_faces()), 4096, [&](Index fi) {
+    const auto v = mesh.vertices(Face(fi));
+    for (int k = 0; k < 3; ++k)
+      angle[fi][static_cast<std::size_t>(k)] = corner_angle(
+          mesh.position(v[k]), mesh.position(v[(k + 1) % 3]), mesh.position(v[(k + 2) % 3]));
+  });
   std::vector<Eigen::Vector3d> normals(mesh.num_vertices(), Eigen::Vector3d::Zero());
   for (Face f : mesh.faces()) {
     const auto v = mesh.vertices(f);
