@@ -2,7 +2,7 @@ configure_file(${PROJECT_SOURCE_DIR}/include/rectatlas/version.h.in
                ${PROJECT_BINARY_DIR}/include/rectatlas/version.h @ONLY)
 
 # One static library per layer, each linking only the layers below it (docs/architecture.md):
-# mesh → io, param → render, cluster → chart → atlas → writers, pipeline. Every layer target
+# mesh → io, param → render, cluster → chart → atlas → pde, writers, pipeline. Every layer target
 # waits for rectatlas_layers, which fails the build on an include that goes upwards or into
 # another layer's private headers (cmake/check_layers.cmake).
 file(GLOB_RECURSE rectatlas_layer_files CONFIGURE_DEPENDS
@@ -130,6 +130,16 @@ rectatlas_layer(atlas
     atlas/skyline.cpp
     atlas/texture.cpp
   DEPENDS mesh io param render cluster chart
+  PRIVATE_LIBS fmt::fmt TBB::tbb)
+rectatlas_layer(pde
+  SOURCES
+    pde/chart_grids.cpp
+    pde/differential.cpp
+    pde/halo.cpp
+    pde/operators.cpp
+    pde/stencil.cpp
+    pde/topology.cpp
+  DEPENDS mesh io param render cluster chart atlas
   PRIVATE_LIBS fmt::fmt TBB::tbb)
 rectatlas_layer(writers
   SOURCES

@@ -49,6 +49,8 @@ add_executable(rectatlas_tests
   test_cli_clusters_json.cpp
   test_library_threads.cpp
   test_quality_floors.cpp
+  test_pde_grids.cpp
+  test_pde_operators.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)

@@ -32,7 +32,16 @@ using Eigen::Vector3d;
 struct Sample {
   Vector3d position = Vector3d::Zero();
   Vector3d normal = Vector3d::Zero();
+  SurfacePoint where;
 };
+
+// The point of face f at weight 1 − l on vertex a and l on vertex b (both vertices of f).
+SurfacePoint on_edge(const Mesh& mesh, Face f, Vertex a, Vertex b, double l) {
+  std::array<double, 3> w{0.0, 0.0, 0.0};
+  w[static_cast<std::size_t>(mesh.corner_index(f, a))] = 1.0 - l;
+  w[static_cast<std::size_t>(mesh.corner_index(f, b))] = l;
+  return {f.idx(), w};
+}
 
 Vector3d unit_or_zero(const Vector3d& n) {
   const double len = n.norm();
@@ -89,15 +98,17 @@ std::vector<Sample> segment_samples(const chart::ChartSet& cs, const std::vector
     while (j + 1 < n && offset[j + 1] < x) ++j;
     Sample& o = out[static_cast<std::size_t>(t)];
     const Vertex a = vertex[j], b = vertex[j + 1];
+    const Face f = mesh.face(s.halfedges[j]);
     if (std::abs(x - offset[j]) <= kSnap) {
-      o = {mesh.position(a), normals ? vn[a.idx()] : Vector3d::Zero()};
+      o = {mesh.position(a), normals ? vn[a.idx()] : Vector3d::Zero(), on_edge(mesh, f, a, b, 0.0)};
     } else if (std::abs(offset[j + 1] - x) <= kSnap) {
-      o = {mesh.position(b), normals ? vn[b.idx()] : Vector3d::Zero()};
+      o = {mesh.position(b), normals ? vn[b.idx()] : Vector3d::Zero(), on_edge(mesh, f, a, b, 1.0)};
     } else {
       const double span = offset[j + 1] - offset[j];
       const double l = span > 0.0 ? std::clamp((x - offset[j]) / span, 0.0, 1.0) : 0.0;
       o.position = (1.0 - l) * mesh.position(a) + l * mesh.position(b);
       if (normals) o.normal = unit_or_zero((1.0 - l) * vn[a.idx()] + l * vn[b.idx()]);
+      o.where = on_edge(mesh, f, a, b, l);
     }
   }
   return out;
@@ -147,6 +158,7 @@ struct ChartSampler {
   void put(std::size_t at, const Sample& s) const {
     out.positions[at] = s.position;
     if (!out.normals.empty()) out.normals[at] = s.normal;
+    if (!out.locations.empty()) out.locations[at] = s.where;
     out.mask[at] = 1;
   }
 
@@ -160,6 +172,7 @@ struct ChartSampler {
     if (!vn.empty())
       s.normal =
           unit_or_zero(w.x() * vn[v[0].idx()] + w.y() * vn[v[1].idx()] + w.z() * vn[v[2].idx()]);
+    s.where = {f.idx(), {w.x(), w.y(), w.z()}};
     return s;
   }
 
@@ -321,6 +334,7 @@ GeometryImage sample_geometry(const chart::ChartSet& cs, const Atlas& atlas,
   // first touch of their pages (a 1024² atlas holds 48 MB) over the threads.
   out.positions.resize(pixels);
   if (options.normals) out.normals.resize(pixels);
+  if (options.locations) out.locations.resize(pixels);
   out.mask.assign(pixels, 0);
   std::vector<Vector3d> vn;
   arena.execute([&] {

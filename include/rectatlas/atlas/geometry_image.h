@@ -18,6 +18,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -30,6 +31,16 @@ struct GeometryImageOptions {
   //! Sample the normals too; false leaves GeometryImage::normals empty (a checker bake reads
   //! only the positions, and skips a second W × H image of doubles).
   bool normals = true;
+  //! Keep where each sample lies on the mesh (GeometryImage::locations): what per-vertex
+  //! fields are sampled through and what the image-space PDE layer reads back at vertices.
+  bool locations = false;
+};
+
+//! A point of the chart set's mesh: barycentric weights of vertices(face)[0..2], summing to 1,
+//! none negative.
+struct SurfacePoint {
+  Index face = kInvalidIndex;
+  std::array<double, 3> weights{0.0, 0.0, 0.0};
 };
 
 //! W × H images over the atlas, pixel (x, y) at index y · W + x with y = 0 the BOTTOM row
@@ -46,6 +57,10 @@ struct GeometryImage {
   std::vector<Eigen::Vector3d> normals;
   //! 1 at chart samples, 0 at unused pixels.
   std::vector<std::uint8_t> mask;
+  //! Where each pixel's sample lies on the mesh, interpolated exactly as its position is (a
+  //! border sample on the edge or vertex that holds it, in one of the faces there); face
+  //! kInvalidIndex where mask is 0. Empty unless GeometryImageOptions::locations.
+  std::vector<SurfacePoint> locations;
   std::size_t samples = 0;  //!< pixels with mask 1
   //! Border samples computed: texels + 1 per segment (a segment end shared by several
   //! segments counts once for each).

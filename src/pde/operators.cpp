@@ -1,0 +1,148 @@
+// Q1 stiffness and lumped mass over the texel cells (include/rectatlas/pde/operators.h), the
+// 9-point stencil taken from K's rows, and the per-sample metric, gradient and divergence.
+
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/pde/operators.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace rectatlas::pde {
+namespace {
+
+using Eigen::Vector3d;
+
+// A texel cell's stiffness and lumped mass over its corners 00, 10, 01, 11: the mean of its two
+// splittings into triangles, each triangle's linear element exact for its own metric
+// g = JᵀJ (J from its two edges along the texel axes), so that the cell's matrix does not favour
+// a diagonal. Linear elements reproduce linear functions on any planar cell (the patch test),
+// which the bilinear element with a one-point metric does not on a non-parallelogram cell: its
+// error near the mesh edges, where the sample lattice bends, grew as the texels shrank.
+struct Cell {
+  double k[4][4] = {};
+  double mass[4] = {};
+  bool degenerate = false;
+};
+
+// Adds the linear element of the texel triangle with corners c[0..2] (indices into the cell),
+// gradients grad[n] of their hat functions in texel units, and texel Jacobian columns xu, xv.
+void add_triangle(Cell& cell, const std::array<int, 3>& c,
+                  const std::array<std::array<double, 2>, 3>& grad, const Vector3d& xu,
+                  const Vector3d& xv) {
+  const double g11 = xu.squaredNorm(), g12 = xu.dot(xv), g22 = xv.squaredNorm();
+  const double root = xu.cross(xv).norm();
+  if (!(root > 1e-12 * (g11 + g22))) {
+    cell.degenerate = true;
+    return;
+  }
+  // ½ √det g · ∇φᵀ g⁻¹ ∇φ: the triangle is half a texel.
+  const double s = 0.5 / root;
+  for (int a = 0; a < 3; ++a) {
+    for (int b = 0; b < 3; ++b) {
+      const auto& p = grad[a];
+      const auto& q = grad[b];
+      cell.k[c[a]][c[b]] +=
+          0.5 * s * (g22 * p[0] * q[0] - g12 * (p[0] * q[1] + p[1] * q[0]) + g11 * p[1] * q[1]);
+    }
+    cell.mass[c[a]] += 0.5 * (0.5 * root) / 3.0;
+  }
+}
+
+Cell cell(const Vector3d& x00, const Vector3d& x10, const Vector3d& x01, const Vector3d& x11) {
+  Cell e;
+  // Split along 00–11: (00, 10, 11) and (00, 11, 01).
+  add_triangle(e, {0, 1, 3}, {{{-1, 0}, {1, -1}, {0, 1}}}, x10 - x00, x11 - x10);
+  add_triangle(e, {0, 3, 2}, {{{0, -1}, {1, 0}, {-1, 1}}}, x11 - x01, x01 - x00);
+  // Split along 10–01: (00, 10, 01) and (10, 11, 01).
+  add_triangle(e, {0, 1, 2}, {{{-1, -1}, {1, 0}, {0, 1}}}, x10 - x00, x01 - x00);
+  add_triangle(e, {1, 3, 2}, {{{0, -1}, {1, 1}, {-1, 0}}}, x11 - x01, x11 - x10);
+  return e;
+}
+
+}  // namespace
+
+SurfaceOperators surface_operators(const TexelTopology& t,
+                                   const ChartField<Eigen::Vector3d>& positions) {
+  const GridLayout& l = *positions.layout;
+  if (l.num_charts() != t.num_charts())
+    throw UsageError("surface operators: the positions are not on this topology's charts");
+  SurfaceOperators ops;
+  const std::size_t n = t.num_samples();
+  ops.mass.assign(n, 0.0);
+  // Each sample's row as (column, value) pairs, from every chart that holds a copy of it.
+  std::vector<std::vector<std::pair<std::size_t, double>>> rows(n);
+  for (auto& r : rows) r.reserve(9);
+  for (Index k = 0; k < t.num_charts(); ++k) {
+    const std::int64_t w = l.width[k], h = l.height[k];
+    for (std::int64_t j = 0; j < h; ++j)
+      for (std::int64_t i = 0; i < w; ++i) {
+        const Cell e = cell(positions.at(k, i, j), positions.at(k, i + 1, j),
+                            positions.at(k, i, j + 1), positions.at(k, i + 1, j + 1));
+        if (e.degenerate) {
+          ++ops.degenerate_cells;
+          continue;
+        }
+        const std::array<std::size_t, 4> id{
+            t.sample_of_local[t.local(k, i, j)], t.sample_of_local[t.local(k, i + 1, j)],
+            t.sample_of_local[t.local(k, i, j + 1)], t.sample_of_local[t.local(k, i + 1, j + 1)]};
+        for (int p = 0; p < 4; ++p) {
+          ops.mass[id[p]] += e.mass[p];
+          for (int q = 0; q < 4; ++q) rows[id[p]].emplace_back(id[q], e.k[p][q]);
+        }
+      }
+  }
+  ops.row_start.reserve(n + 1);
+  ops.row_start.push_back(0);
+  for (std::size_t p = 0; p < n; ++p) {
+    auto& r = rows[p];
+    std::stable_sort(r.begin(), r.end(),
+                     [](const auto& x, const auto& y) { return x.first < y.first; });
+    double abs_sum = 0.0, diagonal = 0.0;
+    for (std::size_t s = 0; s < r.size();) {
+      std::size_t e = s;
+      double v = 0.0;
+      while (e < r.size() && r[e].first == r[s].first) v += r[e++].second;
+      ops.column.push_back(r[s].first);
+      ops.stiffness.push_back(v);
+      if (r[s].first == p)
+        diagonal = v;
+      else
+        abs_sum += std::abs(v);
+      s = e;
+    }
+    ops.row_start.push_back(ops.column.size());
+    if (ops.mass[p] > 0.0)
+      ops.max_rate = std::max(ops.max_rate, (diagonal + abs_sum) / ops.mass[p]);
+    ops.area += ops.mass[p];
+    std::vector<std::pair<std::size_t, double>>().swap(r);
+  }
+  return ops;
+}
+
+Eigen::SparseMatrix<double> SurfaceOperators::stiffness_matrix() const {
+  std::vector<Eigen::Triplet<double>> entries;
+  entries.reserve(column.size());
+  for (std::size_t p = 0; p + 1 < row_start.size(); ++p)
+    for (std::size_t e = row_start[p]; e < row_start[p + 1]; ++e)
+      entries.emplace_back(static_cast<int>(p), static_cast<int>(column[e]), stiffness[e]);
+  Eigen::SparseMatrix<double> k(static_cast<Eigen::Index>(num_samples()),
+                                static_cast<Eigen::Index>(num_samples()));
+  k.setFromTriplets(entries.begin(), entries.end());
+  return k;
+}
+
+Eigen::VectorXd SurfaceOperators::laplacian(const Eigen::VectorXd& f) const {
+  Eigen::VectorXd out = Eigen::VectorXd::Zero(f.size());
+  for (std::size_t p = 0; p < num_samples(); ++p) {
+    if (!(mass[p] > 0.0)) continue;
+    double s = 0.0;
+    for (std::size_t e = row_start[p]; e < row_start[p + 1]; ++e)
+      s += stiffness[e] * f[static_cast<Eigen::Index>(column[e])];
+    out[static_cast<Eigen::Index>(p)] = -s / mass[p];
+  }
+  return out;
+}
+
+}  // namespace rectatlas::pde
