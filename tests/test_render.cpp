@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <string>
@@ -277,6 +278,53 @@ TEST(Render, DegenerateUpAndEmptyMesh) {
   EXPECT_FALSE(is_background(im, 25, 25, o));
   const Image empty = render(Mesh(), constant({1, 1, 1}), kFront, o);
   EXPECT_EQ(count_foreground(empty, o), 0U);
+}
+
+TEST(Render, NonFinitePositionOfAFaceIsAUsageError) {
+  RenderOptions o;
+  o.width = o.height = 20;
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
+    for (Index corner = 0; corner < 4; ++corner) {
+      Mesh m = unit_square();
+      m.position(Vertex(corner)).y() = bad;
+      EXPECT_THROW(render(m, constant({1, 1, 1}), kFront, o), UsageError) << bad << " " << corner;
+      const std::vector<View> views = {kFront, kBack};
+      EXPECT_THROW(render_views(m, constant({1, 1, 1}), views, o), UsageError) << bad;
+    }
+  }
+  // A vertex no face uses is neither framed nor drawn, whatever its position.
+  std::vector<Eigen::Vector3d> p;
+  std::vector<Tri> t;
+  add_square(p, t, 0.0, 1.0, 0.0);
+  p.emplace_back(std::numeric_limits<double>::quiet_NaN(), 0.0, 0.0);
+  const Mesh m = Mesh::from_triangles(std::move(p), t);
+  EXPECT_EQ(render(m, constant({1, 1, 1}), kFront, o).rgba,
+            render(unit_square(), constant({1, 1, 1}), kFront, o).rgba);
+}
+
+TEST(Render, ViewsAreTheImagesOfRenderOneByOne) {
+  const Mesh c = cube();
+  const std::vector<Eigen::Vector3f> colors = distinct_colors(c.num_faces());
+  const Shader shader = [&](Face f, const Eigen::Vector3d&) { return colors[f.idx()]; };
+  RenderOptions o;
+  o.width = 90;
+  o.height = 70;
+  for (const bool smooth : {true, false}) {
+    o.smooth_shading = smooth;
+    const std::vector<View> views = default_views(3);
+    const std::vector<Image> all = render_views(c, shader, views, o);
+    ASSERT_EQ(all.size(), views.size());
+    for (std::size_t i = 0; i < views.size(); ++i)
+      EXPECT_EQ(all[i].rgba, render(c, shader, views[i], o).rgba) << i << " " << smooth;
+  }
+  EXPECT_TRUE(render_views(c, shader, {}, o).empty());
+  const std::vector<Image> none = render_views(Mesh(), shader, default_views(2), o);
+  ASSERT_EQ(none.size(), 2U);
+  EXPECT_EQ(count_foreground(none[1], o), 0U);
+  const std::vector<View> bad = {kFront, View{{0, 0, 0}, {0, 1, 0}}};
+  EXPECT_THROW(render_views(c, shader, bad, o), UsageError);
+  EXPECT_THROW(render_views(c, Shader(), default_views(2), o), UsageError);
 }
 
 TEST(Render, DistinctColorsAreSeparated) {

@@ -12,7 +12,6 @@
 #include <string>
 
 #include <rectatlas/mesh/geometry2d.h>
-#include <rectatlas/mesh/parallel.h>
 #include <rectatlas/render/text.h>
 
 namespace rectatlas::atlas {
@@ -156,13 +155,7 @@ render::Image render_views(const chart::ChartSet& cs, const render::Shader& shad
                            const PictureOptions& o) {
   render::RenderOptions ro;
   ro.width = ro.height = o.view_size;
-  const std::vector<render::View> view = render::default_views(o.views);
-  // The rasterizer is single-threaded; the views are drawn side by side.
-  std::vector<render::Image> views(view.size());
-  mesh::parallel_for(view.size(), 1, [&](std::size_t i) {
-    views[i] = render::render(cs.mesh, shader, view[i], ro);
-  });
-  return render::hconcat(views);
+  return render::hconcat(render::render_views(cs.mesh, shader, render::default_views(o.views), ro));
 }
 
 // A checker of o.checker_texels-texel cells in each chart's own texel grid, tinted by chart: the

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include <rectatlas/mesh/geometry2d.h>
+#include <rectatlas/mesh/parallel.h>
 
 namespace rectatlas::render {
 namespace {
@@ -174,37 +175,46 @@ void rasterize_face(Buffers& buf, Index f, std::array<std::int64_t, 3> x,
   }
 }
 
-// Per vertex, 1 when a face uses it: only those are framed and projected.
-std::vector<char> used_vertices(const Mesh& mesh) {
-  std::vector<char> used(mesh.num_vertices(), 0);
-  for (Face f : mesh.faces())
-    for (Vertex v : mesh.vertices(f)) used[v.idx()] = 1;
-  return used;
-}
-
-struct Sphere {
+// What every view of one mesh shares, found once for all the views render_views() draws: the
+// vertices its faces use (only those are framed and projected), the sphere that frames them, and
+// the normals before a view turns them towards its camera.
+struct Framing {
+  std::vector<char> used;
   Eigen::Vector3d centre;
-  double radius;
+  double radius = 1.0;
+  std::vector<Eigen::Vector3d> face_normals;
+  std::vector<Eigen::Vector3f> vertex_normals;  // empty without smooth shading
 };
 
-// Bounding sphere of the face vertices: box centre, farthest vertex.
-Sphere bounding_sphere(const Mesh& mesh, const std::vector<char>& used) {
-  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::Vector3d hi = -lo;
-  for (Vertex v : mesh.vertices())
-    if (used[v.idx()]) {
-      lo = lo.cwiseMin(mesh.position(v));
-      hi = hi.cwiseMax(mesh.position(v));
-    }
+// The bounding sphere of the face vertices is centred on their box (mesh::bounding_box) and
+// reaches the farthest of them. \pre the mesh has faces.
+Framing frame_mesh(const Mesh& mesh, bool smooth_shading) {
+  Framing out;
+  out.used.assign(mesh.num_vertices(), 0);
+  for (Face f : mesh.faces())
+    for (Vertex v : mesh.vertices(f)) out.used[v.idx()] = 1;
+  const mesh::BoundingBox box = mesh::bounding_box(mesh);
   // Halved before the sum and the norm taken stably, so that coordinates near 1e300 do not
   // overflow.
-  const Eigen::Vector3d centre = 0.5 * lo + 0.5 * hi;
+  out.centre = 0.5 * box.min + 0.5 * box.max;
   double radius = 0.0;
-  for (Vertex v : mesh.vertices())
-    if (used[v.idx()]) radius = std::max(radius, (mesh.position(v) - centre).stableNorm());
-  if (!std::isfinite(radius)) throw UsageError("render: the mesh has non-finite positions");
-  if (radius <= 0.0) radius = 1.0;
-  return {centre, radius};
+  for (Vertex v : mesh.vertices()) {
+    if (!out.used[v.idx()]) continue;
+    const Eigen::Vector3d& p = mesh.position(v);
+    if (!p.allFinite())
+      throw UsageError(fmt::format("render: vertex {} has a non-finite position", v.idx()));
+    radius = std::max(radius, (p - out.centre).stableNorm());
+  }
+  if (!std::isfinite(radius)) throw UsageError("render: the mesh's extent overflows a double");
+  if (radius > 0.0) out.radius = radius;
+  out.face_normals.resize(mesh.num_faces());
+  for (Face f : mesh.faces()) out.face_normals[f.idx()] = mesh::face_normal(mesh, f);
+  if (smooth_shading) {
+    const std::vector<Eigen::Vector3d> vn = mesh::vertex_normals(mesh);
+    out.vertex_normals.resize(vn.size());
+    for (std::size_t i = 0; i < vn.size(); ++i) out.vertex_normals[i] = vn[i].cast<float>();
+  }
+  return out;
 }
 
 // The vertices in fixed-point sample coordinates (y down) and normalized depth.
@@ -213,20 +223,20 @@ struct Projected {
   std::vector<float> z;
 };
 
-Projected project(const Mesh& mesh, const std::vector<char>& used, const Sphere& sphere,
-                  const Frame& frame, int frame_w, int frame_h, double margin) {
-  const double scale = 0.5 * std::min(frame_w, frame_h) / (sphere.radius * (1.0 + margin));
+Projected project(const Mesh& mesh, const Framing& framing, const Frame& frame, int frame_w,
+                  int frame_h, double margin) {
+  const double scale = 0.5 * std::min(frame_w, frame_h) / (framing.radius * (1.0 + margin));
   const std::size_t nv = mesh.num_vertices();
   Projected out{std::vector<std::int64_t>(nv), std::vector<std::int64_t>(nv),
                 std::vector<float>(nv)};
   for (Vertex v : mesh.vertices()) {
-    if (!used[v.idx()]) continue;
-    const Eigen::Vector3d d = mesh.position(v) - sphere.centre;
+    if (!framing.used[v.idx()]) continue;
+    const Eigen::Vector3d d = mesh.position(v) - framing.centre;
     const double x = 0.5 * frame_w + scale * d.dot(frame.right);
     const double y = 0.5 * frame_h - scale * d.dot(frame.up);
     out.x[v.idx()] = static_cast<std::int64_t>(std::llround(x * static_cast<double>(kSubOne)));
     out.y[v.idx()] = static_cast<std::int64_t>(std::llround(y * static_cast<double>(kSubOne)));
-    out.z[v.idx()] = static_cast<float>(d.dot(frame.forward) / sphere.radius);
+    out.z[v.idx()] = static_cast<float>(d.dot(frame.forward) / framing.radius);
   }
   return out;
 }
@@ -271,8 +281,8 @@ Bands bin_faces(const Mesh& mesh, const Projected& at, int frame_h, int band_row
 // camera using the face normal's side), and the shader's albedo.
 class Shading {
  public:
-  Shading(const Mesh& mesh, const Shader& shader, const Frame& frame, const Projected& at,
-          const RenderOptions& options)
+  Shading(const Mesh& mesh, const Shader& shader, const Frame& frame, const Framing& framing,
+          const Projected& at, const RenderOptions& options)
       : mesh_(mesh),
         shader_(shader),
         at_(at),
@@ -280,23 +290,18 @@ class Shading {
         outline_(options.outline_faces),
         face_normals_(mesh.num_faces()),
         face_side_(mesh.num_faces(), 1.0F),
+        vertex_normals_(framing.vertex_normals),
         to_light_((-frame.forward).cast<float>()),
         ambient_(static_cast<float>(options.ambient)),
         outline_half_(static_cast<float>(0.5 * options.outline_width * options.supersample)),
         outline_keep_(static_cast<float>(1.0 - options.outline_darkness)) {
     for (Face f : mesh.faces()) {
-      Eigen::Vector3d n = mesh::face_normal(mesh, f);
+      Eigen::Vector3d n = framing.face_normals[f.idx()];
       if (n.dot(frame.forward) > 0.0) {
         n = -n;
         face_side_[f.idx()] = -1.0F;
       }
       face_normals_[f.idx()] = n.cast<float>();
-    }
-    if (smooth_) {
-      const std::vector<Eigen::Vector3d> vn = mesh::vertex_normals(mesh);
-      vertex_normals_.resize(mesh.num_vertices());
-      for (std::size_t i = 0; i < vertex_normals_.size(); ++i)
-        vertex_normals_[i] = vn[i].cast<float>();
     }
   }
 
@@ -356,7 +361,7 @@ class Shading {
   bool smooth_, outline_;
   std::vector<Eigen::Vector3f> face_normals_;
   std::vector<float> face_side_;  // -1 where the face's own normal points away
-  std::vector<Eigen::Vector3f> vertex_normals_;
+  const std::vector<Eigen::Vector3f>& vertex_normals_;
   Eigen::Vector3f to_light_;
   float ambient_, outline_half_, outline_keep_;
 };
@@ -430,24 +435,21 @@ void shade_band(const Buffers& buf, int ss, const Shading& shade, const Eigen::V
   }
 }
 
-}  // namespace
+Image background(const RenderOptions& options) {
+  const auto& bg8 = options.background;
+  return Image(options.width, options.height, {bg8[0], bg8[1], bg8[2], 255});
+}
 
-Image render(const Mesh& mesh, const Shader& shader, const View& view,
-             const RenderOptions& options) {
-  check_options(options);
-  if (!shader) throw UsageError("render: empty shader");
-  const Frame frame = make_frame(view);
+// One view of a framed mesh. \pre the options are checked, the mesh has faces.
+Image draw(const Mesh& mesh, const Shader& shader, const Frame& frame, const Framing& framing,
+           const RenderOptions& options) {
   const int ss = options.supersample;
   const auto& bg8 = options.background;
-  Image image(options.width, options.height, {bg8[0], bg8[1], bg8[2], 255});
-  if (mesh.empty()) return image;
-
-  const std::vector<char> used = used_vertices(mesh);
+  Image image = background(options);
   Buffers buf;
   buf.w = options.width * ss;
   const int frame_h = options.height * ss;
-  const Projected at =
-      project(mesh, used, bounding_sphere(mesh, used), frame, buf.w, frame_h, options.margin);
+  const Projected at = project(mesh, framing, frame, buf.w, frame_h, options.margin);
 
   // The frame is drawn in bands of kBandPixels pixel rows whose buffers stay in cache and are
   // reused, instead of one W·H·ss² buffer per view (13 MB at 640² and 2 × 2 samples, most of
@@ -459,7 +461,7 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
   buf.depth.resize(static_cast<std::size_t>(buf.w) * static_cast<std::size_t>(band_rows));
   buf.face.resize(buf.depth.size());
 
-  const Shading shading(mesh, shader, frame, at, options);
+  const Shading shading(mesh, shader, frame, framing, at, options);
   const Eigen::Vector3f bg(srgb8_to_linear(bg8[0]), srgb8_to_linear(bg8[1]),
                            srgb8_to_linear(bg8[2]));
   std::vector<Hit> hits;
@@ -471,6 +473,36 @@ Image render(const Mesh& mesh, const Shader& shader, const View& view,
     shade_band(buf, ss, shading, bg, hits, image);
   }
   return image;
+}
+
+}  // namespace
+
+Image render(const Mesh& mesh, const Shader& shader, const View& view,
+             const RenderOptions& options) {
+  check_options(options);
+  if (!shader) throw UsageError("render: empty shader");
+  const Frame frame = make_frame(view);
+  if (mesh.empty()) return background(options);
+  return draw(mesh, shader, frame, frame_mesh(mesh, options.smooth_shading), options);
+}
+
+std::vector<Image> render_views(const Mesh& mesh, const Shader& shader, std::span<const View> views,
+                                const RenderOptions& options) {
+  check_options(options);
+  if (!shader) throw UsageError("render: empty shader");
+  std::vector<Frame> frames;
+  frames.reserve(views.size());
+  for (const View& v : views) frames.push_back(make_frame(v));
+  std::vector<Image> images(views.size());
+  if (mesh.empty()) {
+    for (Image& im : images) im = background(options);
+    return images;
+  }
+  const Framing framing = frame_mesh(mesh, options.smooth_shading);
+  mesh::parallel_for(views.size(), 1, [&](std::size_t i) {
+    images[i] = draw(mesh, shader, frames[i], framing, options);
+  });
+  return images;
 }
 
 Image render_face_colors(const Mesh& mesh, std::span<const Eigen::Vector3f> face_colors,

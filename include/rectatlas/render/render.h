@@ -3,9 +3,10 @@
 //! \brief A small, deterministic software rasterizer for pictures of meshes (charts, previews).
 //!
 //! Orthographic camera framing the mesh's bounding sphere, z-buffer, headlight Lambert lighting
-//! (two-sided, flat or smooth), optional supersampling and face outlines. Single-threaded and
-//! free of floating-point races: the same mesh, shader, view and options give byte-identical
-//! images. Colours passed in and out of shaders are linear RGB in [0, 1]; images hold 8-bit sRGB.
+//! (two-sided, flat or smooth), optional supersampling and face outlines. A view is drawn by one
+//! thread (render_views() draws several at once) free of floating-point races: the same mesh,
+//! shader, view and options give byte-identical images. Colours passed in and out of shaders are
+//! linear RGB in [0, 1]; images hold 8-bit sRGB.
 
 #include <rectatlas/mesh/handle.h>
 #include <rectatlas/mesh/mesh.h>
@@ -86,7 +87,8 @@ struct RenderOptions {
 //! The albedo at a point of a face: linear RGB, nominally in [0, 1] (clamped after lighting).
 //! `barycentric` holds the weights of mesh.vertices(face) in that order, each in [0, 1],
 //! summing to 1. Called once per face seen in a pixel (at the centroid of the samples it covers
-//! there), in a fixed order, from the calling thread.
+//! there), in a fixed order, from the calling thread (render_views(): from the thread drawing that
+//! view, several views at once).
 using Shader = std::function<Eigen::Vector3f(Face face, const Eigen::Vector3d& barycentric)>;
 
 //! Renders the mesh from `view`: orthographic projection framing the bounding sphere of the
@@ -100,6 +102,12 @@ using Shader = std::function<Eigen::Vector3f(Face face, const Eigen::Vector3d& b
 //! the shader is empty, or a face has a vertex with a non-finite position.
 Image render(const Mesh& mesh, const Shader& shader, const View& view,
              const RenderOptions& options = {});
+
+//! render() from each of `views`, in parallel in the caller's task arena: the same images, with
+//! the mesh framed once for all of them (its face vertices, their bounding sphere, the normals).
+//! \throws UsageError as render(), before any view is drawn.
+std::vector<Image> render_views(const Mesh& mesh, const Shader& shader, std::span<const View> views,
+                                const RenderOptions& options = {});
 
 //! render() with one constant linear-RGB colour per face (e.g. from distinct_colors()).
 //! \throws UsageError when face_colors.size() != mesh.num_faces(), or as render().
