@@ -41,7 +41,7 @@ unsigned sides_of(const Eigen::Vector2d& t, const chart::ChartRectangle& r) {
 }
 
 double along(Side s, const Eigen::Vector2d& t) {
-  return s == Side::Bottom || s == Side::Top ? t.x() : t.y();
+  return s == Side::kBottom || s == Side::kTop ? t.x() : t.y();
 }
 
 // One chart's view of a boundary edge: its chart and the texel coordinates of its two ends,

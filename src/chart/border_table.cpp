@@ -35,20 +35,20 @@ Placed place_step(std::int64_t offset, std::int64_t texels, const ChartRectangle
 
 std::string_view side_name(Side side) {
   switch (side) {
-    case Side::Bottom: return "bottom";
-    case Side::Right: return "right";
-    case Side::Top: return "top";
-    case Side::Left: return "left";
+    case Side::kBottom: return "bottom";
+    case Side::kRight: return "right";
+    case Side::kTop: return "top";
+    case Side::kLeft: return "left";
   }
   return "?";
 }
 
 std::array<std::int64_t, 2> side_sample(Side side, std::int64_t along, const ChartRectangle& r) {
   switch (side) {
-    case Side::Bottom: return {along, 0};
-    case Side::Right: return {r.width, along};
-    case Side::Top: return {along, r.height};
-    case Side::Left: return {0, along};
+    case Side::kBottom: return {along, 0};
+    case Side::kRight: return {r.width, along};
+    case Side::kTop: return {along, r.height};
+    case Side::kLeft: return {0, along};
   }
   return {0, 0};
 }

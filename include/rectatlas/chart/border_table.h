@@ -16,7 +16,7 @@
 
 namespace rectatlas::chart {
 
-enum class Side : std::uint8_t { Bottom = 0, Right = 1, Top = 2, Left = 3 };
+enum class Side : std::uint8_t { kBottom = 0, kRight = 1, kTop = 2, kLeft = 3 };
 
 //! "bottom", "right", "top" or "left".
 std::string_view side_name(Side side);
@@ -26,12 +26,12 @@ std::string_view side_name(Side side);
 //! begin + t is the neighbour's sample neighbour_begin + t, or neighbour_begin + texels − t when
 //! `reversed`. End samples are shared with the adjacent run (and with corner or fixed vertices).
 struct BorderRun {
-  Side side = Side::Bottom;
+  Side side = Side::kBottom;
   std::int64_t begin = 0;
   std::int64_t texels = 0;
   Index segment = kInvalidIndex;   //!< index into Borders::segments
   Index neighbour = kInvalidIndex;  //!< kInvalidIndex on the mesh boundary; the chart itself on a seam
-  Side neighbour_side = Side::Bottom;
+  Side neighbour_side = Side::kBottom;
   std::int64_t neighbour_begin = 0;
   bool reversed = false;
 };
