@@ -19,7 +19,9 @@ namespace {
 using namespace rectatlas;
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+double since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
 
 void run(const char* name, const Mesh& mesh, const chart::ChartOptions& o, const char* paper) {
   const auto t0 = Clock::now();
@@ -50,9 +52,12 @@ int main(int argc, char** argv) {
   chart::ChartOptions o;
   bool scaling = true;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--resolution") == 0 && i + 1 < argc) o.resolution = std::atoi(argv[++i]);
-    else if (std::strcmp(argv[i], "--threads") == 0 && i + 1 < argc) o.threads = std::atoi(argv[++i]);
-    else if (std::strcmp(argv[i], "--skip-scaling") == 0) scaling = false;
+    if (std::strcmp(argv[i], "--resolution") == 0 && i + 1 < argc)
+      o.resolution = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--threads") == 0 && i + 1 < argc)
+      o.threads = std::atoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--skip-scaling") == 0)
+      scaling = false;
   }
   std::printf("Phase II at --resolution %d (SE/PE/TE of the paper's Table 1 in brackets)\n\n",
               o.resolution);

@@ -18,9 +18,9 @@ struct Paper {
   const char* tris;
   const char* charts;
   const char* se_pe_te;
-  const char* cluster;   // seconds (triangles/s)
-  const char* param;     // seconds (triangles/s)
-  const char* packing;   // seconds (charts/s)
+  const char* cluster;  // seconds (triangles/s)
+  const char* param;    // seconds (triangles/s)
+  const char* packing;  // seconds (charts/s)
 };
 
 constexpr Paper kPaper[] = {

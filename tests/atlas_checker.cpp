@@ -122,9 +122,9 @@ AtlasCheck check_atlas_output(const std::string& dir) {
       fail("chart " + std::to_string(rect.size()) + " is on a texture atlas.json does not list");
       return r;
     }
-    rect.push_back({c["x"].get<long>(), c["y"].get<long>(), c["w"].get<long>(),
-                    c["h"].get<long>(), c["faces"].get<long>(), c.value("rotated", false), t,
-                    textures[t][0], textures[t][1]});
+    rect.push_back({c["x"].get<long>(), c["y"].get<long>(), c["w"].get<long>(), c["h"].get<long>(),
+                    c["faces"].get<long>(), c.value("rotated", false), t, textures[t][0],
+                    textures[t][1]});
   }
   r.charts = rect.size();
   r.faces = obj.f.size();
@@ -175,8 +175,9 @@ AtlasCheck check_atlas_output(const std::string& dir) {
       vt_chart[c.t] = k;
       const double dx = obj.vt[c.t][0] * rect[k].W - 0.5 - rect[k].x;
       const double dy = obj.vt[c.t][1] * rect[k].H - 0.5 - rect[k].y;
-      texels[static_cast<std::size_t>(c.t)] = rect[k].rotated ? std::array<double, 2>{dy, rect[k].h - dx}
-                                   : std::array<double, 2>{dx, dy};
+      texels[static_cast<std::size_t>(c.t)] = rect[k].rotated
+                                                  ? std::array<double, 2>{dy, rect[k].h - dx}
+                                                  : std::array<double, 2>{dx, dy};
     }
   }
   for (std::size_t k = 0; k < rect.size(); ++k)
@@ -197,8 +198,8 @@ AtlasCheck check_atlas_output(const std::string& dir) {
       if (q[k][0] < -tol || q[k][0] > p.w + tol || q[k][1] < -tol || q[k][1] > p.h + tol)
         fail("face " + std::to_string(f) + " leaves its chart's rectangle");
     }
-    const double A = 0.5 * cross2(q[1][0] - q[0][0], q[1][1] - q[0][1], q[2][0] - q[0][0],
-                                  q[2][1] - q[0][1]);
+    const double A =
+        0.5 * cross2(q[1][0] - q[0][0], q[1][1] - q[0][1], q[2][0] - q[0][0], q[2][1] - q[0][1]);
     if (!(A > 0.0)) {
       fail("face " + std::to_string(f) + " has UV area " + std::to_string(A));
       continue;
@@ -250,11 +251,15 @@ AtlasCheck check_atlas_output(const std::string& dir) {
         border[{u, v}].push_back({static_cast<long>(k), e});
       }
     }
-    const long chi = static_cast<long>(nodes[k].size()) - static_cast<long>(edges[k].size()) + count[k];
-    if (chi != 1) fail("chart " + std::to_string(k) + " has Euler characteristic " + std::to_string(chi));
+    const long chi =
+        static_cast<long>(nodes[k].size()) - static_cast<long>(edges[k].size()) + count[k];
+    if (chi != 1)
+      fail("chart " + std::to_string(k) + " has Euler characteristic " + std::to_string(chi));
     for (const auto& [c, d] : degree)
       if (d != 2) fail("chart " + std::to_string(k) + "'s boundary is not one simple loop");
-    if (boundary < 3) fail("chart " + std::to_string(k) + " has a boundary of " + std::to_string(boundary) + " edges");
+    if (boundary < 3)
+      fail("chart " + std::to_string(k) + " has a boundary of " + std::to_string(boundary) +
+           " edges");
     // Invariant 2 (boundary): every boundary node on a side, and the four corners are nodes.
     const Rect& p = rect[k];
     const double tol = 1e-6 * std::max(p.w, p.h);
@@ -263,10 +268,12 @@ AtlasCheck check_atlas_output(const std::string& dir) {
       const auto t = texel(static_cast<long>(k), c.t);
       const bool on_x = std::abs(t[0]) <= tol || std::abs(t[0] - p.w) <= tol;
       const bool on_y = std::abs(t[1]) <= tol || std::abs(t[1] - p.h) <= tol;
-      if (!on_x && !on_y) fail("chart " + std::to_string(k) + " has a boundary vertex off its rectangle");
+      if (!on_x && !on_y)
+        fail("chart " + std::to_string(k) + " has a boundary vertex off its rectangle");
       corners += on_x && on_y ? 1 : 0;
     }
-    if (corners != 4) fail("chart " + std::to_string(k) + " has " + std::to_string(corners) + " corner vertices");
+    if (corners != 4)
+      fail("chart " + std::to_string(k) + " has " + std::to_string(corners) + " corner vertices");
   }
 
   // Invariant 3: the two sides of every border edge at mirrored texel offsets along their sides,
@@ -277,16 +284,33 @@ AtlasCheck check_atlas_output(const std::string& dir) {
     const auto ta = texel(k, a.t);
     const auto tb = texel(k, b.t);
     const double w = static_cast<double>(p.w), h = static_cast<double>(p.h);
-    if (std::abs(ta[1]) <= tol && std::abs(tb[1]) <= tol) { oa = ta[0]; ob = tb[0]; return true; }
-    if (std::abs(ta[0] - w) <= tol && std::abs(tb[0] - w) <= tol) { oa = w + ta[1]; ob = w + tb[1]; return true; }
-    if (std::abs(ta[1] - h) <= tol && std::abs(tb[1] - h) <= tol) { oa = w + h + w - ta[0]; ob = w + h + w - tb[0]; return true; }
-    if (std::abs(ta[0]) <= tol && std::abs(tb[0]) <= tol) { oa = 2 * w + h + h - ta[1]; ob = 2 * w + h + h - tb[1]; return true; }
+    if (std::abs(ta[1]) <= tol && std::abs(tb[1]) <= tol) {
+      oa = ta[0];
+      ob = tb[0];
+      return true;
+    }
+    if (std::abs(ta[0] - w) <= tol && std::abs(tb[0] - w) <= tol) {
+      oa = w + ta[1];
+      ob = w + tb[1];
+      return true;
+    }
+    if (std::abs(ta[1] - h) <= tol && std::abs(tb[1] - h) <= tol) {
+      oa = w + h + w - ta[0];
+      ob = w + h + w - tb[0];
+      return true;
+    }
+    if (std::abs(ta[0]) <= tol && std::abs(tb[0]) <= tol) {
+      oa = 2 * w + h + h - ta[1];
+      ob = 2 * w + h + h - tb[1];
+      return true;
+    }
     return false;
   };
   for (const auto& [edge, sides] : border) {
     if (sides.size() == 1) continue;  // on the mesh boundary
     if (sides.size() != 2) {
-      fail("mesh edge " + std::to_string(edge.first + 1) + "-" + std::to_string(edge.second + 1) + " is on " + std::to_string(sides.size()) + " chart boundaries");
+      fail("mesh edge " + std::to_string(edge.first + 1) + "-" + std::to_string(edge.second + 1) +
+           " is on " + std::to_string(sides.size()) + " chart boundaries");
       continue;
     }
     double o[2][2];
@@ -308,7 +332,9 @@ AtlasCheck check_atlas_output(const std::string& dir) {
     for (double p : {perimeter(sides[0].first), perimeter(sides[1].first)})
       d = std::min(d, std::abs(d - p));
     if (d > 1e-6 || std::abs(s0 - std::round(s0)) > 1e-6)
-      fail("border edge " + std::to_string(edge.first + 1) + "-" + std::to_string(edge.second + 1) + " between charts " + std::to_string(sides[0].first) + " and " + std::to_string(sides[1].first) + " is not texel-matched");
+      fail("border edge " + std::to_string(edge.first + 1) + "-" + std::to_string(edge.second + 1) +
+           " between charts " + std::to_string(sides[0].first) + " and " +
+           std::to_string(sides[1].first) + " is not texel-matched");
     ++r.border_edges;
   }
 
@@ -332,8 +358,13 @@ AtlasCheck check_atlas_output(const std::string& dir) {
     for (std::size_t k = 0; k < rect.size(); ++k) {
       double next[4] = {0, 0, 0, 0};
       for (const auto& x : j["borders"][k]) {
-        Run run{side_index(x["side"].get<std::string>()), x["begin"].get<double>(),
-                x["texels"].get<double>(), 0.0, -1, -1, false};
+        Run run{side_index(x["side"].get<std::string>()),
+                x["begin"].get<double>(),
+                x["texels"].get<double>(),
+                0.0,
+                -1,
+                -1,
+                false};
         if (!x["neighbour"].is_null()) {
           run.neighbour = x["neighbour"].get<long>();
           run.neighbour_side = side_index(x["neighbour_side"].get<std::string>());
@@ -399,11 +430,14 @@ AtlasCheck check_atlas_output(const std::string& dir) {
 
   // Invariant 5: the reported metrics agree with the files.
   const auto& m = j["metrics"];
-  if (std::abs(m["stretch_efficiency"].get<double>() - r.stretch_efficiency) > 1e-6 * r.stretch_efficiency + 1e-9)
-    fail("atlas.json's SE " + std::to_string(m["stretch_efficiency"].get<double>()) + " is not the recomputed " + std::to_string(r.stretch_efficiency));
+  if (std::abs(m["stretch_efficiency"].get<double>() - r.stretch_efficiency) >
+      1e-6 * r.stretch_efficiency + 1e-9)
+    fail("atlas.json's SE " + std::to_string(m["stretch_efficiency"].get<double>()) +
+         " is not the recomputed " + std::to_string(r.stretch_efficiency));
   if (std::abs(m["packing_efficiency"].get<double>() - r.packing_efficiency) > 1e-9)
     fail("atlas.json's PE is not Σ w·h / Σ texture areas");
-  if (std::abs(m["texture_efficiency"].get<double>() - r.stretch_efficiency * r.packing_efficiency) > 1e-6)
+  if (std::abs(m["texture_efficiency"].get<double>() -
+               r.stretch_efficiency * r.packing_efficiency) > 1e-6)
     fail("atlas.json's TE is not SE · PE");
   return r;
 }

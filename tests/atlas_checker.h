@@ -34,7 +34,7 @@ struct AtlasCheck {
   std::vector<std::string> violations;  //!< empty when every invariant holds
   std::size_t charts = 0;
   std::size_t faces = 0;
-  std::size_t border_edges = 0;  //!< chart-boundary edges matched with their other side
+  std::size_t border_edges = 0;     //!< chart-boundary edges matched with their other side
   double stretch_efficiency = 0.0;  //!< recomputed from mesh.obj
   double packing_efficiency = 0.0;  //!< recomputed from atlas.json's rectangles
 };

@@ -50,10 +50,10 @@ TEST(AtlasPictures, StretchColoursFollowTheSampling) {
   const render::Image skewed = atlas::stretch_picture(c.cs, c.packed);
   const auto rectangle_pixel = [&](std::size_t k) {
     // A quarter of the way into the rectangle: inside the shrunk faces of chart 0 too.
-    const Eigen::Vector2d q = atlas::atlas_position(
-        c.packed.charts[k], c.cs.rectangles[k],
-        {0.25 * static_cast<double>(c.cs.rectangles[k].width),
-         0.25 * static_cast<double>(c.cs.rectangles[k].height)});
+    const Eigen::Vector2d q =
+        atlas::atlas_position(c.packed.charts[k], c.cs.rectangles[k],
+                              {0.25 * static_cast<double>(c.cs.rectangles[k].width),
+                               0.25 * static_cast<double>(c.cs.rectangles[k].height)});
     return skewed.at(static_cast<int>(q.x()), static_cast<int>(c.packed.height - 1 - q.y()));
   };
   const auto under = rectangle_pixel(0), over = rectangle_pixel(1);
@@ -88,8 +88,8 @@ TEST(AtlasPictures, LayoutShowsEveryChartId) {
   // Each block's centre holds its label: white paper or dark ink, not the chart's colour.
   for (std::size_t k = 0; k < c.cs.rectangles.size(); ++k) {
     const auto p = centre(im, c, k);
-    const bool label = (p[0] == 255 && p[1] == 255 && p[2] == 255) ||
-                       (p[0] == 20 && p[1] == 20 && p[2] == 20);
+    const bool label =
+        (p[0] == 255 && p[1] == 255 && p[2] == 255) || (p[0] == 20 && p[1] == 20 && p[2] == 20);
     EXPECT_TRUE(label) << "chart " << k << " has no id at its centre";
   }
 }

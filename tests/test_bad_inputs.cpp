@@ -5,8 +5,8 @@
 // the same message. Also what the commands say on stderr about inputs they read and repaired.
 
 #include <gtest/gtest.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/repair.h>
 
 #include <cstdio>

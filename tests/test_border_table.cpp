@@ -194,7 +194,9 @@ TEST_P(BorderTableShapes, RebuiltFromTheMesh) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Builtin, BorderTableShapes, testing::ValuesIn(shapes::all_shapes()),
-                         [](const auto& info) { return std::string(shapes::shape_name(info.param)); });
+                         [](const auto& info) {
+                           return std::string(shapes::shape_name(info.param));
+                         });
 
 TEST(BorderTable, SmallShapes) {
   for (const Mesh& m : {shapes::tetrahedron(), shapes::single_triangle(), shapes::torus(12, 8),

@@ -1,7 +1,7 @@
 #include <rectatlas/chart/borders.h>
 #include <rectatlas/cluster/cluster.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/repair.h>
 #include <rectatlas/mesh/shapes.h>
 

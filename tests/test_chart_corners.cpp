@@ -1,8 +1,8 @@
 #include <rectatlas/chart/corners.h>
 #include <rectatlas/chart/embed.h>
 #include <rectatlas/cluster/cluster.h>
-#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>

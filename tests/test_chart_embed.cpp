@@ -1,6 +1,6 @@
 #include <rectatlas/chart/embed.h>
-#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/shapes.h>
 #include <rectatlas/param/stretch.h>
 

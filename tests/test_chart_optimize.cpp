@@ -47,8 +47,8 @@ TEST(ChartOptimize, FixedBorderLeavesTheBoundaryAlone) {
     for (int k = 0; k < 3; ++k) {
       const Eigen::Vector2d& u = original[f.idx()][k];
       const chart::ChartRectangle& r = cs.rectangles[cs.clustering.face_cluster[f.idx()]];
-      const bool on_side = u.x() == 0.0 || u.y() == 0.0 || u.x() == double(r.width) ||
-                           u.y() == double(r.height);
+      const bool on_side =
+          u.x() == 0.0 || u.y() == 0.0 || u.x() == double(r.width) || u.y() == double(r.height);
       if (on_side)
         EXPECT_EQ(cs.corner_uv[f.idx()][k], u) << "face " << f.idx();
       else
@@ -70,9 +70,8 @@ TEST(ChartOptimize, ZeroSweepsChangeNothingAndBadSizesThrow) {
   EXPECT_EQ(cs.corner_uv, original);
   auto shorter = cs.corner_uv;
   shorter.pop_back();
-  EXPECT_THROW(
-      chart::optimize_stretch(cs.mesh, cs.clustering, cs.borders, cs.rectangles, shorter),
-      UsageError);
+  EXPECT_THROW(chart::optimize_stretch(cs.mesh, cs.clustering, cs.borders, cs.rectangles, shorter),
+               UsageError);
   o.sweeps = -1;
   EXPECT_THROW(
       chart::optimize_stretch(cs.mesh, cs.clustering, cs.borders, cs.rectangles, cs.corner_uv, o),

@@ -1,8 +1,8 @@
-#include <rectatlas/param/embedding.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/shapes.h>
-#include <rectatlas/param/stretch.h>
 #include <rectatlas/mesh/topology.h>
+#include <rectatlas/param/embedding.h>
+#include <rectatlas/param/stretch.h>
 
 #include <gtest/gtest.h>
 

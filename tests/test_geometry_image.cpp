@@ -2,14 +2,14 @@
 // the OpenEXR writer.
 
 #include <rectatlas/atlas/atlas.h>
+#include <rectatlas/atlas/geometry_image.h>
 #include <rectatlas/atlas/pictures.h>
 #include <rectatlas/atlas/texture.h>
 #include <rectatlas/chart/chart.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
-#include <rectatlas/atlas/geometry_image.h>
-#include <rectatlas/writers/exr.h>
 #include <rectatlas/mesh/shapes.h>
+#include <rectatlas/writers/exr.h>
 
 #include <gtest/gtest.h>
 

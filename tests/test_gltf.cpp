@@ -1,12 +1,12 @@
 // The glTF 2.0 binary writer: read back with tinygltf, and checked by the Khronos validator.
 
 #include <rectatlas/atlas/atlas.h>
+#include <rectatlas/atlas/geometry_image.h>
 #include <rectatlas/atlas/texture.h>
 #include <rectatlas/chart/chart.h>
 #include <rectatlas/mesh/error.h>
-#include <rectatlas/atlas/geometry_image.h>
-#include <rectatlas/writers/glb.h>
 #include <rectatlas/mesh/shapes.h>
+#include <rectatlas/writers/glb.h>
 
 #include <gtest/gtest.h>
 #include <tiny_gltf.h>

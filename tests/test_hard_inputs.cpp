@@ -4,9 +4,9 @@
 // texels; never wall time) and on the quality it gets.
 
 #include <rectatlas/mesh/geometry.h>
-#include <rectatlas/pipeline/make_atlas.h>
 #include <rectatlas/mesh/repair.h>
 #include <rectatlas/mesh/shapes.h>
+#include <rectatlas/pipeline/make_atlas.h>
 
 #include <gtest/gtest.h>
 

@@ -3,11 +3,11 @@
 // never ask for more (mesh::arena_threads). The results are those of one thread.
 
 #include <gtest/gtest.h>
+#include <rectatlas/atlas/geometry_image.h>
 #include <rectatlas/chart/chart.h>
 #include <rectatlas/cluster/cluster.h>
-#include <rectatlas/atlas/geometry_image.h>
-#include <rectatlas/pipeline/make_atlas.h>
 #include <rectatlas/mesh/shapes.h>
+#include <rectatlas/pipeline/make_atlas.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/parallel_for.h>

@@ -6,8 +6,8 @@
 #include <rectatlas/atlas/atlas.h>
 #include <rectatlas/chart/chart.h>
 #include <rectatlas/cluster/cluster.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/write.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>

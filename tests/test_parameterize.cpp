@@ -1,8 +1,8 @@
 // Phase II as one call: chart::parameterize and its invariant checker.
 
 #include <rectatlas/chart/chart.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <gtest/gtest.h>

@@ -1,8 +1,8 @@
 // rectatlas::make_atlas: the whole method in one call, as the CLI's `atlas` runs it.
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
-#include <rectatlas/pipeline/make_atlas.h>
 #include <rectatlas/mesh/shapes.h>
+#include <rectatlas/pipeline/make_atlas.h>
 
 #include <gtest/gtest.h>
 
@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include "pipeline/canonical_frame.h"
 #include "helpers.h"
+#include "pipeline/canonical_frame.h"
 
 namespace rectatlas {
 namespace {

@@ -1,8 +1,8 @@
 // OBJ reader: every supported construct and every error message, on in-memory files.
 
 #include <gtest/gtest.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <string>
 #include <vector>

@@ -2,8 +2,8 @@
 // and every error message.
 
 #include <gtest/gtest.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <array>
 #include <cmath>

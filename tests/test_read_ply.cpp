@@ -2,8 +2,8 @@
 // properties and elements, and every error message.
 
 #include <gtest/gtest.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <bit>
 #include <cstdint>

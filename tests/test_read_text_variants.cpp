@@ -5,8 +5,8 @@
 // extension).
 
 #include <gtest/gtest.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <cstdint>
 #include <cstring>

@@ -1,7 +1,7 @@
 // Every mesh in ../shared/meshes loads, validates and has the statistics its README lists.
 
-#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/topology.h>
 
 #include <gtest/gtest.h>

@@ -19,7 +19,7 @@ using UV = std::array<Eigen::Vector2d, 3>;
 
 // A right triangle in a tilted plane, and its isometric flattening (same edge lengths).
 P3 tilted() {
-  const Eigen::Vector3d u = Eigen::Vector3d(1, 2, 2) / 3.0;  // unit
+  const Eigen::Vector3d u = Eigen::Vector3d(1, 2, 2) / 3.0;   // unit
   const Eigen::Vector3d w = Eigen::Vector3d(2, -2, 1) / 3.0;  // unit, ⟂ u
   const Eigen::Vector3d o(0.3, -1.0, 5.0);
   return {o, o + 2.0 * u, o + 1.5 * w};
@@ -45,7 +45,8 @@ TEST(Stretch, IsometryIsOne) {
 TEST(Stretch, RotatedAndTranslatedUvIsStillAnIsometry) {
   const double c = std::cos(0.7), sn = std::sin(0.7);
   UV uv = flat();
-  for (auto& q : uv) q = Eigen::Vector2d(c * q.x() - sn * q.y() + 4.0, sn * q.x() + c * q.y() - 2.0);
+  for (auto& q : uv)
+    q = Eigen::Vector2d(c * q.x() - sn * q.y() + 4.0, sn * q.x() + c * q.y() - 2.0);
   const FaceStretch s = face_stretch(tilted(), uv);
   EXPECT_NEAR(s.l2, 1.0, 1e-13);
   EXPECT_NEAR(s.linf, 1.0, 1e-13);

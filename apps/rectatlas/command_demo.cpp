@@ -1,5 +1,5 @@
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/write.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <fmt/format.h>

@@ -1,7 +1,7 @@
 #include "output_dir.h"
 
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/write.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <fmt/format.h>

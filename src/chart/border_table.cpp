@@ -26,29 +26,38 @@ Placed place_step(std::int64_t offset, std::int64_t texels, const ChartRectangle
     if (s < 2) return {static_cast<Side>(s), p, true};
     return {static_cast<Side>(s), lengths[s] - p - texels, false};
   }
-  throw MethodError(fmt::format("border table: a step of chart {} at offset {} ({} texels) "
-                                "straddles a corner",
-                                chart, offset, texels));
+  throw MethodError(
+      fmt::format("border table: a step of chart {} at offset {} ({} texels) "
+                  "straddles a corner",
+                  chart, offset, texels));
 }
 
 }  // namespace
 
 std::string_view side_name(Side side) {
   switch (side) {
-    case Side::kBottom: return "bottom";
-    case Side::kRight: return "right";
-    case Side::kTop: return "top";
-    case Side::kLeft: return "left";
+    case Side::kBottom:
+      return "bottom";
+    case Side::kRight:
+      return "right";
+    case Side::kTop:
+      return "top";
+    case Side::kLeft:
+      return "left";
   }
   return "?";
 }
 
 std::array<std::int64_t, 2> side_sample(Side side, std::int64_t along, const ChartRectangle& r) {
   switch (side) {
-    case Side::kBottom: return {along, 0};
-    case Side::kRight: return {r.width, along};
-    case Side::kTop: return {along, r.height};
-    case Side::kLeft: return {0, along};
+    case Side::kBottom:
+      return {along, 0};
+    case Side::kRight:
+      return {r.width, along};
+    case Side::kTop:
+      return {along, r.height};
+    case Side::kLeft:
+      return {0, along};
   }
   return {0, 0};
 }
@@ -74,7 +83,8 @@ BorderTable border_table(const ChartSet& cs) {
     const Segment& sg = b.segments[s];
     const bool shared = sg.other_chart != kInvalidIndex;
     if (forward[s].chart == kInvalidIndex || (shared && backward[s].chart == kInvalidIndex))
-      throw MethodError(fmt::format("border table: segment {} of chart {} lacks a side", s, sg.chart));
+      throw MethodError(
+          fmt::format("border table: segment {} of chart {} lacks a side", s, sg.chart));
     const auto add = [&](const StepAt& self, const StepAt* other) {
       BorderRun run;
       run.side = self.placed.side;

@@ -13,9 +13,9 @@
 namespace rectatlas::chart::detail {
 
 struct CutSurface {
-  std::vector<Index> corner_node;  // per corner 3f + k, its node
-  std::vector<Index> node_chart;   // per node, its chart
-  std::vector<Vertex> node_vertex; // per node, its mesh vertex
+  std::vector<Index> corner_node;   // per corner 3f + k, its node
+  std::vector<Index> node_chart;    // per node, its chart
+  std::vector<Vertex> node_vertex;  // per node, its mesh vertex
   // Corners of each node: node_corners[node_start[n] .. node_start[n + 1]).
   std::vector<Index> node_start;
   std::vector<Index> node_corners;

@@ -1,6 +1,5 @@
 #include "chart/embedding_cache.h"
 
-
 namespace rectatlas::chart::detail {
 namespace {
 

@@ -5,8 +5,8 @@
 #include <deque>
 #include <limits>
 
-#include "chart/cut_surface.h"
 #include <rectatlas/mesh/union_find.h>
+#include "chart/cut_surface.h"
 
 namespace rectatlas::chart::detail {
 namespace {

@@ -1,7 +1,7 @@
 #include <rectatlas/io/atomic_file.h>
 
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <fmt/format.h>
 

@@ -1,7 +1,7 @@
 // Format dispatch: by extension, else by content.
 
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <bit>
 #include <cstdint>

@@ -6,8 +6,8 @@
 // PolygonSoup::warnings: it may be a misspelt `v` or `f`, and a silently lost vertex shifts every
 // index after it.
 
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <cstdint>
 #include <cstring>

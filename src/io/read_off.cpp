@@ -2,8 +2,8 @@
 // on the header line or the next one, one vertex per line, one face per line with an optional
 // colour after the indices. Normals, colours and texture coordinates are read past, not kept.
 
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <algorithm>
 #include <cstdint>

@@ -4,8 +4,8 @@
 // Debian (README.md: dependencies are Debian packages), and a hand-written one can check every
 // count against the bytes left.
 
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <algorithm>
 #include <bit>

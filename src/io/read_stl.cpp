@@ -2,8 +2,8 @@
 // positions are merged here (first occurrence order, deterministic); anything else (welding
 // near-equal positions) is repair's job.
 
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 
 #include <bit>
 #include <cmath>

@@ -2,8 +2,8 @@
 // the positions bit for bit (binary, or ASCII with 17 significant digits).
 
 #include <fmt/format.h>
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/write.h>
+#include <rectatlas/mesh/error.h>
 
 #include <bit>
 #include <cstdint>

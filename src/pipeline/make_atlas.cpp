@@ -1,7 +1,7 @@
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/geometry.h>
-#include <rectatlas/pipeline/make_atlas.h>
 #include <rectatlas/mesh/refine.h>
+#include <rectatlas/pipeline/make_atlas.h>
 
 #include <fmt/format.h>
 

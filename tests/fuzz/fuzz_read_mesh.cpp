@@ -3,8 +3,8 @@
 // input's last byte picks the extension and the options (so a real file plus one byte is a
 // seed); the bytes before it are the file.
 
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/repair.h>
 
 #include <cstddef>

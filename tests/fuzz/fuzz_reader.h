@@ -4,8 +4,8 @@
 // timeout, memory beyond -rss_limit_mb, a repaired mesh that breaks the half-edge invariants) is
 // a finding.
 
-#include <rectatlas/mesh/error.h>
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/repair.h>
 
 #include <cstddef>

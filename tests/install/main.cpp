@@ -1,6 +1,6 @@
-#include <rectatlas/pipeline/make_atlas.h>
 #include <rectatlas/mesh/shapes.h>
 #include <rectatlas/mesh/topology.h>
+#include <rectatlas/pipeline/make_atlas.h>
 
 #include <cstdio>
 

@@ -125,7 +125,7 @@ std::string check_atlas(const std::vector<chart::ChartRectangle>& rectangles, co
 //! Per face, the atlas UV of vertices(f)[k]: its atlas_position() plus half a pixel, over the
 //! size of its chart's texture (W × H for a single atlas).
 std::vector<std::array<Eigen::Vector2d, 3>> atlas_uv(const chart::ChartSet& charts,
-                                                      const Atlas& atlas);
+                                                     const Atlas& atlas);
 
 //! Invariant 5 of docs/architecture.md (Sander et al. 2001).
 struct Metrics {

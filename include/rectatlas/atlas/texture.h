@@ -9,8 +9,8 @@
 //! border gives the same colour from either chart: the texture is seamless.
 
 #include <rectatlas/atlas/atlas.h>
-#include <rectatlas/chart/chart.h>
 #include <rectatlas/atlas/geometry_image.h>
+#include <rectatlas/chart/chart.h>
 #include <rectatlas/render/render.h>
 
 #include <Eigen/Core>

@@ -29,8 +29,9 @@ struct BorderRun {
   Side side = Side::kBottom;
   std::int64_t begin = 0;
   std::int64_t texels = 0;
-  Index segment = kInvalidIndex;   //!< index into Borders::segments
-  Index neighbour = kInvalidIndex;  //!< kInvalidIndex on the mesh boundary; the chart itself on a seam
+  Index segment = kInvalidIndex;  //!< index into Borders::segments
+  Index neighbour =
+      kInvalidIndex;  //!< kInvalidIndex on the mesh boundary; the chart itself on a seam
   Side neighbour_side = Side::kBottom;
   std::int64_t neighbour_begin = 0;
   bool reversed = false;

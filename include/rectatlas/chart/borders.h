@@ -55,8 +55,8 @@ Borders find_borders(const Mesh& mesh, const cluster::Clustering& clustering);
 
 //! §5.2: texels = 3D arc length × gamma rounded to the nearest even integer, at least 2, for every
 //! segment (shared segments are stored once, so both sides agree); a segment that is a chart's
-//! whole loop gets at least 4, so that every perimeter fits a 1 × 1 rectangle. \throws UsageError for
-//! gamma <= 0 or not finite.
+//! whole loop gets at least 4, so that every perimeter fits a 1 × 1 rectangle. \throws UsageError
+//! for gamma <= 0 or not finite.
 void assign_texel_lengths(Borders& borders, double gamma);
 
 //! Texel lengths that give every chart about its share of texels by area instead: segment s gets

@@ -107,12 +107,12 @@ struct ChartStats {
   std::size_t vertices_inserted = 0;  //!< border fairing, corners and crossing-edge splits
   std::size_t vertices_faired = 0;    //!< border vertices whose wedge the fairing cut off
   std::size_t crossing_edges_split = 0;
-  int split_rounds = 0;               //!< rounds that split collapsed charts
-  std::size_t charts_split = 0;       //!< charts added by those splits
-  std::size_t embeddings_reused = 0;  //!< chart solves taken from the round before
-  param::StretchSummary stretch_embedded;    //!< after §5.3 and the relaxation
-  param::StretchSummary stretch_optimized;   //!< after §5.4 (the final one)
-  double seconds_borders = 0.0;       //!< borders, texel lengths, corners (all γ attempts)
+  int split_rounds = 0;                     //!< rounds that split collapsed charts
+  std::size_t charts_split = 0;             //!< charts added by those splits
+  std::size_t embeddings_reused = 0;        //!< chart solves taken from the round before
+  param::StretchSummary stretch_embedded;   //!< after §5.3 and the relaxation
+  param::StretchSummary stretch_optimized;  //!< after §5.4 (the final one)
+  double seconds_borders = 0.0;             //!< borders, texel lengths, corners (all γ attempts)
   double seconds_embedding = 0.0;
   double seconds_optimization = 0.0;
   double seconds_total = 0.0;

@@ -46,8 +46,8 @@ struct StretchOptimizationOptions {
 };
 
 struct StretchOptimizationResult {
-  int sweeps = 0;          //!< sweeps run
-  std::size_t moves = 0;   //!< accepted vertex moves
+  int sweeps = 0;              //!< sweeps run
+  std::size_t moves = 0;       //!< accepted vertex moves
   double energy_before = 0.0;  //!< Σ A₃ L2² (texel units) before
   double energy_after = 0.0;
   double seconds = 0.0;

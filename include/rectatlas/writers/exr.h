@@ -6,8 +6,8 @@
 //! leaves a partial file or touches an existing one.
 
 #include <rectatlas/atlas/atlas.h>
-#include <rectatlas/chart/chart.h>
 #include <rectatlas/atlas/geometry_image.h>
+#include <rectatlas/chart/chart.h>
 #include <rectatlas/render/render.h>
 
 #include <string>
