@@ -279,9 +279,9 @@ void write_atlas(const AtlasResult& made, const AtlasOptions& options,
 
 }  // namespace
 
-void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
-                     const std::string& name, OutputDir& out, Progress& progress,
-                     const cluster::Clustering* clustered) {
+void atlas_and_write(const Mesh& mesh, const AtlasOptions& options,
+                     const nlohmann::json& input_report, const std::string& name, OutputDir& out,
+                     Progress& progress, const cluster::Clustering* clustered) {
   const mesh::Stopwatch start;
   write_atlas(made_atlas(mesh, options, name, progress, clustered), options, input_report, name,
               out, progress, start);

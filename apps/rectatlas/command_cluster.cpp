@@ -234,12 +234,12 @@ cluster::Clustering checked_clustering(const Mesh& mesh, cluster::ClusterOptions
   return result;
 }
 
-cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
+cluster::Clustering cluster_and_write(const Mesh& mesh, const cluster::ClusterOptions& options,
                                       const nlohmann::json& input_report, const std::string& name,
                                       OutputDir& out, Progress& progress, mesh::Stopwatch start) {
   cluster::Clustering result = checked_clustering(mesh, options, progress);
   // OutputDir's working folder, made before the clustering: finish() moves the files in.
-  const std::filesystem::path dir = out.path();
+  const std::filesystem::path& dir = out.path();
 
   progress.stage("writing");
   write_charts_obj((dir / "clusters.obj").string(), mesh, result.face_cluster,

@@ -77,15 +77,15 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& options);
 //! atlas.json, atlas.png, stretch.png and preview.png (the output contract, docs/atlas.md).
 //! `clustered`, when given, is used instead of clustering again (with options.cluster).
 //! \throws MethodError when a stage fails or an invariant does not hold.
-void atlas_and_write(const Mesh& mesh, AtlasOptions options, const nlohmann::json& input_report,
-                     const std::string& name, OutputDir& out, Progress& progress,
-                     const cluster::Clustering* clustered = nullptr);
+void atlas_and_write(const Mesh& mesh, const AtlasOptions& options,
+                     const nlohmann::json& input_report, const std::string& name, OutputDir& out,
+                     Progress& progress, const cluster::Clustering* clustered = nullptr);
 //! Adds `atlas` (Phase I, Phase II, packing and the output contract of docs/atlas.md).
 std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& global);
 //! Runs Phase I on a mesh and writes DIR/clusters.obj, charts.png and, last, clusters.json (with
 //! `input_report` under "input", and the seconds since `start` and the peak memory so far);
 //! prints a summary line. \throws MethodError if the result is invalid.
-cluster::Clustering cluster_and_write(const Mesh& mesh, cluster::ClusterOptions options,
+cluster::Clustering cluster_and_write(const Mesh& mesh, const cluster::ClusterOptions& options,
                                       const nlohmann::json& input_report, const std::string& name,
                                       OutputDir& out, Progress& progress,
                                       mesh::Stopwatch start = {});

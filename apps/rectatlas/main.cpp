@@ -23,9 +23,7 @@ int fail(int code, const char* what) {
   return code;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int run(int argc, char** argv) {
   using namespace rectatlas;
   CLI::App app(
       "rectatlas: cut a triangle mesh into rectangular charts with texel-exact borders "
@@ -80,5 +78,18 @@ int main(int argc, char** argv) {
     return fail(1, "out of memory");
   } catch (const std::exception& e) {
     return fail(1, e.what());
+  }
+}
+
+}  // namespace
+
+// What escapes run() (setting the command line up, printing its help) is an internal failure.
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    return fail(1, e.what());
+  } catch (...) {
+    return fail(1, "unknown internal failure");
   }
 }

@@ -63,8 +63,8 @@ void validate(const std::vector<chart::ChartRectangle>& rectangles, const PackOp
   }
   double area = 0.0;
   for (const chart::ChartRectangle& r : rectangles)
-    area += static_cast<double>(r.width + 1 + 2 * o.gutter) *
-            static_cast<double>(r.height + 1 + 2 * o.gutter);
+    area += static_cast<double>(r.width + 1 + 2 * std::int64_t{o.gutter}) *
+            static_cast<double>(r.height + 1 + 2 * std::int64_t{o.gutter});
   if (area > std::ldexp(1.0, 56))
     throw UsageError(fmt::format("pack: the blocks add up to {:.3g} pixels, more than 2^56", area));
 }
@@ -283,8 +283,8 @@ class Search {
 Atlas pack_per_chart(const std::vector<chart::ChartRectangle>& rectangles, const PackOptions& o) {
   Atlas a;
   for (std::size_t k = 0; k < rectangles.size(); ++k) {
-    std::int64_t w = rectangles[k].width + 1 + 2 * o.gutter,
-                 h = rectangles[k].height + 1 + 2 * o.gutter;
+    std::int64_t w = rectangles[k].width + 1 + 2 * std::int64_t{o.gutter},
+                 h = rectangles[k].height + 1 + 2 * std::int64_t{o.gutter};
     std::tie(w, h) = square_and_round(w, h, o);
     a.charts.push_back({o.gutter, o.gutter, false, k});
     a.textures.push_back({w, h});
@@ -309,6 +309,7 @@ Atlas pack(const std::vector<chart::ChartRectangle>& rectangles, const PackOptio
     atlas = pack_per_chart(rectangles, options);
   } else {
     std::vector<BlockSize> blocks;  // with the gutter on their right and top
+    blocks.reserve(rectangles.size());
     for (const chart::ChartRectangle& r : rectangles)
       blocks.push_back({r.width + 1 + options.gutter, r.height + 1 + options.gutter});
     atlas = Search(blocks, options).run();
@@ -391,11 +392,11 @@ std::vector<std::array<Eigen::Vector2d, 3>> atlas_uv(const chart::ChartSet& char
   for (std::size_t f = 0; f < out.size(); ++f) {
     const Index k = charts.clustering.face_cluster[f];
     const TextureSize t = texture_size(atlas, atlas.charts[k]);
-    const double W = static_cast<double>(t.width), H = static_cast<double>(t.height);
+    const double width = static_cast<double>(t.width), height = static_cast<double>(t.height);
     for (int c = 0; c < 3; ++c) {
       const Eigen::Vector2d q =
           atlas_position(atlas.charts[k], charts.rectangles[k], charts.corner_uv[f][c]);
-      out[f][c] = {(q.x() + 0.5) / W, (q.y() + 0.5) / H};
+      out[f][c] = {(q.x() + 0.5) / width, (q.y() + 0.5) / height};
     }
   }
   return out;

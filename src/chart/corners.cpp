@@ -153,8 +153,8 @@ class CornerSearch {
       // The loop vertices nearest the best placement's corners, before trying any of them.
       score(pos_[lower_left_].offset, width_);  // `placed_` of the best placement
       const std::int64_t w = width_, h = p_ / 2 - width_;
-      const auto W = static_cast<double>(w), H = static_cast<double>(h);
-      const Eigen::Vector2d corner[4] = {{0.0, 0.0}, {W, 0.0}, {W, H}, {0.0, H}};
+      const auto right = static_cast<double>(w), top = static_cast<double>(h);
+      const Eigen::Vector2d corner[4] = {{0.0, 0.0}, {right, 0.0}, {right, top}, {0.0, top}};
       std::size_t nearest[4] = {0, 0, 0, 0};
       for (int c = 0; c < 4; ++c) {
         const Eigen::Vector2d target =

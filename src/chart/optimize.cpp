@@ -30,11 +30,11 @@ struct Side {
 };
 
 Side side_at(double o, std::int64_t w, std::int64_t h) {
-  const double W = static_cast<double>(w), H = static_cast<double>(h);
-  if (o < W) return {{1.0, 0.0}, 0.0, W};
-  if (o < W + H) return {{0.0, 1.0}, W, W + H};
-  if (o < 2.0 * W + H) return {{-1.0, 0.0}, W + H, 2.0 * W + H};
-  return {{0.0, -1.0}, 2.0 * W + H, 2.0 * (W + H)};
+  const double width = static_cast<double>(w), height = static_cast<double>(h);
+  if (o < width) return {{1.0, 0.0}, 0.0, width};
+  if (o < width + height) return {{0.0, 1.0}, width, width + height};
+  if (o < 2.0 * width + height) return {{-1.0, 0.0}, width + height, 2.0 * width + height};
+  return {{0.0, -1.0}, 2.0 * width + height, 2.0 * (width + height)};
 }
 
 // A border vertex that slides: node a in chart_a at loop offset offset_a; its copy across the
@@ -181,7 +181,7 @@ Vec2 descent_step(const Problem& pb, Index n, const Quadratic& qd) {
   const Eigen::Matrix2d& h = qd.h;
   const double det = h.determinant();
   if (h(0, 0) > 0.0 && det > 0.0) {
-    const Vec2 step =
+    Vec2 step =
         -Vec2(h(1, 1) * qd.g.x() - h(0, 1) * qd.g.y(), h(0, 0) * qd.g.y() - h(1, 0) * qd.g.x()) /
         det;
     if (step.allFinite()) return step;

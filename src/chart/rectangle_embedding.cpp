@@ -168,11 +168,11 @@ param::EmbeddingResult embed_relaxed(const ChartDisk& d, const RectangleEmbeddin
 }  // namespace
 
 Eigen::Vector2d rectangle_point(double offset, std::int64_t w, std::int64_t h) {
-  const double W = static_cast<double>(w), H = static_cast<double>(h);
-  if (offset <= W) return {offset, 0.0};
-  if (offset <= W + H) return {W, offset - W};
-  if (offset <= 2.0 * W + H) return {2.0 * W + H - offset, H};
-  return {0.0, 2.0 * (W + H) - offset};
+  const double width = static_cast<double>(w), height = static_cast<double>(h);
+  if (offset <= width) return {offset, 0.0};
+  if (offset <= width + height) return {width, offset - width};
+  if (offset <= 2.0 * width + height) return {2.0 * width + height - offset, height};
+  return {0.0, 2.0 * (width + height) - offset};
 }
 
 RectangleEmbedding embed_charts(Mesh& mesh, cluster::Clustering& clustering, const Borders& borders,

@@ -415,7 +415,7 @@ bool BorderEditor::solve_conformal(const std::vector<Face>& faces,
         rhs[r + 1] -= p.x() * g.y() + p.y() * g.x();
         continue;
       }
-      const auto cu = static_cast<Eigen::Index>(2 * fi), cv = cu + 1;
+      const Eigen::Index cu = 2 * static_cast<Eigen::Index>(fi), cv = cu + 1;
       entries.emplace_back(r, cu, g.x());
       entries.emplace_back(r, cv, -g.y());
       entries.emplace_back(r + 1, cu, g.y());

@@ -107,6 +107,10 @@ T load(const char* p, bool swap) {
 // check only lets integer types count or index lists.
 template <class R>
 R load_as(const char* p, Type t, bool swap) {
+  if constexpr (std::is_floating_point_v<R>) {
+    if (t == Type::kFloat) return static_cast<R>(load<float>(p, swap));
+    if (t == Type::kDouble) return static_cast<R>(load<double>(p, swap));
+  }
   switch (t) {
     case Type::kInt8:
       return static_cast<R>(load<std::int8_t>(p, swap));
@@ -121,11 +125,8 @@ R load_as(const char* p, Type t, bool swap) {
     case Type::kUint32:
       return static_cast<R>(load<std::uint32_t>(p, swap));
     case Type::kFloat:
-      if constexpr (std::is_floating_point_v<R>) return static_cast<R>(load<float>(p, swap));
-      break;
     case Type::kDouble:
-      if constexpr (std::is_floating_point_v<R>) return static_cast<R>(load<double>(p, swap));
-      break;
+      break;  // read above when R is a floating-point type
   }
   return R{};
 }

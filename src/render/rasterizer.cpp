@@ -465,7 +465,7 @@ Image draw(const Mesh& mesh, const Shader& shader, const Frame& frame, const Fra
   const Eigen::Vector3f bg(srgb8_to_linear(bg8[0]), srgb8_to_linear(bg8[1]),
                            srgb8_to_linear(bg8[2]));
   std::vector<Hit> hits;
-  hits.reserve(static_cast<std::size_t>(ss * ss));
+  hits.reserve(static_cast<std::size_t>(ss) * static_cast<std::size_t>(ss));
   for (std::size_t b = 0; b < bands.count; ++b) {
     buf.row0 = static_cast<int>(b) * band_rows;
     buf.h = std::min(band_rows, frame_h - buf.row0);

@@ -21,6 +21,8 @@ class Handle {
   constexpr explicit Handle(Index idx) : idx_(idx) {}
   constexpr Index idx() const { return idx_; }
   constexpr bool is_valid() const { return idx_ != kInvalidIndex; }
+  // clang-tidy 14 takes the 0 that a defaulted <=> is compared with for a null pointer.
+  // NOLINTNEXTLINE(modernize-use-nullptr)
   constexpr auto operator<=>(const Handle&) const = default;
 
  private:
