@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libfmt-dev nlohmann-json3-dev libcli11-dev libstb-dev libtinyobjloader-dev
   libtbb-dev libpng-dev libtinygltf-dev libtinyexr-dev libgtest-dev libgmock-dev libbenchmark-dev
   clang libclang-rt-14-dev   # ASan+UBSan test build and libFuzzer
+  clang-format clang-tidy    # scripts/lint.sh
 )
 
 missing=()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Quick start, part 2: install what is missing, then build and run the whole test suite twice
-# (Release, then clang ASan+UBSan) and run each fuzz target for a short bounded time.
+# (Release, then clang ASan+UBSan), check formatting and lint (scripts/lint.sh) and run each fuzz
+# target for a short bounded time.
 #   FUZZ_SECONDS=N   seconds per fuzz target (default 15; 0 skips fuzzing)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -10,6 +11,9 @@ scripts/setup.sh
 echo "== release build and tests"
 scripts/build.sh release
 ctest --test-dir build/release --output-on-failure -j"$jobs"
+
+echo "== formatting and lint"
+scripts/lint.sh build/release
 
 echo "== install, then find_package(rectatlas) from another project"
 rm -rf build/install-check
