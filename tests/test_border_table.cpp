@@ -41,7 +41,7 @@ unsigned sides_of(const Eigen::Vector2d& t, const chart::ChartRectangle& r) {
 }
 
 double along(Side s, const Eigen::Vector2d& t) {
-  return s == Side::Bottom || s == Side::Top ? t.x() : t.y();
+  return s == Side::kBottom || s == Side::kTop ? t.x() : t.y();
 }
 
 // One chart's view of a boundary edge: its chart and the texel coordinates of its two ends,
@@ -194,7 +194,9 @@ TEST_P(BorderTableShapes, RebuiltFromTheMesh) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Builtin, BorderTableShapes, testing::ValuesIn(shapes::all_shapes()),
-                         [](const auto& info) { return std::string(shapes::shape_name(info.param)); });
+                         [](const auto& info) {
+                           return std::string(shapes::shape_name(info.param));
+                         });
 
 TEST(BorderTable, SmallShapes) {
   for (const Mesh& m : {shapes::tetrahedron(), shapes::single_triangle(), shapes::torus(12, 8),
