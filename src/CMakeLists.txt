@@ -135,6 +135,7 @@ rectatlas_layer(pde
   SOURCES
     pde/chart_grids.cpp
     pde/differential.cpp
+    pde/grid.cpp
     pde/halo.cpp
     pde/operators.cpp
     pde/stencil.cpp

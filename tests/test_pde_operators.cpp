@@ -129,7 +129,9 @@ TEST(PdeOperators, LaplaceBeltramiOfZIsRightInTheBulk) {
 }
 
 TEST(PdeOperators, StiffnessIsSymmetricWithZeroRowSums) {
-  const AtlasResult made = make_atlas(shapes::cylinder(32, 8, 1.0, 1.0));
+  AtlasOptions o;
+  o.chart.resolution = 256;
+  const AtlasResult made = make_atlas(shapes::cylinder(32, 8, 1.0, 1.0), o);
   const pde::ChartGrids g = pde::make_chart_grids(made.charts, made.atlas);
   const pde::SurfaceOperators& ops = g.operators;
   const Eigen::SparseMatrix<double> k = ops.stiffness_matrix();

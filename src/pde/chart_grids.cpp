@@ -35,16 +35,11 @@ ChartGrids make_chart_grids(const chart::ChartSet& charts, const atlas::Atlas& a
   g.positions = ChartField<Eigen::Vector3d>(g.layout, Eigen::Vector3d(nan, nan, nan));
   g.locations.resize(t.num_local());
   mesh::in_arena(options.threads, [&] {
-    mesh::parallel_for(t.num_charts(), 1, [&](std::size_t c) {
-      const auto k = static_cast<Index>(c);
-      const chart::ChartRectangle& r = t.rectangles[k];
-      for (std::int64_t j = 0; j <= r.height; ++j)
-        for (std::int64_t i = 0; i <= r.width; ++i) {
-          const auto [x, y] = atlas::atlas_pixel(atlas.charts[k], r, i, j);
-          const std::size_t px = image.index(x, y);
-          g.positions.at(k, i, j) = image.positions[px];
-          g.locations[t.local(k, i, j)] = image.locations[px];
-        }
+    for_each_core(*g.layout, [&](Index k, std::int64_t i, std::int64_t j, std::size_t s) {
+      const auto [x, y] = atlas::atlas_pixel(atlas.charts[k], t.rectangles[k], i, j);
+      const std::size_t px = image.index(x, y);
+      g.positions.values[s] = image.positions[px];
+      g.locations[t.local(k, i, j)] = image.locations[px];
     });
   });
   g.seconds.sampling = lap.lap();
@@ -87,14 +82,9 @@ ChartField<T> sample_vertex_field(const ChartGrids& g, const chart::ChartSet& ch
   const TexelTopology& t = g.topology;
   ChartField<T> f(g.layout, zero<T>());
   mesh::in_arena(g.halo.options.threads, [&] {
-    mesh::parallel_for(t.num_charts(), 1, [&](std::size_t c) {
-      const auto k = static_cast<Index>(c);
-      const chart::ChartRectangle& r = t.rectangles[k];
-      for (std::int64_t j = 0; j <= r.height; ++j)
-        for (std::int64_t i = 0; i <= r.width; ++i) {
-          const atlas::SurfacePoint& p = g.locations[t.owner[t.sample_of_local[t.local(k, i, j)]]];
-          f.at(k, i, j) = interpolate(values, charts.mesh, p);
-        }
+    for_each_core(*g.layout, [&](Index k, std::int64_t i, std::int64_t j, std::size_t s) {
+      f.values[s] = interpolate(values, charts.mesh,
+                                g.locations[t.owner[t.sample_of_local[t.local(k, i, j)]]]);
     });
   });
   exchange(g.halo, f);

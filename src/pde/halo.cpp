@@ -12,23 +12,6 @@
 
 namespace rectatlas::pde {
 
-std::shared_ptr<const GridLayout> grid_layout(const TexelTopology& t, int halo) {
-  if (halo < 1 || halo > 4)
-    throw UsageError(fmt::format("chart grids: halo {} is not 1 … 4", halo));
-  auto l = std::make_shared<GridLayout>();
-  l->halo = halo;
-  l->offset.push_back(0);
-  for (const chart::ChartRectangle& r : t.rectangles) {
-    l->width.push_back(r.width);
-    l->height.push_back(r.height);
-    const auto row = static_cast<std::size_t>(r.width + 1 + 2 * halo);
-    l->stride.push_back((row + 7) / 8 * 8);
-    l->offset.push_back(l->offset.back() +
-                        l->stride.back() * static_cast<std::size_t>(r.height + 1 + 2 * halo));
-  }
-  return l;
-}
-
 namespace {
 
 constexpr Turn kIdentity{1, 0, 0, 1};
@@ -86,8 +69,8 @@ class Resolver {
       return across(k, g, m, hops, side, out_y ? g[0] : g[1]);
     }
     // Beyond a corner: across either side there.
-    const Found a = across(k, g, m, hops, side_y, g[0] < 0 ? 0 : w);
-    const Found b = across(k, g, m, hops, side_x, g[1] < 0 ? 0 : h);
+    Found a = across(k, g, m, hops, side_y, g[0] < 0 ? 0 : w);
+    Found b = across(k, g, m, hops, side_x, g[1] < 0 ? 0 : h);
     if (a.sources.empty() && b.sources.empty()) return {{}, a.beyond || b.beyond, a.lost || b.lost};
     if (a.sources.empty()) return b;
     if (b.sources.empty()) return a;
@@ -152,7 +135,7 @@ class Resolver {
 
 }  // namespace
 
-HaloPlan halo_plan(const TexelTopology& t, std::shared_ptr<const GridLayout> layout,
+HaloPlan halo_plan(const TexelTopology& t, const std::shared_ptr<const GridLayout>& layout,
                    const HaloOptions& options) {
   if (layout->num_charts() != t.num_charts())
     throw UsageError("halo plan: the layout is not of this topology's charts");

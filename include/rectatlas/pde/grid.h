@@ -8,6 +8,7 @@
 //! and ±stride and vectorizes. Rows are padded to a multiple of 8 values. The *core* of a chart
 //! is its samples 0 ≤ i ≤ w, 0 ≤ j ≤ h; the rest is its halo, filled by exchange() (halo.h).
 
+#include <rectatlas/mesh/parallel.h>
 #include <rectatlas/pde/topology.h>
 
 #include <cstddef>
@@ -56,6 +57,17 @@ struct GridLayout {
     return i >= 0 && j >= 0 && i <= width[k] && j <= height[k];
   }
 };
+
+//! fn(k, i, j, slot) for every core slot of every chart, the charts in parallel (in the caller's
+//! task arena); each call should write only its own slot.
+template <class Fn>
+void for_each_core(const GridLayout& l, Fn&& fn) {
+  mesh::parallel_for(l.num_charts(), 1, [&](std::size_t c) {
+    const auto k = static_cast<Index>(c);
+    for (std::int64_t j = 0; j <= l.height[k]; ++j)
+      for (std::int64_t i = 0; i <= l.width[k]; ++i) fn(k, i, j, l.index(k, i, j));
+  });
+}
 
 //! The layout of a topology's charts with a halo of `halo` rings.
 //! \throws UsageError when halo is outside 1 … 4.

@@ -70,7 +70,7 @@ struct HaloPlan {
 inline constexpr std::size_t kNoSample = static_cast<std::size_t>(-1);
 
 //! The plan of a layout over a topology.
-HaloPlan halo_plan(const TexelTopology& topology, std::shared_ptr<const GridLayout> layout,
+HaloPlan halo_plan(const TexelTopology& topology, const std::shared_ptr<const GridLayout>& layout,
                    const HaloOptions& options = {});
 
 namespace detail {
