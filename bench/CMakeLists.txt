@@ -25,3 +25,8 @@ target_compile_definitions(bench_pack PRIVATE
 
 add_executable(paper_tables paper_tables.cpp)
 target_link_libraries(paper_tables PRIVATE nlohmann_json::nlohmann_json rectatlas_build_flags)
+
+add_executable(bench_pde bench_pde.cpp)
+target_link_libraries(bench_pde PRIVATE rectatlas benchmark::benchmark rectatlas_build_flags)
+target_compile_definitions(bench_pde PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

@@ -172,13 +172,15 @@ pde::ChartField<double> diffuse(const AtlasResult& made, int threads, int steps,
     return s;
   };
   if (totals) totals->push_back(total());
-  for (int n = 0; n < steps; ++n) {
-    pde::apply_laplacian(stencil, g.halo, g.operators, f, lf);
-    for (std::size_t s = 0; s < f.values.size(); ++s)
-      if (g.halo.sample_of_slot[s] != pde::kNoSample) f.values[s] += dt * lf.values[s];
-    pde::exchange(g.halo, f);
-    if (totals) totals->push_back(total());
-  }
+  mesh::in_arena(threads, [&] {
+    for (int n = 0; n < steps; ++n) {
+      pde::apply_laplacian(stencil, g.halo, g.operators, f, lf);
+      for (std::size_t s = 0; s < f.values.size(); ++s)
+        if (g.halo.sample_of_slot[s] != pde::kNoSample) f.values[s] += dt * lf.values[s];
+      pde::exchange(g.halo, f);
+      if (totals) totals->push_back(total());
+    }
+  });
   return f;
 }
 

@@ -14,10 +14,11 @@
 
 namespace rectatlas::pde {
 
-ChartGrids make_chart_grids(const chart::ChartSet& charts, const atlas::Atlas& atlas,
-                            const GridOptions& options) {
-  if (options.threads < 0)
-    throw UsageError(fmt::format("chart grids: threads {} < 0", options.threads));
+namespace {
+
+// make_chart_grids() in the current task arena.
+ChartGrids build(const chart::ChartSet& charts, const atlas::Atlas& atlas,
+                 const GridOptions& options) {
   const mesh::Stopwatch total;
   mesh::Stopwatch lap;
   ChartGrids g;
@@ -34,18 +35,15 @@ ChartGrids make_chart_grids(const chart::ChartSet& charts, const atlas::Atlas& a
   const double nan = std::numeric_limits<double>::quiet_NaN();
   g.positions = ChartField<Eigen::Vector3d>(g.layout, Eigen::Vector3d(nan, nan, nan));
   g.locations.resize(t.num_local());
-  mesh::in_arena(options.threads, [&] {
-    for_each_core(*g.layout, [&](Index k, std::int64_t i, std::int64_t j, std::size_t s) {
-      const auto [x, y] = atlas::atlas_pixel(atlas.charts[k], t.rectangles[k], i, j);
-      const std::size_t px = image.index(x, y);
-      g.positions.values[s] = image.positions[px];
-      g.locations[t.local(k, i, j)] = image.locations[px];
-    });
+  for_each_core(*g.layout, [&](Index k, std::int64_t i, std::int64_t j, std::size_t s) {
+    const auto [x, y] = atlas::atlas_pixel(atlas.charts[k], t.rectangles[k], i, j);
+    const std::size_t px = image.index(x, y);
+    g.positions.values[s] = image.positions[px];
+    g.locations[t.local(k, i, j)] = image.locations[px];
   });
   g.seconds.sampling = lap.lap();
 
   HaloOptions ho;
-  ho.threads = options.threads;
   // Positions beyond the mesh boundary stay NaN: the one-sided differences see no surface there.
   ho.boundary = Boundary::kDirichlet;
   const HaloPlan positions_plan = halo_plan(t, g.layout, ho);
@@ -54,10 +52,19 @@ ChartGrids make_chart_grids(const chart::ChartSet& charts, const atlas::Atlas& a
   g.halo = options.boundary == Boundary::kDirichlet ? positions_plan : halo_plan(t, g.layout, ho);
   g.seconds.halo = lap.lap();
   g.operators = surface_operators(t, g.positions);
-  g.metric = mesh::in_arena(options.threads, [&] { return sample_metric(g.positions); });
+  g.metric = sample_metric(g.positions);
   g.seconds.operators = lap.lap();
   g.seconds.total = total.seconds();
   return g;
+}
+
+}  // namespace
+
+ChartGrids make_chart_grids(const chart::ChartSet& charts, const atlas::Atlas& atlas,
+                            const GridOptions& options) {
+  if (options.threads < 0)
+    throw UsageError(fmt::format("chart grids: threads {} < 0", options.threads));
+  return mesh::in_arena(options.threads, [&] { return build(charts, atlas, options); });
 }
 
 namespace {
@@ -81,11 +88,9 @@ ChartField<T> sample_vertex_field(const ChartGrids& g, const chart::ChartSet& ch
                                  charts.mesh.num_vertices()));
   const TexelTopology& t = g.topology;
   ChartField<T> f(g.layout, zero<T>());
-  mesh::in_arena(g.halo.options.threads, [&] {
-    for_each_core(*g.layout, [&](Index k, std::int64_t i, std::int64_t j, std::size_t s) {
-      f.values[s] = interpolate(values, charts.mesh,
-                                g.locations[t.owner[t.sample_of_local[t.local(k, i, j)]]]);
-    });
+  for_each_core(*g.layout, [&](Index k, std::int64_t i, std::int64_t j, std::size_t s) {
+    f.values[s] = interpolate(values, charts.mesh,
+                              g.locations[t.owner[t.sample_of_local[t.local(k, i, j)]]]);
   });
   exchange(g.halo, f);
   return f;

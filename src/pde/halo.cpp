@@ -139,8 +139,6 @@ HaloPlan halo_plan(const TexelTopology& t, const std::shared_ptr<const GridLayou
                    const HaloOptions& options) {
   if (layout->num_charts() != t.num_charts())
     throw UsageError("halo plan: the layout is not of this topology's charts");
-  if (options.threads < 0)
-    throw UsageError(fmt::format("halo plan: threads {} < 0", options.threads));
   HaloPlan p;
   p.layout = layout;
   p.options = options;

@@ -72,7 +72,7 @@ void apply_laplacian(const LaplaceStencil<S>& st, const HaloPlan& plan, const Su
   const GridLayout& l = *st.layout;
   const S* f = in.values.data();
   S* o = out.values.data();
-  mesh::in_arena(plan.options.threads, [&] {
+  {
     mesh::parallel_for(l.num_charts(), 1, [&](std::size_t c) {
       const auto k = static_cast<Index>(c);
       const auto stride = static_cast<std::ptrdiff_t>(l.stride[k]);
@@ -110,7 +110,7 @@ void apply_laplacian(const LaplaceStencil<S>& st, const HaloPlan& plan, const Su
         s += ops.stiffness[e] * (static_cast<double>(f[plan.owner_slot[ops.column[e]]]) - v);
       o[st.irregular_slot[n]] = m > 0.0 ? static_cast<S>(-s / m) : S(0);
     });
-  });
+  }
   sync(plan, out);
 }
 

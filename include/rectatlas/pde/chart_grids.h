@@ -29,7 +29,9 @@ namespace rectatlas::pde {
 struct GridOptions {
   int halo = 1;  //!< rings, 1 … 4
   Boundary boundary = Boundary::kMirror;
-  int threads = 0;  //!< 0: all cores; no result depends on it
+  //! Threads of the setup (0: all cores); no result depends on it. The per-step kernels
+  //! (exchange(), sync(), apply_laplacian(), the transfers) run in the caller's task arena.
+  int threads = 0;
 };
 
 struct ChartGrids {
@@ -54,7 +56,8 @@ ChartGrids make_chart_grids(const chart::ChartSet& charts, const atlas::Atlas& a
                             const GridOptions& options = {});
 
 //! A per-vertex field of the chart set's mesh (one value per vertex: the input's vertices come
-//! first there, in the input's order) interpolated at every sample; halo exchanged.
+//! first there, in the input's order) interpolated at every sample; halo exchanged. Runs in the
+//! caller's task arena.
 //! \throws UsageError when values has fewer entries than the mesh has vertices.
 template <class T>
 ChartField<T> sample_vertex_field(const ChartGrids& grids, const chart::ChartSet& charts,

@@ -36,7 +36,6 @@ enum class Boundary : std::uint8_t {
 
 struct HaloOptions {
   Boundary boundary = Boundary::kMirror;
-  int threads = 0;  //!< worker threads for exchange() and sync() (0: all cores)
 };
 
 //! How a texel-frame tangent vector changes from source to halo slot: v' = m · v, entries −1, 0, 1.
@@ -91,34 +90,33 @@ T turned(const T& v, const Turn& m, bool tangent) {
 }  // namespace detail
 
 //! Makes every copy of a shared sample equal to its owner's value (bitwise).
+//! Like exchange(), it runs in the caller's task arena (a per-step kernel: make one
+//! tbb::task_arena for a whole run, not one per call).
 template <class T>
 void sync(const HaloPlan& plan, ChartField<T>& f) {
   T* v = f.values.data();
-  mesh::in_arena(plan.options.threads, [&] {
-    mesh::parallel_for(plan.sync_dst.size(), std::size_t{4096},
-                       [&](std::size_t n) { v[plan.sync_dst[n]] = v[plan.sync_src[n]]; });
-  });
+  mesh::parallel_for(plan.sync_dst.size(), std::size_t{4096},
+                     [&](std::size_t n) { v[plan.sync_dst[n]] = v[plan.sync_src[n]]; });
 }
 
 //! Fills every halo slot from the core (which it only reads): bitwise copies, turned by the
 //! frame change when `tangent` (T a 2-vector of texel-frame components). Call sync() first where
-//! the copies of shared samples may differ. The result does not depend on the thread count.
+//! the copies of shared samples may differ. Runs in the caller's task arena; the result does
+//! not depend on the thread count.
 template <class T>
 void exchange(const HaloPlan& plan, ChartField<T>& f, bool tangent = false,
               const T& fixed = zero<T>()) {
   T* v = f.values.data();
-  mesh::in_arena(plan.options.threads, [&] {
-    mesh::parallel_for(plan.copy_dst.size(), std::size_t{4096}, [&](std::size_t n) {
-      v[plan.copy_dst[n]] = detail::turned(v[plan.copy_src[n]], plan.copy_turn[n], tangent);
-    });
-    mesh::parallel_for(plan.mean_dst.size(), std::size_t{256}, [&](std::size_t n) {
-      const std::size_t a = plan.mean_first[n], b = plan.mean_first[n + 1];
-      T sum = detail::turned(v[plan.mean_src[a]], plan.mean_turn[a], tangent);
-      for (std::size_t s = a + 1; s < b; ++s)
-        sum = sum + detail::turned(v[plan.mean_src[s]], plan.mean_turn[s], tangent);
-      using Scalar = scalar_t<T>;
-      v[plan.mean_dst[n]] = sum * (Scalar(1) / static_cast<Scalar>(b - a));
-    });
+  mesh::parallel_for(plan.copy_dst.size(), std::size_t{4096}, [&](std::size_t n) {
+    v[plan.copy_dst[n]] = detail::turned(v[plan.copy_src[n]], plan.copy_turn[n], tangent);
+  });
+  mesh::parallel_for(plan.mean_dst.size(), std::size_t{256}, [&](std::size_t n) {
+    const std::size_t a = plan.mean_first[n], b = plan.mean_first[n + 1];
+    T sum = detail::turned(v[plan.mean_src[a]], plan.mean_turn[a], tangent);
+    for (std::size_t s = a + 1; s < b; ++s)
+      sum = sum + detail::turned(v[plan.mean_src[s]], plan.mean_turn[s], tangent);
+    using Scalar = scalar_t<T>;
+    v[plan.mean_dst[n]] = sum * (Scalar(1) / static_cast<Scalar>(b - a));
   });
   for (std::size_t d : plan.fixed_dst) v[d] = fixed;
 }

@@ -70,7 +70,8 @@ LaplaceStencil<S> laplace_stencil(const TexelTopology& topology, const HaloPlan&
                                   const SurfaceOperators& ops);
 
 //! out = L in on every core slot, every copy of a sample the same (sync()ed); the halo of `in`
-//! must be exchanged and its shared copies equal. The halo of `out` is left as it was.
+//! must be exchanged and its shared copies equal. The halo of `out` is left as it was. Runs in
+//! the caller's task arena.
 template <class S>
 void apply_laplacian(const LaplaceStencil<S>& stencil, const HaloPlan& plan,
                      const SurfaceOperators& ops, const ChartField<S>& in, ChartField<S>& out);
