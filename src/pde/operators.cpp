@@ -2,6 +2,7 @@
 // 9-point stencil taken from K's rows, and the per-sample metric, gradient and divergence.
 
 #include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/parallel.h>
 #include <rectatlas/pde/operators.h>
 
 #include <Eigen/Geometry>
@@ -61,6 +62,61 @@ Cell cell(const Vector3d& x00, const Vector3d& x10, const Vector3d& x01, const V
   return e;
 }
 
+// K's rows: per sample, the samples of the 3 × 3 texel windows around its copies (the corners
+// of the cells at it), sorted; rows of samples one chart holds need no merging.
+void row_structure(const TexelTopology& t, SurfaceOperators& ops) {
+  const std::size_t n = t.num_samples();
+  // The copies of the shared samples, by sample.
+  std::vector<std::size_t> copy_start(n + 1, 0), copies;
+  for (std::size_t l = 0; l < t.num_local(); ++l) ++copy_start[t.sample_of_local[l] + 1];
+  for (std::size_t p = 0; p < n; ++p) copy_start[p + 1] += copy_start[p];
+  copies.resize(t.num_local());
+  {
+    std::vector<std::size_t> next(copy_start.begin(), copy_start.end() - 1);
+    for (std::size_t l = 0; l < t.num_local(); ++l) copies[next[t.sample_of_local[l]]++] = l;
+  }
+  const auto columns = [&](std::size_t p, std::vector<std::size_t>& out) {
+    out.clear();
+    for (std::size_t c = copy_start[p]; c < copy_start[p + 1]; ++c) {
+      const auto [k, at] = t.chart_texel(copies[c]);
+      const chart::ChartRectangle& r = t.rectangles[k];
+      for (std::int64_t j = std::max<std::int64_t>(at[1] - 1, 0);
+           j <= std::min(at[1] + 1, r.height); ++j)
+        for (std::int64_t i = std::max<std::int64_t>(at[0] - 1, 0);
+             i <= std::min(at[0] + 1, r.width); ++i)
+          out.push_back(t.sample_of_local[t.local(k, i, j)]);
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  };
+  std::vector<std::size_t> size(n, 0);
+  mesh::parallel_for_chunks(std::size_t{0}, n, 4096, [&](std::size_t lo, std::size_t hi) {
+    std::vector<std::size_t> cols;
+    for (std::size_t p = lo; p < hi; ++p) {
+      columns(p, cols);
+      size[p] = cols.size();
+    }
+  });
+  ops.row_start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < n; ++p) ops.row_start[p + 1] = ops.row_start[p] + size[p];
+  ops.column.resize(ops.row_start[n]);
+  mesh::parallel_for_chunks(std::size_t{0}, n, 4096, [&](std::size_t lo, std::size_t hi) {
+    std::vector<std::size_t> cols;
+    for (std::size_t p = lo; p < hi; ++p) {
+      columns(p, cols);
+      std::copy(cols.begin(), cols.end(),
+                ops.column.begin() + static_cast<std::ptrdiff_t>(ops.row_start[p]));
+    }
+  });
+}
+
+// The position of K_pq among row p's entries.
+std::size_t entry(const SurfaceOperators& ops, std::size_t p, std::size_t q) {
+  std::size_t e = ops.row_start[p];
+  while (ops.column[e] != q) ++e;
+  return e;
+}
+
 }  // namespace
 
 SurfaceOperators surface_operators(const TexelTopology& t,
@@ -70,53 +126,68 @@ SurfaceOperators surface_operators(const TexelTopology& t,
     throw UsageError("surface operators: the positions are not on this topology's charts");
   SurfaceOperators ops;
   const std::size_t n = t.num_samples();
+  row_structure(t, ops);
   ops.mass.assign(n, 0.0);
-  // Each sample's row as (column, value) pairs, from every chart that holds a copy of it.
-  std::vector<std::vector<std::pair<std::size_t, double>>> rows(n);
-  for (auto& r : rows) r.reserve(9);
-  for (Index k = 0; k < t.num_charts(); ++k) {
+  ops.stiffness.assign(ops.column.size(), 0.0);
+  // Charts in parallel; a sample only one chart holds is summed there, cell by cell. What goes
+  // to a shared sample is kept and added afterwards chart by chart, so every entry is summed in
+  // the same order (chart, then cell) on any thread count.
+  struct Shared {
+    std::size_t row = 0, entry = 0;  // entry kNoSample: the mass
+    double value = 0.0;
+  };
+  std::vector<std::vector<Shared>> shared(t.num_charts());
+  std::vector<std::size_t> degenerate(t.num_charts(), 0);
+  mesh::parallel_for(t.num_charts(), 1, [&](std::size_t c) {
+    const auto k = static_cast<Index>(c);
     const std::int64_t w = l.width[k], h = l.height[k];
     for (std::int64_t j = 0; j < h; ++j)
       for (std::int64_t i = 0; i < w; ++i) {
         const Cell e = cell(positions.at(k, i, j), positions.at(k, i + 1, j),
                             positions.at(k, i, j + 1), positions.at(k, i + 1, j + 1));
         if (e.degenerate) {
-          ++ops.degenerate_cells;
+          ++degenerate[k];
           continue;
         }
         const std::array<std::size_t, 4> id{
             t.sample_of_local[t.local(k, i, j)], t.sample_of_local[t.local(k, i + 1, j)],
             t.sample_of_local[t.local(k, i, j + 1)], t.sample_of_local[t.local(k, i + 1, j + 1)]};
         for (int p = 0; p < 4; ++p) {
-          ops.mass[id[p]] += e.mass[p];
-          for (int q = 0; q < 4; ++q) rows[id[p]].emplace_back(id[q], e.k[p][q]);
+          const bool alone = t.copies[id[p]] == 1;
+          if (alone)
+            ops.mass[id[p]] += e.mass[p];
+          else
+            shared[k].push_back({id[p], kNoSample, e.mass[p]});
+          for (int q = 0; q < 4; ++q) {
+            const std::size_t at = entry(ops, id[p], id[q]);
+            if (alone)
+              ops.stiffness[at] += e.k[p][q];
+            else
+              shared[k].push_back({id[p], at, e.k[p][q]});
+          }
         }
       }
-  }
-  ops.row_start.reserve(n + 1);
-  ops.row_start.push_back(0);
-  for (std::size_t p = 0; p < n; ++p) {
-    auto& r = rows[p];
-    std::stable_sort(r.begin(), r.end(),
-                     [](const auto& x, const auto& y) { return x.first < y.first; });
-    double abs_sum = 0.0, diagonal = 0.0;
-    for (std::size_t s = 0; s < r.size();) {
-      std::size_t e = s;
-      double v = 0.0;
-      while (e < r.size() && r[e].first == r[s].first) v += r[e++].second;
-      ops.column.push_back(r[s].first);
-      ops.stiffness.push_back(v);
-      if (r[s].first == p)
-        diagonal = v;
+  });
+  for (std::size_t k = 0; k < t.num_charts(); ++k) {
+    ops.degenerate_cells += degenerate[k];
+    for (const Shared& x : shared[k]) {
+      if (x.entry == kNoSample)
+        ops.mass[x.row] += x.value;
       else
-        abs_sum += std::abs(v);
-      s = e;
+        ops.stiffness[x.entry] += x.value;
     }
-    ops.row_start.push_back(ops.column.size());
+  }
+  for (std::size_t p = 0; p < n; ++p) {
+    double abs_sum = 0.0, diagonal = 0.0;
+    for (std::size_t e = ops.row_start[p]; e < ops.row_start[p + 1]; ++e) {
+      if (ops.column[e] == p)
+        diagonal = ops.stiffness[e];
+      else
+        abs_sum += std::abs(ops.stiffness[e]);
+    }
     if (ops.mass[p] > 0.0)
       ops.max_rate = std::max(ops.max_rate, (diagonal + abs_sum) / ops.mass[p]);
     ops.area += ops.mass[p];
-    std::vector<std::pair<std::size_t, double>>().swap(r);
   }
   return ops;
 }
