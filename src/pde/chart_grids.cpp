@@ -89,8 +89,8 @@ ChartField<T> sample_vertex_field(const ChartGrids& g, const chart::ChartSet& ch
   const TexelTopology& t = g.topology;
   ChartField<T> f(g.layout, zero<T>());
   for_each_core(*g.layout, [&](Index k, std::int64_t i, std::int64_t j, std::size_t s) {
-    f.values[s] = interpolate(values, charts.mesh,
-                              g.locations[t.owner[t.sample_of_local[t.local(k, i, j)]]]);
+    f.values[s] =
+        interpolate(values, charts.mesh, g.locations[t.owner[t.sample_of_local[t.local(k, i, j)]]]);
   });
   exchange(g.halo, f);
   return f;
