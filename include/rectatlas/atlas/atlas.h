@@ -107,8 +107,8 @@ TextureSize texture_size(const Atlas& atlas, const Placement& placement);
 //! box, squared, rounded up to powers of two or padded to max_aspect as the options ask, is a
 //! candidate and the smallest wins (of equal ones, the one with fewer charts turned). With
 //! square or power_of_two, smaller sizes are then tried as bins, by strips and by MaxRects
-//! (Jylänki 2010). Deterministic: the same rectangles and options give the same atlas. About
-//! 10–15 ms for 50–200 charts (BENCHMARKS.md, docs/atlas.md).
+//! (Jylänki 2010). Deterministic: the same rectangles and options give the same atlas. Its cost:
+//! BENCHMARKS.md, "Packing".
 //! \throws UsageError when a rectangle side is outside 1 .. 2^24, the gutter outside
 //! 0 .. 2^24, or max_aspect below 1 or not finite.
 Atlas pack(const std::vector<chart::ChartRectangle>& rectangles, const PackOptions& options = {});

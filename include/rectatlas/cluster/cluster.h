@@ -77,8 +77,8 @@ struct KMeansOptions {
   //! more, splits the clusters into two groups by where their centre faces lie (along the mesh's
   //! x, y, z axes in turn) and regrows the groups side by side, each in its own territory: the
   //! faces the other group had stand still, so the borders between the groups keep their last
-  //! place for that iteration. About 30% faster on two cores; the result does not depend on the
-  //! thread count. Off: one growth per iteration, as in the paper.
+  //! place for that iteration, so two cores share the growth (docs/cluster.md); the result does
+  //! not depend on the thread count. Off: one growth per iteration, as in the paper.
   bool split_growth = true;
   //! k-means iterations after the last seed was added, to let the clusters settle.
   int settle_iterations = 2;
