@@ -1,7 +1,6 @@
 // The texel layer (src/pde): topology, halo exchange, sync and the transfers, on built-in
 // shapes with seams, T-junctions, extraordinary vertices and mesh boundaries, and on spot.
 
-#include <rectatlas/io/read.h>
 #include <rectatlas/mesh/shapes.h>
 #include <rectatlas/pde/chart_grids.h>
 #include <rectatlas/pipeline/make_atlas.h>
@@ -10,8 +9,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <filesystem>
-#include <map>
 
 #include "helpers.h"
 
@@ -59,8 +56,8 @@ TEST_P(PdeGrids, TopologyHaloAndSync) {
   const pde::TexelTopology& t = g.topology;
   EXPECT_EQ(pde::check_topology(t), "");
   EXPECT_EQ(g.halo.unresolved, 0u);
-  // A closed genus-0 or genus-1 surface cut into rectangles has corner stars whose valences
-  // sum to 4 × their number + 4·χ... at least: a cube or sphere has extraordinary vertices.
+  // A surface of Euler characteristic χ ≠ 0 cut into rectangles must have extraordinary
+  // vertices (Gauss–Bonnet, below); the open cylinder has them on its boundary.
   if (std::string(GetParam().name) != "torus") {
     EXPECT_GT(t.extraordinary, 0u);
   }

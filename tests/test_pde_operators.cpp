@@ -3,7 +3,6 @@
 // error falls as the atlas resolution doubles. Diffusion conserves Σ M f; a run is bit-identical
 // on 1 and 2 threads.
 
-#include <rectatlas/io/read.h>
 #include <rectatlas/mesh/shapes.h>
 #include <rectatlas/pde/chart_grids.h>
 #include <rectatlas/pipeline/make_atlas.h>
@@ -13,7 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
+#include <cstring>
 
 #include "helpers.h"
 

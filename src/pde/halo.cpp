@@ -44,12 +44,11 @@ struct Source {
 // The turns are rotations and reflections: the inverse is the transpose.
 Turn transposed(const Turn& m) { return {m[0], m[2], m[1], m[3]}; }
 
-// Sources of one halo texel; `beyond` is set when a route ended on the mesh boundary under
-// Dirichlet, `lost` when one ran out of hops.
+// Sources of one halo texel; none and not `beyond` when every route ran out of hops. `beyond`:
+// a route ended on the mesh boundary under Dirichlet.
 struct Found {
   std::vector<Source> sources;
   bool beyond = false;
-  bool lost = false;
 };
 
 class Resolver {
@@ -60,8 +59,8 @@ class Resolver {
     const chart::ChartRectangle& r = t_.rectangles[k];
     const std::int64_t w = r.width, h = r.height;
     if (g[0] >= 0 && g[1] >= 0 && g[0] <= w && g[1] <= h)
-      return {{{t_.local(k, g[0], g[1]), m}}, false, false};
-    if (hops >= kMaxHops) return {{}, false, true};
+      return {{{t_.local(k, g[0], g[1]), m}}, false};
+    if (hops >= kMaxHops) return {{}, false};
     const bool out_x = g[0] < 0 || g[0] > w, out_y = g[1] < 0 || g[1] > h;
     const int side_y = g[1] < 0 ? 0 : 2, side_x = g[0] > w ? 1 : 3;
     if (out_x != out_y) {
@@ -71,7 +70,7 @@ class Resolver {
     // Beyond a corner: across either side there.
     Found a = across(k, g, m, hops, side_y, g[0] < 0 ? 0 : w);
     Found b = across(k, g, m, hops, side_x, g[1] < 0 ? 0 : h);
-    if (a.sources.empty() && b.sources.empty()) return {{}, a.beyond || b.beyond, a.lost || b.lost};
+    if (a.sources.empty() && b.sources.empty()) return {{}, a.beyond || b.beyond};
     if (a.sources.empty()) return b;
     if (b.sources.empty()) return a;
     if (same(a, b)) return a;
@@ -104,13 +103,13 @@ class Resolver {
       if (side_index(run.side) != side || along < run.begin || along > run.begin + run.texels)
         continue;
       if (run.neighbour == kInvalidIndex) {
-        if (boundary_ == Boundary::kDirichlet) return {{}, true, false};
+        if (boundary_ == Boundary::kDirichlet) return {{}, true};
         return resolve(k, mirror(g, side, r), times(mirror_turn(side), m), hops + 1);
       }
       return resolve(run.neighbour, sr.to_neighbour.apply(g),
                      times(quarter_turns(sr.to_neighbour.turns), m), hops + 1);
     }
-    return {{}, false, true};
+    return {{}, false};
   }
 
   static Texel mirror(const Texel& g, int side, const chart::ChartRectangle& r) {
