@@ -81,7 +81,7 @@ SphereError sphere_laplacian_error(int resolution) {
   return out;
 }
 
-TEST(PdeOperators, LaplaceBeltramiOfZOnTheSphereAwayFromExtraordinaryVertices) {
+TEST(PdeOperators, LaplaceBeltramiOfZOnTheSphere) {
   const int lo = RECTATLAS_TEST_ASAN ? 64 : 128;
   const SphereError coarse = sphere_laplacian_error(lo);
   const SphereError fine = sphere_laplacian_error(2 * lo);
@@ -90,13 +90,13 @@ TEST(PdeOperators, LaplaceBeltramiOfZOnTheSphereAwayFromExtraordinaryVertices) {
         "sphere L z = -2z at %4d: relative L2 %.4g away from extraordinary vertices, %.4g "
         "over all %zu samples, largest near them %.3g\n",
         r, e.relative_l2, e.relative_l2_all, e.samples, e.max_near);
-  std::printf("order %.2f\n", std::log2(coarse.relative_l2 / fine.relative_l2));
-  // What holds today: away from the extraordinary vertices the operator is right to 10% at the
-  // coarse resolution. What does not (the open problem of docs/pde.md): the error near them
-  // grows as the texels shrink (largest near them 48 at 128, 105 at 256) and spreads over more
-  // than kNear texels, so the L2 error does not fall yet with the resolution.
-  EXPECT_LT(coarse.relative_l2, 0.1);
-  EXPECT_GT(coarse.max_near, coarse.relative_l2);
+  // Measured: over all samples 0.107 at 64, 0.095 at 128, 0.075 at 256 texels (1.79 at 128 and
+  // 2.38 at 256 when every cell took the mean of its two splittings); away from the stars 0.011.
+  // What is left is where the parametrization is sheared hard (docs/pde.md, "Accuracy").
+  EXPECT_LT(coarse.relative_l2, 0.02);
+  EXPECT_LT(coarse.relative_l2_all, 0.12);
+  EXPECT_LT(fine.relative_l2_all, coarse.relative_l2_all);
+  EXPECT_LT(fine.max_near, 10.0);
 }
 
 // In the bulk of the sphere's samples L z is −2z to within a few percent: the median and

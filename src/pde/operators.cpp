@@ -14,13 +14,22 @@ namespace rectatlas::pde {
 namespace {
 
 using Eigen::Vector3d;
+// The spread, in cotangent units, over which a cell goes from its Delaunay splitting alone to the
+// mean of both (measured on the sphere(24, 12) atlas: 0.5, 1 and 2 are within 5% of each other
+// in L2; 0.01, the Delaunay diagonal alone, is 25% worse at 128 texels; the plain mean fails).
+constexpr double kTau = 1.0;
 
-// A texel cell's stiffness and lumped mass over its corners 00, 10, 01, 11: the mean of its two
-// splittings into triangles, each triangle's linear element exact for its own metric
-// g = JᵀJ (J from its two edges along the texel axes), so that the cell's matrix does not favour
-// a diagonal. Linear elements reproduce linear functions on any planar cell (the patch test),
-// which the bilinear element with a one-point metric does not on a non-parallelogram cell: its
-// error near the mesh edges, where the sample lattice bends, grew as the texels shrank.
+// A texel cell's stiffness and lumped mass over its corners 00, 10, 01, 11, from its two
+// splittings into triangles, each triangle's linear element exact for its own metric g = JᵀJ
+// (J from its two edges along the texel axes). Linear elements reproduce linear functions on any
+// planar cell (the patch test), which the bilinear element with a one-point metric does not on a
+// non-parallelogram cell. Where the cell is close to a rectangle the two splittings are averaged,
+// so that its matrix favours neither diagonal; where it is not, the Delaunay splitting (the
+// diagonal whose opposite angles have the larger cotangent sum) takes over, because the other one
+// holds a triangle with an angle near 180° whose cotangent weights grow without bound; a
+// splitting whose two triangles face opposite ways (a non-convex cell) is never used. Such cells
+// appear where the parametrization is sheared hard near chart corners, and with them the
+// plain mean gave errors that grew as the texels shrank.
 struct Cell {
   double k[4][4] = {};
   double mass[4] = {};
@@ -45,20 +54,38 @@ void add_triangle(Cell& cell, const std::array<int, 3>& c,
       const auto& p = grad[a];
       const auto& q = grad[b];
       cell.k[c[a]][c[b]] +=
-          0.5 * s * (g22 * p[0] * q[0] - g12 * (p[0] * q[1] + p[1] * q[0]) + g11 * p[1] * q[1]);
+          s * (g22 * p[0] * q[0] - g12 * (p[0] * q[1] + p[1] * q[0]) + g11 * p[1] * q[1]);
     }
-    cell.mass[c[a]] += 0.5 * (0.5 * root) / 3.0;
+    cell.mass[c[a]] += 0.5 * root / 3.0;
   }
 }
 
+double cot(const Vector3d& a, const Vector3d& b) { return a.dot(b) / a.cross(b).norm(); }
+
 Cell cell(const Vector3d& x00, const Vector3d& x10, const Vector3d& x01, const Vector3d& x11) {
-  Cell e;
+  Cell a, b;
   // Split along 00–11: (00, 10, 11) and (00, 11, 01).
-  add_triangle(e, {0, 1, 3}, {{{-1, 0}, {1, -1}, {0, 1}}}, x10 - x00, x11 - x10);
-  add_triangle(e, {0, 3, 2}, {{{0, -1}, {1, 0}, {-1, 1}}}, x11 - x01, x01 - x00);
+  add_triangle(a, {0, 1, 3}, {{{-1, 0}, {1, -1}, {0, 1}}}, x10 - x00, x11 - x10);
+  add_triangle(a, {0, 3, 2}, {{{0, -1}, {1, 0}, {-1, 1}}}, x11 - x01, x01 - x00);
   // Split along 10–01: (00, 10, 01) and (10, 11, 01).
-  add_triangle(e, {0, 1, 2}, {{{-1, -1}, {1, 0}, {0, 1}}}, x10 - x00, x01 - x00);
-  add_triangle(e, {1, 3, 2}, {{{0, -1}, {1, 1}, {-1, 0}}}, x11 - x01, x11 - x10);
+  add_triangle(b, {0, 1, 2}, {{{-1, -1}, {1, 0}, {0, 1}}}, x10 - x00, x01 - x00);
+  add_triangle(b, {1, 3, 2}, {{{0, -1}, {1, 1}, {-1, 0}}}, x11 - x01, x11 - x10);
+  const double ea = cot(x00 - x10, x11 - x10) + cot(x11 - x01, x00 - x01);
+  const double eb = cot(x10 - x00, x01 - x00) + cot(x01 - x11, x10 - x11);
+  double wa = 0.5 + 0.5 * std::clamp((ea - eb) / kTau, -1.0, 1.0);
+  if (!std::isfinite(wa)) wa = 0.5;  // a collapsed triangle: decided below
+  const bool a_folds = (x10 - x00).cross(x11 - x00).dot((x11 - x00).cross(x01 - x00)) <= 0.0;
+  const bool b_folds = (x10 - x00).cross(x01 - x00).dot((x11 - x10).cross(x01 - x10)) <= 0.0;
+  if (a_folds && !b_folds) wa = 0.0;
+  if (b_folds && !a_folds) wa = 1.0;
+  if (a.degenerate) wa = 0.0;
+  if (b.degenerate) wa = a.degenerate ? 0.5 : 1.0;
+  Cell e;
+  e.degenerate = (a.degenerate && b.degenerate) || (a_folds && b_folds);
+  for (int p = 0; p < 4; ++p) {
+    e.mass[p] = wa * a.mass[p] + (1 - wa) * b.mass[p];
+    for (int q = 0; q < 4; ++q) e.k[p][q] = wa * a.k[p][q] + (1 - wa) * b.k[p][q];
+  }
   return e;
 }
 

@@ -5,15 +5,16 @@
 //! assembled sparse matrix over the surface sample ids and as a 9-point stencil on the grids,
 //! gradient and divergence.
 //!
-//! Discretization (docs/pde.md): every texel cell [i, i+1] × [j, j+1] of every chart is a
-//! bilinear element whose Jacobian J = [x_u x_v] is taken from its four corner positions
-//! (x_u the mean of its two i-edges, x_v of its two j-edges), so g holds the cross term g₁₂. The
-//! stiffness K = Σ_cells ∫ ∇φᵀ (√det g · g⁻¹) ∇φ du dv (exact for the bilinear φ) is symmetric
-//! positive semi-definite with zero row sums, and the lumped mass M_p = Σ_cells √det g / 4 over
-//! the cells at p. The Laplace–Beltrami operator is L = −M⁻¹K: symmetric in the M inner product,
-//! negative semi-definite, and Σ M·(L f) = 0, so explicit diffusion conserves Σ M f exactly up to
-//! round-off. Cells of every chart count once, so extraordinary vertices (any valence) and the
-//! mesh boundary (natural Neumann) need no special case in K.
+//! Discretization (docs/pde.md): every texel cell [i, i+1] × [j, j+1] of every chart is split
+//! into two triangles along one of its diagonals, each a linear element exact for its own metric
+//! g = JᵀJ (J from its edges, so g holds the cross term g₁₂); a cell close to a rectangle takes
+//! the mean of its two splittings, a sheared one its Delaunay splitting, a non-convex one the
+//! splitting that does not fold. The stiffness K = Σ_cells ∫ ∇φᵀ (√det g · g⁻¹) ∇φ du dv is
+//! symmetric positive semi-definite with zero row sums, and the lumped mass M_p is a third of
+//! the triangle areas at p. The Laplace–Beltrami operator is L = −M⁻¹K: symmetric in the M inner
+//! product, negative semi-definite, and Σ M·(L f) = 0, so explicit diffusion conserves Σ M f
+//! exactly up to round-off. Cells of every chart count once, so extraordinary vertices (any
+//! valence) and the mesh boundary (natural Neumann) need no special case in K.
 
 #include <rectatlas/pde/halo.h>
 
@@ -32,8 +33,8 @@ struct SurfaceOperators {
   std::vector<double> stiffness;  //!< K's entries
   std::vector<double> mass;       //!< M per sample
   double area = 0.0;              //!< Σ M
-  //! Cells whose √det g is below 1e-12 × their |x_u|² + |x_v|² (a collapsed cell): they add
-  //! neither stiffness nor area.
+  //! Cells with no usable splitting (a triangle of each collapsed, √det g below 1e-12 ×
+  //! |x_u|² + |x_v|², or both splittings folded): they add neither stiffness nor area.
   std::size_t degenerate_cells = 0;
   //! An upper bound of L's largest eigenvalue in magnitude (Gershgorin: max over p of
   //! (K_pp + Σ_q |K_pq|) / M_p): explicit Euler steps of f_t = D·L f are stable for
