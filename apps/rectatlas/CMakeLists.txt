@@ -9,6 +9,8 @@ add_executable(rectatlas_cli
   folder_lock.cpp
   mesh_report.cpp
   progress.cpp
+  pde_input.cpp
+  atlas_folder.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)
 target_link_libraries(rectatlas_cli PRIVATE rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json

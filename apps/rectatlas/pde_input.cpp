@@ -1,0 +1,73 @@
+#include "pde_input.h"
+
+#include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/stopwatch.h>
+#include <rectatlas/pipeline/make_atlas.h>
+
+#include <filesystem>
+#include <numeric>
+
+#include "atlas_folder.h"
+#include "progress.h"
+#include "threads.h"
+
+namespace rectatlas::cli {
+
+void add_pde_input_options(CLI::App& cmd, PdeInputOptions& o) {
+  cmd.add_option("input", o.path,
+                 "Mesh file (OBJ, PLY, OFF, STL), or an atlas folder written by 'rectatlas atlas'")
+      ->required();
+  add_atlas_options(cmd, o.atlas);
+  add_refine_option(cmd, o.atlas.refine);
+  add_repair_options(cmd, o.repair);
+}
+
+PdeInput load_pde_input(const PdeInputOptions& o, Progress& progress) {
+  const mesh::Stopwatch start;
+  PdeInput in;
+  if (std::filesystem::is_directory(o.path)) {
+    progress.stage("reading the atlas");
+    AtlasFolder folder = read_atlas_folder(o.path);
+    in.charts = std::move(folder.charts);
+    in.atlas = atlas::side_by_side(folder.atlas);
+    in.input_vertices = folder.input_vertices;
+    in.input_mesh = in.charts.mesh;
+    in.file_vertex.resize(in.charts.mesh.num_vertices());
+    std::iota(in.file_vertex.begin(), in.file_vertex.end(), Index{0});
+    in.file_vertices = in.charts.mesh.num_vertices();
+    in.report = {{"file", o.path}, {"kind", "atlas folder"}};
+    if (folder.report.contains("metrics")) in.report["atlas_metrics"] = folder.report["metrics"];
+  } else {
+    LoadedInput loaded = load_input(o.path, o.repair, progress);
+    AtlasOptions options = o.atlas;
+    options.chart.threads = options.cluster.threads = usable_threads(options.chart.threads);
+    options.cluster.progress = clustering_progress(progress);
+    options.chart.progress = [&](const std::string& stage) { progress.stage(stage); };
+    options.progress = options.chart.progress;
+    progress.stage("clustering");
+    AtlasResult made;
+    try {
+      made = make_atlas(loaded.repaired.mesh, options);
+    } catch (const MethodError& e) {
+      throw MethodError(o.path + ": " + e.what());
+    }
+    in.input_vertices = loaded.repaired.mesh.num_vertices();
+    in.file_vertex = loaded.repaired.source_vertex;
+    in.file_vertices = loaded.repaired.report.input.vertices;
+    in.input_mesh = std::move(loaded.repaired.mesh);
+    in.charts = std::move(made.charts);
+    in.atlas = atlas::side_by_side(made.atlas);
+    in.report = loaded.report;
+    in.report["kind"] = "mesh";
+    in.report["atlas_metrics"] = {{"charts", in.charts.rectangles.size()},
+                                  {"stretch_efficiency", made.metrics.stretch_efficiency},
+                                  {"packing_efficiency", made.metrics.packing_efficiency},
+                                  {"texture_efficiency", made.metrics.texture_efficiency},
+                                  {"width", in.atlas.width},
+                                  {"height", in.atlas.height}};
+  }
+  in.seconds = start.seconds();
+  return in;
+}
+
+}  // namespace rectatlas::cli
