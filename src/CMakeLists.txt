@@ -138,6 +138,8 @@ rectatlas_layer(pde
     pde/grid.cpp
     pde/halo.cpp
     pde/operators.cpp
+    pde/reaction_diffusion.cpp
+    pde/solver.cpp
     pde/stencil.cpp
     pde/topology.cpp
   DEPENDS mesh io param render cluster chart atlas
