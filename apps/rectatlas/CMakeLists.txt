@@ -10,6 +10,7 @@ add_executable(rectatlas_cli
   mesh_report.cpp
   progress.cpp
   pde_input.cpp
+  command_reaction_diffusion.cpp
   atlas_folder.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)

@@ -20,6 +20,14 @@ double Progress::stage(const std::string& name) {
   return seconds;
 }
 
+void Progress::fraction(double done) {
+  if (!enabled_ || !(done > 0.0)) return;
+  const double elapsed = stage_time_.seconds();
+  std::fprintf(stderr, "\r\033[K%s %3.0f%% (%.0f s left)", name_.c_str(), 100.0 * done,
+               elapsed * (1.0 - done) / done);
+  std::fflush(stderr);
+}
+
 double Progress::done() {
   const double seconds = stage_time_.lap();
   if (enabled_ && !name_.empty()) {

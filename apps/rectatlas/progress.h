@@ -15,6 +15,8 @@ class Progress {
   ~Progress();
   //! Starts a stage; returns the seconds the previous stage took.
   double stage(const std::string& name);
+  //! Shows how far the current stage is (0 … 1) and the time it has left at its rate so far.
+  void fraction(double done);
   //! Ends the current stage, clears the line; returns its seconds.
   double done();
 
