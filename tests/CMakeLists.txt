@@ -51,6 +51,7 @@ add_executable(rectatlas_tests
   test_quality_floors.cpp
   test_pde_grids.cpp
   test_pde_operators.cpp
+  test_pde_reaction_diffusion.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)
