@@ -1,12 +1,15 @@
 // The pde layer's setup and its per-step kernels on the atlas of a shared mesh: chart grids
 // (topology, sampling, halo plans, operators) from an atlas in memory, one halo exchange, and
-// one Laplace–Beltrami stencil application, float, at 1 and 2 threads (each in one task arena
+// one Laplace–Beltrami stencil application, float, and one explicit reaction–diffusion step,
+// at 1 and 2 threads (each in one task arena
 // for the whole run, as a simulation keeps one).
 // Mesh: stanford-bunny at --resolution 1024 (the atlas of `rectatlas atlas` at its defaults).
 //   build/release/bench/bench_pde [--benchmark_filter=...]
 
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/pde/chart_grids.h>
+#include <rectatlas/pde/reaction_diffusion.h>
 #include <rectatlas/pipeline/make_atlas.h>
 
 #include <benchmark/benchmark.h>
@@ -101,6 +104,39 @@ void BM_Laplacian(benchmark::State& state) {
   state.counters["irregular"] = static_cast<double>(k.stencil.irregular_samples);
 }
 BENCHMARK(BM_Laplacian)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// Explicit two-species reaction–diffusion steps (Gray–Scott, the stencil, the reaction, sync and
+// exchange of both species), timed over 100 steps without the setup: items are surface samples
+// updated (both species each).
+void BM_ReactionDiffusionStep(benchmark::State& state) {
+  const Kernels& k = kernels(static_cast<int>(state.range(0)));
+  pde::ReactionDiffusionOptions o;
+  o.model = pde::ReactionModel::kGrayScott;
+  o.steps = 100;
+  tbb::task_arena arena(static_cast<int>(state.range(0)));
+  double exchange_share = 0.0;
+  arena.execute([&] {
+    for (auto _ : state) {
+      const pde::ReactionDiffusionResult r = pde::reaction_diffusion(k.grids, o);
+      state.SetIterationTime(r.seconds_steps / o.steps);
+      benchmark::DoNotOptimize(r.a.values.data());
+    }
+    // Two exchanges a step, against the step itself.
+    pde::ChartField<float> f(k.grids.layout, 1.0f);
+    const mesh::Stopwatch t;
+    for (int n = 0; n < 100; ++n) pde::exchange(k.grids.halo, f);
+    exchange_share = 2.0 * t.seconds() / 100.0;
+  });
+  state.SetItemsProcessed(state.iterations() *
+                          static_cast<std::int64_t>(k.grids.topology.num_samples()));
+  state.counters["exchange_s_per_step"] = exchange_share;
+}
+BENCHMARK(BM_ReactionDiffusionStep)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseManualTime()
+    ->Iterations(3);
 
 }  // namespace
 
