@@ -133,8 +133,8 @@ TEST(PdeReactionDiffusion, ThePatternHasNoSeam) {
   const std::vector<float> image = pde::to_atlas_image(m.grids, m.single, r.a);
   const std::int64_t w = m.single.width;
   const auto lookup = [&](double x, double y) {
-    const auto x0 = static_cast<std::int64_t>(std::floor(x)), y0 = static_cast<std::int64_t>(
-                                                                    std::floor(y));
+    const auto x0 = static_cast<std::int64_t>(std::floor(x)),
+               y0 = static_cast<std::int64_t>(std::floor(y));
     const auto fx = static_cast<float>(x - x0), fy = static_cast<float>(y - y0);
     const auto px = [&](std::int64_t a, std::int64_t b) {
       return fx == 0.0f && a > x0 ? 0.0f : fy == 0.0f && b > y0 ? 0.0f : image[b * w + a];
@@ -193,9 +193,8 @@ TEST(PdeReactionDiffusion, CliWritesItsFilesAndRefusesBadParameters) {
   const test::CliRun nan = test::run_cli("-q reaction-diffusion '" + obj + "' -o '" + out +
                                          "2' --resolution 64 --feed nan");
   EXPECT_EQ(nan.exit_code, 2) << nan.output;
-  const test::CliRun unstable =
-      test::run_cli("-q reaction-diffusion '" + obj + "' -o '" + out +
-                    "3' --resolution 64 --dt 1 --no-mass-scaling");
+  const test::CliRun unstable = test::run_cli("-q reaction-diffusion '" + obj + "' -o '" + out +
+                                              "3' --resolution 64 --dt 1 --no-mass-scaling");
   EXPECT_EQ(unstable.exit_code, 2) << unstable.output;
   EXPECT_NE(unstable.output.find("stability limit"), std::string::npos) << unstable.output;
   EXPECT_FALSE(std::filesystem::exists(out + "3"));

@@ -70,8 +70,7 @@ render::Image pattern_texture(const std::vector<float>& image, std::int64_t w, s
       const float q = std::clamp((v - r.lo) / span, 0.0f, 1.0f);
       const Eigen::Vector3f c = std::isfinite(v) ? Eigen::Vector3f(low + q * (high - low)) : none;
       const auto px = render::opaque_srgb8(c);
-      std::copy(px.begin(), px.end(),
-                t.rgba.begin() + 4 * ((h - 1 - y) * w + x));
+      std::copy(px.begin(), px.end(), t.rgba.begin() + 4 * ((h - 1 - y) * w + x));
     }
   return t;
 }
@@ -119,10 +118,10 @@ int run_rd(RdCommandOptions& opt, const GlobalOptions& global) {
   const PdeInput in = load_pde_input(input, progress);
   const atlas::Atlas& single = in.atlas;
   if (std::max(single.width, single.height) > atlas::kMaxTextureSide)
-    throw UsageError(fmt::format("{}: the atlas is {}x{}, above the {} pixels a side the pattern "
-                                 "images take; lower --resolution",
-                                 opt.input.path, single.width, single.height,
-                                 atlas::kMaxTextureSide));
+    throw UsageError(
+        fmt::format("{}: the atlas is {}x{}, above the {} pixels a side the pattern "
+                    "images take; lower --resolution",
+                    opt.input.path, single.width, single.height, atlas::kMaxTextureSide));
   pde::ReactionDiffusionOptions rd = opt.rd;
   rd.model = opt.model == "turing" ? pde::ReactionModel::kTuring : pde::ReactionModel::kGrayScott;
   rd.steps_kind = opt.implicit ? pde::StepKind::kImplicit : pde::StepKind::kExplicit;
@@ -183,20 +182,18 @@ int run_rd(RdCommandOptions& opt, const GlobalOptions& global) {
       {"sample_updates_per_second",
        r.seconds_steps > 0.0 ? static_cast<double>(samples) * r.steps / r.seconds_steps : 0.0},
       {"input", in.report}};
-  report["seconds"] = {{"input", in.seconds},
-                       {"grids", seconds_grids},
-                       {"setup", r.seconds_setup},
-                       {"steps", r.seconds_steps},
-                       {"writing", seconds_writing},
-                       {"total", start.seconds()}};
+  report["seconds"] = {{"input", in.seconds},        {"grids", seconds_grids},
+                       {"setup", r.seconds_setup},   {"steps", r.seconds_steps},
+                       {"writing", seconds_writing}, {"total", start.seconds()}};
   report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   write_text_file((dir / "report.json").string(), report.dump(2) + "\n");
   out.finish();
   progress.done();
-  std::printf("%s pattern: %d steps of dt %.3g (%s) on %zu samples in %.2f s\nwrote %s/"
-              "pattern.png, pattern.exr, preview.png, mesh.glb, report.json\n",
-              opt.model.c_str(), r.steps, r.dt, r.implicit ? "implicit" : "explicit", samples,
-              r.seconds_steps, out.folder().string().c_str());
+  std::printf(
+      "%s pattern: %d steps of dt %.3g (%s) on %zu samples in %.2f s\nwrote %s/"
+      "pattern.png, pattern.exr, preview.png, mesh.glb, report.json\n",
+      opt.model.c_str(), r.steps, r.dt, r.implicit ? "implicit" : "explicit", samples,
+      r.seconds_steps, out.folder().string().c_str());
   return 0;
 }
 

@@ -29,6 +29,7 @@ struct PdeInputOptions {
 //! Adds the MESH|ATLAS_DIR positional, the atlas options and the repair options.
 void add_pde_input_options(CLI::App& cmd, PdeInputOptions& options);
 
+// NOLINTNEXTLINE(bugprone-exception-escape): nlohmann::json's noexcept move checks an invariant
 struct PdeInput {
   chart::ChartSet charts;
   //! One texture: a per-chart packing laid out side by side.

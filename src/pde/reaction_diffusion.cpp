@@ -6,8 +6,8 @@
 #include <rectatlas/pde/reaction_diffusion.h>
 #include <rectatlas/pde/solver.h>
 
-#include <Eigen/IterativeLinearSolvers>
 #include <fmt/format.h>
+#include <Eigen/IterativeLinearSolvers>
 
 #include <algorithm>
 #include <cmath>
@@ -52,17 +52,25 @@ inline void react(const Coefficients& c, float a, float b, float la, float lb, f
 
 void check_finite_nonnegative(double x, const char* name) {
   if (!std::isfinite(x) || x < 0.0)
-    throw UsageError(fmt::format("reaction-diffusion: {} is {}, not a finite number >= 0", name, x));
+    throw UsageError(
+        fmt::format("reaction-diffusion: {} is {}, not a finite number >= 0", name, x));
 }
 
 void check(const ReactionDiffusionOptions& o) {
   const TuringParameters& t = o.turing;
   const GrayScottParameters& g = o.gray_scott;
-  for (const auto& [x, name] :
-       {std::pair{t.s, "the Turing rate s"}, {t.da, "D_a"}, {t.db, "D_b"}, {t.beta, "beta"},
-        {t.beta_spread, "the beta spread"}, {g.du, "D_u"}, {g.dv, "D_v"}, {g.feed, "the feed F"},
-        {g.kill, "the kill k"}, {g.spot_density, "the spot density"}, {o.length, "the length"},
-        {o.dt, "dt"}})
+  for (const auto& [x, name] : {std::pair{t.s, "the Turing rate s"},
+                                {t.da, "D_a"},
+                                {t.db, "D_b"},
+                                {t.beta, "beta"},
+                                {t.beta_spread, "the beta spread"},
+                                {g.du, "D_u"},
+                                {g.dv, "D_v"},
+                                {g.feed, "the feed F"},
+                                {g.kill, "the kill k"},
+                                {g.spot_density, "the spot density"},
+                                {o.length, "the length"},
+                                {o.dt, "dt"}})
     check_finite_nonnegative(x, name);
   if (o.steps < 0)
     throw UsageError(fmt::format("reaction-diffusion: steps is {}, not >= 0", o.steps));
@@ -248,8 +256,8 @@ void initial_state(const ChartGrids& g, const ReactionDiffusionOptions& o, doubl
       return g.positions.at(k, at[0], at[1]);
     };
     for (std::size_t s = 0; s < spots; ++s)
-      centre[s] = position(
-          std::min(n - 1, static_cast<std::size_t>(uniform(o.seed, n + s) * static_cast<double>(n))));
+      centre[s] = position(std::min(
+          n - 1, static_cast<std::size_t>(uniform(o.seed, n + s) * static_cast<double>(n))));
     const double r2 = 9.0 * length * length;
     mesh::parallel_for_chunks(std::size_t{0}, n, 4096, [&](std::size_t lo, std::size_t hi) {
       for (std::size_t p = lo; p < hi; ++p) {
@@ -319,16 +327,15 @@ constexpr double kModelDt = 1.0;
 
 int default_steps(ReactionModel) { return 4000; }
 
-ReactionDiffusionResult reaction_diffusion(const ChartGrids& g,
-                                           const ReactionDiffusionOptions& o) {
+ReactionDiffusionResult reaction_diffusion(const ChartGrids& g, const ReactionDiffusionOptions& o) {
   check(o);
   const mesh::Stopwatch setup;
   ReactionDiffusionResult r;
   const SurfaceOperators& ops = g.operators;
   if (ops.num_samples() == 0 || !(ops.area > 0.0))
     throw UsageError("reaction-diffusion: the grids have no surface");
-  r.length = o.length > 0.0 ? o.length
-                          : std::sqrt(ops.area / static_cast<double>(ops.num_samples()));
+  r.length =
+      o.length > 0.0 ? o.length : std::sqrt(ops.area / static_cast<double>(ops.num_samples()));
   const bool turing = o.model == ReactionModel::kTuring;
   const double da = turing ? o.turing.da : o.gray_scott.du;
   const double db = turing ? o.turing.db : o.gray_scott.dv;

@@ -31,17 +31,17 @@ PositiveDefiniteSolver::PositiveDefiniteSolver(const Eigen::SparseMatrix<double>
     : factor_(std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>()),
       size_(matrix.rows()) {
   if (matrix.rows() != matrix.cols())
-    throw MethodError(fmt::format("solver: the matrix is {}x{}, not square", matrix.rows(),
-                                  matrix.cols()));
+    throw MethodError(
+        fmt::format("solver: the matrix is {}x{}, not square", matrix.rows(), matrix.cols()));
   factor_->compute(matrix);
   if (factor_->info() != Eigen::Success)
     throw MethodError(fmt::format(
         "solver: the {}x{} matrix could not be factored (not positive definite)", size_, size_));
   // LDLᵀ also factors indefinite matrices; a non-positive pivot means the matrix is not SPD.
   if (size_ > 0 && !(factor_->vectorD().minCoeff() > 0.0))
-    throw MethodError(fmt::format(
-        "solver: the {}x{} matrix is not positive definite (smallest pivot {:.3g})", size_, size_,
-        factor_->vectorD().minCoeff()));
+    throw MethodError(
+        fmt::format("solver: the {}x{} matrix is not positive definite (smallest pivot {:.3g})",
+                    size_, size_, factor_->vectorD().minCoeff()));
 }
 
 PositiveDefiniteSolver::~PositiveDefiniteSolver() = default;
@@ -51,8 +51,8 @@ PositiveDefiniteSolver& PositiveDefiniteSolver::operator=(PositiveDefiniteSolver
 
 Eigen::VectorXd PositiveDefiniteSolver::solve(const Eigen::VectorXd& rhs) const {
   if (rhs.size() != size_)
-    throw UsageError(
-        fmt::format("solver: the right-hand side has {} entries, the matrix {}", rhs.size(), size_));
+    throw UsageError(fmt::format("solver: the right-hand side has {} entries, the matrix {}",
+                                 rhs.size(), size_));
   return factor_->solve(rhs);
 }
 

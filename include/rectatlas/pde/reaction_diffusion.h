@@ -30,11 +30,11 @@ enum class ReactionModel : std::uint8_t { kTuring, kGrayScott };
 enum class StepKind : std::uint8_t { kExplicit, kImplicit };
 
 struct TuringParameters {
-  double s = 0.05;            //!< reaction rate (smaller: larger spots)
-  double da = 0.25;           //!< D_a
-  double db = 0.0625;         //!< D_b
-  double beta = 12.0;         //!< β's mean
-  double beta_spread = 0.1;   //!< β's seeded random spread: β ∈ [β − spread, β + spread]
+  double s = 0.05;           //!< reaction rate (smaller: larger spots)
+  double da = 0.25;          //!< D_a
+  double db = 0.0625;        //!< D_b
+  double beta = 12.0;        //!< β's mean
+  double beta_spread = 0.1;  //!< β's seeded random spread: β ∈ [β − spread, β + spread]
 };
 
 struct GrayScottParameters {
@@ -76,15 +76,15 @@ struct ReactionDiffusionOptions {
 struct ReactionDiffusionResult {
   //! The two species (Turing a and b, Gray–Scott u and v), exchanged.
   ChartField<float> a, b;
-  int steps = 0;            //!< steps taken
-  bool stopped = false;     //!< progress() returned false
-  double dt = 0.0;          //!< model time per step
-  double stable_dt = 0.0;   //!< the explicit limit
-  bool implicit = false;    //!< the steps were implicit
+  int steps = 0;                      //!< steps taken
+  bool stopped = false;               //!< progress() returned false
+  double dt = 0.0;                    //!< model time per step
+  double stable_dt = 0.0;             //!< the explicit limit
+  bool implicit = false;              //!< the steps were implicit
   std::size_t solver_iterations = 0;  //!< conjugate-gradient iterations, both species, all steps
   std::size_t samples_scaled = 0;     //!< samples whose mass mass_scaling raised
   double mass_added = 0.0;            //!< the mass it added, as a fraction of the area
-  double length = 0.0;      //!< ℓ used
+  double length = 0.0;                //!< ℓ used
   double seconds_setup = 0.0, seconds_steps = 0.0;
 };
 
