@@ -17,9 +17,6 @@
 namespace rectatlas::pde {
 namespace {
 
-constexpr std::array<std::array<int, 2>, 8> kNeighbours{
-    {{-1, -1}, {0, -1}, {1, -1}, {-1, 0}, {1, 0}, {-1, 1}, {0, 1}, {1, 1}}};
-
 // A uniform number in [0, 1) from the seed and an index (splitmix64): every copy of a sample
 // gets the same, on any thread count.
 double uniform(std::uint64_t seed, std::uint64_t index) {
@@ -76,6 +73,37 @@ void check(const ReactionDiffusionOptions& o) {
     throw UsageError(fmt::format("reaction-diffusion: steps is {}, not >= 0", o.steps));
 }
 
+// One row of explicit updates: both 9-point Laplacians and the reaction in one pass, the rows
+// of the inputs (with their halo neighbours a stride away) and outputs given separately so that
+// the loop vectorizes.
+template <ReactionModel M>
+void row_step(const Coefficients& c, const LaplaceStencil<float>& st, std::size_t row,
+              std::ptrdiff_t n, std::ptrdiff_t stride, const float* __restrict a,
+              const float* __restrict b, const float* __restrict beta, float* __restrict oa,
+              float* __restrict ob) {
+  const float* __restrict w0 = st.weights[0].data() + row;
+  const float* __restrict w1 = st.weights[1].data() + row;
+  const float* __restrict w2 = st.weights[2].data() + row;
+  const float* __restrict w3 = st.weights[3].data() + row;
+  const float* __restrict w4 = st.weights[4].data() + row;
+  const float* __restrict w5 = st.weights[5].data() + row;
+  const float* __restrict w6 = st.weights[6].data() + row;
+  const float* __restrict w7 = st.weights[7].data() + row;
+  const std::ptrdiff_t s = stride;
+  for (std::ptrdiff_t x = 0; x < n; ++x) {
+    const float va = a[x], vb = b[x];
+    const float la = w0[x] * (a[x - 1 - s] - va) + w1[x] * (a[x - s] - va) +
+                     w2[x] * (a[x + 1 - s] - va) + w3[x] * (a[x - 1] - va) +
+                     w4[x] * (a[x + 1] - va) + w5[x] * (a[x - 1 + s] - va) +
+                     w6[x] * (a[x + s] - va) + w7[x] * (a[x + 1 + s] - va);
+    const float lb = w0[x] * (b[x - 1 - s] - vb) + w1[x] * (b[x - s] - vb) +
+                     w2[x] * (b[x + 1 - s] - vb) + w3[x] * (b[x - 1] - vb) +
+                     w4[x] * (b[x + 1] - vb) + w5[x] * (b[x - 1 + s] - vb) +
+                     w6[x] * (b[x + s] - vb) + w7[x] * (b[x + 1 + s] - vb);
+    react<M>(c, va, vb, la, lb, beta[x], oa[x], ob[x]);
+  }
+}
+
 // One explicit step of every core slot from (a, b) into (a2, b2), then sync and exchange.
 template <ReactionModel M>
 void explicit_step(const ChartGrids& g, const SurfaceOperators& ops,
@@ -91,24 +119,10 @@ void explicit_step(const ChartGrids& g, const SurfaceOperators& ops,
   mesh::parallel_for(l.num_charts(), 1, [&](std::size_t chart) {
     const auto k = static_cast<Index>(chart);
     const auto stride = static_cast<std::ptrdiff_t>(l.stride[k]);
-    std::array<std::ptrdiff_t, 8> off{};
-    for (int d = 0; d < 8; ++d) off[d] = kNeighbours[d][0] + kNeighbours[d][1] * stride;
     const auto n = static_cast<std::ptrdiff_t>(l.width[k] + 1);
     for (std::int64_t j = 0; j <= l.height[k]; ++j) {
       const std::size_t row = l.index(k, 0, j);
-      std::array<const float*, 8> w{};
-      for (int d = 0; d < 8; ++d) w[d] = st.weights[d].data() + row;
-      const float* ra = fa + row;
-      const float* rb = fb + row;
-      for (std::ptrdiff_t x = 0; x < n; ++x) {
-        const float va = ra[x], vb = rb[x];
-        float la = 0.0f, lb = 0.0f;
-        for (int d = 0; d < 8; ++d) {
-          la += w[d][x] * (ra[x + off[d]] - va);
-          lb += w[d][x] * (rb[x + off[d]] - vb);
-        }
-        react<M>(c, va, vb, la, lb, fbeta[row + x], oa[row + x], ob[row + x]);
-      }
+      row_step<M>(c, st, row, n, stride, fa + row, fb + row, fbeta + row, oa + row, ob + row);
     }
   });
   // Samples whose K row is not a 3 × 3 window (stars of valence 5 or more): from K's rows.
