@@ -31,6 +31,10 @@ bool is_output_name(const std::string& name) {
       "stretch.png",  "preview.png",   "mesh.glb",   "positions.exr", "normals.exr"};
   for (const char* n : kNames)
     if (name == n) return true;
+  // `reaction-diffusion` (report.json is every pde command's).
+  static constexpr const char* kPatterns[] = {"pattern.png", "pattern.exr", "report.json"};
+  for (const char* n : kPatterns)
+    if (name == n) return true;
   // `demo` writes its built-in shape as SHAPE.obj.
   return name.ends_with(".obj") && shapes::shape_from_name(name.substr(0, name.size() - 4));
 }

@@ -13,6 +13,8 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <unordered_map>
+#include <vector>
 
 namespace rectatlas::pde {
 namespace {
@@ -272,12 +274,30 @@ void initial_state(const ChartGrids& g, const ReactionDiffusionOptions& o, doubl
     for (std::size_t s = 0; s < spots; ++s)
       centre[s] = position(std::min(
           n - 1, static_cast<std::size_t>(uniform(o.seed, n + s) * static_cast<double>(n))));
-    const double r2 = 9.0 * length * length;
+    // The centres bucketed in a grid of cells 3ℓ wide: a sample looks at its cell and the 26
+    // around it (the 1.7 G distance tests of all samples against all spots took 2 s on the
+    // bunny at 1024 texels).
+    const double cell = 3.0 * length, r2 = cell * cell;
+    const auto key = [&](const Eigen::Vector3d& x, int dx, int dy, int dz) {
+      const auto c = [&](double v, int d) {
+        return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(v / cell)) + d) &
+               0x1FFFFF;
+      };
+      return (c(x.x(), dx) << 42) | (c(x.y(), dy) << 21) | c(x.z(), dz);
+    };
+    std::unordered_map<std::uint64_t, std::vector<std::size_t>> buckets;
+    for (std::size_t s = 0; s < spots; ++s) buckets[key(centre[s], 0, 0, 0)].push_back(s);
     mesh::parallel_for_chunks(std::size_t{0}, n, 4096, [&](std::size_t lo, std::size_t hi) {
       for (std::size_t p = lo; p < hi; ++p) {
         const Eigen::Vector3d x = position(p);
         bool in = false;
-        for (const Eigen::Vector3d& c : centre) in = in || (x - c).squaredNorm() < r2;
+        for (int dz = -1; dz <= 1 && !in; ++dz)
+          for (int dy = -1; dy <= 1 && !in; ++dy)
+            for (int dx = -1; dx <= 1 && !in; ++dx) {
+              const auto it = buckets.find(key(x, dx, dy, dz));
+              if (it == buckets.end()) continue;
+              for (std::size_t c : it->second) in = in || (x - centre[c]).squaredNorm() < r2;
+            }
         const double noise = 0.02 * (uniform(o.seed, p) - 0.5);
         va[p] = static_cast<float>((in ? 0.5 : 1.0) + noise);
         vb[p] = static_cast<float>((in ? 0.25 : 0.0) + noise);
