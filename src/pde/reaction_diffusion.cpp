@@ -108,7 +108,7 @@ void row_step(const Coefficients& c, const LaplaceStencil<float>& st, std::size_
 
 // One explicit step of every core slot from (a, b) into (a2, b2), then sync and exchange.
 template <ReactionModel M>
-void explicit_step(const ChartGrids& g, const SurfaceOperators& ops,
+void explicit_step(const ChartGrids& g, const std::vector<double>& mass,
                    const LaplaceStencil<float>& st, const Coefficients& c,
                    const ChartField<float>& beta, const ChartField<float>& a,
                    const ChartField<float>& b, ChartField<float>& a2, ChartField<float>& b2) {
@@ -129,8 +129,9 @@ void explicit_step(const ChartGrids& g, const SurfaceOperators& ops,
   });
   // Samples whose K row is not a 3 × 3 window (stars of valence 5 or more): from K's rows.
   mesh::parallel_for(st.irregular_slot.size(), 64, [&](std::size_t i) {
+    const SurfaceOperators& ops = g.operators;
     const std::size_t p = st.irregular_sample[i], slot = st.irregular_slot[i];
-    const double m = ops.mass[p];
+    const double m = mass[p];
     const std::size_t own = g.halo.owner_slot[p];
     double sa = 0.0, sb = 0.0;
     for (std::size_t e = ops.row_start[p]; e < ops.row_start[p + 1]; ++e) {
@@ -155,8 +156,8 @@ void explicit_step(const ChartGrids& g, const SurfaceOperators& ops,
 // conserves Σ M' f; a scaled sample only responds more slowly. On the bunny at 512 texels the
 // plain limit is 2e-4 of the models' step (cells the parametrization shears hard near a few
 // corners); 0.5% of the samples get scaled there.
-SurfaceOperators scaled_mass(const SurfaceOperators& ops, double c, ReactionDiffusionResult& r) {
-  SurfaceOperators out = ops;
+std::vector<double> scaled_mass(const SurfaceOperators& ops, double c, ReactionDiffusionResult& r) {
+  std::vector<double> out = ops.mass;
   double added = 0.0;
   for (std::size_t p = 0; p < ops.num_samples(); ++p) {
     double row = 0.0;
@@ -164,7 +165,7 @@ SurfaceOperators scaled_mass(const SurfaceOperators& ops, double c, ReactionDiff
       row += std::abs(ops.stiffness[e]);
     const double needed = c * row / (2.0 * 0.9);
     if (ops.mass[p] < needed) {
-      out.mass[p] = needed;
+      out[p] = needed;
       added += needed - ops.mass[p];
       ++r.samples_scaled;
     }
@@ -324,12 +325,12 @@ void run(const ChartGrids& g, const ReactionDiffusionOptions& o, const Coefficie
   const mesh::Stopwatch setup;
   std::optional<ImplicitStepper> implicit;
   std::optional<LaplaceStencil<float>> stencil;
-  SurfaceOperators scaled;
+  std::vector<double> scaled;
   if (r.implicit) {
     implicit.emplace(g, c);
   } else {
     scaled = scaled_mass(g.operators, static_cast<double>(std::max(c.da, c.db)) * r.dt, r);
-    stencil.emplace(laplace_stencil<float>(g.topology, g.halo, scaled));
+    stencil.emplace(laplace_stencil<float>(g.topology, g.halo, g.operators, scaled));
   }
   ChartField<float> a2 = r.a, b2 = r.b;
   r.seconds_setup += setup.seconds();

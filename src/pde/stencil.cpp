@@ -23,10 +23,13 @@ std::vector<std::size_t> sample_of_every_slot(const HaloPlan& plan) {
 
 template <class S>
 LaplaceStencil<S> laplace_stencil(const TexelTopology& t, const HaloPlan& plan,
-                                  const SurfaceOperators& ops) {
+                                  const SurfaceOperators& ops, std::span<const double> mass) {
   const GridLayout& l = *plan.layout;
   if (ops.num_samples() != t.num_samples())
     throw UsageError("laplace stencil: the operators are not of this topology");
+  if (!mass.empty() && mass.size() != ops.num_samples())
+    throw UsageError("laplace stencil: the mass has not one value per sample");
+  if (mass.empty()) mass = ops.mass;
   LaplaceStencil<S> st;
   st.layout = plan.layout;
   for (auto& w : st.weights) w.assign(l.size(), S(0));
@@ -37,7 +40,7 @@ LaplaceStencil<S> laplace_stencil(const TexelTopology& t, const HaloPlan& plan,
       for (std::int64_t i = 0; i <= l.width[k]; ++i) {
         const std::size_t slot = l.index(k, i, j);
         const std::size_t p = id[slot];
-        const double m = ops.mass[p];
+        const double m = mass[p];
         bool regular = true;
         std::array<bool, 8> used{};
         for (std::size_t e = ops.row_start[p]; e < ops.row_start[p + 1] && m > 0.0; ++e) {
@@ -115,9 +118,11 @@ void apply_laplacian(const LaplaceStencil<S>& st, const HaloPlan& plan, const Su
 }
 
 template LaplaceStencil<float> laplace_stencil<float>(const TexelTopology&, const HaloPlan&,
-                                                      const SurfaceOperators&);
+                                                      const SurfaceOperators&,
+                                                      std::span<const double>);
 template LaplaceStencil<double> laplace_stencil<double>(const TexelTopology&, const HaloPlan&,
-                                                        const SurfaceOperators&);
+                                                        const SurfaceOperators&,
+                                                        std::span<const double>);
 template void apply_laplacian<float>(const LaplaceStencil<float>&, const HaloPlan&,
                                      const SurfaceOperators&, const ChartField<float>&,
                                      ChartField<float>&);

@@ -22,6 +22,7 @@
 #include <Eigen/SparseCore>
 
 #include <cstddef>
+#include <span>
 #include <vector>
 
 namespace rectatlas::pde {
@@ -66,9 +67,11 @@ struct LaplaceStencil {
   std::size_t irregular_samples = 0;  //!< distinct samples among them
 };
 
+//! `mass`, when not empty, replaces ops.mass as the M of −K_pq / M_p (one per sample: e.g. a
+//! mass-scaled one, reaction_diffusion.h).
 template <class S>
 LaplaceStencil<S> laplace_stencil(const TexelTopology& topology, const HaloPlan& plan,
-                                  const SurfaceOperators& ops);
+                                  const SurfaceOperators& ops, std::span<const double> mass = {});
 
 //! out = L in on every core slot, every copy of a sample the same (sync()ed); the halo of `in`
 //! must be exchanged and its shared copies equal. The halo of `out` is left as it was. Runs in
