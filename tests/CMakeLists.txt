@@ -51,13 +51,20 @@ add_executable(rectatlas_tests
   test_quality_floors.cpp
   test_pde_grids.cpp
   test_pde_operators.cpp
+  test_cli_atlas_folder.cpp
   atlas_checker.cpp
+  # The atlas folder reader is the CLI's; its tests call it directly.
+  ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder.cpp
+  ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder_json.cpp
+  ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder_mesh.cpp
+  ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder_borders.cpp
 )
 find_package(tinyexr REQUIRED)
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(rectatlas_tests PRIVATE rectatlas GTest::gtest_main nlohmann_json::nlohmann_json
-                      tinyexr::tinyexr TinyGLTF::TinyGLTF rectatlas_build_flags)
-target_include_directories(rectatlas_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR})
+                      fmt::fmt tinyexr::tinyexr TinyGLTF::TinyGLTF rectatlas_build_flags)
+target_include_directories(rectatlas_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
+                           ${PROJECT_SOURCE_DIR}/apps/rectatlas)
 # Tests read shared meshes from ../shared/meshes beside the checkout and run the CLI binary.
 target_compile_definitions(rectatlas_tests PRIVATE
   RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes"
