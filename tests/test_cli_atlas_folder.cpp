@@ -53,15 +53,16 @@ void write_all(const fs::path& p, const std::string& text) {
   out << text;
 }
 
-// `rectatlas atlas MESH -o DIR --resolution N` and make_atlas() on the mesh as the CLI reads it.
-AtlasResult atlas_both_ways(const fs::path& mesh_file, int resolution, const fs::path& dir) {
+// `rectatlas atlas MESH -o DIR --resolution N FLAGS` and make_atlas() with `options` (the same
+// as FLAGS) on the mesh as the CLI reads it.
+AtlasResult atlas_both_ways(const fs::path& mesh_file, int resolution, const fs::path& dir,
+                            const std::string& flags = {}, AtlasOptions options = {}) {
   const test::CliRun run =
       test::run_cli("-q atlas " + shell_quote(mesh_file) + " -o " + shell_quote(dir) +
-                    " --resolution " + std::to_string(resolution));
+                    " --resolution " + std::to_string(resolution) + flags);
   EXPECT_EQ(run.exit_code, 0) << run.output;
-  AtlasOptions o;
-  o.chart.resolution = resolution;
-  return make_atlas(io::read_mesh(mesh_file.string()).mesh, o);
+  options.chart.resolution = resolution;
+  return make_atlas(io::read_mesh(mesh_file.string()).mesh, options);
 }
 
 bool same_run(const chart::BorderRun& a, const chart::BorderRun& b) {
@@ -107,12 +108,12 @@ struct RoundTrip {
   double max_uv_error = 0.0;        // texels
   double max_position_error = 0.0;  // surface units, over every sample and halo
   std::size_t samples = 0;
+  std::size_t seams = 0;  // segments between a chart and itself
 };
 
-// The folder read back against the atlas made in memory.
-RoundTrip expect_round_trip(const AtlasResult& made, const cli::AtlasFolder& read,
-                            std::size_t input_vertices) {
-  RoundTrip rt;
+// The folder read back against the atlas made in memory (void, for gtest's ASSERT_*).
+void expect_round_trip(const AtlasResult& made, const cli::AtlasFolder& read,
+                       std::size_t input_vertices, RoundTrip& rt) {
   const chart::ChartSet &a = made.charts, &b = read.charts;
   EXPECT_EQ(read.input_vertices, input_vertices);
   EXPECT_EQ(chart::check_chart_set(b), "");
@@ -120,7 +121,9 @@ RoundTrip expect_round_trip(const AtlasResult& made, const cli::AtlasFolder& rea
   // Vertices as written: the same positions, bit for bit, in the same order.
   EXPECT_EQ(a.mesh.num_vertices(), b.mesh.num_vertices());
   for (Vertex v : a.mesh.vertices())
-    if (v.idx() < b.mesh.num_vertices()) EXPECT_EQ(a.mesh.position(v), b.mesh.position(v));
+    if (v.idx() < b.mesh.num_vertices()) {
+      EXPECT_EQ(a.mesh.position(v), b.mesh.position(v));
+    }
   // The writer puts faces chart by chart (a stable sort): face i of the file is order[i].
   EXPECT_EQ(a.mesh.num_faces(), b.mesh.num_faces());
   std::vector<Index> order(a.mesh.num_faces());
@@ -158,7 +161,17 @@ RoundTrip expect_round_trip(const AtlasResult& made, const cli::AtlasFolder& rea
     EXPECT_EQ(x.start, y.start) << "segment " << s;
     EXPECT_EQ(x.end, y.end) << "segment " << s;
     EXPECT_EQ(x.halfedges.size(), y.halfedges.size()) << "segment " << s;
-    EXPECT_NEAR(x.length, y.length, 1e-12 * std::max(1.0, x.length)) << "segment " << s;
+    // make_atlas() measured it on the positions snapped to 2^-32 of the unit cube
+    // (docs/atlas.md, "The frame the pipeline computes in"); mesh.obj has the exact ones.
+    EXPECT_NEAR(x.length, y.length, 1e-8 * std::max(1.0, x.length)) << "segment " << s;
+  }
+  ASSERT_EQ(a.borders.loops.size(), b.borders.loops.size());
+  for (std::size_t k = 0; k < a.borders.loops.size(); ++k) {
+    ASSERT_EQ(a.borders.loops[k].size(), b.borders.loops[k].size()) << "chart " << k;
+    for (std::size_t i = 0; i < a.borders.loops[k].size(); ++i) {
+      EXPECT_EQ(a.borders.loops[k][i].segment, b.borders.loops[k][i].segment) << "chart " << k;
+      EXPECT_EQ(a.borders.loops[k][i].reversed, b.borders.loops[k][i].reversed) << "chart " << k;
+    }
   }
   const chart::BorderTable ta = chart::border_table(a), tb = chart::border_table(b);
   ASSERT_EQ(ta.size(), tb.size());
@@ -167,6 +180,7 @@ RoundTrip expect_round_trip(const AtlasResult& made, const cli::AtlasFolder& rea
     for (std::size_t i = 0; i < ta[k].size(); ++i)
       EXPECT_TRUE(same_run(ta[k][i], tb[k][i])) << "chart " << k << " run " << i;
   }
+  for (const chart::Segment& x : b.borders.segments) rt.seams += x.chart == x.other_chart ? 1 : 0;
   EXPECT_EQ(made.atlas.width, read.atlas.width);
   EXPECT_EQ(made.atlas.height, read.atlas.height);
   ASSERT_EQ(made.atlas.charts.size(), read.atlas.charts.size());
@@ -192,7 +206,6 @@ RoundTrip expect_round_trip(const AtlasResult& made, const cli::AtlasFolder& rea
     rt.max_position_error = std::max(rt.max_position_error, (p - q).lpNorm<Eigen::Infinity>());
   }
   EXPECT_LT(rt.max_position_error, 1e-12);
-  return rt;
 }
 
 TEST(AtlasFolder, ACylinderWithBoundaryComesBack) {
@@ -201,11 +214,34 @@ TEST(AtlasFolder, ACylinderWithBoundaryComesBack) {
   io::write_obj(mesh_file.string(), shapes::cylinder(48, 16, 1.0, 2.0));
   const AtlasResult made = atlas_both_ways(mesh_file, 96, dir / "atlas");
   const cli::AtlasFolder read = cli::read_atlas_folder(dir / "atlas");
-  const RoundTrip rt = expect_round_trip(made, read, made.mesh.num_vertices());
+  RoundTrip rt;
+  expect_round_trip(made, read, io::read_mesh(mesh_file.string()).mesh.num_vertices(), rt);
   RecordProperty("max_uv_error", std::to_string(rt.max_uv_error));
   RecordProperty("max_position_error", std::to_string(rt.max_position_error));
-  std::printf("cylinder: %zu charts, %zu samples, UV error %.3g texels, position error %.3g\n",
-              read.charts.rectangles.size(), rt.samples, rt.max_uv_error, rt.max_position_error);
+  std::printf(
+      "cylinder: %zu charts, %zu seams, %zu samples, UV error %.3g texels, position error %.3g\n",
+      read.charts.rectangles.size(), rt.seams, rt.samples, rt.max_uv_error, rt.max_position_error);
+  fs::remove_all(dir);
+}
+
+// Large charts grown through seams (the paper's case 1): charts border themselves, and each
+// seam's two sides are one segment of the same chart.
+TEST(AtlasFolder, ATorusWithSeamsComesBack) {
+  const fs::path dir = test::scratch_dir("atlas_folder_torus");
+  const fs::path mesh_file = dir / "torus.obj";
+  io::write_obj(mesh_file.string(), shapes::torus(48, 24, 1.0, 0.4));
+  AtlasOptions o;
+  o.cluster.seam_fallback = true;
+  o.cluster.max_chart_radius = 0.3;
+  const AtlasResult made =
+      atlas_both_ways(mesh_file, 64, dir / "atlas", " --seam-fallback --chart-size 0.3", o);
+  const cli::AtlasFolder read = cli::read_atlas_folder(dir / "atlas");
+  RoundTrip rt;
+  expect_round_trip(made, read, io::read_mesh(mesh_file.string()).mesh.num_vertices(), rt);
+  EXPECT_GT(rt.seams, 0U);
+  std::printf(
+      "torus: %zu charts, %zu seams, %zu samples, UV error %.3g texels, position error %.3g\n",
+      read.charts.rectangles.size(), rt.seams, rt.samples, rt.max_uv_error, rt.max_position_error);
   fs::remove_all(dir);
 }
 
@@ -217,9 +253,11 @@ TEST(AtlasFolder, SpotComesBack) {
   const cli::AtlasFolder read = cli::read_atlas_folder(dir / "atlas");
   // The input's vertices come first in mesh.obj; atlas.json's "input" says how many.
   const std::size_t input = io::read_mesh(spot.string()).mesh.num_vertices();
-  const RoundTrip rt = expect_round_trip(made, read, input);
-  std::printf("spot: %zu charts, %zu samples, UV error %.3g texels, position error %.3g\n",
-              read.charts.rectangles.size(), rt.samples, rt.max_uv_error, rt.max_position_error);
+  RoundTrip rt;
+  expect_round_trip(made, read, input, rt);
+  std::printf(
+      "spot: %zu charts, %zu seams, %zu samples, UV error %.3g texels, position error %.3g\n",
+      read.charts.rectangles.size(), rt.seams, rt.samples, rt.max_uv_error, rt.max_position_error);
   fs::remove_all(dir);
 }
 
@@ -308,23 +346,36 @@ TEST_F(AtlasFolderRefusal, WrongFormatOrVersion) {
 }
 
 TEST_F(AtlasFolderRefusal, AMissingKeyOrAWrongType) {
-  json j = atlas_json();
+  const json good = atlas_json();
+  json j = good;
   j["charts"][1].erase("h");
   write_json(j);
   expect_refused({"atlas.json: chart 1: \"h\" is missing"});
-  j = atlas_json();
+  j = good;
   j["charts"][2]["w"] = "12";
   write_json(j);
   expect_refused({"atlas.json: chart 2: \"w\" is \"12\", not an integer"});
-  j = atlas_json();
-  j["borders"][0][0]["reversed"] = 1;
-  j["borders"][0][0]["neighbour"] = 1;
+  j = good;
+  for (json& run : j["borders"][0])
+    if (!run["neighbour"].is_null()) {
+      run["reversed"] = 1;
+      break;
+    }
   write_json(j);
-  expect_refused({"atlas.json: \"borders\" of chart 0, run 0: \"", "not "});
-  j = atlas_json();
+  expect_refused(
+      {"atlas.json: \"borders\" of chart 0, run ", ": \"reversed\" is 1, not true or false"});
+  j = good;
+  j["segments"][0]["other_chart"] = 1000000;
+  write_json(j);
+  expect_refused({"atlas.json: segment 0: \"other_chart\" is 1000000, but there are "});
+  j = good;
   j.erase("segments");
   write_json(j);
   expect_refused({"atlas.json: \"segments\" is missing"});
+  j = good;
+  j["gamma"] = -1.0;
+  write_json(j);
+  expect_refused({"atlas.json: \"gamma\" is -1, not a positive number"});
 }
 
 TEST_F(AtlasFolderRefusal, AChartWidthThatItsUvsDoNotSpan) {
@@ -401,7 +452,7 @@ TEST_F(AtlasFolderRefusal, AMeshObjThatIsNotAnAtlas) {
 }
 
 TEST_F(AtlasFolderRefusal, AMovedVertex) {
-  // Vertex 1's vt in chart 0 moved half a texel: the chart's border or its UVs break.
+  // The first vt of mesh.obj moved half a texel along the texture's x.
   json j = atlas_json();
   std::string obj = read_all(dir_ / "mesh.obj");
   const std::size_t at = obj.find("\nvt ");
@@ -421,9 +472,9 @@ TEST_F(AtlasFolderRefusal, AMovedVertex) {
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
     const std::string what = e.what();
-    EXPECT_TRUE(what.find("mesh.obj") != std::string::npos ||
-                what.find("atlas.json") != std::string::npos)
-        << what;
+    // The first vt is a corner of chart 0 (a rotated one here): its span grows by half a texel.
+    EXPECT_NE(what.find("atlas.json: chart 0: \""), std::string::npos) << what;
+    EXPECT_NE(what.find("but its UVs span"), std::string::npos) << what;
   }
 }
 
