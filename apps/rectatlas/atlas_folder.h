@@ -13,6 +13,9 @@
 namespace rectatlas::cli {
 
 //! An atlas as `rectatlas atlas` wrote it.
+// clang-tidy sees nlohmann::json's noexcept move constructor call its invariant assertion, and
+// so this struct's implicit move, as possibly throwing.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct AtlasFolder {
   //! The charts' mesh (mesh.obj's vertices, in its order) with its clustering, rectangles,
   //! corner_uv and borders, as make_atlas() returned them.

@@ -88,11 +88,11 @@ class Reader {
   template <class Fn>
   void each_object(const json& list, const std::string& where, const char* element, Fn&& fn) const {
     for (std::size_t i = 0; i < list.size(); ++i) {
-      const std::string at = fmt::format("{} {}", element, i);
-      if (!list[i].is_object())
-        fail(where.empty() ? at : where + ", " + at,
-             fmt::format("is {}, not an object", shown(list[i])));
-      fn(list[i], i, where.empty() ? at : where + ", " + at);
+      std::string at = where;
+      if (!at.empty()) at += ", ";
+      at += fmt::format("{} {}", element, i);
+      if (!list[i].is_object()) fail(at, fmt::format("is {}, not an object", shown(list[i])));
+      fn(list[i], i, at);
     }
   }
 

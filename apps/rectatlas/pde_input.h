@@ -29,6 +29,9 @@ struct PdeInputOptions {
 //! Adds the MESH|ATLAS_DIR positional, the atlas options and the repair options.
 void add_pde_input_options(CLI::App& cmd, PdeInputOptions& options);
 
+// clang-tidy sees nlohmann::json's noexcept move constructor call its invariant assertion, and
+// so this struct's implicit move, as possibly throwing.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct PdeInput {
   chart::ChartSet charts;
   //! One texture: a per-chart packing laid out side by side.
