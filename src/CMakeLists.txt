@@ -136,6 +136,8 @@ rectatlas_layer(pde
     pde/chart_grids.cpp
     pde/differential.cpp
     pde/grid.cpp
+    pde/geodesic_path.cpp
+    pde/geodesics.cpp
     pde/halo.cpp
     pde/operators.cpp
     pde/stencil.cpp
