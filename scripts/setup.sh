@@ -7,6 +7,7 @@ packages=(
   cmake make g++ pkg-config git
   libeigen3-dev libfmt-dev nlohmann-json3-dev libcli11-dev libstb-dev libtinyobjloader-dev
   libtbb-dev libpng-dev libtinygltf-dev libtinyexr-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libcgal-dev libgmp-dev libmpfr-dev   # references of the geodesics tests and benchmark only
   clang libclang-rt-14-dev   # ASan+UBSan test build and libFuzzer
   clang-format clang-tidy    # scripts/lint.sh
 )

@@ -51,6 +51,8 @@ add_executable(rectatlas_tests
   test_quality_floors.cpp
   test_pde_grids.cpp
   test_pde_operators.cpp
+  test_pde_geodesics.cpp
+  test_cli_geodesics.cpp
   atlas_checker.cpp
 )
 find_package(tinyexr REQUIRED)
@@ -67,5 +69,12 @@ target_compile_definitions(rectatlas_tests PRIVATE
   RECTATLAS_GLTF_VALIDATOR="${PROJECT_SOURCE_DIR}/build/tools/node_modules/gltf-validator"
   RECTATLAS_VALIDATE_GLTF_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.mjs")
 add_dependencies(rectatlas_tests rectatlas_cli)
+# CGAL's exact and heat-method geodesics are references of the geodesics tests only (the library
+# does not depend on CGAL); without it that test is left out.
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  target_sources(rectatlas_tests PRIVATE test_pde_geodesics_cgal.cpp)
+  target_link_libraries(rectatlas_tests PRIVATE CGAL::CGAL)
+endif()
 include(GoogleTest)
 gtest_discover_tests(rectatlas_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

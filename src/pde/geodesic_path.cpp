@@ -29,10 +29,10 @@ struct CellSample {
 CellSample sample_cell(const ChartGrids& g, const ChartField<double>& f, Index k,
                        const Vector2d& uv) {
   const GridLayout& l = *g.layout;
-  const auto i = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(uv.x())), 0,
-                                          l.width[k] - 1);
-  const auto j = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(uv.y())), 0,
-                                          l.height[k] - 1);
+  const auto i =
+      std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(uv.x())), 0, l.width[k] - 1);
+  const auto j =
+      std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(uv.y())), 0, l.height[k] - 1);
   const double a = uv.x() - static_cast<double>(i), b = uv.y() - static_cast<double>(j);
   const double d00 = f.at(k, i, j), d10 = f.at(k, i + 1, j), d01 = f.at(k, i, j + 1),
                d11 = f.at(k, i + 1, j + 1);

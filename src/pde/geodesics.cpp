@@ -57,8 +57,9 @@ Located locate(const ChartGrids& g, const chart::ChartSet& charts, const Geodesi
     const double sum = p.weights[0] + p.weights[1] + p.weights[2];
     if (!std::isfinite(sum) || !(sum > 0.0) ||
         std::any_of(p.weights.begin(), p.weights.end(), [](double w) { return !(w >= 0.0); }))
-      throw UsageError(fmt::format("{}: barycentric weights ({}, {}, {}) are not a point of face {}",
-                                   what, p.weights[0], p.weights[1], p.weights[2], p.face));
+      throw UsageError(
+          fmt::format("{}: barycentric weights ({}, {}, {}) are not a point of face {}", what,
+                      p.weights[0], p.weights[1], p.weights[2], p.face));
     for (double& w : p.weights) w /= sum;
   }
   Located out;
@@ -126,12 +127,17 @@ bool later(const Entry& x, const Entry& y) {
 class March {
  public:
   March(const ChartGrids& g, const detail::SampleCopies& copies)
-      : g_(g), l_(*g.layout), copies_(copies), d_(g.topology.num_samples(), kInf),
-        done_(g.topology.num_samples(), 0) {}
+      : g_(g),
+        l_(*g.layout),
+        copies_(copies),
+        d_(g.topology.num_samples(), kInf),
+        done_(g.topology.num_samples(), 0),
+        source_(g.topology.num_samples(), 0) {}
 
-  void seed(std::size_t sample, double d) {
+  void seed(std::size_t sample, double d, std::uint32_t source) {
     if (d < d_[sample]) {
       d_[sample] = d;
+      source_[sample] = source;
       heap_.push_back({d, sample});
       std::push_heap(heap_.begin(), heap_.end(), later);
     }
@@ -162,6 +168,7 @@ class March {
   // from q and the third corner.
   void accept(std::size_t q) {
     const std::vector<std::size_t>& id = g_.halo.sample_of_slot;
+    const double dq = d_[q];
     for (std::size_t c = copies_.start[q]; c < copies_.start[q + 1]; ++c) {
       const std::size_t slot = copies_.slot[c];
       const auto [k, i, j] = detail::slot_texel(l_, slot);
@@ -171,32 +178,34 @@ class March {
           if (x < 0 || y < 0 || x >= l_.width[k] || y >= l_.height[k]) continue;
           const std::array<std::size_t, 4> s{l_.index(k, x, y), l_.index(k, x + 1, y),
                                              l_.index(k, x, y + 1), l_.index(k, x + 1, y + 1)};
-          // The four triangles of both splittings: 00-10-11, 00-11-01, 00-10-01, 10-11-01.
-          static constexpr int kTri[4][3] = {{0, 1, 3}, {0, 3, 2}, {0, 1, 2}, {1, 3, 2}};
+          // The other two corners of the three triangles at each corner, of the four of both
+          // splittings (00-10-11, 00-11-01, 00-10-01, 10-11-01).
+          static constexpr int kPairs[4][3][2] = {{{1, 3}, {3, 2}, {1, 2}},
+                                                  {{3, 0}, {0, 2}, {3, 2}},
+                                                  {{0, 1}, {3, 0}, {1, 3}},
+                                                  {{0, 1}, {2, 0}, {1, 2}}};
           const int me = (-ci) + 2 * (-cj);  // q's corner in this cell
-          for (const auto& t : kTri) {
-            int at = -1;
-            for (int n = 0; n < 3; ++n)
-              if (t[n] == me) at = n;
-            if (at < 0) continue;
-            const std::size_t a = s[static_cast<std::size_t>(t[(at + 1) % 3])];
-            const std::size_t b = s[static_cast<std::size_t>(t[(at + 2) % 3])];
-            update(id[a], a, slot, id[b], b);
-            update(id[b], b, slot, id[a], a);
+          for (const auto& pair : kPairs[me]) {
+            const std::size_t a = s[static_cast<std::size_t>(pair[0])];
+            const std::size_t b = s[static_cast<std::size_t>(pair[1])];
+            update(id[a], a, dq, slot, id[b], b);
+            update(id[b], b, dq, slot, id[a], a);
           }
         }
     }
   }
 
-  // Sample c (at slot sc) from q (at slot sq, done) and e (at slot se, maybe not done).
-  void update(std::size_t c, std::size_t sc, std::size_t sq, std::size_t e, std::size_t se) {
+  // Sample c (at slot sc) from q (at slot sq, done, at distance dq) and e (at slot se, maybe not
+  // done).
+  void update(std::size_t c, std::size_t sc, double dq, std::size_t sq, std::size_t e,
+              std::size_t se) {
     if (done_[c]) return;
     ++updates_;
     const Vector3d* x = g_.positions.values.data();
-    const double q = d_[g_.halo.sample_of_slot[sq]];
-    const double de = done_[e] ? d_[e] : kInf;
-    const double d = triangle_update(x[sc], x[sq], q, x[se], de);
-    seed(c, d);
+    // Two fronts' distances are no one point source's: where they meet, only the edges count.
+    const std::uint32_t from = source_[g_.halo.sample_of_slot[sq]];
+    const double de = done_[e] && source_[e] == from ? d_[e] : kInf;
+    seed(c, triangle_update(x[sc], x[sq], dq, x[se], de), from);
   }
 
   const ChartGrids& g_;
@@ -204,6 +213,7 @@ class March {
   const detail::SampleCopies& copies_;
   std::vector<double> d_;
   std::vector<std::uint8_t> done_;
+  std::vector<std::uint32_t> source_;  // the source whose front set each sample's distance
   std::vector<Entry> heap_;
   std::size_t updates_ = 0;
 };
@@ -259,13 +269,15 @@ GeodesicResult geodesic_distance(const ChartGrids& g, const chart::ChartSet& cha
   GeodesicResult out;
   const detail::SampleCopies copies = detail::sample_copies(g.halo);
   March march(g, copies);
-  for (const GeodesicSource& s : sources) {
+  for (std::size_t n = 0; n < sources.size(); ++n) {
+    const GeodesicSource& s = sources[n];
     const detail::Located at = detail::locate(g, charts, s, "geodesic distance");
     out.source_points.push_back(at.point);
     out.source_samples.push_back(at.sample);
     std::vector<std::size_t> beyond;
     for (std::size_t p : rings_around(g, copies, at.sample, options.exact_rings, beyond))
-      march.seed(p, (g.positions.values[g.halo.owner_slot[p]] - at.point).norm());
+      march.seed(p, (g.positions.values[g.halo.owner_slot[p]] - at.point).norm(),
+                 static_cast<std::uint32_t>(n));
     double radius = std::numeric_limits<double>::infinity();
     for (std::size_t p : beyond)
       radius = std::min(radius, (g.positions.values[g.halo.owner_slot[p]] - at.point).norm());

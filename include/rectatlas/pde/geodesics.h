@@ -65,9 +65,9 @@ struct GeodesicResult {
   //! Per source, the radius within which every sample started from its straight-line distance
   //! (the nearest of the samples just beyond the exact rings).
   std::vector<double> exact_radius;
-  std::size_t reached = 0;    //!< samples with a finite distance
-  std::size_t updates = 0;    //!< triangle updates evaluated
-  double max_value = 0.0;     //!< largest finite distance
+  std::size_t reached = 0;  //!< samples with a finite distance
+  std::size_t updates = 0;  //!< triangle updates evaluated
+  double max_value = 0.0;   //!< largest finite distance
   double seconds = 0.0;
 };
 
@@ -86,7 +86,7 @@ std::vector<double> geodesic_at_vertices(const ChartGrids& grids, const chart::C
                                          const GeodesicResult& result, std::size_t count);
 
 struct GeodesicPathOptions {
-  double step = 0.25;       //!< texels per step of the descent
+  double step = 0.25;         //!< texels per step of the descent
   std::size_t max_steps = 0;  //!< 0: 8 × (the chart sizes' sum) + 1000
 };
 
