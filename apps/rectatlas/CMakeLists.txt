@@ -11,6 +11,7 @@ add_executable(rectatlas_cli
   progress.cpp
   pde_input.cpp
   atlas_folder.cpp
+  command_geodesics.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)
 target_link_libraries(rectatlas_cli PRIVATE rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -89,6 +89,8 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, const cluster::ClusterOp
                                       const nlohmann::json& input_report, const std::string& name,
                                       OutputDir& out, Progress& progress,
                                       mesh::Stopwatch start = {});
+//! Adds `geodesics` (fast marching on the chart grids, paper §7).
+std::function<int()> add_geodesics_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 

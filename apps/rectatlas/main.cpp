@@ -42,6 +42,7 @@ int run(int argc, char** argv) {
       {"cluster", cli::add_cluster_command(app, global)},
       {"atlas", cli::add_atlas_command(app, global)},
       {"demo", cli::add_demo_command(app, global)},
+      {"geodesics", cli::add_geodesics_command(app, global)},
   };
   // Also after the command's name: `rectatlas atlas m.obj -o d -q` as well as `rectatlas -q atlas`.
   for (CLI::App* sub : app.get_subcommands({}))

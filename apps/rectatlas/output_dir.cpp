@@ -31,6 +31,11 @@ bool is_output_name(const std::string& name) {
       "stretch.png",  "preview.png",   "mesh.glb",   "positions.exr", "normals.exr"};
   for (const char* n : kNames)
     if (name == n) return true;
+  // `geodesics` (and report.json of the pde commands).
+  static constexpr const char* kGeodesics[] = {"distance.ply", "distance.exr", "isolines.png",
+                                               "path.obj", "report.json"};
+  for (const char* n : kGeodesics)
+    if (name == n) return true;
   // `demo` writes its built-in shape as SHAPE.obj.
   return name.ends_with(".obj") && shapes::shape_from_name(name.substr(0, name.size() - 4));
 }
