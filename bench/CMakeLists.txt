@@ -30,3 +30,13 @@ add_executable(bench_pde bench_pde.cpp)
 target_link_libraries(bench_pde PRIVATE rectatlas benchmark::benchmark rectatlas_build_flags)
 target_compile_definitions(bench_pde PRIVATE
   RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+# Geodesics against CGAL's exact and heat-method distances (CGAL: a benchmark dependency only).
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  add_executable(bench_geodesics bench_geodesics.cpp)
+  target_link_libraries(bench_geodesics PRIVATE rectatlas CGAL::CGAL rectatlas_build_flags)
+  target_include_directories(bench_geodesics PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(bench_geodesics PRIVATE
+    RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+endif()
