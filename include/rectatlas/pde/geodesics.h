@@ -44,8 +44,10 @@ struct GeodesicSource {
 
 struct GeodesicOptions {
   //! Samples within this many texel rings (through the cell triangles, across charts) of the
-  //! sample nearest a source start from their straight-line distance to it, 0 … 16. On a smooth
-  //! surface that is exact to O(κ² r³); measured on the sphere, 4 rings halve the error of 1.
+  //! sample nearest a source start from their straight-line distance to it, 0 … 16: exact to
+  //! O(κ² r³) on a smooth surface. Measured (mean relative error): 1, 2 and 4 rings within 3% of
+  //! each other on the sphere at 256 texels and on spot against CGAL; 0 rings 3× worse on the
+  //! sphere at 256, 8 rings worse on both (the chord's error, and a crease cut short on spot).
   int exact_rings = 4;
   //! Samples farther than this are left at +infinity (the march stops there); ∞: the whole
   //! surface.
