@@ -53,6 +53,8 @@ add_executable(rectatlas_tests
   test_pde_operators.cpp
   test_pde_reaction_diffusion.cpp
   test_cli_atlas_folder.cpp
+  test_pde_geodesics.cpp
+  test_cli_geodesics.cpp
   atlas_checker.cpp
   # The atlas folder reader is the CLI's; its tests call it directly.
   ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder.cpp
@@ -75,5 +77,12 @@ target_compile_definitions(rectatlas_tests PRIVATE
   RECTATLAS_GLTF_VALIDATOR="${PROJECT_SOURCE_DIR}/build/tools/node_modules/gltf-validator"
   RECTATLAS_VALIDATE_GLTF_SCRIPT="${CMAKE_CURRENT_SOURCE_DIR}/validate_gltf.mjs")
 add_dependencies(rectatlas_tests rectatlas_cli)
+# CGAL's exact and heat-method geodesics are references of the geodesics tests only (the library
+# does not depend on CGAL); without it that test is left out.
+find_package(CGAL QUIET)
+if(CGAL_FOUND)
+  target_sources(rectatlas_tests PRIVATE test_pde_geodesics_cgal.cpp)
+  target_link_libraries(rectatlas_tests PRIVATE CGAL::CGAL)
+endif()
 include(GoogleTest)
 gtest_discover_tests(rectatlas_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
