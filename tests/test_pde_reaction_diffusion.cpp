@@ -200,15 +200,15 @@ TEST(PdeReactionDiffusion, CliWritesItsFilesAndRefusesBadParameters) {
   EXPECT_FALSE(std::filesystem::exists(out + "3"));
   // From the atlas folder the demo wrote: the same samples as from the mesh at its resolution.
   const std::string folder = (dir / "demo").string();
-  const test::CliRun from_folder = test::run_cli("-q reaction-diffusion '" + folder + "' -o '" +
-                                                 out + "4' --steps 20");
+  const test::CliRun from_folder =
+      test::run_cli("-q reaction-diffusion '" + folder + "' -o '" + out + "4' --steps 20");
   ASSERT_EQ(from_folder.exit_code, 0) << from_folder.output;
   std::ifstream in4(std::filesystem::path(out + "4") / "report.json");
   EXPECT_EQ(nlohmann::json::parse(in4)["input"]["kind"], "atlas folder");
   // A folder without its atlas.json is refused as bad input, and nothing is written.
   std::filesystem::remove(dir / "demo" / "atlas.json");
-  const test::CliRun broken = test::run_cli("-q reaction-diffusion '" + folder + "' -o '" + out +
-                                            "5' --steps 20");
+  const test::CliRun broken =
+      test::run_cli("-q reaction-diffusion '" + folder + "' -o '" + out + "5' --steps 20");
   EXPECT_EQ(broken.exit_code, 3) << broken.output;
   EXPECT_NE(broken.output.find("atlas.json"), std::string::npos) << broken.output;
   EXPECT_FALSE(std::filesystem::exists(out + "5"));
