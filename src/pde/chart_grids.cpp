@@ -52,7 +52,6 @@ ChartGrids build(const chart::ChartSet& charts, const atlas::Atlas& atlas,
   g.halo = options.boundary == Boundary::kDirichlet ? positions_plan : halo_plan(t, g.layout, ho);
   g.seconds.halo = lap.lap();
   g.operators = surface_operators(t, g.positions);
-  g.metric = sample_metric(g.positions);
   g.seconds.operators = lap.lap();
   g.seconds.total = total.seconds();
   return g;

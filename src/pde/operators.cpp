@@ -7,8 +7,12 @@
 
 #include <Eigen/Geometry>
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 
 namespace rectatlas::pde {
 namespace {
@@ -116,24 +120,25 @@ void row_structure(const TexelTopology& t, SurfaceOperators& ops) {
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
   };
-  std::vector<std::size_t> size(n, 0);
-  mesh::parallel_for_chunks(std::size_t{0}, n, 4096, [&](std::size_t lo, std::size_t hi) {
+  // One pass: each chunk of samples keeps its rows' columns, then they are laid end to end.
+  constexpr std::size_t kChunk = 4096;
+  std::vector<std::vector<std::uint32_t>> chunk_columns((n + kChunk - 1) / kChunk);
+  std::vector<std::uint32_t> size(n, 0);
+  mesh::parallel_for(chunk_columns.size(), 1, [&](std::size_t c) {
     std::vector<std::size_t> cols;
-    for (std::size_t p = lo; p < hi; ++p) {
+    for (std::size_t p = c * kChunk; p < std::min(n, (c + 1) * kChunk); ++p) {
       columns(p, cols);
-      size[p] = cols.size();
+      size[p] = static_cast<std::uint32_t>(cols.size());
+      for (std::size_t q : cols) chunk_columns[c].push_back(static_cast<std::uint32_t>(q));
     }
   });
   ops.row_start.assign(n + 1, 0);
   for (std::size_t p = 0; p < n; ++p) ops.row_start[p + 1] = ops.row_start[p] + size[p];
   ops.column.resize(ops.row_start[n]);
-  mesh::parallel_for_chunks(std::size_t{0}, n, 4096, [&](std::size_t lo, std::size_t hi) {
-    std::vector<std::size_t> cols;
-    for (std::size_t p = lo; p < hi; ++p) {
-      columns(p, cols);
-      std::copy(cols.begin(), cols.end(),
-                ops.column.begin() + static_cast<std::ptrdiff_t>(ops.row_start[p]));
-    }
+  mesh::parallel_for(chunk_columns.size(), 1, [&](std::size_t c) {
+    std::copy(chunk_columns[c].begin(), chunk_columns[c].end(),
+              ops.column.begin() + static_cast<std::ptrdiff_t>(ops.row_start[c * kChunk]));
+    std::vector<std::uint32_t>().swap(chunk_columns[c]);
   });
 }
 
@@ -151,6 +156,10 @@ SurfaceOperators surface_operators(const TexelTopology& t,
   const GridLayout& l = *positions.layout;
   if (l.num_charts() != t.num_charts())
     throw UsageError("surface operators: the positions are not on this topology's charts");
+  if (t.num_samples() > std::numeric_limits<std::uint32_t>::max())
+    throw UsageError(fmt::format("surface operators: {} samples, more than the 2^32 - 1 that K's "
+                                 "column indices hold",
+                                 t.num_samples()));
   SurfaceOperators ops;
   const std::size_t n = t.num_samples();
   row_structure(t, ops);

@@ -42,8 +42,9 @@ struct ChartGrids {
   ChartField<Eigen::Vector3d> positions;
   //! Per local sample (TexelTopology::local), where it lies on the chart set's mesh.
   std::vector<atlas::SurfacePoint> locations;
+  //! K and M. The per-sample metric of gradient() and divergence() is not kept here (28 MB on
+  //! the bunny at 1024 texels, and neither application needs it): sample_metric(positions).
   SurfaceOperators operators;
-  SampleMetric metric;
   struct Seconds {
     double topology = 0.0, sampling = 0.0, halo = 0.0, operators = 0.0, total = 0.0;
   } seconds;

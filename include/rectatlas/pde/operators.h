@@ -22,6 +22,7 @@
 #include <Eigen/SparseCore>
 
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <vector>
 
@@ -30,7 +31,7 @@ namespace rectatlas::pde {
 //! K and M over the surface sample ids, K in compressed rows (sorted columns, diagonal included).
 struct SurfaceOperators {
   std::vector<std::size_t> row_start;  //!< per sample, and one past the last
-  std::vector<std::size_t> column;
+  std::vector<std::uint32_t> column;   //!< sample ids (at most 2³² − 1 samples)
   std::vector<double> stiffness;  //!< K's entries
   std::vector<double> mass;       //!< M per sample
   double area = 0.0;              //!< Σ M
