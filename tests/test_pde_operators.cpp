@@ -1,7 +1,7 @@
 // The intrinsic operators of src/pde against analytic answers: the Laplace–Beltrami operator
 // of z on the unit sphere is −2z (z is an eigenfunction, eigenvalue −l(l+1) with l = 1); its
 // error falls as the atlas resolution doubles. Diffusion conserves Σ M f; a run is bit-identical
-// on 1 and 2 threads.
+// on 1 and 2 threads. Gradient and divergence on the sphere against ∇z and Δz.
 
 #include <rectatlas/mesh/shapes.h>
 #include <rectatlas/pde/chart_grids.h>
@@ -209,6 +209,65 @@ TEST(PdeOperators, DiffusionConservesTheIntegralAndIsThreadIndependent) {
             0);
   // Diffusion smooths: the field's spread (its L2 distance from its mean) falls.
   EXPECT_LT(spread(made, one), 0.97 * spread(made, diffuse(made, 1, 0, nullptr)));
+}
+
+// Gradient and divergence by central differences with the per-sample metric, on the unit sphere
+// (samples projected onto it): ∇z is e_z's tangential part, div ∇z = Δz = −2z. The quantiles of
+// the pointwise errors over the samples (the sheared cells near a few stars hold the largest
+// ones, as for L) fall as the texels shrink: measured medians 5.5e-4 and 1.5e-4 for the
+// gradient, 4.7e-3 and 3.0e-3 for the divergence at 128 and 256.
+struct DifferentialError {
+  double gradient_median = 0.0, gradient_p90 = 0.0, divergence_median = 0.0;
+};
+
+DifferentialError sphere_differential_error(int resolution) {
+  AtlasOptions o;
+  o.chart.resolution = resolution;
+  const AtlasResult made = make_atlas(shapes::sphere(24, 12), o);
+  pde::ChartGrids g = pde::make_chart_grids(made.charts, made.atlas);
+  for (Vector3d& x : g.positions.values)
+    if (std::isfinite(x.x())) x.normalize();
+  const pde::SampleMetric metric = pde::sample_metric(g.positions);
+  pde::ChartField<double> z(g.layout, 0.0);
+  for (std::size_t s = 0; s < z.values.size(); ++s) z.values[s] = g.positions.values[s].z();
+  const pde::ChartField<Eigen::Vector2d> grad = pde::gradient(metric, z);
+  const pde::ChartField<double> div = pde::divergence(metric, g.halo, grad);
+  std::vector<double> eg, ed;
+  const pde::GridLayout& l = *g.layout;
+  for (Index k = 0; k < l.num_charts(); ++k)
+    for (std::int64_t j = 1; j < l.height[k]; ++j)
+      for (std::int64_t i = 1; i < l.width[k]; ++i) {
+        const std::size_t s = l.index(k, i, j);
+        const Vector3d x = g.positions.values[s];
+        const Vector3d xu = 0.5 * (g.positions.at(k, i + 1, j) - g.positions.at(k, i - 1, j));
+        const Vector3d xv = 0.5 * (g.positions.at(k, i, j + 1) - g.positions.at(k, i, j - 1));
+        const Vector3d got = grad.values[s].x() * xu + grad.values[s].y() * xv;
+        const Vector3d want = Vector3d::UnitZ() - x.z() * x;
+        eg.push_back((got - want).norm());
+        ed.push_back(std::abs(div.values[s] + 2.0 * x.z()) / 2.0);
+      }
+  const auto quantile = [](std::vector<double> v, double q) {
+    const auto at = static_cast<std::ptrdiff_t>(q * static_cast<double>(v.size() - 1));
+    std::nth_element(v.begin(), v.begin() + at, v.end());
+    return v[static_cast<std::size_t>(at)];
+  };
+  return {quantile(eg, 0.5), quantile(eg, 0.9), quantile(ed, 0.5)};
+}
+
+TEST(PdeOperators, GradientAndDivergenceOnTheSphere) {
+  const int lo = RECTATLAS_TEST_ASAN ? 64 : 128;
+  const DifferentialError coarse = sphere_differential_error(lo);
+  const DifferentialError fine = sphere_differential_error(2 * lo);
+  for (const auto& [r, e] : {std::pair{lo, coarse}, std::pair{2 * lo, fine}})
+    std::printf(
+        "sphere at %4d: |grad z - e_z tangential| median %.3g, 90%% %.3g; |div grad z + 2z|/2 "
+        "median %.3g\n",
+        r, e.gradient_median, e.gradient_p90, e.divergence_median);
+  EXPECT_LT(coarse.gradient_median, 0.005);
+  EXPECT_LT(fine.gradient_median, coarse.gradient_median);
+  EXPECT_LT(fine.gradient_p90, coarse.gradient_p90);
+  EXPECT_LT(coarse.divergence_median, 0.02);
+  EXPECT_LT(fine.divergence_median, coarse.divergence_median);
 }
 
 }  // namespace
