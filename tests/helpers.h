@@ -10,8 +10,10 @@
 
 #include <array>
 #include <filesystem>
+#include <fstream>
 #include <initializer_list>
 #include <numbers>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,23 @@ void expect_usage_error(Fn&& fn, const std::string& message) {
 }
 
 //! A fresh, empty folder under the system temp folder, named after `name` and this process.
+//! `p` in single quotes, for a shell command line. Built in place: "'" + p.string() + "'" trips
+//! GCC 12's -Wrestrict false positive at -O2.
+inline std::string shell_quote(const std::filesystem::path& p) {
+  std::string q = p.string();
+  q.insert(q.begin(), '\'');
+  q.push_back('\'');
+  return q;
+}
+
+//! The whole file, bytes as they are.
+inline std::string read_all(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 inline std::filesystem::path scratch_dir(const std::string& name) {
   const std::filesystem::path dir = std::filesystem::temp_directory_path() /
                                     ("rectatlas_test_" + name + "_" + std::to_string(::getpid()));

@@ -32,21 +32,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-// Built in place: "'" + p.string() + "'" trips GCC 12's -Wrestrict false positive at -O2.
-std::string shell_quote(const fs::path& p) {
-  std::string q = p.string();
-  q.insert(q.begin(), '\'');
-  q.push_back('\'');
-  return q;
-}
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_all;
+using test::shell_quote;
 
 void write_all(const fs::path& p, const std::string& text) {
   std::ofstream out(p, std::ios::binary | std::ios::trunc);

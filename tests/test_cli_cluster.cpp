@@ -21,22 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 
 using test::CliRun;
+using test::read_all;
 using test::run_cli;
-
-// Built in place: "'" + p.string() + "'" trips GCC 12's -Wrestrict false positive at -O2.
-std::string shell_quote(const fs::path& p) {
-  std::string q = p.string();
-  q.insert(q.begin(), '\'');
-  q.push_back('\'');
-  return q;
-}
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::shell_quote;
 
 //! A fresh empty folder under the system temp folder, removed with the fixture.
 class CliCluster : public ::testing::Test {

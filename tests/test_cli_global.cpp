@@ -21,13 +21,7 @@ namespace fs = std::filesystem;
 using test::CliProcess;
 using test::CliRun;
 using test::run_cli;
-
-std::string quote(const fs::path& p) {
-  std::string q = p.string();
-  q.insert(q.begin(), '\'');
-  q.push_back('\'');
-  return q;
-}
+using test::shell_quote;
 
 //! A scratch folder holding a small torus (1008 faces) that rectatlas's demo wrote.
 class CliGlobal : public ::testing::Test {
@@ -35,7 +29,7 @@ class CliGlobal : public ::testing::Test {
   static void SetUpTestSuite() {
     root_ = new fs::path(test::scratch_dir("cli_global"));
     const CliRun demo =
-        run_cli("-q demo --shape torus --triangles 1000 -o " + quote(*root_ / "demo"));
+        run_cli("-q demo --shape torus --triangles 1000 -o " + shell_quote(*root_ / "demo"));
     ASSERT_EQ(demo.exit_code, 0) << demo.output;
     mesh_ = new fs::path(*root_ / "demo" / "torus.obj");
   }
@@ -56,15 +50,15 @@ fs::path* CliGlobal::root_ = nullptr;
 fs::path* CliGlobal::mesh_ = nullptr;
 
 TEST_F(CliGlobal, QuietAfterTheCommand) {
-  CliRun run = run_cli("atlas " + quote(*mesh_) + " -o " + quote(out("atlas")) + " -q");
+  CliRun run = run_cli("atlas " + shell_quote(*mesh_) + " -o " + shell_quote(out("atlas")) + " -q");
   EXPECT_EQ(run.exit_code, 0) << run.output;
-  run = run_cli("cluster " + quote(*mesh_) + " --quiet -o " + quote(out("cluster")));
+  run = run_cli("cluster " + shell_quote(*mesh_) + " --quiet -o " + shell_quote(out("cluster")));
   EXPECT_EQ(run.exit_code, 0) << run.output;
-  run = run_cli("info " + quote(*mesh_) + " -q");
+  run = run_cli("info " + shell_quote(*mesh_) + " -q");
   EXPECT_EQ(run.exit_code, 0) << run.output;
-  run = run_cli("demo --triangles 1000 -o " + quote(out("demo")) + " -q");
+  run = run_cli("demo --triangles 1000 -o " + shell_quote(out("demo")) + " -q");
   EXPECT_EQ(run.exit_code, 0) << run.output;
-  run = run_cli("-q cluster " + quote(*mesh_) + " -o " + quote(out("before")));
+  run = run_cli("-q cluster " + shell_quote(*mesh_) + " -o " + shell_quote(out("before")));
   EXPECT_EQ(run.exit_code, 0) << run.output;
 }
 
@@ -72,8 +66,8 @@ TEST_F(CliGlobal, QuietAfterTheCommand) {
 // The torus makes no other line on stderr.
 TEST_F(CliGlobal, ThreadsBeyondTheCoresPrintNothing) {
   for (const char* command : {"atlas", "cluster"}) {
-    const CliRun run = run_cli(std::string("-q ") + command + " " + quote(*mesh_) + " -o " +
-                                   quote(out(command)) + " --threads 1024",
+    const CliRun run = run_cli(std::string("-q ") + command + " " + shell_quote(*mesh_) + " -o " +
+                                   shell_quote(out(command)) + " --threads 1024",
                                test::Capture::kStderr);
     EXPECT_EQ(run.exit_code, 0) << run.output;
     EXPECT_EQ(run.output, "") << command;

@@ -29,21 +29,9 @@ namespace fs = std::filesystem;
 
 using test::CliProcess;
 using test::CliRun;
+using test::read_all;
 using test::run_cli;
-
-std::string quote(const fs::path& p) {
-  std::string q = p.string();
-  q.insert(q.begin(), '\'');
-  q.push_back('\'');
-  return q;
-}
-
-std::string read_all(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::shell_quote;
 
 std::set<std::string> entries(const fs::path& dir) {
   std::set<std::string> names;
@@ -86,7 +74,7 @@ class OutputFolder : public ::testing::Test {
   static void SetUpTestSuite() {
     root_ = new fs::path(test::scratch_dir("output_folder"));
     const CliRun demo =
-        run_cli("-q demo --shape torus --triangles 1000 -o " + quote(*root_ / "demo"));
+        run_cli("-q demo --shape torus --triangles 1000 -o " + shell_quote(*root_ / "demo"));
     ASSERT_EQ(demo.exit_code, 0) << demo.output;
     mesh_ = new fs::path(*root_ / "demo" / "torus.obj");
   }
@@ -101,7 +89,7 @@ class OutputFolder : public ::testing::Test {
     fs::create_directories(dir_);
   }
   CliRun cluster(const fs::path& out, const std::string& extra = "") {
-    return run_cli("-q cluster " + quote(*mesh_) + " -o " + quote(out) + " " + extra);
+    return run_cli("-q cluster " + shell_quote(*mesh_) + " -o " + shell_quote(out) + " " + extra);
   }
   static fs::path* root_;
   static fs::path* mesh_;
@@ -184,7 +172,7 @@ TEST_F(OutputFolder, KilledRunLeavesNoContent) {
 // (killed before the commit point) or the new ones whole (after it), and nothing hidden.
 TEST_F(OutputFolder, InterruptedSwapEndsAsOneWholeSet) {
   const fs::path earlier = dir_ / "atlas";
-  CliRun run = run_cli("-q atlas " + quote(*mesh_) + " -o " + quote(earlier));
+  CliRun run = run_cli("-q atlas " + shell_quote(*mesh_) + " -o " + shell_quote(earlier));
   ASSERT_EQ(run.exit_code, 0) << run.output;
   const fs::path fresh = dir_ / "cluster";
   ASSERT_EQ(cluster(fresh).exit_code, 0);
@@ -210,8 +198,8 @@ TEST_F(OutputFolder, InterruptedSwapEndsAsOneWholeSet) {
                     {"RECTATLAS_TEST_KILL_AFTER_RENAMES=" + std::to_string(k)});
     ASSERT_EQ(swap.wait(), 128 + SIGKILL) << "the test hook did not kill the run";
     // Any next run recovers the folder first, this one before it fails on its input.
-    run =
-        run_cli("-q cluster " + quote(dir_ / "missing.obj") + " -o " + quote(out) + " --overwrite");
+    run = run_cli("-q cluster " + shell_quote(dir_ / "missing.obj") + " -o " + shell_quote(out) +
+                  " --overwrite");
     EXPECT_EQ(run.exit_code, 3) << run.output;
     const std::map<std::string, std::string> found = contents(out);
     if (k <= static_cast<int>(kAtlasFiles.size())) {
@@ -244,25 +232,25 @@ TEST_F(OutputFolder, RefusedRunLeavesTheFolderAsItWas) {
 // Folder problems are exit 2, found before the input is even read (a missing input is exit 3).
 TEST_F(OutputFolder, UnwritableFolderIsAUsageErrorFoundFirst) {
   const fs::path missing = dir_ / "missing.obj";
-  CliRun run = run_cli("-q cluster " + quote(missing) + " -o ''");
+  CliRun run = run_cli("-q cluster " + shell_quote(missing) + " -o ''");
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("the output folder is an empty name"), std::string::npos) << run.output;
 
   const fs::path file = dir_ / "a-file";
   std::ofstream(file) << "not a folder\n";
   for (const char* command : {"cluster", "atlas"}) {
-    run =
-        run_cli(std::string("-q ") + command + " " + quote(missing) + " -o " + quote(file / "sub"));
+    run = run_cli(std::string("-q ") + command + " " + shell_quote(missing) + " -o " +
+                  shell_quote(file / "sub"));
     EXPECT_EQ(run.exit_code, 2) << run.output;
     EXPECT_NE(run.output.find("cannot create the output folder " + (file / "sub").string()),
               std::string::npos)
         << run.output;
     // With a valid input, too: exit 2, not 1 after the whole run.
-    run =
-        run_cli(std::string("-q ") + command + " " + quote(*mesh_) + " -o " + quote(file / "sub"));
+    run = run_cli(std::string("-q ") + command + " " + shell_quote(*mesh_) + " -o " +
+                  shell_quote(file / "sub"));
     EXPECT_EQ(run.exit_code, 2) << run.output;
   }
-  run = run_cli("-q demo --triangles 1000 -o " + quote(file / "sub"));
+  run = run_cli("-q demo --triangles 1000 -o " + shell_quote(file / "sub"));
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_EQ(read_all(file), "not a folder\n");
 }
@@ -272,7 +260,8 @@ TEST_F(OutputFolder, ReadOnlyFolderIsAUsageError) {
   const fs::path out = dir_ / "read-only";
   fs::create_directories(out);
   fs::permissions(out, fs::perms::owner_read | fs::perms::owner_exec);
-  const CliRun run = run_cli("-q cluster " + quote(dir_ / "missing.obj") + " -o " + quote(out));
+  const CliRun run =
+      run_cli("-q cluster " + shell_quote(dir_ / "missing.obj") + " -o " + shell_quote(out));
   fs::permissions(out, fs::perms::owner_all);
   EXPECT_EQ(run.exit_code, 2) << run.output;
   EXPECT_NE(run.output.find("cannot write in the output folder"), std::string::npos) << run.output;
@@ -280,8 +269,8 @@ TEST_F(OutputFolder, ReadOnlyFolderIsAUsageError) {
 
 // A run that fails removes the folders it made for its output.
 TEST_F(OutputFolder, FailedRunRemovesTheFolderItMade) {
-  const CliRun run =
-      run_cli("-q cluster " + quote(dir_ / "missing.obj") + " -o " + quote(dir_ / "new" / "sub"));
+  const CliRun run = run_cli("-q cluster " + shell_quote(dir_ / "missing.obj") + " -o " +
+                             shell_quote(dir_ / "new" / "sub"));
   EXPECT_EQ(run.exit_code, 3) << run.output;
   EXPECT_FALSE(fs::exists(dir_ / "new"));
 }
