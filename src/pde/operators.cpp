@@ -157,9 +157,10 @@ SurfaceOperators surface_operators(const TexelTopology& t,
   if (l.num_charts() != t.num_charts())
     throw UsageError("surface operators: the positions are not on this topology's charts");
   if (t.num_samples() > std::numeric_limits<std::uint32_t>::max())
-    throw UsageError(fmt::format("surface operators: {} samples, more than the 2^32 - 1 that K's "
-                                 "column indices hold",
-                                 t.num_samples()));
+    throw UsageError(
+        fmt::format("surface operators: {} samples, more than the 2^32 - 1 that K's "
+                    "column indices hold",
+                    t.num_samples()));
   SurfaceOperators ops;
   const std::size_t n = t.num_samples();
   row_structure(t, ops);

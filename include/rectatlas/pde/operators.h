@@ -32,9 +32,9 @@ namespace rectatlas::pde {
 struct SurfaceOperators {
   std::vector<std::size_t> row_start;  //!< per sample, and one past the last
   std::vector<std::uint32_t> column;   //!< sample ids (at most 2³² − 1 samples)
-  std::vector<double> stiffness;  //!< K's entries
-  std::vector<double> mass;       //!< M per sample
-  double area = 0.0;              //!< Σ M
+  std::vector<double> stiffness;       //!< K's entries
+  std::vector<double> mass;            //!< M per sample
+  double area = 0.0;                   //!< Σ M
   //! Cells with no usable splitting (a triangle of each collapsed, √det g below 1e-12 ×
   //! |x_u|² + |x_v|², or both splittings folded): they add neither stiffness nor area.
   std::size_t degenerate_cells = 0;
