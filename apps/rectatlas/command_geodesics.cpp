@@ -1,8 +1,8 @@
 // `rectatlas geodesics MESH|ATLAS_DIR -o DIR --source V[,V…] [--path-to V]`: geodesic distance by
 // fast marching on the chart grids (paper §7), written as DIR/distance.ply (the input mesh in
 // its file's vertex order with a float `distance` per vertex), distance.exr (the atlas image),
-// isolines.png (the mesh rendered from two sides with isolines as its texture), path.obj (the
-// path to the --path-to vertex as a polyline) and report.json.
+// isolines.png (the mesh rendered from two sides, the distance and its isolines per fragment),
+// path.obj (the path to the --path-to vertex as a polyline) and report.json.
 
 #include <rectatlas/atlas/pictures.h>
 #include <rectatlas/io/atomic_file.h>
@@ -127,35 +127,40 @@ io::FloatImage distance_exr(const std::vector<double>& image, const atlas::Atlas
   return out;
 }
 
-// A texture over the atlas (row 0 at the top): a blue-to-yellow ramp of the distance with a dark
-// line wherever the distance crosses a multiple of `spacing` between a texel and its right or
-// upper neighbour.
-render::Image isoline_texture(const std::vector<double>& image, const atlas::Atlas& a,
-                              double max_distance, double spacing) {
-  const auto w = static_cast<int>(a.width), h = static_cast<int>(a.height);
-  render::Image out(w, h, {200, 200, 200, 255});
-  const auto at = [&](int x, int y) {
-    return image[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) +
-                 static_cast<std::size_t>(x)];
-  };
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const double d = at(x, y);
-      if (!std::isfinite(d)) continue;
-      const double t = max_distance > 0.0 ? std::clamp(d / max_distance, 0.0, 1.0) : 0.0;
-      std::array<double, 3> c{0.15 + 0.85 * t, 0.25 + 0.6 * t, 0.9 - 0.75 * t};
-      const auto band = [&](double v) { return std::floor(v / spacing); };
-      bool line = false;
-      for (const auto& [nx, ny] : {std::pair{x + 1, y}, std::pair{x, y + 1}})
-        if (nx < w && ny < h && std::isfinite(at(nx, ny)) && band(at(nx, ny)) != band(d))
-          line = true;
-      if (line) c = {0.05, 0.05, 0.1};
-      std::uint8_t* p =
-          &out.rgba[(static_cast<std::size_t>(h - 1 - y) * static_cast<std::size_t>(w) +
-                     static_cast<std::size_t>(x)) *
-                    4];
-      for (int n = 0; n < 3; ++n) p[n] = static_cast<std::uint8_t>(std::lround(255.0 * c[n]));
+// The colour of the distance field at an atlas UV, per fragment: a blue-to-yellow ramp of the
+// distance, bilinear in the atlas image (pixels off the charts left out), with a dark line
+// where it is within 4% of the spacing of a multiple of it. The geodesic distance has unit
+// gradient, so the lines are of one width on the surface.
+Eigen::Vector3f isoline_colour(const std::vector<double>& image, const atlas::Atlas& a,
+                               double max_distance, double spacing, const Eigen::Vector2d& uv) {
+  const auto w = static_cast<std::int64_t>(a.width), h = static_cast<std::int64_t>(a.height);
+  const double px = uv.x() * static_cast<double>(w) - 0.5,
+               py = uv.y() * static_cast<double>(h) - 0.5;
+  if (!std::isfinite(px) || !std::isfinite(py)) return {0.6f, 0.6f, 0.6f};
+  const double fx0 = std::floor(px), fy0 = std::floor(py), fx = px - fx0, fy = py - fy0;
+  double sum = 0.0, weight = 0.0;
+  for (int dy = 0; dy < 2; ++dy)
+    for (int dx = 0; dx < 2; ++dx) {
+      const auto x = std::clamp<std::int64_t>(static_cast<std::int64_t>(fx0) + dx, 0, w - 1);
+      const auto y = std::clamp<std::int64_t>(static_cast<std::int64_t>(fy0) + dy, 0, h - 1);
+      const double v = image[static_cast<std::size_t>(y * w + x)];
+      const double c = (dx ? fx : 1.0 - fx) * (dy ? fy : 1.0 - fy);
+      if (std::isfinite(v) && c > 0.0) {
+        sum += c * v;
+        weight += c;
+      }
     }
+  if (!(weight > 0.0)) return {0.6f, 0.6f, 0.6f};
+  const double d = sum / weight;
+  const double t = max_distance > 0.0 ? std::clamp(d / max_distance, 0.0, 1.0) : 0.0;
+  const double off = std::abs(d / spacing - std::round(d / spacing));
+  const bool line = off < 0.04;
+  const std::array<double, 3> srgb =
+      line ? std::array<double, 3>{0.05, 0.05, 0.1}
+           : std::array<double, 3>{0.15 + 0.85 * t, 0.25 + 0.6 * t, 0.9 - 0.75 * t};
+  Eigen::Vector3f out;
+  for (int n = 0; n < 3; ++n)
+    out[n] = render::srgb8_to_linear(static_cast<std::uint8_t>(std::lround(255.0 * srgb[n])));
   return out;
 }
 
@@ -221,9 +226,10 @@ int run_geodesics(GeodesicsOptions& opt, const GlobalOptions& global) {
   io::write_exr((dir / "distance.exr").string(), distance_exr(image, in.atlas));
   const double spacing = opt.isoline_spacing > 0.0 ? opt.isoline_spacing : d.max_value / 20.0;
   render::write_png((dir / "isolines.png").string(),
-                    atlas::preview_picture(in.charts, in.atlas,
-                                           isoline_texture(image, in.atlas, d.max_value,
-                                                           spacing > 0.0 ? spacing : 1.0)));
+                    atlas::atlas_field_picture(in.charts, in.atlas, [&](const Eigen::Vector2d& uv) {
+                      return isoline_colour(image, in.atlas, d.max_value,
+                                            spacing > 0.0 ? spacing : 1.0, uv);
+                    }));
   if (target) write_path_obj((dir / "path.obj").string(), path, *opt.path_to);
   seconds["write"] = lap.lap();
   seconds["total"] = start.seconds();

@@ -244,6 +244,22 @@ render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a,
   return render_views(cs, shader, o);
 }
 
+render::Image atlas_field_picture(const chart::ChartSet& cs, const Atlas& a,
+                                  const std::function<Color(const Eigen::Vector2d&)>& colour,
+                                  const PictureOptions& o) {
+  if (a.textures.size() > 1)
+    throw UsageError(
+        fmt::format("field picture: the atlas has {} textures, not one", a.textures.size()));
+  if (const std::string problem = check_atlas(cs.rectangles, a); !problem.empty())
+    throw UsageError("field picture: the atlas is not of these charts: " + problem);
+  const std::vector<std::array<Eigen::Vector2d, 3>> uv = atlas_uv(cs, a);
+  const render::Shader shader = [&](Face f, const Eigen::Vector3d& b) -> Color {
+    const auto& u = uv[f.idx()];
+    return colour(b.x() * u[0] + b.y() * u[1] + b.z() * u[2]);
+  };
+  return render_views(cs, shader, o);
+}
+
 render::Image preview_picture(const chart::ChartSet& cs, const Atlas& a, const PictureOptions& o) {
   if (o.checker_texels < 1) throw UsageError("preview: checker_texels must be >= 1");
   // One texture per chart is drawn as the pictures draw it: its textures side by side.

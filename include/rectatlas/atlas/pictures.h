@@ -6,6 +6,8 @@
 #include <rectatlas/atlas/atlas.h>
 #include <rectatlas/render/render.h>
 
+#include <functional>
+
 namespace rectatlas::atlas {
 
 struct PictureOptions {
@@ -52,5 +54,15 @@ render::Image preview_picture(const chart::ChartSet& charts, const Atlas& atlas,
 //! has several textures or the texture is not W × H.
 render::Image preview_picture(const chart::ChartSet& charts, const Atlas& atlas,
                               const render::Image& texture, const PictureOptions& options = {});
+
+//! The mesh rendered through the atlas from `views` viewpoints, each fragment the linear RGB
+//! colour `colour` gives at its interpolated atlas UV (atlas_uv()'s, in [0, 1]²): a field
+//! drawn per fragment instead of baked into a texture, so that lines on it (isolines) are as
+//! sharp as the picture and not one texel wide. \throws UsageError when the atlas has several
+//! textures or is not of these charts.
+render::Image atlas_field_picture(
+    const chart::ChartSet& charts, const Atlas& atlas,
+    const std::function<Eigen::Vector3f(const Eigen::Vector2d&)>& colour,
+    const PictureOptions& options = {});
 
 }  // namespace rectatlas::atlas

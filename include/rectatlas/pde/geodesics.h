@@ -14,7 +14,7 @@
 //!
 //! \code
 //!   const pde::ChartGrids g = pde::make_chart_grids(made.charts, made.atlas);
-//!   const pde::GeodesicSource s[] = {pde::GeodesicSource::vertex(0)};
+//!   const pde::GeodesicSource s[] = {pde::GeodesicSource::at_vertex(0)};
 //!   const pde::GeodesicResult d = pde::geodesic_distance(g, made.charts, s);
 //!   const auto at_vertices = pde::read_at_vertices(g, made.charts, d.field, n);
 //! \endcode
