@@ -18,6 +18,9 @@ void add_pde_input_options(CLI::App& cmd, PdeInputOptions& o) {
                  "Mesh file (OBJ, PLY, OFF, STL), or an atlas folder written by 'rectatlas atlas'")
       ->required();
   add_atlas_options(cmd, o.atlas);
+  // The pde commands write their own images and GLB: atlas's --geometry-image and --glb are not
+  // theirs.
+  for (const char* name : {"--geometry-image", "--glb"}) cmd.remove_option(cmd.get_option(name));
   add_refine_option(cmd, o.atlas.refine);
   add_repair_options(cmd, o.repair);
 }
