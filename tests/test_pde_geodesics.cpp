@@ -83,7 +83,10 @@ TEST(PdeGeodesics, SphereAgainstTheGreatCircleConverges) {
     const pde::GeodesicResult d = pde::geodesic_distance(s.grids, s.made.charts, src);
     EXPECT_EQ(d.reached, d.distance.size());
     EXPECT_LT(d.max_value, std::numbers::pi * 1.002);
-    EXPECT_GT(d.max_value, std::numbers::pi * 0.97);
+    // The farthest sample is within two sample spacings of the antipode (at 64 texels under
+    // ASan: 3.0469, π less 1.3 spacings).
+    const double spacing = std::sqrt(4.0 * std::numbers::pi / static_cast<double>(d.reached));
+    EXPECT_GT(d.max_value, std::numbers::pi - 2.0 * spacing);
     errors[n] = sphere_error(s, d);
     std::printf("sphere at %d: %zu samples, mean relative error %.5f, max %.5f\n", low << n,
                 d.distance.size(), errors[n].mean, errors[n].max);
