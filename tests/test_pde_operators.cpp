@@ -31,15 +31,21 @@ struct SphereError {
 // Within this many texels (in any chart holding the star) of an extraordinary vertex.
 constexpr std::int64_t kNear = 3;
 
-// L z against −2z on the unit sphere, its samples projected onto the sphere (the mesh is a
-// polyhedron: the error would stop at its faceting otherwise).
-SphereError sphere_laplacian_error(int resolution) {
+// The unit sphere's chart grids, sphere(24, 12) at `resolution`, its samples projected onto the
+// sphere (the mesh is a polyhedron: the errors would stop at its faceting otherwise).
+pde::ChartGrids projected_sphere(int resolution) {
   AtlasOptions o;
   o.chart.resolution = resolution;
   const AtlasResult made = make_atlas(shapes::sphere(24, 12), o);
   pde::ChartGrids g = pde::make_chart_grids(made.charts, made.atlas);
   for (Vector3d& x : g.positions.values)
     if (std::isfinite(x.x())) x.normalize();
+  return g;
+}
+
+// L z against −2z on the projected unit sphere.
+SphereError sphere_laplacian_error(int resolution) {
+  const pde::ChartGrids g = projected_sphere(resolution);
   const pde::SurfaceOperators ops = pde::surface_operators(g.topology, g.positions);
   const std::size_t n = ops.num_samples();
   Eigen::VectorXd z(static_cast<Eigen::Index>(n));
@@ -102,12 +108,7 @@ TEST(PdeOperators, LaplaceBeltramiOfZOnTheSphere) {
 // In the bulk of the sphere's samples L z is −2z to within a few percent: the median and
 // quartiles of L z / z over the samples with |z| > 0.3.
 TEST(PdeOperators, LaplaceBeltramiOfZIsRightInTheBulk) {
-  AtlasOptions o;
-  o.chart.resolution = 256;
-  const AtlasResult made = make_atlas(shapes::sphere(24, 12), o);
-  pde::ChartGrids g = pde::make_chart_grids(made.charts, made.atlas);
-  for (Vector3d& x : g.positions.values)
-    if (std::isfinite(x.x())) x.normalize();
+  const pde::ChartGrids g = projected_sphere(256);
   const pde::SurfaceOperators ops = pde::surface_operators(g.topology, g.positions);
   Eigen::VectorXd z(static_cast<Eigen::Index>(ops.num_samples()));
   for (std::size_t p = 0; p < ops.num_samples(); ++p) {
@@ -221,12 +222,7 @@ struct DifferentialError {
 };
 
 DifferentialError sphere_differential_error(int resolution) {
-  AtlasOptions o;
-  o.chart.resolution = resolution;
-  const AtlasResult made = make_atlas(shapes::sphere(24, 12), o);
-  pde::ChartGrids g = pde::make_chart_grids(made.charts, made.atlas);
-  for (Vector3d& x : g.positions.values)
-    if (std::isfinite(x.x())) x.normalize();
+  const pde::ChartGrids g = projected_sphere(resolution);
   const pde::SampleMetric metric = pde::sample_metric(g.positions);
   pde::ChartField<double> z(g.layout, 0.0);
   for (std::size_t s = 0; s < z.values.size(); ++s) z.values[s] = g.positions.values[s].z();
