@@ -39,13 +39,17 @@ if [[ "${LINT_ALL:-0}" != 1 ]]; then
     # The include spelling of each changed header of src/, include/ and apps/: <rectatlas/x/y.h>,
     # "layer/y.h" (private to its layer) or "y.h" (the CLI's). Then the headers that include one
     # of them, until none is added, and the sources that include any.
+    # Adds the include spelling of header $1 to patterns.
+    spelling() {
+      case "$1" in
+        include/*.h) patterns+=("<${1#include/}>") ;;
+        src/*.h) patterns+=("\"${1#src/}\"") ;;
+        apps/rectatlas/*.h) patterns+=("\"${1#apps/rectatlas/}\"") ;;
+      esac
+    }
     patterns=()
     for f in "${changed[@]}"; do
-      case "$f" in
-        include/*.h) patterns+=("<${f#include/}>") ;;
-        src/*.h) patterns+=("\"${f#src/}\"") ;;
-        apps/rectatlas/*.h) patterns+=("\"${f#apps/rectatlas/}\"") ;;
-      esac
+      spelling "$f"
     done
     mapfile -t headers < <(cxx_files 'src|include|apps' | grep '\.h$')
     includers=()
@@ -56,11 +60,7 @@ if [[ "${LINT_ALL:-0}" != 1 ]]; then
       for f in "${found[@]}"; do
         [[ " ${includers[*]} " == *" $f "* ]] && continue
         includers+=("$f")
-        case "$f" in
-          include/*.h) patterns+=("<${f#include/}>") ;;
-          src/*.h) patterns+=("\"${f#src/}\"") ;;
-          apps/rectatlas/*.h) patterns+=("\"${f#apps/rectatlas/}\"") ;;
-        esac
+        spelling "$f"
       done
     done
     mapfile -t sources < <(printf '%s\n' "${changed[@]}" "${includers[@]}" |

@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "atlas_image.h"
 #include "commands.h"
 #include "output_dir.h"
 #include "pde_input.h"
@@ -102,29 +103,6 @@ void write_distance_ply(const std::string& path, const PdeInput& in,
   }
   file.write(faces.data(), faces.size());
   file.commit();
-}
-
-// The distance image: R = G = B = distance, A = 1 on the charts' samples, all 0 elsewhere (and
-// where no front reached).
-io::FloatImage distance_exr(const std::vector<double>& image, const atlas::Atlas& a) {
-  io::FloatImage out;
-  out.width = static_cast<int>(a.width);
-  out.height = static_cast<int>(a.height);
-  out.rgba.assign(static_cast<std::size_t>(out.width) * static_cast<std::size_t>(out.height) * 4,
-                  0.0F);
-  for (int y = 0; y < out.height; ++y)
-    for (int x = 0; x < out.width; ++x) {
-      const double d = image[static_cast<std::size_t>(y) * static_cast<std::size_t>(a.width) +
-                             static_cast<std::size_t>(x)];
-      if (!std::isfinite(d)) continue;
-      float* p = &out.rgba[(static_cast<std::size_t>(out.height - 1 - y) *
-                                static_cast<std::size_t>(out.width) +
-                            static_cast<std::size_t>(x)) *
-                           4];
-      p[0] = p[1] = p[2] = static_cast<float>(d);
-      p[3] = 1.0F;
-    }
-  return out;
 }
 
 // The colour of the distance field at an atlas UV, per fragment: a blue-to-yellow ramp of the
@@ -223,7 +201,9 @@ int run_geodesics(GeodesicsOptions& opt, const GlobalOptions& global) {
   write_distance_ply((dir / "distance.ply").string(), in, per_file_vertex);
   const std::vector<double> image =
       pde::to_atlas_image(grids, in.atlas, d.field, std::numeric_limits<double>::quiet_NaN());
-  io::write_exr((dir / "distance.exr").string(), distance_exr(image, in.atlas));
+  io::write_exr(
+      (dir / "distance.exr").string(),
+      float_atlas_image<double>(in.atlas.width, in.atlas.height, {&image, &image, &image}));
   const double spacing = opt.isoline_spacing > 0.0 ? opt.isoline_spacing : d.max_value / 20.0;
   render::write_png((dir / "isolines.png").string(),
                     atlas::atlas_field_picture(in.charts, in.atlas, [&](const Eigen::Vector2d& uv) {

@@ -20,6 +20,7 @@
 #include <cstdio>
 #include <limits>
 
+#include "atlas_image.h"
 #include "atlas_report.h"
 #include "commands.h"
 #include "output_dir.h"
@@ -73,25 +74,6 @@ render::Image pattern_texture(const std::vector<float>& image, std::int64_t w, s
       std::copy(px.begin(), px.end(), t.rgba.begin() + 4 * ((h - 1 - y) * w + x));
     }
   return t;
-}
-
-// Both species as a float image (R, G), A the chart mask, row 0 at the top.
-io::FloatImage pattern_float_image(const std::vector<float>& a, const std::vector<float>& b,
-                                   std::int64_t w, std::int64_t h) {
-  io::FloatImage f;
-  f.width = static_cast<int>(w);
-  f.height = static_cast<int>(h);
-  f.rgba.assign(static_cast<std::size_t>(4 * w * h), 0.0f);
-  for (std::int64_t y = 0; y < h; ++y)
-    for (std::int64_t x = 0; x < w; ++x) {
-      const auto at = static_cast<std::size_t>(y * w + x);
-      if (!std::isfinite(a[at])) continue;
-      float* px = &f.rgba[static_cast<std::size_t>(4 * ((h - 1 - y) * w + x))];
-      px[0] = a[at];
-      px[1] = b[at];
-      px[3] = 1.0f;
-    }
-  return f;
 }
 
 nlohmann::json parameters_json(const pde::ReactionDiffusionOptions& o) {
@@ -152,8 +134,9 @@ int run_rd(RdCommandOptions& opt, const GlobalOptions& global) {
   const Range ra = range_of(image_a), rb = range_of(image_b);
   const render::Image texture = pattern_texture(image_a, single.width, single.height, ra);
   render::write_png((dir / "pattern.png").string(), texture);
-  io::write_exr((dir / "pattern.exr").string(),
-                pattern_float_image(image_a, image_b, single.width, single.height));
+  io::write_exr(
+      (dir / "pattern.exr").string(),
+      float_atlas_image<float>(single.width, single.height, {&image_a, &image_b, nullptr}));
   render::write_png((dir / "preview.png").string(),
                     atlas::preview_picture(in.charts, single, texture));
   io::write_glb((dir / "mesh.glb").string(), in.charts, single, texture);

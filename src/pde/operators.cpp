@@ -215,18 +215,23 @@ SurfaceOperators surface_operators(const TexelTopology& t,
     }
   }
   for (std::size_t p = 0; p < n; ++p) {
-    double abs_sum = 0.0, diagonal = 0.0;
-    for (std::size_t e = ops.row_start[p]; e < ops.row_start[p + 1]; ++e) {
-      if (ops.column[e] == p)
-        diagonal = ops.stiffness[e];
-      else
-        abs_sum += std::abs(ops.stiffness[e]);
-    }
-    if (ops.mass[p] > 0.0)
-      ops.max_rate = std::max(ops.max_rate, (diagonal + abs_sum) / ops.mass[p]);
+    if (ops.mass[p] > 0.0) ops.max_rate = std::max(ops.max_rate, ops.row_bound(p) / ops.mass[p]);
     ops.area += ops.mass[p];
   }
   return ops;
+}
+
+double SurfaceOperators::row_bound(std::size_t p) const {
+  double sum = 0.0;
+  for (std::size_t e = row_start[p]; e < row_start[p + 1]; ++e) sum += std::abs(stiffness[e]);
+  return sum;
+}
+
+std::vector<double> stable_mass(const SurfaceOperators& ops, double c, double margin) {
+  std::vector<double> out = ops.mass;
+  for (std::size_t p = 0; p < ops.num_samples(); ++p)
+    out[p] = std::max(out[p], c * ops.row_bound(p) / (2.0 * margin));
+  return out;
 }
 
 Eigen::SparseMatrix<double> SurfaceOperators::stiffness_matrix() const {

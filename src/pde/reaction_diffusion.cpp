@@ -149,27 +149,18 @@ void explicit_step(const ChartGrids& g, const std::vector<double>& mass,
   exchange(g.halo, b2);
 }
 
-// Selective mass scaling, as explicit structural dynamics does it: the samples whose own
-// Gershgorin bound (K_pp + Σ|K_pq|) / M_p would make forward Euler unstable at dt (coefficient
-// c = D ℓ² dt) get the mass that makes it stable with a margin of 0.9; every other sample keeps
-// its own. The operator stays symmetric in the scaled mass, negative semi-definite, and
-// conserves Σ M' f; a scaled sample only responds more slowly. On the bunny at 512 texels the
-// plain limit is 2e-4 of the models' step (cells the parametrization shears hard near a few
-// corners); 0.5% of the samples get scaled there.
+// Selective mass scaling (operators.h, stable_mass()) at the run's step, and what it added. On
+// the bunny at 512 texels the plain limit is 2e-4 of the models' step (cells the
+// parametrization shears hard near a few corners); at the default step 10% of the samples get
+// scaled there.
 std::vector<double> scaled_mass(const SurfaceOperators& ops, double c, ReactionDiffusionResult& r) {
-  std::vector<double> out = ops.mass;
+  std::vector<double> out = stable_mass(ops, c);
   double added = 0.0;
-  for (std::size_t p = 0; p < ops.num_samples(); ++p) {
-    double row = 0.0;
-    for (std::size_t e = ops.row_start[p]; e < ops.row_start[p + 1]; ++e)
-      row += std::abs(ops.stiffness[e]);
-    const double needed = c * row / (2.0 * 0.9);
-    if (ops.mass[p] < needed) {
-      out[p] = needed;
-      added += needed - ops.mass[p];
+  for (std::size_t p = 0; p < ops.num_samples(); ++p)
+    if (out[p] > ops.mass[p]) {
+      added += out[p] - ops.mass[p];
       ++r.samples_scaled;
     }
-  }
   r.mass_added = ops.area > 0.0 ? added / ops.area : 0.0;
   return out;
 }
@@ -179,11 +170,7 @@ double rate_quantile(const SurfaceOperators& ops, double q) {
   std::vector<double> rate;
   rate.reserve(ops.num_samples());
   for (std::size_t p = 0; p < ops.num_samples(); ++p) {
-    if (!(ops.mass[p] > 0.0)) continue;
-    double row = 0.0;
-    for (std::size_t e = ops.row_start[p]; e < ops.row_start[p + 1]; ++e)
-      row += std::abs(ops.stiffness[e]);
-    rate.push_back(row / ops.mass[p]);
+    if (ops.mass[p] > 0.0) rate.push_back(ops.row_bound(p) / ops.mass[p]);
   }
   if (rate.empty()) return 0.0;
   const auto at = static_cast<std::ptrdiff_t>(q * static_cast<double>(rate.size() - 1));

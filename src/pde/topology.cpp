@@ -93,19 +93,29 @@ void check_table(std::span<const chart::ChartRectangle> rects, const chart::Bord
   }
 }
 
-void join_samples(TexelTopology& t) {
-  detail::UnionFind sets(t.num_local());
-  for (std::size_t k = 0; k < t.num_charts(); ++k)
+// fn(k, run, s, a) for every texel s = 0 … texels of every run of chart k with a neighbour, a
+// the texel in chart k's frame, until fn returns false.
+template <class Fn>
+void for_each_seam_texel(const TexelTopology& t, Fn&& fn) {
+  for (std::size_t c = 0; c < t.num_charts(); ++c) {
+    const auto k = static_cast<Index>(c);
     for (const SideRun& sr : t.runs[k]) {
       const chart::BorderRun& r = sr.run;
       if (r.neighbour == kInvalidIndex) continue;
-      for (std::int64_t s = 0; s <= r.texels; ++s) {
-        const Texel a = chart::side_sample(r.side, r.begin + s, t.rectangles[k]);
-        const Texel b = sr.to_neighbour.apply(a);
-        sets.unite(static_cast<Index>(t.local(static_cast<Index>(k), a[0], a[1])),
-                   static_cast<Index>(t.local(r.neighbour, b[0], b[1])));
-      }
+      for (std::int64_t s = 0; s <= r.texels; ++s)
+        if (!fn(k, sr, s, chart::side_sample(r.side, r.begin + s, t.rectangles[k]))) return;
     }
+  }
+}
+
+void join_samples(TexelTopology& t) {
+  detail::UnionFind sets(t.num_local());
+  for_each_seam_texel(t, [&](Index k, const SideRun& sr, std::int64_t, const Texel& a) {
+    const Texel b = sr.to_neighbour.apply(a);
+    sets.unite(static_cast<Index>(t.local(k, a[0], a[1])),
+               static_cast<Index>(t.local(sr.run.neighbour, b[0], b[1])));
+    return true;
+  });
   // Roots are the smallest local number of each set (UnionFind keeps the smaller root): ids
   // follow the owners' order.
   t.sample_of_local.assign(t.num_local(), 0);
@@ -267,24 +277,22 @@ TexelTopology texel_topology(std::span<const chart::ChartRectangle> rectangles,
 }
 
 std::string check_topology(const TexelTopology& t) {
-  for (std::size_t k = 0; k < t.num_charts(); ++k)
-    for (const SideRun& sr : t.runs[k]) {
-      const chart::BorderRun& r = sr.run;
-      if (r.neighbour == kInvalidIndex) continue;
-      for (std::int64_t s = 0; s <= r.texels; ++s) {
-        const Texel a = chart::side_sample(r.side, r.begin + s, t.rectangles[k]);
-        const std::int64_t along =
-            r.reversed ? r.neighbour_begin + r.texels - s : r.neighbour_begin + s;
-        const Texel b = chart::side_sample(r.neighbour_side, along, t.rectangles[r.neighbour]);
-        if (sr.to_neighbour.apply(a) != b)
-          return fmt::format("chart {}'s {} run at {}: texel {} does not map onto {}", k,
-                             chart::side_name(r.side), r.begin, s, along);
-        if (t.sample_of_local[t.local(static_cast<Index>(k), a[0], a[1])] !=
-            t.sample_of_local[t.local(r.neighbour, b[0], b[1])])
-          return fmt::format("chart {}'s {} run at {}: texel {} has two ids", k,
-                             chart::side_name(r.side), r.begin, s);
-      }
-    }
+  std::string problem;
+  for_each_seam_texel(t, [&](Index k, const SideRun& sr, std::int64_t s, const Texel& a) {
+    const chart::BorderRun& r = sr.run;
+    const std::int64_t along =
+        r.reversed ? r.neighbour_begin + r.texels - s : r.neighbour_begin + s;
+    const Texel b = chart::side_sample(r.neighbour_side, along, t.rectangles[r.neighbour]);
+    if (sr.to_neighbour.apply(a) != b)
+      problem = fmt::format("chart {}'s {} run at {}: texel {} does not map onto {}", k,
+                            chart::side_name(r.side), r.begin, s, along);
+    else if (t.sample_of_local[t.local(k, a[0], a[1])] !=
+             t.sample_of_local[t.local(r.neighbour, b[0], b[1])])
+      problem = fmt::format("chart {}'s {} run at {}: texel {} has two ids", k,
+                            chart::side_name(r.side), r.begin, s);
+    return problem.empty();
+  });
+  if (!problem.empty()) return problem;
   for (std::size_t id = 0; id < t.num_samples(); ++id)
     if (t.sample_of_local[t.owner[id]] != id)
       return fmt::format("sample {}: its owner is not one of its copies", id);

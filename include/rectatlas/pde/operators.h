@@ -44,11 +44,19 @@ struct SurfaceOperators {
   double max_rate = 0.0;
 
   std::size_t num_samples() const { return mass.size(); }
+  //! Σ_q |K_pq| (K_pp ≥ 0 among them): M_p times p's Gershgorin bound of L's spectrum.
+  double row_bound(std::size_t p) const;
   //! K as an Eigen matrix (column major; K is symmetric).
   Eigen::SparseMatrix<double> stiffness_matrix() const;
   //! L f = −M⁻¹ K f for one value per sample (0 where M is 0).
   Eigen::VectorXd laplacian(const Eigen::VectorXd& f) const;
 };
+
+//! Selective mass scaling, as explicit structural dynamics does it: per sample, M_p, or where
+//! that is smaller the mass c · row_bound(p) / (2 · margin) that makes forward Euler for
+//! f_t = D L f stable at step dt, with c = D · dt. L' = −M'⁻¹K stays symmetric in M', negative
+//! semi-definite and conserves Σ M' f; a scaled sample only responds more slowly.
+std::vector<double> stable_mass(const SurfaceOperators& ops, double c, double margin = 0.9);
 
 //! The operators of the surface sampled at `positions` (one per slot; only the cores are read).
 SurfaceOperators surface_operators(const TexelTopology& topology,
