@@ -7,7 +7,8 @@ packages=(
   cmake make g++ pkg-config git
   libeigen3-dev libfmt-dev nlohmann-json3-dev libcli11-dev libstb-dev libtinyobjloader-dev
   libtbb-dev libpng-dev libtinygltf-dev libtinyexr-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libcgal-dev libgmp-dev libmpfr-dev   # references of the geodesics tests and benchmark only
+  libosd-dev                 # OpenSubdiv: Catmull–Clark refinement of the quad meshes
+  libcgal-dev libgmp-dev libmpfr-dev   # references of the geodesics and smoothing tests and benchmarks only
   clang libclang-rt-14-dev   # ASan+UBSan test build and libFuzzer
   clang-format clang-tidy    # scripts/lint.sh
 )

@@ -1,0 +1,79 @@
+#pragma once
+//! \file quad_mesh.h
+//! \brief The quad mesh a multi-chart geometry image encodes (Carr et al. 2006, §7 "Quad
+//! Meshes"): every surface sample one vertex, every texel cell of every chart one quad.
+//!
+//! Rules (docs/pde.md, "Quad meshes"):
+//! - A sample shared by several charts (a border, a T-junction, a corner, a fixed vertex) is one
+//!   vertex: the mesh is watertight, with no duplicate vertices across charts.
+//! - The paper's n-gon: at an interior extraordinary sample V (valence n ≠ 4), the n cells around
+//!   V become one face, the polygon through the 2n samples around V (its n neighbours along the
+//!   sides and its n diagonal neighbours), and V is dropped (it is the polygon's centre; the
+//!   smoothing filter averages it over the same samples). `split_ngons` puts V back and splits
+//!   each such polygon into its n quads: a pure quad mesh, every sample a vertex.
+//! - The mesh boundary stays the boundary; stars on it keep their vertex.
+//! - With stride s > 1 a chart whose width and height are multiples of s keeps every s-th sample
+//!   of each direction; a chart that is not is kept whole. A sample is kept when some chart that
+//!   holds it keeps it (and at every chart corner), and a face lists every kept sample along its
+//!   sides, so the mesh stays watertight where a coarse cell meets a finer neighbour (such a face
+//!   has more than 4 vertices).
+
+#include <rectatlas/pde/chart_grids.h>
+
+#include <Eigen/Core>
+
+#include <cstddef>
+#include <cstdint>
+#include <map>
+#include <vector>
+
+namespace rectatlas::pde {
+
+//! A polygon mesh: positions and faces in compressed rows, each face counter-clockwise seen from
+//! outside (the chart set's orientation).
+struct PolygonMesh {
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<std::uint32_t> face_start{0};  //!< per face, and one past the last
+  std::vector<std::uint32_t> face_vertices;
+
+  std::size_t num_vertices() const { return positions.size(); }
+  std::size_t num_faces() const { return face_start.size() - 1; }
+  std::size_t face_size(std::size_t f) const { return face_start[f + 1] - face_start[f]; }
+  void add_face(std::span<const std::uint32_t> vertices) {
+    face_vertices.insert(face_vertices.end(), vertices.begin(), vertices.end());
+    face_start.push_back(static_cast<std::uint32_t>(face_vertices.size()));
+  }
+};
+
+struct QuadMeshOptions {
+  //! Keep every s-th sample of charts whose sizes allow it, 1 … 1024.
+  int stride = 1;
+  //! Split the paper's n-gons into the quads around their centre (every sample a vertex), and
+  //! split the faces of more than 4 vertices that stride leaves into quads and one triangle.
+  bool split_ngons = false;
+};
+
+struct QuadMeshResult {
+  PolygonMesh mesh;
+  //! Per vertex, its surface sample id (TexelTopology).
+  std::vector<std::size_t> sample_of_vertex;
+  //! The paper's n-gons, per valence n: count (their faces have 2n vertices).
+  std::map<int, std::size_t> ngons_by_valence;
+  //! Faces by their number of vertices.
+  std::map<std::size_t, std::size_t> faces_by_size;
+  //! The charts whose width or height is not a multiple of the stride, kept whole.
+  std::vector<Index> charts_not_strided;
+};
+
+//! The quad mesh of the chart grids with these core positions (grids.positions, or a smoothed
+//! copy of them: the same layout).
+//! \throws UsageError for invalid options or a field of another layout; MethodError at an
+//! interior corner star of valence 1 (a cone of one quadrant: no polygon exists there).
+QuadMeshResult quad_mesh(const ChartGrids& grids, const ChartField<Eigen::Vector3d>& positions,
+                         const QuadMeshOptions& options = {});
+
+//! The faces split into triangles (a fan from each face's first vertex), the vertices as they
+//! are: what rectatlas::Mesh and the validation of `rectatlas info` read.
+std::vector<std::array<Index, 3>> fan_triangles(const PolygonMesh& mesh);
+
+}  // namespace rectatlas::pde
