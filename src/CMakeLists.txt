@@ -50,6 +50,7 @@ rectatlas_layer(mesh
     mesh/mesh.cpp
     mesh/mesh_check.cpp
     mesh/mesh_split.cpp
+    mesh/polygon_mesh.cpp
     mesh/refine.cpp
     mesh/renumber.cpp
     mesh/repair.cpp

@@ -114,4 +114,28 @@ void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions&
   file.commit();
 }
 
+void write_obj(const std::string& path, const PolygonMesh& mesh, const std::string& header) {
+  AtomicFile file(path);
+  fmt::memory_buffer buf;
+  const auto flush_if_large = [&] {
+    if (buf.size() > (1U << 20)) {
+      file.write(buf.data(), buf.size());
+      buf.clear();
+    }
+  };
+  if (!header.empty()) fmt::format_to(std::back_inserter(buf), "# {}\n", header);
+  for (const Eigen::Vector3d& p : mesh.positions) {
+    fmt::format_to(std::back_inserter(buf), "v {} {} {}\n", p.x(), p.y(), p.z());
+    flush_if_large();
+  }
+  for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
+    buf.push_back('f');
+    for (const std::uint32_t v : mesh.face(f)) fmt::format_to(std::back_inserter(buf), " {}", v + 1);
+    buf.push_back('\n');
+    flush_if_large();
+  }
+  file.write(buf.data(), buf.size());
+  file.commit();
+}
+
 }  // namespace rectatlas::io

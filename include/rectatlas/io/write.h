@@ -3,6 +3,7 @@
 //! \brief Mesh writers (OBJ, PLY), each through a temporary file renamed over the target.
 
 #include <rectatlas/mesh/mesh.h>
+#include <rectatlas/mesh/polygon_mesh.h>
 
 #include <cstdint>
 #include <string>
@@ -32,5 +33,12 @@ struct PlyWriteOptions {
 
 //! Writes PLY (double vertex coordinates, uint32 triangle lists) through a temporary file.
 void write_ply(const std::string& path, const Mesh& mesh, const PlyWriteOptions& options = {});
+//! A polygon mesh as PLY: its faces as they are (list counts uchar, or uint where a face has
+//! more than 255 vertices).
+void write_ply(const std::string& path, const PolygonMesh& mesh,
+               const PlyWriteOptions& options = {});
+//! A polygon mesh as OBJ (`v` lines with the shortest exact decimals, one `f` line per face),
+//! `header` as a first comment line when not empty.
+void write_obj(const std::string& path, const PolygonMesh& mesh, const std::string& header = {});
 
 }  // namespace rectatlas::io

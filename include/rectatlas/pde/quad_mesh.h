@@ -18,6 +18,7 @@
 //!   sides, so the mesh stays watertight where a coarse cell meets a finer neighbour (such a face
 //!   has more than 4 vertices).
 
+#include <rectatlas/mesh/polygon_mesh.h>
 #include <rectatlas/pde/chart_grids.h>
 
 #include <Eigen/Core>
@@ -28,22 +29,6 @@
 #include <vector>
 
 namespace rectatlas::pde {
-
-//! A polygon mesh: positions and faces in compressed rows, each face counter-clockwise seen from
-//! outside (the chart set's orientation).
-struct PolygonMesh {
-  std::vector<Eigen::Vector3d> positions;
-  std::vector<std::uint32_t> face_start{0};  //!< per face, and one past the last
-  std::vector<std::uint32_t> face_vertices;
-
-  std::size_t num_vertices() const { return positions.size(); }
-  std::size_t num_faces() const { return face_start.size() - 1; }
-  std::size_t face_size(std::size_t f) const { return face_start[f + 1] - face_start[f]; }
-  void add_face(std::span<const std::uint32_t> vertices) {
-    face_vertices.insert(face_vertices.end(), vertices.begin(), vertices.end());
-    face_start.push_back(static_cast<std::uint32_t>(face_vertices.size()));
-  }
-};
 
 struct QuadMeshOptions {
   //! Keep every s-th sample of charts whose sizes allow it, 1 … 1024.
@@ -71,9 +56,5 @@ struct QuadMeshResult {
 //! interior corner star of valence 1 (a cone of one quadrant: no polygon exists there).
 QuadMeshResult quad_mesh(const ChartGrids& grids, const ChartField<Eigen::Vector3d>& positions,
                          const QuadMeshOptions& options = {});
-
-//! The faces split into triangles (a fan from each face's first vertex), the vertices as they
-//! are: what rectatlas::Mesh and the validation of `rectatlas info` read.
-std::vector<std::array<Index, 3>> fan_triangles(const PolygonMesh& mesh);
 
 }  // namespace rectatlas::pde
