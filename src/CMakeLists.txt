@@ -141,6 +141,7 @@ rectatlas_layer(pde
     pde/geodesics.cpp
     pde/halo.cpp
     pde/operators.cpp
+    pde/quad_mesh.cpp
     pde/reaction_diffusion.cpp
     pde/solver.cpp
     pde/stencil.cpp

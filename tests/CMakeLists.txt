@@ -51,6 +51,7 @@ add_executable(rectatlas_tests
   test_quality_floors.cpp
   test_pde_grids.cpp
   test_pde_operators.cpp
+  test_pde_quad_mesh.cpp
   test_pde_reaction_diffusion.cpp
   test_cli_atlas_folder.cpp
   test_pde_geodesics.cpp

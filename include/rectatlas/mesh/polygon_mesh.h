@@ -34,8 +34,18 @@ struct PolygonMesh {
   }
 };
 
-//! The faces split into triangles (a fan from each face's first vertex), the vertices as they
-//! are: what rectatlas::Mesh and the validation of `rectatlas info` read.
-std::vector<std::array<Index, 3>> fan_triangles(const PolygonMesh& mesh);
+//! A polygon mesh as triangles: what rectatlas::Mesh, the renderer and the validation of
+//! `rectatlas info` read. Same genus, boundary and orientation.
+struct TriangulatedPolygons {
+  //! The polygon mesh's vertices, then one centre per face of more than 4 vertices.
+  std::vector<Eigen::Vector3d> positions;
+  std::vector<std::array<Index, 3>> triangles;
+  std::vector<Index> face_of_triangle;  //!< the polygon each triangle is part of
+};
+
+//! Triangles and quads are fanned from their corner with fewest faces (two quads that share
+//! two sides, at a vertex of valence 2, get no common diagonal); a larger face is fanned from a
+//! new vertex at the mean of its corners.
+TriangulatedPolygons triangulate(const PolygonMesh& mesh);
 
 }  // namespace rectatlas

@@ -23,6 +23,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <map>
@@ -42,8 +43,18 @@ struct QuadMeshResult {
   PolygonMesh mesh;
   //! Per vertex, its surface sample id (TexelTopology).
   std::vector<std::size_t> sample_of_vertex;
-  //! The paper's n-gons, per valence n: count (their faces have 2n vertices).
+  //! Per face, the chart whose texel cell (or coarse cell) it is; kInvalidIndex for the paper's
+  //! n-gons, which span several charts.
+  std::vector<Index> face_chart;
+  //! Per face corner (as mesh.face_vertices), its texel in face_chart's frame: the quad mesh's
+  //! texture coordinates (divide by the chart's width and height); {−1, −1} on an n-gon.
+  std::vector<std::array<std::int32_t, 2>> corner_texel;
+  //! The interior extraordinary samples made into the paper's n-gons, per valence n (each
+  //! polygon has 2n vertices, unless it touched another's: see ngons_joined).
   std::map<int, std::size_t> ngons_by_valence;
+  //! n-gons that took in another's polygon (two extraordinary samples on one cell, e.g. across a
+  //! chart one texel wide): the two are one face then, through the samples around both.
+  std::size_t ngons_joined = 0;
   //! Faces by their number of vertices.
   std::map<std::size_t, std::size_t> faces_by_size;
   //! The charts whose width or height is not a multiple of the stride, kept whole.
