@@ -26,6 +26,9 @@ find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(stb REQUIRED IMPORTED_TARGET stb)
+# OpenSubdiv's CMake config is broken on Debian bookworm: its CPU library and headers directly.
+find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
+find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
 
 # Warnings and sanitizers go on an interface target that every project target links privately,
 # so nothing leaks into the exported package or into dependants.

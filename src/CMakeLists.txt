@@ -134,6 +134,7 @@ rectatlas_layer(atlas
   PRIVATE_LIBS fmt::fmt TBB::tbb)
 rectatlas_layer(pde
   SOURCES
+    pde/catmull_clark.cpp
     pde/chart_grids.cpp
     pde/differential.cpp
     pde/grid.cpp
@@ -147,7 +148,8 @@ rectatlas_layer(pde
     pde/stencil.cpp
     pde/topology.cpp
   DEPENDS mesh io param render cluster chart atlas
-  PRIVATE_LIBS fmt::fmt TBB::tbb)
+  PRIVATE_LIBS fmt::fmt TBB::tbb ${OSD_CPU_LIBRARY})
+target_include_directories(rectatlas_pde SYSTEM PRIVATE ${OSD_INCLUDE_DIR})
 rectatlas_layer(writers
   SOURCES
     writers/write_exr.cpp

@@ -50,6 +50,7 @@ add_executable(rectatlas_tests
   test_library_threads.cpp
   test_quality_floors.cpp
   test_pde_grids.cpp
+  test_pde_catmull_clark.cpp
   test_pde_operators.cpp
   test_pde_quad_mesh.cpp
   test_pde_reaction_diffusion.cpp

@@ -2,6 +2,7 @@
 // manifold with the input's topology, quads everywhere but the paper's n-gons, and the stride.
 
 #include <rectatlas/io/read.h>
+#include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/shapes.h>
 #include <rectatlas/mesh/topology.h>
 #include <rectatlas/pde/quad_mesh.h>
@@ -51,6 +52,13 @@ mesh::Topology topology_of(const PolygonMesh& q) {
   return mesh::topology(m);
 }
 
+// Σ det(a, b, c) / 6 over the triangles: the enclosed volume of a closed, outward mesh.
+double volume(const std::vector<Eigen::Vector3d>& p, std::span<const std::array<Index, 3>> tris) {
+  double v = 0.0;
+  for (const auto& t : tris) v += p[t[0]].dot(p[t[1]].cross(p[t[2]])) / 6.0;
+  return v;
+}
+
 std::size_t duplicate_positions(std::vector<Eigen::Vector3d> p) {
   const auto less = [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
     return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
@@ -89,18 +97,31 @@ TEST_P(QuadMesh, WatertightWithTheInputsTopology) {
   EXPECT_EQ(got.boundary_loops, want.boundary_loops);
   EXPECT_EQ(got.components.size(), want.components.size());
   EXPECT_EQ(got.isolated_vertices, 0u);
+  // Outward like the input: the same enclosed volume, to the sampling error.
+  if (want.boundary_loops == 0) {
+    const TriangulatedPolygons tq = triangulate(quads.mesh);
+    std::vector<std::array<Index, 3>> input_triangles;
+    for (const Face f : input.faces()) {
+      const auto v = input.vertices(f);
+      input_triangles.push_back({v[0].idx(), v[1].idx(), v[2].idx()});
+    }
+    const double ratio = volume(tq.positions, tq.triangles) / volume(input.positions(), input_triangles);
+    EXPECT_NEAR(ratio, 1.0, 0.01);
+  }
 
   // The paper's n-gons: each interior extraordinary sample's cells one face of 2·valence
   // vertices (the samples around it), the sample itself no vertex.
   const pde::QuadMeshResult ngons = pde::quad_mesh(g, g.positions);
-  std::multiset<std::size_t> want_sizes;
   std::size_t centres = 0;
-  for (const pde::CornerStar& s : t.stars)
-    if (s.extraordinary && !s.boundary) {
-      ++centres;
-      want_sizes.insert(2 * static_cast<std::size_t>(s.valence));
-    }
-  EXPECT_EQ(ngons.mesh.num_vertices(), t.num_samples() - centres);
+  for (const pde::CornerStar& s : t.stars) centres += s.extraordinary && !s.boundary ? 1 : 0;
+  std::multiset<std::size_t> want_sizes;
+  std::size_t made_ngons = 0;
+  for (const auto& [valence, count] : ngons.ngons_by_valence) {
+    made_ngons += count;
+    for (std::size_t n = 0; n < count; ++n) want_sizes.insert(2 * static_cast<std::size_t>(valence));
+  }
+  EXPECT_EQ(made_ngons + ngons.ngons_skipped, centres);
+  EXPECT_EQ(ngons.mesh.num_vertices(), t.num_samples() - made_ngons);
   std::multiset<std::size_t> sizes;
   for (std::size_t f = 0; f < ngons.mesh.num_faces(); ++f)
     if (ngons.face_chart[f] == kInvalidIndex) {
@@ -108,13 +129,7 @@ TEST_P(QuadMesh, WatertightWithTheInputsTopology) {
     } else {
       EXPECT_EQ(ngons.mesh.face_size(f), 4u);
     }
-  EXPECT_EQ(sizes.size(), centres - ngons.ngons_joined);
-  if (ngons.ngons_joined == 0) {
-    EXPECT_EQ(sizes, want_sizes);
-  }
-  std::size_t by_valence = 0;
-  for (const auto& [valence, count] : ngons.ngons_by_valence) by_valence += count;
-  EXPECT_EQ(by_valence, centres);
+  EXPECT_EQ(sizes, want_sizes);
   const mesh::Topology got_ngons = topology_of(ngons.mesh);
   EXPECT_EQ(got_ngons.genus, want.genus);
   EXPECT_EQ(got_ngons.boundary_loops, want.boundary_loops);

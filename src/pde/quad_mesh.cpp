@@ -54,7 +54,8 @@ Faces cell_faces(const TexelTopology& t, std::span<const int> stride,
   return faces;
 }
 
-// The faces around `centre` made one polygon through the samples around it. Each face holds the
+// The faces around `centre` made one polygon through the samples around it, or nothing where
+// that polygon would not be simple. Each face holds the
 // centre once; face f's path runs from the sample after the centre to the one before it, and
 // the next face around is the one whose path starts where f's ends.
 std::vector<std::uint32_t> merge_around(std::uint32_t centre, std::span<const std::size_t> around,
@@ -79,6 +80,8 @@ std::vector<std::uint32_t> merge_around(std::uint32_t centre, std::span<const st
   }
   std::vector<std::uint32_t> merged;
   std::size_t at = 0;
+  // Charts one texel wide can pinch the ring (a sample on two of the cells that are not next to
+  // each other around V): no simple polygon then, and V keeps its vertex.
   for (std::size_t step = 0; step < paths.size(); ++step) {
     const auto& path = paths[at];
     merged.insert(merged.end(), path.begin(), path.end() - 1);
@@ -89,6 +92,9 @@ std::vector<std::uint32_t> merge_around(std::uint32_t centre, std::span<const st
                                     centre));
     at = next->second;
   }
+  std::vector<std::uint32_t> sorted = merged;
+  std::sort(sorted.begin(), sorted.end());
+  if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return {};
   return merged;
 }
 
@@ -143,19 +149,19 @@ QuadMeshResult quad_mesh(const ChartGrids& grids, const ChartField<Eigen::Vector
   std::vector<std::uint8_t> dropped(t.num_samples(), 0);
   std::vector<std::vector<std::uint32_t>> polygon;  // merged faces, by their slot below
   std::vector<std::size_t> slot_of_face(faces.size(), kNone);
+  std::vector<std::uint8_t> merged_slot;  // per slot: in an n-gon (the n-gon is its first slot)
   if (!options.split_ngons) {
     std::vector<std::uint32_t> centre_slot(t.num_samples(), kNone);
     std::vector<std::uint32_t> centres;
-    for (const CornerStar& star : t.stars)
-      if (star.extraordinary && !star.boundary) {
-        centre_slot[star.sample] = static_cast<std::uint32_t>(centres.size());
-        centres.push_back(static_cast<std::uint32_t>(star.sample));
-        ++result.ngons_by_valence[star.valence];
+    std::vector<std::size_t> star_of_centre;
+    for (std::size_t n = 0; n < t.stars.size(); ++n)
+      if (t.stars[n].extraordinary && !t.stars[n].boundary) {
+        centre_slot[t.stars[n].sample] = static_cast<std::uint32_t>(centres.size());
+        centres.push_back(static_cast<std::uint32_t>(t.stars[n].sample));
+        star_of_centre.push_back(n);
       }
-    // Faces touching a centre, and the polygons' owners as merges join them (a union-find over
-    // polygon slots: a merge keeps the first slot).
+    // The faces touching each centre, copied into polygon slots.
     std::vector<std::vector<std::size_t>> around(centres.size());
-    std::vector<std::size_t> parent;
     for (std::size_t f = 0; f < faces.size(); ++f)
       for (std::uint32_t c = faces.start[f]; c < faces.start[f + 1]; ++c) {
         const std::uint32_t slot = centre_slot[faces.corners[c]];
@@ -164,30 +170,30 @@ QuadMeshResult quad_mesh(const ChartGrids& grids, const ChartField<Eigen::Vector
           slot_of_face[f] = polygon.size();
           polygon.emplace_back(faces.corners.begin() + faces.start[f],
                                faces.corners.begin() + faces.start[f + 1]);
-          parent.push_back(polygon.size() - 1);
         }
         around[slot].push_back(slot_of_face[f]);
       }
-    const auto find = [&](std::size_t s) {
-      while (parent[s] != s) s = parent[s] = parent[parent[s]];
-      return s;
-    };
-    std::vector<std::uint8_t> joined(polygon.size(), 0);  // the slot holds a merge already
+    merged_slot.assign(polygon.size(), 0);
     for (std::size_t n = 0; n < centres.size(); ++n) {
-      std::vector<std::size_t> live;
-      for (const std::size_t s : around[n]) live.push_back(find(s));
-      std::sort(live.begin(), live.end());
-      live.erase(std::unique(live.begin(), live.end()), live.end());
-      if (std::any_of(live.begin(), live.end(), [&](std::size_t s) { return joined[s] != 0; }))
-        ++result.ngons_joined;
-      std::vector<std::uint32_t> merged = merge_around(centres[n], live, polygon);
-      for (const std::size_t s : live) {
-        polygon[s].clear();
-        parent[s] = live.front();
+      // A centre on another n-gon's cells keeps its vertex: the n-gons stay 2n-gons, never one
+      // polygon around two centres.
+      if (std::any_of(around[n].begin(), around[n].end(),
+                      [&](std::size_t s) { return merged_slot[s] != 0; })) {
+        ++result.ngons_skipped;
+        continue;
       }
-      polygon[live.front()] = std::move(merged);
-      joined[live.front()] = 1;
+      std::vector<std::uint32_t> merged = merge_around(centres[n], around[n], polygon);
+      if (merged.empty()) {
+        ++result.ngons_skipped;
+        continue;
+      }
+      for (const std::size_t s : around[n]) {
+        polygon[s].clear();
+        merged_slot[s] = 1;
+      }
+      polygon[around[n].front()] = std::move(merged);
       dropped[centres[n]] = 1;
+      ++result.ngons_by_valence[t.stars[star_of_centre[n]].valence];
     }
   }
 
@@ -223,15 +229,13 @@ QuadMeshResult quad_mesh(const ChartGrids& grids, const ChartField<Eigen::Vector
       result.corner_texel.push_back(texel[pos - corners.begin()]);
     }
   };
-  std::vector<std::uint8_t> polygon_done(polygon.size(), 0);
   for (std::size_t f = 0; f < faces.size(); ++f) {
     const std::size_t slot = slot_of_face[f];
-    if (slot == kNone) {
+    if (slot == kNone || merged_slot[slot] == 0) {
       const std::span<const std::uint32_t> samples(faces.corners.data() + faces.start[f],
                                                    faces.start[f + 1] - faces.start[f]);
       emit(samples, faces.chart[f], faces.texel.data() + faces.start[f]);
-    } else if (!polygon[slot].empty() && polygon_done[slot] == 0) {
-      polygon_done[slot] = 1;
+    } else if (!polygon[slot].empty()) {
       emit(polygon[slot], kInvalidIndex, nullptr);
     }
   }

@@ -9,7 +9,8 @@
 //! - The paper's n-gon: at an interior extraordinary sample V (valence n ≠ 4), the n cells around
 //!   V become one face, the polygon through the 2n samples around V (its n neighbours along the
 //!   sides and its n diagonal neighbours), and V is dropped (it is the polygon's centre; the
-//!   smoothing filter averages it over the same samples). `split_ngons` puts V back and splits
+//!   smoothing filter averages it over the same samples). Where V lies on a cell of an n-gon made
+//!   before it (in sample order), or its ring is not a simple polygon, V keeps its vertex. `split_ngons` puts every V back and splits
 //!   each such polygon into its n quads: a pure quad mesh, every sample a vertex.
 //! - The mesh boundary stays the boundary; stars on it keep their vertex.
 //! - With stride s > 1 a chart whose width and height are multiples of s keeps every s-th sample
@@ -49,12 +50,12 @@ struct QuadMeshResult {
   //! Per face corner (as mesh.face_vertices), its texel in face_chart's frame: the quad mesh's
   //! texture coordinates (divide by the chart's width and height); {−1, −1} on an n-gon.
   std::vector<std::array<std::int32_t, 2>> corner_texel;
-  //! The interior extraordinary samples made into the paper's n-gons, per valence n (each
-  //! polygon has 2n vertices, unless it touched another's: see ngons_joined).
+  //! The paper's n-gons made, per valence n: each a polygon of 2n vertices.
   std::map<int, std::size_t> ngons_by_valence;
-  //! n-gons that took in another's polygon (two extraordinary samples on one cell, e.g. across a
-  //! chart one texel wide): the two are one face then, through the samples around both.
-  std::size_t ngons_joined = 0;
+  //! Interior extraordinary samples that keep their vertex and cells: on a cell of an n-gon
+  //! made before (two of them on one cell, e.g. across a chart one texel wide), or whose ring
+  //! of samples is pinched (a sample on two cells not next to each other around it).
+  std::size_t ngons_skipped = 0;
   //! Faces by their number of vertices.
   std::map<std::size_t, std::size_t> faces_by_size;
   //! The charts whose width or height is not a multiple of the stride, kept whole.
