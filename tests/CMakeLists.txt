@@ -57,6 +57,7 @@ add_executable(rectatlas_tests
   test_cli_atlas_folder.cpp
   test_pde_geodesics.cpp
   test_cli_geodesics.cpp
+  test_cli_quad_mesh.cpp
   atlas_checker.cpp
   # The atlas folder reader is the CLI's; its tests call it directly.
   ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder.cpp

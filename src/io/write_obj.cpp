@@ -1,4 +1,5 @@
 #include <rectatlas/io/write.h>
+#include <rectatlas/mesh/error.h>
 
 #include <fmt/format.h>
 
@@ -114,7 +115,11 @@ void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions&
   file.commit();
 }
 
-void write_obj(const std::string& path, const PolygonMesh& mesh, const std::string& header) {
+void write_obj(const std::string& path, const PolygonMesh& mesh, const std::string& header,
+               std::span<const Eigen::Vector3d> normals) {
+  if (!normals.empty() && normals.size() != mesh.num_vertices())
+    throw UsageError(fmt::format("write_obj: {} normals for {} vertices", normals.size(),
+                                 mesh.num_vertices()));
   AtomicFile file(path);
   fmt::memory_buffer buf;
   const auto flush_if_large = [&] {
@@ -128,9 +133,18 @@ void write_obj(const std::string& path, const PolygonMesh& mesh, const std::stri
     fmt::format_to(std::back_inserter(buf), "v {} {} {}\n", p.x(), p.y(), p.z());
     flush_if_large();
   }
+  for (const Eigen::Vector3d& n : normals) {
+    fmt::format_to(std::back_inserter(buf), "vn {} {} {}\n", n.x(), n.y(), n.z());
+    flush_if_large();
+  }
   for (std::size_t f = 0; f < mesh.num_faces(); ++f) {
     buf.push_back('f');
-    for (const std::uint32_t v : mesh.face(f)) fmt::format_to(std::back_inserter(buf), " {}", v + 1);
+    for (const std::uint32_t v : mesh.face(f)) {
+      if (normals.empty())
+        fmt::format_to(std::back_inserter(buf), " {}", v + 1);
+      else
+        fmt::format_to(std::back_inserter(buf), " {}//{}", v + 1, v + 1);
+    }
     buf.push_back('\n');
     flush_if_large();
   }

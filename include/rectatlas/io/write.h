@@ -6,6 +6,7 @@
 #include <rectatlas/mesh/polygon_mesh.h>
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -38,7 +39,10 @@ void write_ply(const std::string& path, const Mesh& mesh, const PlyWriteOptions&
 void write_ply(const std::string& path, const PolygonMesh& mesh,
                const PlyWriteOptions& options = {});
 //! A polygon mesh as OBJ (`v` lines with the shortest exact decimals, one `f` line per face),
-//! `header` as a first comment line when not empty.
-void write_obj(const std::string& path, const PolygonMesh& mesh, const std::string& header = {});
+//! `header` as a first comment line when not empty, and one `vn` per vertex (faces `f v//v`)
+//! when `normals` has one per vertex.
+//! \throws UsageError when normals is neither empty nor one per vertex.
+void write_obj(const std::string& path, const PolygonMesh& mesh, const std::string& header = {},
+               std::span<const Eigen::Vector3d> normals = {});
 
 }  // namespace rectatlas::io
