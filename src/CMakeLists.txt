@@ -44,6 +44,7 @@ function(rectatlas_layer name)
 endfunction()
 rectatlas_layer(mesh
   SOURCES
+    mesh/closest_point.cpp
     mesh/edge_table.cpp
     mesh/error.cpp
     mesh/geometry.cpp
@@ -57,6 +58,7 @@ rectatlas_layer(mesh
     mesh/repair_manifold.cpp
     mesh/shapes.cpp
     mesh/shapes_small.cpp
+    mesh/surface_distance.cpp
     mesh/topology.cpp
     mesh/triangulate.cpp
   PRIVATE_LIBS TBB::tbb fmt::fmt)

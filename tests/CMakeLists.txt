@@ -3,6 +3,7 @@ find_package(GTest REQUIRED)
 add_executable(rectatlas_tests
   test_mesh.cpp
   test_mesh_split.cpp
+  test_mesh_closest_point.cpp
   test_attribute.cpp
   test_repair.cpp
   test_topology.cpp
