@@ -3,11 +3,13 @@
 
 #include <rectatlas/io/read.h>
 #include <rectatlas/mesh/geometry.h>
+#include <rectatlas/mesh/surface_distance.h>
 #include <rectatlas/mesh/shapes.h>
 #include <rectatlas/mesh/topology.h>
 #include <rectatlas/pde/quad_mesh.h>
 #include <rectatlas/pipeline/make_atlas.h>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -199,6 +201,36 @@ TEST(QuadMeshStride, BadOptionsAreRefused) {
   const pde::ChartGrids other = pde::make_chart_grids(coarse.charts, coarse.atlas);
   test::expect_usage_error([&] { pde::quad_mesh(g, other.positions); }, "quad mesh: the positions are not a field of these chart grids");
 }
+
+// The quad mesh at the default resolution lies on the input: the symmetric Hausdorff distance,
+// sampled both ways, within 0.2% of the bounding box diagonal on every shared mesh.
+class QuadMeshDistance : public testing::TestWithParam<const char*> {};
+
+TEST_P(QuadMeshDistance, WithinATwoTenthsOfAPercentOfTheDiagonal) {
+  if (RECTATLAS_TEST_ASAN) GTEST_SKIP() << "release build only: atlases at 1024 texels";
+  const Mesh input = read(GetParam());
+  const AtlasResult made = make_atlas(input);
+  const pde::ChartGrids g = pde::make_chart_grids(made.charts, made.atlas);
+  const pde::QuadMeshResult q = pde::quad_mesh(g, g.positions);
+  TriangulatedPolygons t = triangulate(q.mesh);
+  const Mesh quads = Mesh::from_triangles(std::move(t.positions), t.triangles);
+  mesh::SurfaceDistanceOptions o;
+  o.face_samples = 200000;
+  const mesh::SurfaceDistanceResult d = mesh::surface_distance(quads, input, o);
+  Eigen::AlignedBox3d box;
+  for (const Vertex v : input.vertices()) box.extend(input.position(v));
+  const double diagonal = box.diagonal().norm();
+  std::printf("%s: %zu samples, distance to the input mean %.3g%%, max %.3g%% of the diagonal\n",
+              GetParam(), g.topology.num_samples(), 100.0 * d.mean / diagonal,
+              100.0 * d.hausdorff / diagonal);
+  EXPECT_LT(d.hausdorff, 2e-3 * diagonal);
+  EXPECT_LT(d.mean, 1e-4 * diagonal);
+}
+
+INSTANTIATE_TEST_SUITE_P(SharedMeshes, QuadMeshDistance,
+                         testing::Values("stanford-bunny.obj", "horse.obj", "gargoyle.obj",
+                                         "dragon.obj", "feline.obj", "demosthenes-low-res.obj",
+                                         "fandisk.obj", "spot.obj"));
 
 }  // namespace
 }  // namespace rectatlas

@@ -7,6 +7,7 @@
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/parallel.h>
 #include <rectatlas/mesh/stopwatch.h>
+#include <rectatlas/mesh/surface_distance.h>
 #include <rectatlas/mesh/topology.h>
 #include <rectatlas/pde/catmull_clark.h>
 #include <rectatlas/pde/chart_grids.h>
@@ -107,6 +108,12 @@ render::Image quad_preview(const Mesh& triangles, const TriangulatedPolygons& tr
   return render::hconcat(images);
 }
 
+double bounding_diagonal(const Mesh& m) {
+  Eigen::AlignedBox3d box;
+  for (const Vertex v : m.vertices()) box.extend(m.position(v));
+  return box.diagonal().norm();
+}
+
 // Texels between drawn grid lines so that they lie about 6 pixels apart in a 720-pixel view.
 int line_spacing(const PolygonMesh& m, std::size_t cells, int stride) {
   Eigen::AlignedBox3d box;
@@ -192,6 +199,19 @@ int run_quad_mesh(QuadMeshCliOptions& opt, const GlobalOptions& global) {
   report["quad_mesh"]["ngons_by_valence"] = by_valence;
   report["quad_mesh"]["ngons_skipped"] = q.ngons_skipped;
   report["charts_not_strided"] = q.charts_not_strided;
+  {
+    progress.stage("distance to the input");
+    const mesh::SurfaceDistanceResult d = mesh::surface_distance(triangles, in.input_mesh);
+    const double diagonal = bounding_diagonal(in.input_mesh);
+    report["distance_to_input"] = {
+        {"hausdorff", d.hausdorff},
+        {"mean", d.mean},
+        {"hausdorff_of_diagonal", d.hausdorff / diagonal},
+        {"mean_of_diagonal", d.mean / diagonal},
+        {"quads_to_input", {{"mean", d.a_to_b.mean}, {"max", d.a_to_b.max}}},
+        {"input_to_quads", {{"mean", d.b_to_a.mean}, {"max", d.b_to_a.max}}},
+        {"samples", d.samples}};
+  }
   report["preview_line_every_texels"] = every;
   if (opt.subdivide > 0) {
     io::write_obj((dir / "subdivided.obj").string(), refined.mesh, "rectatlas quad-mesh --subdivide",
