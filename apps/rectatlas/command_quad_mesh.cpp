@@ -90,7 +90,7 @@ render::Image quad_preview(const Mesh& triangles, const TriangulatedPolygons& tr
       const double r = x / spacing - std::round(x / spacing);
       return std::abs(r) < width_fraction;
     };
-    const double border_width = 0.6 * every;
+    const double border_width = 0.2 * every;
     if (uv.x() < border_width || uv.y() < border_width ||
         uv.x() > static_cast<double>(width[k]) - border_width ||
         uv.y() > static_cast<double>(height[k]) - border_width)
