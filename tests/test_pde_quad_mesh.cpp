@@ -30,6 +30,7 @@ Mesh cube_mesh() { return shapes::cube(6); }
 Mesh sphere_mesh() { return shapes::sphere(48, 24); }
 Mesh cylinder_mesh() { return shapes::cylinder(48, 16, 1.0, 2.0); }
 Mesh torus_mesh() { return shapes::torus(48, 24, 1.0, 0.4); }
+Mesh plate_mesh() { return shapes::holed_plate(2, 6); }
 Mesh creature_mesh() { return shapes::make_shape(shapes::Shape::kCreature, 20000); }
 Mesh terrain_mesh() { return shapes::make_shape(shapes::Shape::kTerrain, 20000); }
 Mesh bumpy_torus_mesh() { return shapes::make_shape(shapes::Shape::kTorus, 20000); }
@@ -146,7 +147,7 @@ TEST_P(QuadMesh, WatertightWithTheInputsTopology) {
 }
 
 const Case kCases[] = {{"cube", cube_mesh},         {"sphere", sphere_mesh},
-                       {"cylinder", cylinder_mesh}, {"torus", torus_mesh},
+                       {"cylinder", cylinder_mesh}, {"torus", torus_mesh}, {"two_holed_plate", plate_mesh},
                        {"creature", creature_mesh}, {"terrain", terrain_mesh},
                        {"bumpy_torus", bumpy_torus_mesh}, {"spot", spot},
                        {"fandisk", fandisk},        {"bunny", bunny},

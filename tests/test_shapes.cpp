@@ -77,6 +77,8 @@ std::vector<SmallCase> small_cases() {
       // V = n_around (n_along - 1) + 2, F = 2 n_around (n_along - 1).
       {"sphere_8x6", [] { return shapes::sphere(8, 6); }, 42, 120, 80, 0, 0, 30.0},
       {"torus_16x8", [] { return shapes::torus(16, 8); }, 128, 384, 256, 0, 1, 25.0},
+      // 13 unit cubes: 26 squares on top and bottom, 16 around, 4 in each hole; χ = −2.
+      {"holed_plate_2", [] { return shapes::holed_plate(2); }, 48, 150, 100, 0, 2, 45.0},
   };
 }
 

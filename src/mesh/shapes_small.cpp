@@ -126,6 +126,66 @@ Mesh cube(std::size_t n) {
   return Mesh::from_triangles(std::move(p), t);
 }
 
+Mesh holed_plate(std::size_t holes, std::size_t n) {
+  require(holes >= 1, "shapes::holed_plate: holes must be at least 1");
+  require(n >= 1, "shapes::holed_plate: n must be at least 1");
+  // Unit voxels (x, y, 0), 0 ≤ x ≤ 2·holes, 0 ≤ y ≤ 2, less the holes (2h + 1, 1): every hole is
+  // ringed by eight full voxels, so no two voxels touch along an edge alone and the surface is
+  // manifold. Its sides facing an empty voxel or the outside, n × n quads each.
+  const std::size_t nx = 2 * holes + 1, ny = 3;
+  const auto full = [&](long x, long y, long z) {
+    if (x < 0 || y < 0 || z != 0 || x >= static_cast<long>(nx) || y >= static_cast<long>(ny))
+      return false;
+    return !(y == 1 && x % 2 == 1);
+  };
+  std::vector<Eigen::Vector3d> p;
+  std::unordered_map<std::uint64_t, Index> points;
+  const auto vertex = [&](std::array<std::size_t, 3> l) {
+    const std::uint64_t key = (static_cast<std::uint64_t>(l[0]) << 42U) |
+                              (static_cast<std::uint64_t>(l[1]) << 21U) |
+                              static_cast<std::uint64_t>(l[2]);
+    const auto [it, added] = points.emplace(key, idx(p.size()));
+    if (added) {
+      const double s = 1.0 / static_cast<double>(n);
+      p.emplace_back(s * static_cast<double>(l[0]) - 0.5 * static_cast<double>(nx),
+                     s * static_cast<double>(l[1]) - 0.5 * static_cast<double>(ny),
+                     s * static_cast<double>(l[2]) - 0.5);
+    }
+    return it->second;
+  };
+  Triangles t;
+  std::vector<Index> side((n + 1) * (n + 1));
+  for (std::size_t y = 0; y < ny; ++y)
+    for (std::size_t x = 0; x < nx; ++x) {
+      if (!full(static_cast<long>(x), static_cast<long>(y), 0)) continue;
+      const std::array<std::size_t, 3> voxel{x, y, 0};
+      for (std::size_t axis = 0; axis < 3; ++axis)
+        for (std::size_t high = 0; high < 2; ++high) {
+          std::array<long, 3> next{static_cast<long>(x), static_cast<long>(y), 0};
+          next[axis] += high == 1 ? 1 : -1;
+          if (full(next[0], next[1], next[2])) continue;
+          // As cube(): (u, v) counter-clockwise seen from outside.
+          std::size_t u = (axis + 1) % 3;
+          std::size_t v = (axis + 2) % 3;
+          if (high == 0) std::swap(u, v);
+          for (std::size_t b = 0; b <= n; ++b)
+            for (std::size_t a = 0; a <= n; ++a) {
+              std::array<std::size_t, 3> l{};
+              l[axis] = (voxel[axis] + high) * n;
+              l[u] = voxel[u] * n + a;
+              l[v] = voxel[v] * n + b;
+              side[b * (n + 1) + a] = vertex(l);
+            }
+          for (std::size_t b = 0; b < n; ++b)
+            for (std::size_t a = 0; a < n; ++a) {
+              const std::size_t q = b * (n + 1) + a;
+              add_quad(p, t, side[q], side[q + 1], side[q + n + 2], side[q + n + 1]);
+            }
+        }
+    }
+  return Mesh::from_triangles(std::move(p), t);
+}
+
 Mesh cylinder(std::size_t n_around, std::size_t n_along, double radius, double length) {
   require(n_around >= 3, "shapes::cylinder: n_around must be at least 3");
   require(n_along >= 1, "shapes::cylinder: n_along must be at least 1");

@@ -40,6 +40,9 @@ Mesh single_triangle();
 Mesh grid(std::size_t nx, std::size_t ny, double width = 1.0, double height = 1.0);
 //! Axis-aligned cube [-1, 1]³, n × n quads per side (12 n² triangles), closed.
 Mesh cube(std::size_t n = 1);
+//! A plate of (2 holes + 1) × 3 × 1 unit cubes with `holes` square holes through it in a row:
+//! closed, genus = holes, every cube side n × n quads, centred on the origin.
+Mesh holed_plate(std::size_t holes, std::size_t n = 1);
 //! Open cylinder of the given radius around the z axis, z in [0, length], n_around × n_along
 //! quads, two boundary loops.
 Mesh cylinder(std::size_t n_around, std::size_t n_along, double radius = 1.0, double length = 1.0);
