@@ -137,6 +137,7 @@ rectatlas_layer(atlas
 rectatlas_layer(pde
   SOURCES
     pde/catmull_clark.cpp
+    pde/catmull_clark_refine.cpp
     pde/chart_grids.cpp
     pde/differential.cpp
     pde/grid.cpp

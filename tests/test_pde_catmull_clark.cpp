@@ -1,5 +1,6 @@
 // Catmull–Clark refinement of atlas quad meshes with OpenSubdiv (pde/catmull_clark.h).
 
+#include <rectatlas/mesh/parallel.h>
 #include <rectatlas/mesh/shapes.h>
 #include <rectatlas/mesh/topology.h>
 #include <rectatlas/pde/catmull_clark.h>
@@ -8,7 +9,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <map>
+#include <set>
 
 #include "helpers.h"
 
@@ -91,6 +95,59 @@ TEST(CatmullClark, LimitIsNearTheRefinedMeshAndOnTheSphere) {
   // measured); at the few vertices of valence 2 (the face mean there) within 6°.
   EXPECT_LT(normal_sum / static_cast<double>(r.mesh.num_vertices()), 0.02);
   EXPECT_LT(normal_error, 0.1);
+}
+
+// The refinement written out agrees with OpenSubdiv's (the limit path refines with OpenSubdiv and
+// keeps its refined positions): the same vertices to round-off and the same quads; and it does
+// not depend on the thread count.
+TEST(CatmullClark, ByHandMatchesOpenSubdiv) {
+  const Mesh shapes_[] = {shapes::torus(48, 24, 1.0, 0.4), shapes::cylinder(48, 16, 1.0, 2.0)};
+  for (const Mesh& shape : shapes_)
+    for (const bool split : {true, false}) {
+      const pde::QuadMeshResult q = quads_of(shape, 64, split);
+      pde::CatmullClarkOptions o;
+      o.levels = 2;
+      pde::CatmullClarkResult hand;
+      mesh::in_arena(1, [&] { hand = pde::catmull_clark(q.mesh, o); });
+      pde::CatmullClarkResult two;
+      mesh::in_arena(2, [&] { two = pde::catmull_clark(q.mesh, o); });
+      EXPECT_EQ(two.mesh.positions, hand.mesh.positions);
+      EXPECT_EQ(two.mesh.face_vertices, hand.mesh.face_vertices);
+      o.limit = true;
+      const pde::CatmullClarkResult osd = pde::catmull_clark(q.mesh, o);
+      ASSERT_EQ(osd.refined_positions.size(), hand.mesh.num_vertices());
+      // OpenSubdiv numbers its edges its own way: match the vertices by position (a grid of
+      // 1e-9, far below the 1e-3 between vertices here), then the quads as vertex cycles.
+      std::map<std::array<long long, 3>, std::uint32_t> by_position;
+      const auto key = [](const Eigen::Vector3d& x) {
+        return std::array<long long, 3>{std::llround(x.x() * 1e9), std::llround(x.y() * 1e9),
+                                        std::llround(x.z() * 1e9)};
+      };
+      for (std::size_t v = 0; v < hand.mesh.num_vertices(); ++v)
+        by_position.emplace(key(hand.mesh.positions[v]), static_cast<std::uint32_t>(v));
+      ASSERT_EQ(by_position.size(), hand.mesh.num_vertices());
+      std::vector<std::uint32_t> to_hand(osd.refined_positions.size());
+      double worst = 0.0;
+      for (std::size_t v = 0; v < to_hand.size(); ++v) {
+        const auto it = by_position.find(key(osd.refined_positions[v]));
+        ASSERT_NE(it, by_position.end()) << v;
+        to_hand[v] = it->second;
+        worst = std::max(worst, (osd.refined_positions[v] - hand.mesh.positions[it->second]).norm());
+      }
+      EXPECT_LT(worst, 1e-12);
+      const auto cycles = [](const PolygonMesh& m, const std::vector<std::uint32_t>* map) {
+        std::set<std::vector<std::uint32_t>> out;
+        for (std::size_t f = 0; f < m.num_faces(); ++f) {
+          std::vector<std::uint32_t> c(m.face(f).begin(), m.face(f).end());
+          if (map != nullptr)
+            for (std::uint32_t& v : c) v = (*map)[v];
+          std::rotate(c.begin(), std::min_element(c.begin(), c.end()), c.end());
+          out.insert(c);
+        }
+        return out;
+      };
+      EXPECT_EQ(cycles(osd.mesh, &to_hand), cycles(hand.mesh, nullptr));
+    }
 }
 
 TEST(CatmullClark, BadInputIsRefused) {

@@ -1,4 +1,5 @@
-// Catmull–Clark refinement through OpenSubdiv's Far API (TopologyRefiner + PrimvarRefiner).
+// Catmull–Clark refinement: by hand (catmull_clark_refine.cpp) for the refined mesh alone, through
+// OpenSubdiv's Far API (TopologyRefiner + PrimvarRefiner) when the limit is wanted.
 
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/stopwatch.h>
@@ -12,6 +13,8 @@
 
 #include <limits>
 #include <memory>
+
+#include "pde/catmull_clark_refine.h"
 
 namespace rectatlas::pde {
 
@@ -50,6 +53,13 @@ CatmullClarkResult catmull_clark(const PolygonMesh& mesh, const CatmullClarkOpti
       throw UsageError(fmt::format("catmull-clark: corner {} names vertex {} of {}", c,
                                    mesh.face_vertices[c], mesh.num_vertices()));
     corners[c] = static_cast<Far::Index>(mesh.face_vertices[c]);
+  }
+
+  if (!options.limit) {
+    CatmullClarkResult result;
+    result.mesh = detail::refine_uniform(mesh, options.levels);
+    result.seconds = clock.seconds();
+    return result;
   }
 
   Far::TopologyDescriptor descriptor;

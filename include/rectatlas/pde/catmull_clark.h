@@ -1,8 +1,10 @@
 #pragma once
 //! \file catmull_clark.h
-//! \brief Catmull–Clark subdivision of a polygon mesh (the quad mesh of an atlas, §7 Fig. 9)
-//! with OpenSubdiv: uniform refinement by L levels, and optionally the limit surface's positions
-//! and normals at the refined vertices.
+//! \brief Catmull–Clark subdivision of a polygon mesh (the quad mesh of an atlas, §7 Fig. 9):
+//! uniform refinement by L levels, and optionally the limit surface's positions and normals at
+//! the refined vertices. The refinement alone is written out (OpenSubdiv's general topology
+//! refinement was the bottleneck: BENCHMARKS.md), giving OpenSubdiv's vertices to round-off and
+//! its quads (tested); the limit is OpenSubdiv's.
 //!
 //! The mesh boundary is kept as a sharp crease (OpenSubdiv's VTX_BOUNDARY_EDGE_ONLY: boundary
 //! edges follow the cubic B-spline of the boundary polygon, corners of one face stay put).
@@ -32,9 +34,11 @@ struct CatmullClarkResult {
   double seconds = 0.0;
 };
 
-//! \throws UsageError for levels outside 1 … 6, an empty mesh, a face of fewer than 3 vertices
-//! or a vertex index out of range; MethodError when OpenSubdiv rejects the topology
-//! (non-manifold input).
+//! Runs in the caller's task arena (the refinement in parallel; the result does not depend on
+//! the thread count).
+//! \throws UsageError for levels outside 1 … 6, an empty mesh, a face of fewer than 3 vertices,
+//! a vertex index out of range or an edge of more than two faces; MethodError when OpenSubdiv
+//! rejects the topology for the limit.
 CatmullClarkResult catmull_clark(const PolygonMesh& mesh, const CatmullClarkOptions& options = {});
 
 }  // namespace rectatlas::pde
