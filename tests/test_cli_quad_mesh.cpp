@@ -32,8 +32,8 @@ TEST_P(CliQuadMesh, WritesTheOutputContract) {
   const test::CliRun run = test::run_cli("quad-mesh '" + kSpot + "' -o '" + dir.string() +
                                          "' --overwrite --subdivide 1 --limit -q " + GetParam());
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  for (const char* f : {"quads.obj", "quads.ply", "preview.png", "subdivided.obj",
-                        "subdivided.png", "report.json"})
+  for (const char* f :
+       {"quads.obj", "quads.ply", "preview.png", "subdivided.obj", "subdivided.png", "report.json"})
     EXPECT_TRUE(fs::exists(dir / f)) << f;
   const nlohmann::json r = nlohmann::json::parse(test::read_all(dir / "report.json"));
   const auto& q = r["quad_mesh"];
@@ -61,7 +61,8 @@ TEST_P(CliQuadMesh, WritesTheOutputContract) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, CliQuadMesh,
-                         testing::Values("--resolution 256", "--resolution 64 --triangulate-ngons"));
+                         testing::Values("--resolution 256",
+                                         "--resolution 64 --triangulate-ngons"));
 
 TEST(CliQuadMeshUsage, BadOptionsAreUsageErrors) {
   const fs::path dir = test::scratch_dir("cli_quad_mesh_bad");

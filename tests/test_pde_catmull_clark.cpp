@@ -132,7 +132,8 @@ TEST(CatmullClark, ByHandMatchesOpenSubdiv) {
         const auto it = by_position.find(key(osd.refined_positions[v]));
         ASSERT_NE(it, by_position.end()) << v;
         to_hand[v] = it->second;
-        worst = std::max(worst, (osd.refined_positions[v] - hand.mesh.positions[it->second]).norm());
+        worst =
+            std::max(worst, (osd.refined_positions[v] - hand.mesh.positions[it->second]).norm());
       }
       EXPECT_LT(worst, 1e-12);
       const auto cycles = [](const PolygonMesh& m, const std::vector<std::uint32_t>* map) {
@@ -153,7 +154,8 @@ TEST(CatmullClark, ByHandMatchesOpenSubdiv) {
 TEST(CatmullClark, BadInputIsRefused) {
   PolygonMesh m;
   pde::CatmullClarkOptions o;
-  test::expect_usage_error([&] { pde::catmull_clark(m, o); }, "catmull-clark: the mesh has no faces");
+  test::expect_usage_error([&] { pde::catmull_clark(m, o); },
+                           "catmull-clark: the mesh has no faces");
   m.positions = {Eigen::Vector3d::Zero(), Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY()};
   const std::array<std::uint32_t, 3> bad{0, 1, 7};
   m.add_face(bad);

@@ -3,14 +3,14 @@
 
 #include <rectatlas/io/read.h>
 #include <rectatlas/mesh/geometry.h>
-#include <rectatlas/mesh/surface_distance.h>
 #include <rectatlas/mesh/shapes.h>
+#include <rectatlas/mesh/surface_distance.h>
 #include <rectatlas/mesh/topology.h>
 #include <rectatlas/pde/quad_mesh.h>
 #include <rectatlas/pipeline/make_atlas.h>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <map>
@@ -108,7 +108,8 @@ TEST_P(QuadMesh, WatertightWithTheInputsTopology) {
       const auto v = input.vertices(f);
       input_triangles.push_back({v[0].idx(), v[1].idx(), v[2].idx()});
     }
-    const double ratio = volume(tq.positions, tq.triangles) / volume(input.positions(), input_triangles);
+    const double ratio =
+        volume(tq.positions, tq.triangles) / volume(input.positions(), input_triangles);
     EXPECT_NEAR(ratio, 1.0, 0.01);
   }
 
@@ -121,7 +122,8 @@ TEST_P(QuadMesh, WatertightWithTheInputsTopology) {
   std::size_t made_ngons = 0;
   for (const auto& [valence, count] : ngons.ngons_by_valence) {
     made_ngons += count;
-    for (std::size_t n = 0; n < count; ++n) want_sizes.insert(2 * static_cast<std::size_t>(valence));
+    for (std::size_t n = 0; n < count; ++n)
+      want_sizes.insert(2 * static_cast<std::size_t>(valence));
   }
   EXPECT_EQ(made_ngons + ngons.ngons_skipped, centres);
   EXPECT_EQ(ngons.mesh.num_vertices(), t.num_samples() - made_ngons);
@@ -146,12 +148,19 @@ TEST_P(QuadMesh, WatertightWithTheInputsTopology) {
     }
 }
 
-const Case kCases[] = {{"cube", cube_mesh},         {"sphere", sphere_mesh},
-                       {"cylinder", cylinder_mesh}, {"torus", torus_mesh}, {"two_holed_plate", plate_mesh},
-                       {"creature", creature_mesh}, {"terrain", terrain_mesh},
-                       {"bumpy_torus", bumpy_torus_mesh}, {"spot", spot},
-                       {"fandisk", fandisk},        {"bunny", bunny},
-                       {"feline", feline},          {"demosthenes", demosthenes}};
+const Case kCases[] = {{"cube", cube_mesh},
+                       {"sphere", sphere_mesh},
+                       {"cylinder", cylinder_mesh},
+                       {"torus", torus_mesh},
+                       {"two_holed_plate", plate_mesh},
+                       {"creature", creature_mesh},
+                       {"terrain", terrain_mesh},
+                       {"bumpy_torus", bumpy_torus_mesh},
+                       {"spot", spot},
+                       {"fandisk", fandisk},
+                       {"bunny", bunny},
+                       {"feline", feline},
+                       {"demosthenes", demosthenes}};
 INSTANTIATE_TEST_SUITE_P(Shapes, QuadMesh, testing::ValuesIn(kCases),
                          [](const auto& info) { return info.param.name; });
 
@@ -196,11 +205,13 @@ TEST(QuadMeshStride, BadOptionsAreRefused) {
   const pde::ChartGrids g = pde::make_chart_grids(made.charts, made.atlas);
   pde::QuadMeshOptions opt;
   opt.stride = 0;
-  test::expect_usage_error([&] { pde::quad_mesh(g, g.positions, opt); }, "quad mesh: stride must be in 1 … 1024 (got 0)");
+  test::expect_usage_error([&] { pde::quad_mesh(g, g.positions, opt); },
+                           "quad mesh: stride must be in 1 … 1024 (got 0)");
   o.chart.resolution = 32;
   const AtlasResult coarse = make_atlas(shapes::cube(2), o);
   const pde::ChartGrids other = pde::make_chart_grids(coarse.charts, coarse.atlas);
-  test::expect_usage_error([&] { pde::quad_mesh(g, other.positions); }, "quad mesh: the positions are not a field of these chart grids");
+  test::expect_usage_error([&] { pde::quad_mesh(g, other.positions); },
+                           "quad mesh: the positions are not a field of these chart grids");
 }
 
 // The quad mesh at the default resolution lies on the input: the symmetric Hausdorff distance,

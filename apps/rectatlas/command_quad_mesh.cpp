@@ -14,8 +14,8 @@
 #include <rectatlas/pde/quad_mesh.h>
 #include <rectatlas/render/render.h>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
@@ -44,15 +44,15 @@ struct QuadMeshCliOptions {
 // Larger meshes are not drawn (the preview of a subdivided mesh would need gigabytes).
 constexpr std::size_t kMaxPreviewTriangles = 8'000'000;
 
-nlohmann::json topology_json(const mesh::Topology& t, std::size_t v, std::size_t e,
-                             std::size_t f) {
-  return {{"vertices", v},
-          {"edges", e},
-          {"faces", f},
-          {"euler_characteristic", static_cast<long>(v) - static_cast<long>(e) + static_cast<long>(f)},
-          {"genus", t.genus},
-          {"boundary_loops", t.boundary_loops},
-          {"components", t.components.size()}};
+nlohmann::json topology_json(const mesh::Topology& t, std::size_t v, std::size_t e, std::size_t f) {
+  return {
+      {"vertices", v},
+      {"edges", e},
+      {"faces", f},
+      {"euler_characteristic", static_cast<long>(v) - static_cast<long>(e) + static_cast<long>(f)},
+      {"genus", t.genus},
+      {"boundary_loops", t.boundary_loops},
+      {"components", t.components.size()}};
 }
 
 // The polygon mesh's topology as `rectatlas info` finds it, through its triangulation (which
@@ -82,8 +82,10 @@ render::Image quad_preview(const Mesh& triangles, const TriangulatedPolygons& tr
     const auto v = triangles.vertices(face);
     Eigen::Vector2d uv = Eigen::Vector2d::Zero();
     for (int c = 0; c < 3; ++c) {
-      const auto at = std::find(corners.begin(), corners.end(), v[static_cast<std::size_t>(c)].idx());
-      const auto& t = q.corner_texel[m.face_start[polygon] + static_cast<std::size_t>(at - corners.begin())];
+      const auto at =
+          std::find(corners.begin(), corners.end(), v[static_cast<std::size_t>(c)].idx());
+      const auto& t =
+          q.corner_texel[m.face_start[polygon] + static_cast<std::size_t>(at - corners.begin())];
       uv += b[c] * Eigen::Vector2d(t[0], t[1]);
     }
     const auto near_line = [&](double x, double spacing, double width_fraction) {
@@ -176,9 +178,9 @@ int run_quad_mesh(QuadMeshCliOptions& opt, const GlobalOptions& global) {
   for (const auto& r : grids.topology.rectangles)
     cells += static_cast<std::size_t>(r.width * r.height);
   const int every = line_spacing(q.mesh, cells, opt.stride);
-  render::write_png((dir / "preview.png").string(),
-                    quad_preview(triangles, tri, q, every, grids.layout->width,
-                                 grids.layout->height));
+  render::write_png(
+      (dir / "preview.png").string(),
+      quad_preview(triangles, tri, q, every, grids.layout->width, grids.layout->height));
 
   nlohmann::json report;
   report["input"] = in.report;
@@ -194,7 +196,8 @@ int run_quad_mesh(QuadMeshCliOptions& opt, const GlobalOptions& global) {
   report["quad_mesh"]["quads"] = q.faces_by_size.count(4) ? q.faces_by_size.at(4) : 0;
   nlohmann::json by_size = nlohmann::json::object(), by_valence = nlohmann::json::object();
   for (const auto& [size, count] : q.faces_by_size) by_size[std::to_string(size)] = count;
-  for (const auto& [valence, count] : q.ngons_by_valence) by_valence[std::to_string(valence)] = count;
+  for (const auto& [valence, count] : q.ngons_by_valence)
+    by_valence[std::to_string(valence)] = count;
   report["quad_mesh"]["faces_by_size"] = by_size;
   report["quad_mesh"]["ngons_by_valence"] = by_valence;
   report["quad_mesh"]["ngons_skipped"] = q.ngons_skipped;
@@ -214,8 +217,8 @@ int run_quad_mesh(QuadMeshCliOptions& opt, const GlobalOptions& global) {
   }
   report["preview_line_every_texels"] = every;
   if (opt.subdivide > 0) {
-    io::write_obj((dir / "subdivided.obj").string(), refined.mesh, "rectatlas quad-mesh --subdivide",
-                  refined.normals);
+    io::write_obj((dir / "subdivided.obj").string(), refined.mesh,
+                  "rectatlas quad-mesh --subdivide", refined.normals);
     TriangulatedPolygons rt = triangulate(refined.mesh);
     nlohmann::json sub = {{"levels", opt.subdivide}, {"limit", opt.limit}};
     if (rt.triangles.size() <= kMaxPreviewTriangles) {

@@ -118,8 +118,8 @@ void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions&
 void write_obj(const std::string& path, const PolygonMesh& mesh, const std::string& header,
                std::span<const Eigen::Vector3d> normals) {
   if (!normals.empty() && normals.size() != mesh.num_vertices())
-    throw UsageError(fmt::format("write_obj: {} normals for {} vertices", normals.size(),
-                                 mesh.num_vertices()));
+    throw UsageError(
+        fmt::format("write_obj: {} normals for {} vertices", normals.size(), mesh.num_vertices()));
   AtomicFile file(path);
   fmt::memory_buffer buf;
   const auto flush_if_large = [&] {

@@ -9,8 +9,8 @@
 #include <bit>
 #include <cstdint>
 #include <cstring>
-#include <span>
 #include <iterator>
+#include <span>
 #include <string>
 #include <type_traits>
 #include <vector>

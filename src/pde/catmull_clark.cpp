@@ -5,11 +5,11 @@
 #include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/pde/catmull_clark.h>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
 #include <opensubdiv/far/primvarRefiner.h>
 #include <opensubdiv/far/topologyDescriptor.h>
 #include <opensubdiv/far/topologyRefinerFactory.h>
+#include <Eigen/Geometry>
 
 #include <limits>
 #include <memory>
@@ -110,9 +110,10 @@ CatmullClarkResult catmull_clark(const PolygonMesh& mesh, const CatmullClarkOpti
         normal.setZero();
         for (const Far::Index f : last.GetVertexFaces(vi)) {
           const Far::ConstIndexArray q = last.GetFaceVertices(f);
-          normal += (limit[static_cast<std::size_t>(q[2])].p - limit[static_cast<std::size_t>(q[0])].p)
-                        .cross(limit[static_cast<std::size_t>(q[3])].p -
-                               limit[static_cast<std::size_t>(q[1])].p);
+          normal +=
+              (limit[static_cast<std::size_t>(q[2])].p - limit[static_cast<std::size_t>(q[0])].p)
+                  .cross(limit[static_cast<std::size_t>(q[3])].p -
+                         limit[static_cast<std::size_t>(q[1])].p);
         }
       }
       const double length = normal.norm();
@@ -126,7 +127,8 @@ CatmullClarkResult catmull_clark(const PolygonMesh& mesh, const CatmullClarkOpti
   out.face_vertices.reserve(4 * static_cast<std::size_t>(faces));
   for (int f = 0; f < faces; ++f) {
     const Far::ConstIndexArray v = last.GetFaceVertices(f);
-    for (int c = 0; c < v.size(); ++c) out.face_vertices.push_back(static_cast<std::uint32_t>(v[c]));
+    for (int c = 0; c < v.size(); ++c)
+      out.face_vertices.push_back(static_cast<std::uint32_t>(v[c]));
     out.face_start.push_back(static_cast<std::uint32_t>(out.face_vertices.size()));
   }
   result.seconds = clock.seconds();

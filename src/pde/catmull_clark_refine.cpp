@@ -66,7 +66,8 @@ Adjacency adjacency(const PolygonMesh& m) {
       continue;
     }
     if (o != kNone && a.opposite[o] != c)
-      throw UsageError(fmt::format("catmull-clark: the edge at corner {} has more than two faces", c));
+      throw UsageError(
+          fmt::format("catmull-clark: the edge at corner {} has more than two faces", c));
     a.edge_of_corner[c] = static_cast<std::uint32_t>(a.edge_corner.size());
     a.edge_corner.push_back(c);
   }
@@ -92,11 +93,11 @@ PolygonMesh refine_once(const PolygonMesh& m) {
   });
   mesh::parallel_for(ne, std::size_t{4096}, [&](std::size_t e) {
     const std::uint32_t c = a.edge_corner[e], o = a.opposite[c];
-    const Eigen::Vector3d mid =
-        x[m.face_vertices[c]] + x[m.face_vertices[a.next_corner[c]]];
-    p[first_edge + e] = o == kNone ? Eigen::Vector3d(0.5 * mid)
-                                   : Eigen::Vector3d(0.25 * (mid + p[first_face + a.face_of_corner[c]] +
-                                                             p[first_face + a.face_of_corner[o]]));
+    const Eigen::Vector3d mid = x[m.face_vertices[c]] + x[m.face_vertices[a.next_corner[c]]];
+    p[first_edge + e] = o == kNone
+                            ? Eigen::Vector3d(0.5 * mid)
+                            : Eigen::Vector3d(0.25 * (mid + p[first_face + a.face_of_corner[c]] +
+                                                      p[first_face + a.face_of_corner[o]]));
   });
   mesh::parallel_for(nv, std::size_t{4096}, [&](std::size_t v) {
     const std::uint32_t b = a.out_start[v], e = a.out_start[v + 1];
@@ -120,9 +121,9 @@ PolygonMesh refine_once(const PolygonMesh& m) {
       if (a.opposite[before] == kNone) arriving = before;
     }
     if (leaving != kNone && arriving != kNone) {
-      p[v] = (x[m.face_vertices[a.next_corner[leaving]]] + 6.0 * x[v] +
-              x[m.face_vertices[arriving]]) /
-             8.0;
+      p[v] =
+          (x[m.face_vertices[a.next_corner[leaving]]] + 6.0 * x[v] + x[m.face_vertices[arriving]]) /
+          8.0;
       return;
     }
     // Interior: (Q + 2R + (n − 3) S) / n with Q the mean of the face points, R of the edge

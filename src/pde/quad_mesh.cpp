@@ -73,9 +73,10 @@ std::vector<std::uint32_t> merge_around(std::uint32_t centre, std::span<const st
     const std::size_t n = p.size(), c = static_cast<std::size_t>(at - p.begin());
     for (std::size_t s = 1; s < n; ++s) path.push_back(p[(c + s) % n]);
     if (!path_from.emplace(path.front(), paths.size()).second)
-      throw MethodError(fmt::format("quad mesh: the cells around surface sample {} do not form one "
-                                    "fan",
-                                    centre));
+      throw MethodError(
+          fmt::format("quad mesh: the cells around surface sample {} do not form one "
+                      "fan",
+                      centre));
     paths.push_back(std::move(path));
   }
   std::vector<std::uint32_t> merged;
@@ -87,9 +88,10 @@ std::vector<std::uint32_t> merge_around(std::uint32_t centre, std::span<const st
     merged.insert(merged.end(), path.begin(), path.end() - 1);
     const auto next = path_from.find(path.back());
     if (next == path_from.end() || (next->second == 0) != (step + 1 == paths.size()))
-      throw MethodError(fmt::format("quad mesh: the cells around surface sample {} do not close "
-                                    "around it",
-                                    centre));
+      throw MethodError(
+          fmt::format("quad mesh: the cells around surface sample {} do not close "
+                      "around it",
+                      centre));
     at = next->second;
   }
   std::vector<std::uint32_t> sorted = merged;
@@ -138,7 +140,8 @@ QuadMeshResult quad_mesh(const ChartGrids& grids, const ChartField<Eigen::Vector
     else
       result.charts_not_strided.push_back(k);
     for (std::int64_t j = 0; j <= h; j += stride[k])
-      for (std::int64_t i = 0; i <= w; i += stride[k]) kept[t.sample_of_local[t.local(k, i, j)]] = 1;
+      for (std::int64_t i = 0; i <= w; i += stride[k])
+        kept[t.sample_of_local[t.local(k, i, j)]] = 1;
   }
   // Stars are where the grid is not regular (and every T-junction): they keep their vertex.
   for (const CornerStar& star : t.stars) kept[star.sample] = 1;

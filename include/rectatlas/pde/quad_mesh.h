@@ -10,8 +10,9 @@
 //!   V become one face, the polygon through the 2n samples around V (its n neighbours along the
 //!   sides and its n diagonal neighbours), and V is dropped (it is the polygon's centre; the
 //!   smoothing filter averages it over the same samples). Where V lies on a cell of an n-gon made
-//!   before it (in sample order), or its ring is not a simple polygon, V keeps its vertex. `split_ngons` puts every V back and splits
-//!   each such polygon into its n quads: a pure quad mesh, every sample a vertex.
+//!   before it (in sample order), or its ring is not a simple polygon, V keeps its vertex.
+//!   `split_ngons` puts every V back and splits each such polygon into its n quads: a pure quad
+//!   mesh, every sample a vertex.
 //! - The mesh boundary stays the boundary; stars on it keep their vertex.
 //! - With stride s > 1 a chart whose width and height are multiples of s keeps every s-th sample
 //!   of each direction; a chart that is not is kept whole. A sample is kept when some chart that
