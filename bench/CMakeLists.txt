@@ -31,8 +31,18 @@ target_link_libraries(bench_pde PRIVATE rectatlas benchmark::benchmark rectatlas
 target_compile_definitions(bench_pde PRIVATE
   RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 
-# Geodesics against CGAL's exact and heat-method distances (CGAL: a benchmark dependency only).
+# Closest points, beside CGAL's AABB_tree where CGAL is found (CGAL: a benchmark dependency only).
 find_package(CGAL QUIET)
+add_executable(bench_closest_point bench_closest_point.cpp)
+target_link_libraries(bench_closest_point PRIVATE rectatlas benchmark::benchmark rectatlas_build_flags)
+target_compile_definitions(bench_closest_point PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+if(CGAL_FOUND)
+  target_link_libraries(bench_closest_point PRIVATE CGAL::CGAL)
+  target_compile_definitions(bench_closest_point PRIVATE RECTATLAS_BENCH_CGAL)
+endif()
+
+# Geodesics against CGAL's exact and heat-method distances (CGAL: a benchmark dependency only).
 if(CGAL_FOUND)
   add_executable(bench_geodesics bench_geodesics.cpp)
   target_link_libraries(bench_geodesics PRIVATE rectatlas CGAL::CGAL rectatlas_build_flags)

@@ -170,6 +170,27 @@ TEST(MeshClosestPoint, SameTreeOnAnyThreadCount) {
   }
 }
 
+TEST(MeshClosestPoint, BatchEqualsOneByOne) {
+  const Mesh m = shapes::make_shape(shapes::Shape::kCreature, 5000);
+  const TriangleTree tree(m);
+  // Points along the surface (the hint of the previous one helps) and random ones.
+  std::vector<Vector3d> points;
+  for (const Vector3d& p : m.positions()) points.push_back(1.01 * p);
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int k = 0; k < 1000; ++k) points.emplace_back(u(rng), u(rng), u(rng));
+  for (const int threads : {1, 2}) {
+    std::vector<double> d2(points.size());
+    tree.squared_distances(points, d2, threads);
+    for (std::size_t i = 0; i < points.size(); ++i)
+      ASSERT_EQ(d2[i], tree.closest(points[i]).squared_distance) << "point " << i;
+  }
+  std::vector<double> short_out(3);
+  test::expect_usage_error([&] { tree.squared_distances(points, short_out); },
+                           "TriangleTree::squared_distances: " + std::to_string(points.size()) +
+                               " points but out holds 3");
+}
+
 TEST(MeshClosestPoint, UpperBound) {
   const Mesh m = shapes::sphere(32, 16);
   const TriangleTree tree(m);

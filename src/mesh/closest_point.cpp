@@ -306,6 +306,41 @@ void TriangleTree::init(TriangleSpans input, int threads) {
 }
 
 ClosestPoint TriangleTree::closest(const Eigen::Vector3d& p, double max_squared_distance) const {
+  Index leaf_position = kInvalidIndex;
+  return search(p, max_squared_distance, leaf_position);
+}
+
+ClosestPoint TriangleTree::at_leaf_position(const Eigen::Vector3d& p, Index i) const {
+  const auto& c = corners_[i];
+  ClosestPoint q = degenerate_[i] != 0 ? closest_on_edges(p, c[0], c[1], c[2])
+                                       : closest_on_proper(p, c[0], c[1], c[2]);
+  q.triangle = original_[i];
+  return q;
+}
+
+void TriangleTree::squared_distances(std::span<const Eigen::Vector3d> points, std::span<double> out,
+                                     int threads) const {
+  if (out.size() != points.size())
+    throw UsageError(fmt::format("TriangleTree::squared_distances: {} points but out holds {}",
+                                 points.size(), out.size()));
+  in_arena(threads, [&] {
+    parallel_for_chunks(
+        std::size_t{0}, points.size(), 256, [&](std::size_t begin, std::size_t end) {
+          Index hint = kInvalidIndex;
+          for (std::size_t i = begin; i < end; ++i) {
+            // The bound is the hint's own distance, computed as the search computes it, so the
+            // search finds that triangle or a nearer one: the minimum is the same as without it.
+            const double bound = hint == kInvalidIndex
+                                     ? std::numeric_limits<double>::infinity()
+                                     : at_leaf_position(points[i], hint).squared_distance;
+            out[i] = search(points[i], bound, hint).squared_distance;
+          }
+        });
+  });
+}
+
+ClosestPoint TriangleTree::search(const Eigen::Vector3d& p, double max_squared_distance,
+                                  Index& leaf_position) const {
   ClosestPoint best;
   best.squared_distance = max_squared_distance;
   struct Entry {
@@ -323,13 +358,11 @@ ClosestPoint TriangleTree::closest(const Eigen::Vector3d& p, double max_squared_
     if (e.d2 > best.squared_distance) continue;
     if (e.ref.count > 0) {
       for (Index i = e.ref.index; i < e.ref.index + e.ref.count; ++i) {
-        const auto& c = corners_[i];
-        ClosestPoint q = degenerate_[i] != 0 ? closest_on_edges(p, c[0], c[1], c[2])
-                                             : closest_on_proper(p, c[0], c[1], c[2]);
+        const ClosestPoint q = at_leaf_position(p, i);
         if (q.squared_distance < best.squared_distance ||
             (!best.found() && q.squared_distance <= best.squared_distance)) {
-          q.triangle = original_[i];
           best = q;
+          leaf_position = i;
         }
       }
       continue;

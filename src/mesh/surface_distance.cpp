@@ -100,10 +100,7 @@ std::vector<Eigen::Vector3d> surface_samples(TriangleSpans surface,
 DirectedDistance directed_distance(std::span<const Eigen::Vector3d> points, const TriangleTree& to,
                                    int threads) {
   std::vector<double> d2(points.size());
-  in_arena(threads, [&] {
-    parallel_for(points.size(), 256,
-                 [&](std::size_t i) { d2[i] = to.closest(points[i]).squared_distance; });
-  });
+  to.squared_distances(points, d2, threads);
   DirectedDistance r;
   r.samples = points.size();
   if (points.empty()) return r;

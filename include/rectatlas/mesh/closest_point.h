@@ -64,6 +64,13 @@ class TriangleTree {
   ClosestPoint closest(const Eigen::Vector3d& p,
                        double max_squared_distance = std::numeric_limits<double>::infinity()) const;
 
+  //! closest(points[i]).squared_distance into out[i], in parallel (threads: 0 is all cores).
+  //! Each query starts with the bound that the previous query's triangle gives, so points in a
+  //! coherent order (along the surface) go faster; every distance is the same as closest()'s.
+  //! \throws UsageError when out and points differ in size.
+  void squared_distances(std::span<const Eigen::Vector3d> points, std::span<double> out,
+                         int threads = 0) const;
+
   std::size_t num_triangles() const { return corners_.size(); }
 
  private:
@@ -83,6 +90,11 @@ class TriangleTree {
 
   void init(TriangleSpans input, int threads);
   void compute_boxes();
+  //! The triangle at leaf position i measured from p.
+  ClosestPoint at_leaf_position(const Eigen::Vector3d& p, Index i) const;
+  //! closest(), and the leaf position of the triangle found (unchanged when none is).
+  ClosestPoint search(const Eigen::Vector3d& p, double max_squared_distance,
+                      Index& leaf_position) const;
 
   Ref root_;
   Eigen::Vector3d root_min_, root_max_;
