@@ -11,6 +11,8 @@
 #include <rectatlas/mesh/closest_point.h>
 #include <rectatlas/mesh/geometry.h>
 #include <rectatlas/mesh/parallel.h>
+#include <rectatlas/mesh/shapes.h>
+#include <rectatlas/mesh/surface_distance.h>
 
 #include <benchmark/benchmark.h>
 
@@ -133,6 +135,23 @@ BENCHMARK(BM_TreeQueries)
     ->ArgsProduct({{1, 2}, {10, 100, -10}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+// surface_distance() at its defaults between the creature at 2M and at 100K triangles, the
+// sizes of issue #24's quad mesh (triangulated) and its input: both trees and 1.1M + 150K
+// queries.
+void BM_SurfaceDistance(benchmark::State& state) {
+  static const Mesh fine = shapes::make_shape(shapes::Shape::kCreature, 2000000);
+  static const Mesh coarse = shapes::make_shape(shapes::Shape::kCreature, 100000);
+  mesh::SurfaceDistanceOptions o;
+  o.threads = static_cast<int>(state.range(0));
+  mesh::SurfaceDistanceResult r;
+  for (auto _ : state) r = mesh::surface_distance(fine, coarse, o);
+  const double diagonal = mesh::bounding_box(fine).diagonal();
+  state.counters["samples"] = static_cast<double>(r.samples);
+  state.counters["hausdorff/diag"] = r.hausdorff / diagonal;
+  state.counters["mean/diag"] = r.mean / diagonal;
+}
+BENCHMARK(BM_SurfaceDistance)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 #ifdef RECTATLAS_BENCH_CGAL
 using K = CGAL::Exact_predicates_inexact_constructions_kernel;

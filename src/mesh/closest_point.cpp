@@ -277,31 +277,32 @@ void TriangleTree::init(TriangleSpans input, int threads) {
                                  input.triangles.size(), kInvalidIndex - 1));
   const std::size_t n = input.triangles.size();
   Builder b{*this, std::vector<Builder::Item>(n), {}};
-  corners_.resize(n);
+  const auto& pos = input.positions;
   for (std::size_t t = 0; t < n; ++t) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      const Index v = input.triangles[t][k];
-      if (v >= input.positions.size())
+    for (const Index v : input.triangles[t]) {
+      if (v >= pos.size())
         throw UsageError(fmt::format(
             "TriangleTree: triangle {} has vertex index {}, out of range of positions ({})", t, v,
-            input.positions.size()));
-      if (!input.positions[v].allFinite())
+            pos.size()));
+      if (!pos[v].allFinite())
         throw UsageError(
             fmt::format("TriangleTree: positions[{}] (of triangle {}) is not finite", v, t));
-      corners_[t][k] = input.positions[v];
     }
-    b.items[t] = {(corners_[t][0] + corners_[t][1] + corners_[t][2]) / 3.0, static_cast<Index>(t)};
+    const auto& tri = input.triangles[t];
+    b.items[t] = {(pos[tri[0]] + pos[tri[1]] + pos[tri[2]]) / 3.0, static_cast<Index>(t)};
   }
   b.run(threads);
-  std::vector<std::array<Eigen::Vector3d, 3>> ordered(n);
+  corners_.resize(n);
   original_.resize(n);
   degenerate_.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    original_[i] = b.items[i].triangle;
-    ordered[i] = corners_[original_[i]];
-    degenerate_[i] = is_degenerate(ordered[i][0], ordered[i][1], ordered[i][2]) ? 1 : 0;
-  }
-  corners_ = std::move(ordered);
+  in_arena(threads, [&] {
+    parallel_for(n, 4096, [&](std::size_t i) {
+      original_[i] = b.items[i].triangle;
+      const auto& tri = input.triangles[original_[i]];
+      corners_[i] = {pos[tri[0]], pos[tri[1]], pos[tri[2]]};
+      degenerate_[i] = is_degenerate(corners_[i][0], corners_[i][1], corners_[i][2]) ? 1 : 0;
+    });
+  });
   compute_boxes();
 }
 
