@@ -199,6 +199,9 @@ TEST(MeshClosestPoint, UpperBound) {
   ASSERT_TRUE(exact.found());
   EXPECT_FALSE(tree.closest(p, 0.99 * exact.squared_distance).found());
   EXPECT_FALSE(tree.closest(p, -1.0).found());
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_FALSE(tree.closest({inf, 0.0, 0.0}).found());
+  EXPECT_FALSE(tree.closest({std::nan(""), 0.0, 0.0}).found());
   // The bound is inclusive.
   const ClosestPoint at_bound = tree.closest(p, exact.squared_distance);
   EXPECT_EQ(at_bound.squared_distance, exact.squared_distance);

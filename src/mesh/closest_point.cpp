@@ -343,6 +343,7 @@ void TriangleTree::squared_distances(std::span<const Eigen::Vector3d> points, st
 ClosestPoint TriangleTree::search(const Eigen::Vector3d& p, double max_squared_distance,
                                   Index& leaf_position) const {
   ClosestPoint best;
+  if (!p.allFinite()) return best;
   best.squared_distance = max_squared_distance;
   struct Entry {
     Ref ref;

@@ -47,7 +47,8 @@ ClosestPoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Ve
 //! Built by median splits: each node's triangles are halved at the median of their centroids
 //! along the longest axis of the centroids' box (ties broken by triangle index), down to leaves
 //! of at most 4, so the tree depends on the input alone. The tree copies the corners it needs;
-//! the input may go after the constructor returns. Memory: about 100 bytes per triangle.
+//! the input may go after the constructor returns. Memory: about 100 bytes per triangle, 32
+//! more while it is built.
 //! Queries are const and may run on any number of threads at once.
 class TriangleTree {
  public:
@@ -60,7 +61,8 @@ class TriangleTree {
 
   //! The closest point of the surface to p among those within squared distance
   //! max_squared_distance (inclusive): a bound prunes the search, and with nothing that near the
-  //! result is not found(). Of two triangles equally near, the one the traversal meets first.
+  //! result is not found(), nor for a non-finite p. Of two triangles equally near, the one the
+  //! traversal meets first.
   ClosestPoint closest(const Eigen::Vector3d& p,
                        double max_squared_distance = std::numeric_limits<double>::infinity()) const;
 
