@@ -128,8 +128,8 @@ SurfaceDistanceResult surface_distance(TriangleSpans a, TriangleSpans b,
   const std::vector<Eigen::Vector3d> on_a = surface_samples(a, options);
   const std::vector<Eigen::Vector3d> on_b = surface_samples(b, options);
   SurfaceDistanceResult r;
-  r.a_to_b = directed_distance(on_a, TriangleTree(b), options.threads);
-  r.b_to_a = directed_distance(on_b, TriangleTree(a), options.threads);
+  r.a_to_b = directed_distance(on_a, TriangleTree(b, options.threads), options.threads);
+  r.b_to_a = directed_distance(on_b, TriangleTree(a, options.threads), options.threads);
   r.hausdorff = std::max(r.a_to_b.max, r.b_to_a.max);
   r.mean = 0.5 * (r.a_to_b.mean + r.b_to_a.mean);
   r.samples = r.a_to_b.samples + r.b_to_a.samples;
