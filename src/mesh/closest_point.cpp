@@ -241,9 +241,9 @@ void TriangleTree::compute_boxes() {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
     Eigen::Vector3d hi = -lo;
     for (Index i = r.index; i < r.index + r.count; ++i)
-      for (const Eigen::Vector3d& q : corners_[i]) {
-        lo = lo.cwiseMin(q);
-        hi = hi.cwiseMax(q);
+      for (const Index v : triangles_[i]) {
+        lo = lo.cwiseMin(vertices_[v]);
+        hi = hi.cwiseMax(vertices_[v]);
       }
     return std::pair{lo, hi};
   };
@@ -292,17 +292,25 @@ void TriangleTree::init(TriangleSpans input, int threads) {
     b.items[t] = {(pos[tri[0]] + pos[tri[1]] + pos[tri[2]]) / 3.0, static_cast<Index>(t)};
   }
   b.run(threads);
-  corners_.resize(n);
+  // The vertices are renumbered in the order the leaves first use them, so a leaf's corners lie
+  // together in memory, each stored once.
+  std::vector<Index> renumbered(pos.size(), kInvalidIndex);
+  triangles_.resize(n);
   original_.resize(n);
   degenerate_.resize(n);
-  in_arena(threads, [&] {
-    parallel_for(n, 4096, [&](std::size_t i) {
-      original_[i] = b.items[i].triangle;
-      const auto& tri = input.triangles[original_[i]];
-      corners_[i] = {pos[tri[0]], pos[tri[1]], pos[tri[2]]};
-      degenerate_[i] = is_degenerate(corners_[i][0], corners_[i][1], corners_[i][2]) ? 1 : 0;
-    });
-  });
+  for (std::size_t i = 0; i < n; ++i) {
+    original_[i] = b.items[i].triangle;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Index v = input.triangles[original_[i]][k];
+      if (renumbered[v] == kInvalidIndex) {
+        renumbered[v] = static_cast<Index>(vertices_.size());
+        vertices_.push_back(pos[v]);
+      }
+      triangles_[i][k] = renumbered[v];
+    }
+    const auto& t = triangles_[i];
+    degenerate_[i] = is_degenerate(vertices_[t[0]], vertices_[t[1]], vertices_[t[2]]) ? 1 : 0;
+  }
   compute_boxes();
 }
 
@@ -312,9 +320,10 @@ ClosestPoint TriangleTree::closest(const Eigen::Vector3d& p, double max_squared_
 }
 
 ClosestPoint TriangleTree::at_leaf_position(const Eigen::Vector3d& p, Index i) const {
-  const auto& c = corners_[i];
-  ClosestPoint q = degenerate_[i] != 0 ? closest_on_edges(p, c[0], c[1], c[2])
-                                       : closest_on_proper(p, c[0], c[1], c[2]);
+  const Eigen::Vector3d &a = vertices_[triangles_[i][0]], &b = vertices_[triangles_[i][1]],
+                        &c = vertices_[triangles_[i][2]];
+  ClosestPoint q =
+      degenerate_[i] != 0 ? closest_on_edges(p, a, b, c) : closest_on_proper(p, a, b, c);
   q.triangle = original_[i];
   return q;
 }

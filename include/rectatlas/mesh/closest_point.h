@@ -46,9 +46,9 @@ ClosestPoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Ve
 //! A bounding-volume hierarchy over triangles, for closest-point queries.
 //! Built by median splits: each node's triangles are halved at the median of their centroids
 //! along the longest axis of the centroids' box (ties broken by triangle index), down to leaves
-//! of at most 4, so the tree depends on the input alone. The tree copies the corners it needs;
-//! the input may go after the constructor returns. Memory: about 100 bytes per triangle, 32
-//! more while it is built.
+//! of at most 4, so the tree depends on the input alone. The tree copies the vertices it needs;
+//! the input may go after the constructor returns. Memory: about 40 bytes per triangle and 24 per
+//! vertex, 32 more per triangle while it is built.
 //! Queries are const and may run on any number of threads at once.
 class TriangleTree {
  public:
@@ -73,7 +73,7 @@ class TriangleTree {
   void squared_distances(std::span<const Eigen::Vector3d> points, std::span<double> out,
                          int threads = 0) const;
 
-  std::size_t num_triangles() const { return corners_.size(); }
+  std::size_t num_triangles() const { return triangles_.size(); }
 
  private:
   //! A child of a node: count 0 is the inner node nodes_[index], else the leaf of triangles
@@ -100,10 +100,11 @@ class TriangleTree {
 
   Ref root_;
   Eigen::Vector3d root_min_, root_max_;
-  std::vector<Node> nodes_;                              //!< inner nodes, in depth-first order
-  std::vector<std::array<Eigen::Vector3d, 3>> corners_;  //!< per triangle, in leaf order
-  std::vector<std::uint8_t> degenerate_;                 //!< per triangle, in leaf order
-  std::vector<Index> original_;                          //!< leaf order → input index
+  std::vector<Node> nodes_;                      //!< inner nodes, in depth-first order
+  std::vector<Eigen::Vector3d> vertices_;        //!< those of a triangle, as leaves use them
+  std::vector<std::array<Index, 3>> triangles_;  //!< into vertices_, in leaf order
+  std::vector<std::uint8_t> degenerate_;         //!< per triangle, in leaf order
+  std::vector<Index> original_;                  //!< leaf order → input index
 };
 
 }  // namespace rectatlas::mesh
