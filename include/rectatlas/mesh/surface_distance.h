@@ -50,7 +50,8 @@ struct SurfaceDistanceResult {
 //! face samples of the options, triangle by triangle, each uniform in its triangle. How many a
 //! triangle gets is its share of the running area (systematic sampling, so the count matches
 //! the area to within one sample); where is a hash of the seed and the sample's number.
-//! \throws UsageError for a negative or non-finite samples_per_area, or more than 2^31 samples.
+//! \throws UsageError for a negative or non-finite samples_per_area, more than 2^31 samples, or
+//! a vertex index out of range of the positions.
 std::vector<Eigen::Vector3d> surface_samples(TriangleSpans surface,
                                              const SurfaceDistanceOptions& options = {});
 
