@@ -241,9 +241,9 @@ void TriangleTree::compute_boxes() {
     Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
     Eigen::Vector3d hi = -lo;
     for (Index i = r.index; i < r.index + r.count; ++i)
-      for (const Eigen::Vector3d& q : corners_[i]) {
-        lo = lo.cwiseMin(q);
-        hi = hi.cwiseMax(q);
+      for (const Index v : triangles_[i]) {
+        lo = lo.cwiseMin(vertices_[v]);
+        hi = hi.cwiseMax(vertices_[v]);
       }
     return std::pair{lo, hi};
   };
@@ -277,36 +277,82 @@ void TriangleTree::init(TriangleSpans input, int threads) {
                                  input.triangles.size(), kInvalidIndex - 1));
   const std::size_t n = input.triangles.size();
   Builder b{*this, std::vector<Builder::Item>(n), {}};
-  corners_.resize(n);
+  const auto& pos = input.positions;
   for (std::size_t t = 0; t < n; ++t) {
-    for (std::size_t k = 0; k < 3; ++k) {
-      const Index v = input.triangles[t][k];
-      if (v >= input.positions.size())
+    for (const Index v : input.triangles[t]) {
+      if (v >= pos.size())
         throw UsageError(fmt::format(
             "TriangleTree: triangle {} has vertex index {}, out of range of positions ({})", t, v,
-            input.positions.size()));
-      if (!input.positions[v].allFinite())
+            pos.size()));
+      if (!pos[v].allFinite())
         throw UsageError(
             fmt::format("TriangleTree: positions[{}] (of triangle {}) is not finite", v, t));
-      corners_[t][k] = input.positions[v];
     }
-    b.items[t] = {(corners_[t][0] + corners_[t][1] + corners_[t][2]) / 3.0, static_cast<Index>(t)};
+    const auto& tri = input.triangles[t];
+    b.items[t] = {(pos[tri[0]] + pos[tri[1]] + pos[tri[2]]) / 3.0, static_cast<Index>(t)};
   }
   b.run(threads);
-  std::vector<std::array<Eigen::Vector3d, 3>> ordered(n);
+  // The vertices are renumbered in the order the leaves first use them, so a leaf's corners lie
+  // together in memory, each stored once.
+  std::vector<Index> renumbered(pos.size(), kInvalidIndex);
+  triangles_.resize(n);
   original_.resize(n);
   degenerate_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     original_[i] = b.items[i].triangle;
-    ordered[i] = corners_[original_[i]];
-    degenerate_[i] = is_degenerate(ordered[i][0], ordered[i][1], ordered[i][2]) ? 1 : 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const Index v = input.triangles[original_[i]][k];
+      if (renumbered[v] == kInvalidIndex) {
+        renumbered[v] = static_cast<Index>(vertices_.size());
+        vertices_.push_back(pos[v]);
+      }
+      triangles_[i][k] = renumbered[v];
+    }
+    const auto& t = triangles_[i];
+    degenerate_[i] = is_degenerate(vertices_[t[0]], vertices_[t[1]], vertices_[t[2]]) ? 1 : 0;
   }
-  corners_ = std::move(ordered);
   compute_boxes();
 }
 
 ClosestPoint TriangleTree::closest(const Eigen::Vector3d& p, double max_squared_distance) const {
+  Index leaf_position = kInvalidIndex;
+  return search(p, max_squared_distance, leaf_position);
+}
+
+ClosestPoint TriangleTree::at_leaf_position(const Eigen::Vector3d& p, Index i) const {
+  const Eigen::Vector3d &a = vertices_[triangles_[i][0]], &b = vertices_[triangles_[i][1]],
+                        &c = vertices_[triangles_[i][2]];
+  ClosestPoint q =
+      degenerate_[i] != 0 ? closest_on_edges(p, a, b, c) : closest_on_proper(p, a, b, c);
+  q.triangle = original_[i];
+  return q;
+}
+
+void TriangleTree::squared_distances(std::span<const Eigen::Vector3d> points, std::span<double> out,
+                                     int threads) const {
+  if (out.size() != points.size())
+    throw UsageError(fmt::format("TriangleTree::squared_distances: {} points but out holds {}",
+                                 points.size(), out.size()));
+  in_arena(threads, [&] {
+    parallel_for_chunks(
+        std::size_t{0}, points.size(), 256, [&](std::size_t begin, std::size_t end) {
+          Index hint = kInvalidIndex;
+          for (std::size_t i = begin; i < end; ++i) {
+            // The bound is the hint's own distance, computed as the search computes it, so the
+            // search finds that triangle or a nearer one: the minimum is the same as without it.
+            const double bound = hint == kInvalidIndex
+                                     ? std::numeric_limits<double>::infinity()
+                                     : at_leaf_position(points[i], hint).squared_distance;
+            out[i] = search(points[i], bound, hint).squared_distance;
+          }
+        });
+  });
+}
+
+ClosestPoint TriangleTree::search(const Eigen::Vector3d& p, double max_squared_distance,
+                                  Index& leaf_position) const {
   ClosestPoint best;
+  if (!p.allFinite()) return best;
   best.squared_distance = max_squared_distance;
   struct Entry {
     Ref ref;
@@ -323,13 +369,11 @@ ClosestPoint TriangleTree::closest(const Eigen::Vector3d& p, double max_squared_
     if (e.d2 > best.squared_distance) continue;
     if (e.ref.count > 0) {
       for (Index i = e.ref.index; i < e.ref.index + e.ref.count; ++i) {
-        const auto& c = corners_[i];
-        ClosestPoint q = degenerate_[i] != 0 ? closest_on_edges(p, c[0], c[1], c[2])
-                                             : closest_on_proper(p, c[0], c[1], c[2]);
+        const ClosestPoint q = at_leaf_position(p, i);
         if (q.squared_distance < best.squared_distance ||
             (!best.found() && q.squared_distance <= best.squared_distance)) {
-          q.triangle = original_[i];
           best = q;
+          leaf_position = i;
         }
       }
       continue;

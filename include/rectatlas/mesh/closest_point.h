@@ -46,8 +46,9 @@ ClosestPoint closest_point_on_triangle(const Eigen::Vector3d& p, const Eigen::Ve
 //! A bounding-volume hierarchy over triangles, for closest-point queries.
 //! Built by median splits: each node's triangles are halved at the median of their centroids
 //! along the longest axis of the centroids' box (ties broken by triangle index), down to leaves
-//! of at most 4, so the tree depends on the input alone. The tree copies the corners it needs;
-//! the input may go after the constructor returns. Memory: about 100 bytes per triangle.
+//! of at most 4, so the tree depends on the input alone. The tree copies the vertices it needs;
+//! the input may go after the constructor returns. Memory: about 40 bytes per triangle and 24 per
+//! vertex, 32 more per triangle while it is built.
 //! Queries are const and may run on any number of threads at once.
 class TriangleTree {
  public:
@@ -60,11 +61,19 @@ class TriangleTree {
 
   //! The closest point of the surface to p among those within squared distance
   //! max_squared_distance (inclusive): a bound prunes the search, and with nothing that near the
-  //! result is not found(). Of two triangles equally near, the one the traversal meets first.
+  //! result is not found(), nor for a non-finite p. Of two triangles equally near, the one the
+  //! traversal meets first.
   ClosestPoint closest(const Eigen::Vector3d& p,
                        double max_squared_distance = std::numeric_limits<double>::infinity()) const;
 
-  std::size_t num_triangles() const { return corners_.size(); }
+  //! closest(points[i]).squared_distance into out[i], in parallel (threads: 0 is all cores).
+  //! Each query starts with the bound that the previous query's triangle gives, so points in a
+  //! coherent order (along the surface) go faster; every distance is the same as closest()'s.
+  //! \throws UsageError when out and points differ in size.
+  void squared_distances(std::span<const Eigen::Vector3d> points, std::span<double> out,
+                         int threads = 0) const;
+
+  std::size_t num_triangles() const { return triangles_.size(); }
 
  private:
   //! A child of a node: count 0 is the inner node nodes_[index], else the leaf of triangles
@@ -83,13 +92,19 @@ class TriangleTree {
 
   void init(TriangleSpans input, int threads);
   void compute_boxes();
+  //! The triangle at leaf position i measured from p.
+  ClosestPoint at_leaf_position(const Eigen::Vector3d& p, Index i) const;
+  //! closest(), and the leaf position of the triangle found (unchanged when none is).
+  ClosestPoint search(const Eigen::Vector3d& p, double max_squared_distance,
+                      Index& leaf_position) const;
 
   Ref root_;
   Eigen::Vector3d root_min_, root_max_;
-  std::vector<Node> nodes_;                              //!< inner nodes, in depth-first order
-  std::vector<std::array<Eigen::Vector3d, 3>> corners_;  //!< per triangle, in leaf order
-  std::vector<std::uint8_t> degenerate_;                 //!< per triangle, in leaf order
-  std::vector<Index> original_;                          //!< leaf order → input index
+  std::vector<Node> nodes_;                      //!< inner nodes, in depth-first order
+  std::vector<Eigen::Vector3d> vertices_;        //!< those of a triangle, as leaves use them
+  std::vector<std::array<Index, 3>> triangles_;  //!< into vertices_, in leaf order
+  std::vector<std::uint8_t> degenerate_;         //!< per triangle, in leaf order
+  std::vector<Index> original_;                  //!< leaf order → input index
 };
 
 }  // namespace rectatlas::mesh
