@@ -18,17 +18,29 @@ void append_vector(fmt::memory_buffer& buf, const char* key, const double* p, in
   buf.push_back('\n');
 }
 
-}  // namespace
-
-void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions& options) {
-  AtomicFile file(path);
+// Text built in a buffer and written to the temporary file a megabyte at a time.
+struct BufferedFile {
+  AtomicFile file;
   fmt::memory_buffer buf;
-  const auto flush_if_large = [&] {
+  explicit BufferedFile(const std::string& path) : file(path) {}
+  void flush_if_large() {
     if (buf.size() > (1U << 20)) {
       file.write(buf.data(), buf.size());
       buf.clear();
     }
-  };
+  }
+  void commit() {
+    file.write(buf.data(), buf.size());
+    file.commit();
+  }
+};
+
+}  // namespace
+
+void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions& options) {
+  BufferedFile out(path);
+  fmt::memory_buffer& buf = out.buf;
+  const auto flush_if_large = [&] { out.flush_if_large(); };
   if (!options.header_comment.empty()) {
     std::size_t begin = 0;
     while (begin <= options.header_comment.size()) {
@@ -111,8 +123,7 @@ void write_obj(const std::string& path, const Mesh& mesh, const ObjWriteOptions&
     buf.push_back('\n');
     flush_if_large();
   }
-  file.write(buf.data(), buf.size());
-  file.commit();
+  out.commit();
 }
 
 void write_obj(const std::string& path, const PolygonMesh& mesh, const std::string& header,
@@ -120,14 +131,9 @@ void write_obj(const std::string& path, const PolygonMesh& mesh, const std::stri
   if (!normals.empty() && normals.size() != mesh.num_vertices())
     throw UsageError(
         fmt::format("write_obj: {} normals for {} vertices", normals.size(), mesh.num_vertices()));
-  AtomicFile file(path);
-  fmt::memory_buffer buf;
-  const auto flush_if_large = [&] {
-    if (buf.size() > (1U << 20)) {
-      file.write(buf.data(), buf.size());
-      buf.clear();
-    }
-  };
+  BufferedFile out(path);
+  fmt::memory_buffer& buf = out.buf;
+  const auto flush_if_large = [&] { out.flush_if_large(); };
   if (!header.empty()) fmt::format_to(std::back_inserter(buf), "# {}\n", header);
   for (const Eigen::Vector3d& p : mesh.positions) {
     fmt::format_to(std::back_inserter(buf), "v {} {} {}\n", p.x(), p.y(), p.z());
@@ -148,8 +154,7 @@ void write_obj(const std::string& path, const PolygonMesh& mesh, const std::stri
     buf.push_back('\n');
     flush_if_large();
   }
-  file.write(buf.data(), buf.size());
-  file.commit();
+  out.commit();
 }
 
 }  // namespace rectatlas::io

@@ -1,5 +1,6 @@
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/parallel.h>
+#include <rectatlas/mesh/random.h>
 #include <rectatlas/mesh/surface_distance.h>
 
 #include <fmt/format.h>
@@ -11,16 +12,6 @@
 
 namespace rectatlas::mesh {
 namespace {
-
-// A uniform number in [0, 1) from the seed and an index (splitmix64), so a sample's position
-// depends on its number alone, not on which thread made it.
-double uniform(std::uint64_t seed, std::uint64_t index) {
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + index + 0x632BE59BD9B4E019ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-53;
-}
 
 // A sum with Neumaier's compensation: a million terms add up to within a few roundings.
 struct CompensatedSum {

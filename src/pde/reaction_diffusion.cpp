@@ -2,6 +2,7 @@
 
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/parallel.h>
+#include <rectatlas/mesh/random.h>
 #include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/pde/reaction_diffusion.h>
 #include <rectatlas/pde/solver.h>
@@ -18,16 +19,6 @@
 
 namespace rectatlas::pde {
 namespace {
-
-// A uniform number in [0, 1) from the seed and an index (splitmix64): every copy of a sample
-// gets the same, on any thread count.
-double uniform(std::uint64_t seed, std::uint64_t index) {
-  std::uint64_t z = seed * 0x9E3779B97F4A7C15ULL + index + 0x632BE59BD9B4E019ULL;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-  z ^= z >> 31;
-  return static_cast<double>(z >> 11) * 0x1.0p-53;
-}
 
 // The reaction and the diffusion of one sample over one step, in float: (a, b) from the values,
 // their Laplacians la, lb (surface units) and the sample's β (Turing only).
@@ -247,7 +238,8 @@ void initial_state(const ChartGrids& g, const ReactionDiffusionOptions& o, doubl
     const TuringParameters& t = o.turing;
     for (std::size_t p = 0; p < n; ++p) {
       va[p] = vb[p] = 4.0f;
-      vbeta[p] = static_cast<float>(t.beta + t.beta_spread * (2.0 * uniform(o.seed, p) - 1.0));
+      vbeta[p] =
+          static_cast<float>(t.beta + t.beta_spread * (2.0 * mesh::uniform(o.seed, p) - 1.0));
     }
   } else {
     // Spots of radius 3ℓ (3D distance) at seeded samples, a little noise everywhere.
@@ -261,7 +253,7 @@ void initial_state(const ChartGrids& g, const ReactionDiffusionOptions& o, doubl
     };
     for (std::size_t s = 0; s < spots; ++s)
       centre[s] = position(std::min(
-          n - 1, static_cast<std::size_t>(uniform(o.seed, n + s) * static_cast<double>(n))));
+          n - 1, static_cast<std::size_t>(mesh::uniform(o.seed, n + s) * static_cast<double>(n))));
     // The centres bucketed in a grid of cells 3ℓ wide: a sample looks at its cell and the 26
     // around it (the 1.7 G distance tests of all samples against all spots took 2 s on the
     // bunny at 1024 texels).
@@ -286,7 +278,7 @@ void initial_state(const ChartGrids& g, const ReactionDiffusionOptions& o, doubl
               if (it == buckets.end()) continue;
               for (std::size_t c : it->second) in = in || (x - centre[c]).squaredNorm() < r2;
             }
-        const double noise = 0.02 * (uniform(o.seed, p) - 0.5);
+        const double noise = 0.02 * (mesh::uniform(o.seed, p) - 0.5);
         va[p] = static_cast<float>((in ? 0.5 : 1.0) + noise);
         vb[p] = static_cast<float>((in ? 0.25 : 0.0) + noise);
       }
