@@ -23,12 +23,14 @@ namespace {
 namespace Far = OpenSubdiv::Far;
 namespace Sdc = OpenSubdiv::Sdc;
 
-// The value type PrimvarRefiner interpolates.
+// The value type PrimvarRefiner interpolates; its method names are OpenSubdiv's.
+// NOLINTBEGIN(readability-identifier-naming)
 struct Point {
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   void Clear() { p.setZero(); }
   void AddWithWeight(const Point& src, double w) { p += w * src.p; }
 };
+// NOLINTEND(readability-identifier-naming)
 
 }  // namespace
 
