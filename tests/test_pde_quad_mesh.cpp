@@ -214,8 +214,9 @@ TEST(QuadMeshStride, BadOptionsAreRefused) {
                            "quad mesh: the positions are not a field of these chart grids");
 }
 
-// The quad mesh at the default resolution lies on the input: the symmetric Hausdorff distance,
-// sampled both ways, within 0.2% of the bounding box diagonal on every shared mesh.
+// The quad mesh at the default resolution has the input's topology and lies on it: the symmetric
+// Hausdorff distance, sampled both ways, within 0.2% of the bounding box diagonal on every
+// shared mesh.
 class QuadMeshDistance : public testing::TestWithParam<const char*> {};
 
 TEST_P(QuadMeshDistance, WithinATwoTenthsOfAPercentOfTheDiagonal) {
@@ -226,6 +227,10 @@ TEST_P(QuadMeshDistance, WithinATwoTenthsOfAPercentOfTheDiagonal) {
   const pde::QuadMeshResult q = pde::quad_mesh(g, g.positions);
   TriangulatedPolygons t = triangulate(q.mesh);
   const Mesh quads = Mesh::from_triangles(std::move(t.positions), t.triangles);
+  const mesh::Topology got = mesh::topology(quads), want = mesh::topology(input);
+  EXPECT_EQ(got.genus, want.genus);
+  EXPECT_EQ(got.boundary_loops, want.boundary_loops);
+  EXPECT_EQ(got.components.size(), want.components.size());
   mesh::SurfaceDistanceOptions o;
   o.face_samples = 200000;
   const mesh::SurfaceDistanceResult d = mesh::surface_distance(quads, input, o);
