@@ -40,3 +40,17 @@ if(CGAL_FOUND)
   target_compile_definitions(bench_geodesics PRIVATE
     RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 endif()
+
+add_executable(bench_smoothing bench_smoothing.cpp)
+target_link_libraries(bench_smoothing PRIVATE rectatlas benchmark::benchmark rectatlas_build_flags)
+target_compile_definitions(bench_smoothing PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
+# The denoising side by side with CGAL's smoothing (CGAL: a benchmark dependency only).
+if(CGAL_FOUND)
+  add_executable(bench_denoise bench_denoise.cpp)
+  target_link_libraries(bench_denoise PRIVATE rectatlas CGAL::CGAL rectatlas_build_flags)
+  target_include_directories(bench_denoise PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(bench_denoise PRIVATE
+    RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+endif()

@@ -142,11 +142,17 @@ rectatlas_layer(pde
     pde/halo.cpp
     pde/operators.cpp
     pde/reaction_diffusion.cpp
+    pde/smoothing.cpp
     pde/solver.cpp
     pde/stencil.cpp
     pde/topology.cpp
   DEPENDS mesh io param render cluster chart atlas
   PRIVATE_LIBS fmt::fmt TBB::tbb)
+# The smoothing's row loops vectorize only where a float compare or conversion may be assumed not
+# to trap (no trap handlers are installed: the results are the same).
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  set_source_files_properties(pde/smoothing.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
+endif()
 rectatlas_layer(writers
   SOURCES
     writers/write_exr.cpp

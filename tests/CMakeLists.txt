@@ -52,6 +52,7 @@ add_executable(rectatlas_tests
   test_pde_grids.cpp
   test_pde_operators.cpp
   test_pde_reaction_diffusion.cpp
+  test_pde_smoothing.cpp
   test_cli_atlas_folder.cpp
   test_pde_geodesics.cpp
   test_cli_geodesics.cpp

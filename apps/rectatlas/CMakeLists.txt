@@ -16,6 +16,7 @@ add_executable(rectatlas_cli
   atlas_folder_mesh.cpp
   atlas_folder_borders.cpp
   command_geodesics.cpp
+  command_smooth.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)
 target_link_libraries(rectatlas_cli PRIVATE rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json

@@ -93,6 +93,8 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, const cluster::ClusterOp
 std::function<int()> add_reaction_diffusion_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `geodesics` (fast marching on the chart grids, paper §7).
 std::function<int()> add_geodesics_command(CLI::App& app, const GlobalOptions& global);
+//! Adds `smooth` (bilateral smoothing of the geometry image, paper §7).
+std::function<int()> add_smooth_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 

@@ -44,6 +44,7 @@ int run(int argc, char** argv) {
       {"demo", cli::add_demo_command(app, global)},
       {"reaction-diffusion", cli::add_reaction_diffusion_command(app, global)},
       {"geodesics", cli::add_geodesics_command(app, global)},
+      {"smooth", cli::add_smooth_command(app, global)},
   };
   // Also after the command's name: `rectatlas atlas m.obj -o d -q` as well as `rectatlas -q atlas`.
   for (CLI::App* sub : app.get_subcommands({}))

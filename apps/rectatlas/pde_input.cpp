@@ -12,6 +12,20 @@
 #include "threads.h"
 
 namespace rectatlas::cli {
+namespace {
+
+// The mean length of the faces' edges (an interior edge counted once per face).
+double mean_edge_length(const Mesh& mesh) {
+  double sum = 0.0;
+  for (Face f : mesh.faces()) {
+    const auto v = mesh.vertices(f);
+    for (int e = 0; e < 3; ++e)
+      sum += (mesh.position(v[(e + 1) % 3]) - mesh.position(v[e])).norm();
+  }
+  return mesh.num_faces() > 0 ? sum / (3.0 * static_cast<double>(mesh.num_faces())) : 0.0;
+}
+
+}  // namespace
 
 void add_pde_input_options(CLI::App& cmd, PdeInputOptions& o) {
   cmd.add_option("input", o.path,
@@ -43,6 +57,10 @@ PdeInput load_pde_input(const PdeInputOptions& o, Progress& progress) {
   } else {
     LoadedInput loaded = load_input(o.path, o.repair, progress);
     AtlasOptions options = o.atlas;
+    if (o.texels_per_mean_edge > 0.0) {
+      const double edge = mean_edge_length(loaded.repaired.mesh);
+      if (edge > 0.0) options.chart.texels_per_unit = o.texels_per_mean_edge / edge;
+    }
     options.chart.threads = options.cluster.threads = usable_threads(options.chart.threads);
     options.cluster.progress = clustering_progress(progress);
     options.chart.progress = [&](const std::string& stage) { progress.stage(stage); };

@@ -24,6 +24,10 @@ struct PdeInputOptions {
   std::string path;  //!< a mesh file or an atlas folder
   AtlasOptions atlas;
   mesh::RepairOptions repair;
+  //! When > 0 and the input is a mesh: γ (atlas.chart.texels_per_unit) is set to this many
+  //! texels per mean edge length of the repaired mesh, in place of --resolution (`smooth`: the
+  //! noise of a mesh is at the scale of its edges, the filter's window a few samples).
+  double texels_per_mean_edge = 0.0;
 };
 
 //! Adds the MESH|ATLAS_DIR positional, the atlas options and the repair options.

@@ -1,0 +1,196 @@
+// Denoising quality, side by side: fandisk and the bunny with seeded Gaussian noise along the
+// vertex normals (σ = 0.2 and 0.3 × the mean edge), then the bilateral smoothing of the
+// geometry image (ours: atlas at 2 texels per mean edge, the input's vertices moved by the
+// displacement read under them), CGAL's smooth_shape and angle_and_area_smoothing, and Taubin's
+// λ|μ smoothing (λ = 0.5, μ = −0.53, uniform weights, 10 pairs of steps). Per method: the mean
+// angle between each face's normal and the clean mesh's (degrees), the mean distance of each
+// vertex to its clean position (÷ the mean edge), seconds. Prints markdown tables.
+//   build/release/bench/bench_denoise [iterations [normal_iterations]]
+
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/stopwatch.h>
+#include <rectatlas/pde/chart_grids.h>
+#include <rectatlas/pde/smoothing.h>
+#include <rectatlas/pipeline/make_atlas.h>
+
+#include <CGAL/Polygon_mesh_processing/angle_and_area_smoothing.h>
+#include <CGAL/Polygon_mesh_processing/smooth_shape.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "cgal_geodesics.h"
+
+namespace {
+
+using namespace rectatlas;
+using Positions = std::vector<Eigen::Vector3d>;
+
+double gauss(std::uint64_t index) {
+  const auto uniform = [](std::uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+    z ^= z >> 31;
+    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
+  };
+  const double u = uniform(2 * index * 0x9E3779B97F4A7C15ULL + 1);
+  const double v = uniform((2 * index + 1) * 0x9E3779B97F4A7C15ULL + 7);
+  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
+}
+
+double mean_edge(const Mesh& m) {
+  double sum = 0.0;
+  for (Face f : m.faces()) {
+    const auto v = m.vertices(f);
+    for (int e = 0; e < 3; ++e) sum += (m.position(v[(e + 1) % 3]) - m.position(v[e])).norm();
+  }
+  return sum / (3.0 * static_cast<double>(m.num_faces()));
+}
+
+Eigen::Vector3d face_normal(const Mesh& m, const Positions& p, Face f) {
+  const auto v = m.vertices(f);
+  return (p[v[1].idx()] - p[v[0].idx()]).cross(p[v[2].idx()] - p[v[0].idx()]);
+}
+
+Positions vertex_normals(const Mesh& m) {
+  Positions n(m.num_vertices(), Eigen::Vector3d::Zero());
+  for (Face f : m.faces())
+    for (Vertex v : m.vertices(f)) n[v.idx()] += face_normal(m, m.positions(), f);
+  for (auto& x : n) x.normalize();
+  return n;
+}
+
+struct Error {
+  double degrees = 0.0, distance = 0.0;
+};
+
+Error error(const Mesh& clean, const Positions& p, double edge) {
+  Error e;
+  for (Face f : clean.faces()) {
+    const Eigen::Vector3d a = face_normal(clean, clean.positions(), f), b = face_normal(clean, p, f);
+    e.degrees += std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
+  }
+  e.degrees /= static_cast<double>(clean.num_faces());
+  for (std::size_t v = 0; v < p.size(); ++v) e.distance += (p[v] - clean.positions()[v]).norm();
+  e.distance /= static_cast<double>(p.size()) * edge;
+  return e;
+}
+
+Positions ours(const Mesh& noisy, double edge, int iterations, int normal_iterations,
+               double& atlas_seconds) {
+  const mesh::Stopwatch t;
+  AtlasOptions o;
+  o.chart.texels_per_unit = 2.0 / edge;
+  const AtlasResult made = make_atlas(noisy, o);
+  pde::GridOptions go;
+  go.halo = 2;
+  go.boundary = pde::Boundary::kDirichlet;
+  const pde::ChartGrids g = pde::make_chart_grids(made.charts, atlas::side_by_side(made.atlas), go);
+  atlas_seconds = t.seconds();
+  pde::SmoothingOptions so;
+  so.iterations = iterations;
+  so.normal_iterations = normal_iterations;
+  const pde::SmoothingResult r = pde::smooth_positions(g, so);
+  pde::ChartField<Eigen::Vector3d> d = r.positions;
+  for (std::size_t s = 0; s < d.values.size(); ++s) d.values[s] -= g.positions.values[s];
+  const Positions move = pde::read_at_vertices(g, made.charts, d, noisy.num_vertices());
+  Positions p = noisy.positions();
+  for (std::size_t v = 0; v < p.size(); ++v)
+    if (move[v].allFinite()) p[v] += move[v];
+  return p;
+}
+
+Positions from_cgal(const test::CgalMesh& m) {
+  Positions p;
+  for (auto v : m.vertices()) {
+    const auto& q = m.point(v);
+    p.emplace_back(q.x(), q.y(), q.z());
+  }
+  return p;
+}
+
+Positions taubin(const Mesh& m, int pairs) {
+  std::vector<std::vector<Index>> ring(m.num_vertices());
+  for (Face f : m.faces()) {
+    const auto v = m.vertices(f);
+    for (int e = 0; e < 3; ++e) {
+      const Index a = v[e].idx(), b = v[(e + 1) % 3].idx();
+      ring[a].push_back(b);
+      ring[b].push_back(a);
+    }
+  }
+  Positions p = m.positions();
+  for (int it = 0; it < 2 * pairs; ++it) {
+    const double k = it % 2 == 0 ? 0.5 : -0.53;
+    Positions q = p;
+    for (std::size_t v = 0; v < p.size(); ++v) {
+      if (ring[v].empty()) continue;
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      for (Index u : ring[v]) mean += p[u];
+      q[v] = p[v] + k * (mean / static_cast<double>(ring[v].size()) - p[v]);
+    }
+    p = std::move(q);
+  }
+  return p;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int iterations = argc > 1 ? std::atoi(argv[1]) : 0;
+  const int normal_iterations = argc > 2 ? std::atoi(argv[2]) : 2;
+  namespace pmp = CGAL::Polygon_mesh_processing;
+  for (const char* name : {"fandisk", "stanford-bunny"}) {
+    const Mesh clean =
+        io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/" + name + ".obj").mesh;
+    const double edge = mean_edge(clean);
+    const Positions normal = vertex_normals(clean);
+    for (double sigma : {0.2, 0.3}) {
+      Mesh noisy = clean;
+      for (Vertex v : noisy.vertices())
+        noisy.position(v) += sigma * edge * gauss(v.idx()) * normal[v.idx()];
+      std::printf("\n%s, %zu vertices, noise sigma = %.1f x mean edge (%.4g)\n\n", name,
+                  clean.num_vertices(), sigma, edge);
+      std::printf("| method | normal error (deg) | vertex distance / mean edge | seconds |\n");
+      std::printf("|---|---:|---:|---:|\n");
+      const auto row = [&](const std::string& method, const Positions& p, double seconds) {
+        const Error e = error(clean, p, edge);
+        std::printf("| %s | %.2f | %.3f | %.3f |\n", method.c_str(), e.degrees, e.distance,
+                    seconds);
+      };
+      row("noisy", noisy.positions(), 0.0);
+      {
+        mesh::Stopwatch t;
+        double atlas_s = 0.0;
+        const Positions p = ours(noisy, edge, iterations, normal_iterations, atlas_s);
+        row("ours (bilateral on the chart grids)", p, t.seconds());
+        std::printf("|   of which atlas and grids | | | %.3f |\n", atlas_s);
+      }
+      {
+        test::CgalMesh cm = test::to_cgal(noisy);
+        mesh::Stopwatch t;
+        // The time step is an area (the flow moves by t × the mean curvature).
+        pmp::smooth_shape(cm, edge * edge, CGAL::parameters::number_of_iterations(10));
+        row("CGAL smooth_shape (t = edge², 10 it)", from_cgal(cm), t.seconds());
+      }
+      {
+        test::CgalMesh cm = test::to_cgal(noisy);
+        mesh::Stopwatch t;
+        pmp::angle_and_area_smoothing(cm, CGAL::parameters::number_of_iterations(10));
+        row("CGAL angle_and_area_smoothing (10 it)", from_cgal(cm), t.seconds());
+      }
+      {
+        mesh::Stopwatch t;
+        const Positions p = taubin(noisy, 10);
+        row("Taubin 0.5 / -0.53 (10 pairs)", p, t.seconds());
+      }
+    }
+  }
+  return 0;
+}

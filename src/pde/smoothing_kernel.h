@@ -1,0 +1,81 @@
+#pragma once
+// The per-row kernels of the bilateral smoothing (include/rectatlas/pde/smoothing.h): float,
+// one component per array (x, y, z apart), an inner loop along a chart row that the compiler
+// vectorizes; a window offset is one more pass over the row.
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+namespace rectatlas::pde::detail {
+
+//! e^{−x} for x ≥ 0 (+∞ included), 0 from 80 on: 2^y = 2^i · 2^f with i = trunc(y), f ∈ (−1, 0],
+//! 2^f by its Taylor polynomial of degree 6 (relative error below 4·10⁻⁵), i added to the
+//! exponent bits. Branch free, so that a row loop of it vectorizes; a weight, never a position.
+inline float exp_neg(float x) {
+  const float y = std::min(x, 80.0F) * -1.44269504F;
+  const auto i = static_cast<std::int32_t>(y);
+  const float f = y - static_cast<float>(i);
+  float p = 1.5403530e-4F;
+  p = p * f + 1.3333558e-3F;
+  p = p * f + 9.6181291e-3F;
+  p = p * f + 5.5504109e-2F;
+  p = p * f + 2.4022651e-1F;
+  p = p * f + 6.9314718e-1F;
+  p = p * f + 1.0F;
+  const float r = std::bit_cast<float>(std::bit_cast<std::int32_t>(p) + i * (1 << 23));
+  return x < 80.0F ? r : 0.0F;
+}
+
+//! Three float arrays: x, y and z of one slot each.
+struct Xyz {
+  float* x = nullptr;
+  float* y = nullptr;
+  float* z = nullptr;
+};
+struct ConstXyz {
+  const float* x = nullptr;
+  const float* y = nullptr;
+  const float* z = nullptr;
+};
+
+//! One window offset `off` (in slots) of the normal filter over n slots from s:
+//! acc += W_c(|p − q|) W_n(|n − n_q|) n_q, ac = 1 / 2σ_c², an = 1 / 2σ_n².
+inline void normal_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n, std::ptrdiff_t off,
+                        float ac, float an, float* __restrict ax, float* __restrict ay,
+                        float* __restrict az) {
+  const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;
+  const float *nx = nrm.x + s, *ny = nrm.y + s, *nz = nrm.z + s;
+  const float *qx = px + off, *qy = py + off, *qz = pz + off;
+  const float *mx = nx + off, *my = ny + off, *mz = nz + off;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float dx = qx[i] - px[i], dy = qy[i] - py[i], dz = qz[i] - pz[i];
+    const float ex = mx[i] - nx[i], ey = my[i] - ny[i], ez = mz[i] - nz[i];
+    const float w =
+        exp_neg((dx * dx + dy * dy + dz * dz) * ac + (ex * ex + ey * ey + ez * ez) * an);
+    ax[i] += w * mx[i];
+    ay[i] += w * my[i];
+    az[i] += w * mz[i];
+  }
+}
+
+//! One window offset of the position filter: with t = |q − p| and h = n · (q − p),
+//! sw += W_c(t) W_s(h), swh += W_c(t) W_s(h) h; as = 1 / 2σ_s².
+inline void position_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n,
+                          std::ptrdiff_t off, float ac, float as, float* __restrict sw,
+                          float* __restrict swh) {
+  const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;
+  const float *nx = nrm.x + s, *ny = nrm.y + s, *nz = nrm.z + s;
+  const float *qx = px + off, *qy = py + off, *qz = pz + off;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float dx = qx[i] - px[i], dy = qy[i] - py[i], dz = qz[i] - pz[i];
+    const float h = nx[i] * dx + ny[i] * dy + nz[i] * dz;
+    const float w = exp_neg((dx * dx + dy * dy + dz * dz) * ac + h * h * as);
+    sw[i] += w;
+    swh[i] += w * h;
+  }
+}
+
+}  // namespace rectatlas::pde::detail
