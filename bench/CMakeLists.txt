@@ -49,7 +49,7 @@ target_compile_definitions(bench_smoothing PRIVATE
 # The denoising side by side with CGAL's smoothing (CGAL: a benchmark dependency only).
 if(CGAL_FOUND)
   add_executable(bench_denoise bench_denoise.cpp)
-  target_link_libraries(bench_denoise PRIVATE rectatlas CGAL::CGAL rectatlas_build_flags)
+  target_link_libraries(bench_denoise PRIVATE rectatlas CGAL::CGAL fmt::fmt rectatlas_build_flags)
   target_include_directories(bench_denoise PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(bench_denoise PRIVATE
     RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

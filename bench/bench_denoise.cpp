@@ -14,7 +14,9 @@
 #include <rectatlas/pipeline/make_atlas.h>
 
 #include <CGAL/Polygon_mesh_processing/angle_and_area_smoothing.h>
+#include <fmt/format.h>
 #include <CGAL/Polygon_mesh_processing/smooth_shape.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstdint>
@@ -73,7 +75,8 @@ struct Error {
 Error error(const Mesh& clean, const Positions& p, double edge) {
   Error e;
   for (Face f : clean.faces()) {
-    const Eigen::Vector3d a = face_normal(clean, clean.positions(), f), b = face_normal(clean, p, f);
+    const Eigen::Vector3d a = face_normal(clean, clean.positions(), f),
+                          b = face_normal(clean, p, f);
     e.degrees += std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
   }
   e.degrees /= static_cast<double>(clean.num_faces());
@@ -82,11 +85,17 @@ Error error(const Mesh& clean, const Positions& p, double edge) {
   return e;
 }
 
-Positions ours(const Mesh& noisy, double edge, int iterations, int normal_iterations,
-               double& atlas_seconds) {
+struct OursOptions {
+  int iterations = 0, normal_iterations = 2;
+  double texels_per_edge = 2.0;
+  double sigma_range_spacings = 0.0, sigma_normal = 0.0, sigma_spatial_spacings = 0.0;
+  bool fleishman = false;
+};
+
+Positions ours(const Mesh& noisy, double edge, const OursOptions& oo, double& atlas_seconds) {
   const mesh::Stopwatch t;
   AtlasOptions o;
-  o.chart.texels_per_unit = 2.0 / edge;
+  o.chart.texels_per_unit = oo.texels_per_edge / edge;
   const AtlasResult made = make_atlas(noisy, o);
   pde::GridOptions go;
   go.halo = 2;
@@ -94,10 +103,17 @@ Positions ours(const Mesh& noisy, double edge, int iterations, int normal_iterat
   const pde::ChartGrids g = pde::make_chart_grids(made.charts, atlas::side_by_side(made.atlas), go);
   atlas_seconds = t.seconds();
   pde::SmoothingOptions so;
-  so.iterations = iterations;
-  so.normal_iterations = normal_iterations;
+  so.iterations = oo.iterations;
+  so.normal_iterations = oo.normal_iterations;
+  const double spacing = std::sqrt(g.operators.area / static_cast<double>(g.topology.num_samples()));
+  so.sigma_range = oo.sigma_range_spacings * spacing;
+  so.sigma_spatial = oo.sigma_spatial_spacings * spacing;
+  so.sigma_normal = oo.sigma_normal;
+  if (oo.fleishman) so.method = pde::SmoothingMethod::kFleishman;
   const pde::SmoothingResult r = pde::smooth_positions(g, so);
   pde::ChartField<Eigen::Vector3d> d = r.positions;
+  if (std::getenv("DENOISE_READ") != nullptr)
+    return pde::read_at_vertices(g, made.charts, d, noisy.num_vertices());
   for (std::size_t s = 0; s < d.values.size(); ++s) d.values[s] -= g.positions.values[s];
   const Positions move = pde::read_at_vertices(g, made.charts, d, noisy.num_vertices());
   Positions p = noisy.positions();
@@ -143,15 +159,26 @@ Positions taubin(const Mesh& m, int pairs) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int iterations = argc > 1 ? std::atoi(argv[1]) : 0;
-  const int normal_iterations = argc > 2 ? std::atoi(argv[2]) : 2;
+  OursOptions oo;
+  const auto arg = [&](int i, double fallback) { return argc > i ? std::atof(argv[i]) : fallback; };
+  oo.iterations = static_cast<int>(arg(1, 0));
+  oo.normal_iterations = static_cast<int>(arg(2, 2));
+  oo.texels_per_edge = arg(3, 2.0);
+  oo.sigma_range_spacings = arg(4, 0.0);
+  oo.sigma_normal = arg(5, 0.0);
+  oo.sigma_spatial_spacings = arg(6, 0.0);
+  oo.fleishman = arg(7, 0.0) != 0.0;
+  const char* only = std::getenv("DENOISE_ONLY");
   namespace pmp = CGAL::Polygon_mesh_processing;
   for (const char* name : {"fandisk", "stanford-bunny"}) {
+    if (only != nullptr && std::string(only).find(name) == std::string::npos) continue;
     const Mesh clean =
         io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/" + name + ".obj").mesh;
     const double edge = mean_edge(clean);
     const Positions normal = vertex_normals(clean);
     for (double sigma : {0.2, 0.3}) {
+      if (only != nullptr && std::string(only).find(std::to_string(sigma).substr(0, 3)) == std::string::npos)
+        continue;
       Mesh noisy = clean;
       for (Vertex v : noisy.vertices())
         noisy.position(v) += sigma * edge * gauss(v.idx()) * normal[v.idx()];
@@ -168,16 +195,17 @@ int main(int argc, char** argv) {
       {
         mesh::Stopwatch t;
         double atlas_s = 0.0;
-        const Positions p = ours(noisy, edge, iterations, normal_iterations, atlas_s);
+        const Positions p = ours(noisy, edge, oo, atlas_s);
         row("ours (bilateral on the chart grids)", p, t.seconds());
         std::printf("|   of which atlas and grids | | | %.3f |\n", atlas_s);
       }
-      {
+      // The time step is an area (the flow moves by about t × the mean curvature): three
+      // steps a decade apart, each row its own.
+      for (double k : {0.01, 0.1, 1.0}) {
         test::CgalMesh cm = test::to_cgal(noisy);
         mesh::Stopwatch t;
-        // The time step is an area (the flow moves by t × the mean curvature).
-        pmp::smooth_shape(cm, edge * edge, CGAL::parameters::number_of_iterations(10));
-        row("CGAL smooth_shape (t = edge², 10 it)", from_cgal(cm), t.seconds());
+        pmp::smooth_shape(cm, k * edge * edge, CGAL::parameters::number_of_iterations(10));
+        row(fmt::format("CGAL smooth_shape (t = {} edge², 10 it)", k), from_cgal(cm), t.seconds());
       }
       {
         test::CgalMesh cm = test::to_cgal(noisy);

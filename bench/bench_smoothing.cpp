@@ -50,9 +50,9 @@ void BM_SmoothingIteration(benchmark::State& state) {
   state.counters["samples"] = samples;
   state.counters["it_per_s"] =
       benchmark::Counter(1.0, benchmark::Counter::kIsIterationInvariantRate);
-  state.counters["neighbour_evals_per_s"] = benchmark::Counter(
-      samples * 25.0 * (1.0 + static_cast<double>(o.normal_iterations)),
-      benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["neighbour_evals_per_s"] =
+      benchmark::Counter(samples * 25.0 * (1.0 + static_cast<double>(o.normal_iterations)),
+                         benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_SmoothingIteration)
     ->Args({1, 0})

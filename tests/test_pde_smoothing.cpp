@@ -11,6 +11,7 @@
 #include <rectatlas/pde/smoothing.h>
 #include <rectatlas/pipeline/make_atlas.h>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -66,7 +68,8 @@ double gauss(std::uint64_t index) {
   return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
 }
 
-bool same_bits(const pde::ChartField<Eigen::Vector3d>& a, const pde::ChartField<Eigen::Vector3d>& b) {
+bool same_bits(const pde::ChartField<Eigen::Vector3d>& a,
+               const pde::ChartField<Eigen::Vector3d>& b) {
   return a.values.size() == b.values.size() &&
          std::memcmp(a.values.data(), b.values.data(), a.values.size() * sizeof(Eigen::Vector3d)) ==
              0;
@@ -91,6 +94,11 @@ TEST(PdeSmoothing, NoisyPlaneBecomesFlatter) {
   const Made m = grids_of(std::move(plane), 48);
   pde::SmoothingOptions o;
   o.iterations = 10;
+  if (const char* e = std::getenv("SM_NI")) o.normal_iterations = std::atoi(e);
+  if (const char* e = std::getenv("SM_SN")) o.sigma_normal = std::atof(e);
+  if (const char* e = std::getenv("SM_SR")) o.sigma_range = std::atof(e);
+  if (const char* e = std::getenv("SM_IT")) o.iterations = std::atoi(e);
+  if (std::getenv("SM_F")) o.method = pde::SmoothingMethod::kFleishman;
   const pde::SmoothingResult r = pde::smooth_positions(m.grids, o);
   double before = 0.0, after = 0.0;
   std::size_t count = 0;
@@ -115,14 +123,9 @@ double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 TEST(PdeSmoothing, CubeKeepsItsEdgesAndCorners) {
   const Made m = grids_of(shapes::cube(4), RECTATLAS_TEST_ASAN ? 64 : 96);
   const pde::SmoothingResult r = pde::smooth_positions(m.grids, {});
-  // The input's vertices moved as the surface under them: the displacement field read there.
-  pde::ChartField<Eigen::Vector3d> moved = r.positions;
-  for (std::size_t s = 0; s < moved.values.size(); ++s)
-    moved.values[s] -= m.grids.positions.values[s];
-  const std::vector<Eigen::Vector3d> d =
-      pde::read_at_vertices(m.grids, m.made.charts, moved, m.mesh.num_vertices());
-  std::vector<Eigen::Vector3d> p(m.mesh.num_vertices());
-  for (Vertex v : m.mesh.vertices()) p[v.idx()] = m.mesh.position(v) + d[v.idx()];
+  // The input's vertices on the smoothed surface, as the smooth command writes them.
+  const std::vector<Eigen::Vector3d> p =
+      pde::read_at_vertices(m.grids, m.made.charts, r.positions, m.mesh.num_vertices());
   std::map<std::pair<Index, Index>, std::vector<Face>> edges;
   for (Face f : m.mesh.faces()) {
     const auto vs = m.mesh.vertices(f);
@@ -145,9 +148,10 @@ TEST(PdeSmoothing, CubeKeepsItsEdgesAndCorners) {
     worst = std::max(worst, std::abs(after - before));
     if (before > 45.0) ++sharp;
   }
-  std::printf("cube: %zu edges (%zu sharp), %zu extraordinary samples, max move %.3g spacings, "
-              "worst dihedral change %.3g deg\n",
-              edges.size(), sharp, m.grids.topology.extraordinary, r.max_move / r.spacing, worst);
+  std::printf(
+      "cube: %zu edges (%zu sharp), %zu extraordinary samples, max move %.3g spacings, "
+      "worst dihedral change %.3g deg\n",
+      edges.size(), sharp, m.grids.topology.extraordinary, r.max_move / r.spacing, worst);
   EXPECT_EQ(sharp, 12u * 4u);
   EXPECT_LT(worst, 10.0);
 }
@@ -225,10 +229,11 @@ TEST(PdeSmoothing, CliWritesItsFilesAndRefusesBadOptions) {
             0);
   const std::string obj = (dir / "demo" / "torus.obj").string();
   const std::string out = (dir / "smooth").string();
-  const test::CliRun run = test::run_cli("-q smooth '" + obj + "' -o '" + out +
-                                         "' --iterations 3 --sigma-range 0.05");
+  const test::CliRun run =
+      test::run_cli("-q smooth '" + obj + "' -o '" + out + "' --iterations 3 --sigma-range 0.05 --resolution 96");
   ASSERT_EQ(run.exit_code, 0) << run.output;
-  for (const char* f : {"smoothed.obj", "geometry_image.exr", "preview.png", "report.json"})
+  for (const char* f :
+       {"smoothed.obj", "quads.obj", "geometry_image.exr", "preview.png", "report.json"})
     EXPECT_TRUE(std::filesystem::exists(std::filesystem::path(out) / f)) << f;
   std::ifstream in(std::filesystem::path(out) / "report.json");
   const nlohmann::json report = nlohmann::json::parse(in);
@@ -237,6 +242,7 @@ TEST(PdeSmoothing, CliWritesItsFilesAndRefusesBadOptions) {
   EXPECT_EQ(report["per_iteration"].size(), 3u);
   EXPECT_GT(report["moved"]["mean"].get<double>(), 0.0);
   EXPECT_EQ(report["smoothed_obj_vertex_order"], "file");
+  EXPECT_GT(report["quad_mesh"]["faces"].get<std::size_t>(), 1000u);
   // smoothed.obj has the input's vertices and faces, in its order.
   const auto count = [](const std::filesystem::path& file, const std::string& prefix) {
     std::ifstream f(file);

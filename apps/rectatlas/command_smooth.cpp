@@ -3,11 +3,13 @@
 // image, the input mesh with its vertices moved onto the smoothed surface, a preview and a report.
 
 #include <rectatlas/atlas/atlas.h>
+#include <rectatlas/atlas/texture.h>
 #include <rectatlas/io/write.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/parallel.h>
 #include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/pde/chart_grids.h>
+#include <rectatlas/pde/quad_mesh.h>
 #include <rectatlas/pde/smoothing.h>
 #include <rectatlas/render/render.h>
 #include <rectatlas/writers/exr.h>
@@ -44,18 +46,18 @@ struct SmoothCommandOptions {
   bool overwrite = false;
 };
 
-// The input mesh with every vertex moved by the displacement of the surface under it (the
-// smoothed minus the input samples, read bilinearly where the vertex lies): a vertex on an
-// unmoved part of the surface keeps its position exactly.
+// The input mesh with every vertex on the smoothed surface: the smoothed samples read
+// bilinearly in the texel cell that holds the vertex. (Moving each vertex by the displacement
+// read there instead would keep the input exactly where nothing moved, but also the part of the
+// noise finer than a texel, which the bilinear cells of the noisy samples do not hold: on the
+// bunny with noise of 0.2 edges its normal error stays at 10°, against 5° this way.)
 Mesh moved_input(const PdeInput& in, const pde::ChartGrids& grids,
                  const pde::ChartField<Eigen::Vector3d>& smoothed) {
-  pde::ChartField<Eigen::Vector3d> d = smoothed;
-  for (std::size_t s = 0; s < d.values.size(); ++s) d.values[s] -= grids.positions.values[s];
-  const std::vector<Eigen::Vector3d> move =
-      pde::read_at_vertices(grids, in.charts, d, in.input_vertices);
+  const std::vector<Eigen::Vector3d> at =
+      pde::read_at_vertices(grids, in.charts, smoothed, in.input_vertices);
   Mesh out = in.input_mesh;
   for (Vertex v : out.vertices())
-    if (move[v.idx()].allFinite()) out.position(v) += move[v.idx()];
+    if (at[v.idx()].allFinite()) out.position(v) = at[v.idx()];
   return out;
 }
 
@@ -96,6 +98,8 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
   pde::SmoothingResult r;
   std::vector<Eigen::Vector3d> image;
   Mesh smoothed;
+  pde::QuadMeshResult quads;
+  std::string quad_error;  // the quad mesh is not made at a cone of one quadrant
   double seconds_grids = 0.0;
   mesh::in_arena(threads, [&] {
     progress.stage("chart grids");
@@ -110,6 +114,11 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     image = pde::to_atlas_image(grids, single, r.positions, Eigen::Vector3d(nan, nan, nan));
     smoothed = moved_input(in, grids, r.positions);
+    try {
+      quads = pde::quad_mesh(grids, r.positions);
+    } catch (const MethodError& e) {
+      quad_error = e.what();
+    }
   });
   lap.lap();
   progress.stage("writing");
@@ -124,6 +133,13 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
   io::ObjWriteOptions wo;
   wo.header_comment = "rectatlas smooth: the input's faces, its vertices on the smoothed surface";
   io::write_obj((dir / "smoothed.obj").string(), smoothed, wo);
+  if (quad_error.empty())
+    io::write_obj((dir / "quads.obj").string(), quads.mesh,
+                  "rectatlas smooth: the smoothed quad mesh (paper §7), the paper's n-gons at "
+                  "extraordinary samples");
+  else if (!global.quiet)
+    std::fprintf(stderr, "rectatlas: warning: %s: no quads.obj: %s\n", opt.input.path.c_str(),
+                 quad_error.c_str());
   render::write_png((dir / "preview.png").string(), before_after(in.input_mesh, smoothed));
   const double seconds_writing = lap.lap();
   bool file_order = in.file_vertices == in.input_mesh.num_vertices();
@@ -149,6 +165,11 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
       {"samples", samples},
       {"mean_sample_spacing", r.spacing},
       {"extraordinary_vertices", grids.topology.extraordinary},
+      {"quad_mesh",
+       quad_error.empty()
+           ? nlohmann::json{{"vertices", quads.mesh.num_vertices()},
+                            {"faces", quads.mesh.num_faces()}}
+           : nlohmann::json{{"error", quad_error}}},
       {"atlas", {{"width", single.width}, {"height", single.height}}},
       {"moved",
        {{"mean", r.mean_move},
@@ -158,12 +179,9 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
       {"per_iteration", per_iteration},
       {"smoothed_obj_vertex_order", file_order ? "file" : "repaired"},
       {"input", in.report}};
-  report["seconds"] = {{"input", in.seconds},
-                       {"grids", seconds_grids},
-                       {"setup", r.seconds_setup},
-                       {"iterations", r.seconds_iterations},
-                       {"writing", seconds_writing},
-                       {"total", start.seconds()}};
+  report["seconds"] = {{"input", in.seconds},        {"grids", seconds_grids},
+                       {"setup", r.seconds_setup},   {"iterations", r.seconds_iterations},
+                       {"writing", seconds_writing}, {"total", start.seconds()}};
   report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   write_text_file((dir / "report.json").string(), report.dump(2) + "\n");
   out.finish();
@@ -175,9 +193,10 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
                  opt.input.path.c_str());
   std::printf(
       "smoothed %zu samples: %d iterations in %.2f s, moved %.3g mean, %.3g max (%.2f, %.2f "
-      "sample spacings)\nwrote %s/smoothed.obj, geometry_image.exr, preview.png, report.json\n",
-      samples, r.iterations, r.seconds_iterations, r.mean_move, r.max_move,
-      spacings(r.mean_move), spacings(r.max_move), out.folder().string().c_str());
+      "sample spacings)\nwrote %s/smoothed.obj, quads.obj, geometry_image.exr, preview.png, "
+      "report.json\n",
+      samples, r.iterations, r.seconds_iterations, r.mean_move, r.max_move, spacings(r.mean_move),
+      spacings(r.max_move), out.folder().string().c_str());
   return 0;
 }
 
@@ -188,7 +207,7 @@ std::function<int()> add_smooth_command(CLI::App& app, const GlobalOptions& glob
   CLI::App* cmd = app.add_subcommand(
       "smooth",
       "Feature-preserving bilateral smoothing of the geometry image (paper §7): "
-      "DIR/smoothed.obj, geometry_image.exr, preview.png, report.json");
+      "DIR/smoothed.obj, quads.obj, geometry_image.exr, preview.png, report.json");
   add_pde_input_options(*cmd, opt->input);
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
   pde::SmoothingOptions& s = opt->smoothing;
@@ -217,8 +236,8 @@ std::function<int()> add_smooth_command(CLI::App& app, const GlobalOptions& glob
       ->capture_default_str();
   add_overwrite_flag(*cmd, opt->overwrite);
   return [opt, &global, cmd] {
-    const bool density_given =
-        cmd->get_option("--resolution")->count() > 0 || cmd->get_option("--texels-per-unit")->count() > 0;
+    const bool density_given = cmd->get_option("--resolution")->count() > 0 ||
+                               cmd->get_option("--texels-per-unit")->count() > 0;
     if (!density_given) opt->input.texels_per_mean_edge = kTexelsPerEdge;
     return run_smooth(*opt, global);
   };

@@ -19,8 +19,7 @@ double mean_edge_length(const Mesh& mesh) {
   double sum = 0.0;
   for (Face f : mesh.faces()) {
     const auto v = mesh.vertices(f);
-    for (int e = 0; e < 3; ++e)
-      sum += (mesh.position(v[(e + 1) % 3]) - mesh.position(v[e])).norm();
+    for (int e = 0; e < 3; ++e) sum += (mesh.position(v[(e + 1) % 3]) - mesh.position(v[e])).norm();
   }
   return mesh.num_faces() > 0 ? sum / (3.0 * static_cast<double>(mesh.num_faces())) : 0.0;
 }

@@ -6,6 +6,7 @@
 #include <rectatlas/pde/smoothing.h>
 
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include <algorithm>
 #include <array>
@@ -29,7 +30,8 @@ constexpr float kFar = 1.0e18F;
 
 struct Field3 {
   ChartField<float> x, y, z;
-  Field3(const std::shared_ptr<const GridLayout>& l, float fill) : x(l, fill), y(l, fill), z(l, fill) {}
+  Field3(const std::shared_ptr<const GridLayout>& l, float fill)
+      : x(l, fill), y(l, fill), z(l, fill) {}
   Xyz ptr() { return {x.values.data(), y.values.data(), z.values.data()}; }
   ConstXyz cptr() const { return {x.values.data(), y.values.data(), z.values.data()}; }
 };
@@ -63,8 +65,8 @@ struct Setup {
   std::optional<HaloPlan> own_plan;  // a Dirichlet plan when the grids' halo mirrors
   const HaloPlan* plan = nullptr;
   std::vector<Row> rows;
-  std::vector<float> movable;         // per slot: 1 where the sample moves
-  std::vector<std::uint8_t> valid;    // per slot: a surface sample is there (core or halo)
+  std::vector<float> movable;          // per slot: 1 where the sample moves
+  std::vector<std::uint8_t> valid;     // per slot: a surface sample is there (core or halo)
   std::vector<std::uint8_t> is_owner;  // per slot: the owner copy of its sample
   std::vector<Star> stars;
   std::vector<std::array<int, 2>> window;  // (di, dj)
@@ -193,25 +195,32 @@ void filter_normals(const Setup& su, const Widths& wd, ConstXyz p, ConstXyz n, X
     Eigen::Vector3f sum = nc;
     for (std::size_t q : star.ring) {
       const Eigen::Vector3f nq = at(n, q);
-      sum += detail::exp_neg((at(p, q) - pc).squaredNorm() * wd.ac +
-                             (nq - nc).squaredNorm() * wd.an) *
-             nq;
+      sum +=
+          detail::exp_neg((at(p, q) - pc).squaredNorm() * wd.ac + (nq - nc).squaredNorm() * wd.an) *
+          nq;
     }
     put(m, star.centre, unit(sum));
   }
 }
 
-// Step 3: every movable sample moved along its normal, p → q.
-void move_samples(const Setup& su, const Widths& wd, ConstXyz p, ConstXyz n, Xyz q) {
+// Step 3: every movable sample moved along its normal, p → q: by the bilateral mean of its
+// neighbours' heights over its tangent plane (Fleishman et al.), or over their chords' mid-normals.
+void move_samples(const Setup& su, const Widths& wd, bool planes, ConstXyz p, ConstXyz n, Xyz q) {
   mesh::parallel_for_chunks(std::size_t{0}, su.rows.size(), 8, [&](std::size_t b, std::size_t e) {
     std::vector<float> sw, swh;
     for (std::size_t r = b; r < e; ++r) {
       const Row& row = su.rows[r];
       sw.assign(row.count, 0.0F);
       swh.assign(row.count, 0.0F);
-      for (const auto& [di, dj] : su.window)
-        detail::position_pass(p, n, row.first, row.count, dj * row.stride + di, wd.ac, wd.as,
-                              sw.data(), swh.data());
+      for (const auto& [di, dj] : su.window) {
+        const std::ptrdiff_t off = dj * row.stride + di;
+        if (planes)
+          detail::plane_pass(p, n, row.first, row.count, off, wd.ac, wd.as, wd.an, sw.data(),
+                             swh.data());
+        else
+          detail::position_pass(p, n, row.first, row.count, off, wd.ac, wd.as, sw.data(),
+                                swh.data());
+      }
       const std::size_t s = row.first;
       for (std::size_t i = 0; i < row.count; ++i) {
         const float d = su.movable[s + i] * swh[i] / sw[i];
@@ -225,11 +234,19 @@ void move_samples(const Setup& su, const Widths& wd, ConstXyz p, ConstXyz n, Xyz
     const Eigen::Vector3f pc = at(p, star.centre), nc = at(n, star.centre);
     float sw = 1.0F, swh = 0.0F;
     for (std::size_t r : star.ring) {
-      const Eigen::Vector3f d = at(p, r) - pc;
-      const float h = nc.dot(d);
-      const float w = detail::exp_neg(d.squaredNorm() * wd.ac + h * h * wd.as);
-      sw += w;
-      swh += w * h;
+      const Eigen::Vector3f d = at(p, r) - pc, nr = at(n, r);
+      if (planes) {
+        const float h = 0.5F * (nr + nc).dot(d);
+        const float w = detail::exp_neg(d.squaredNorm() * wd.ac + h * h * wd.as +
+                                        (nr - nc).squaredNorm() * wd.an);
+        sw += w;
+        swh += w * h;
+      } else {
+        const float h = nc.dot(d);
+        const float w = detail::exp_neg(d.squaredNorm() * wd.ac + h * h * wd.as);
+        sw += w;
+        swh += w * h;
+      }
     }
     put(q, star.centre, pc + su.movable[star.centre] * (swh / sw) * nc);
   }
@@ -265,9 +282,9 @@ void check(const ChartGrids& g, const SmoothingOptions& o) {
     throw UsageError(fmt::format("smooth: iterations {} and normal iterations {} must be >= 0",
                                  o.iterations, o.normal_iterations));
   if (o.kernel_radius < 1 || o.kernel_radius > g.layout->halo)
-    throw UsageError(fmt::format(
-        "smooth: the kernel radius is {}, outside 1 … {} (the chart grids' halo rings)",
-        o.kernel_radius, g.layout->halo));
+    throw UsageError(
+        fmt::format("smooth: the kernel radius is {}, outside 1 … {} (the chart grids' halo rings)",
+                    o.kernel_radius, g.layout->halo));
   for (const auto& [v, name] : {std::pair{o.sigma_spatial, "sigma_spatial"},
                                 {o.sigma_range, "sigma_range"},
                                 {o.sigma_normal, "sigma_normal"}})
@@ -315,7 +332,8 @@ SmoothingResult smooth_positions(const ChartGrids& grids, const SmoothingOptions
       exchange3(plan, m, 0.0F);
       std::swap(n, m);
     }
-    move_samples(su, wd, p.cptr(), n.cptr(), q.ptr());
+    move_samples(su, wd, o.method == SmoothingMethod::kMidNormal, p.cptr(), n.cptr(),
+                 q.ptr());
     sync3(plan, q);
     exchange3(plan, q, kFar);
     const ConstXyz a = p.cptr(), b = q.cptr();
@@ -338,8 +356,8 @@ SmoothingResult smooth_positions(const ChartGrids& grids, const SmoothingOptions
   const ConstXyz fin = p.cptr();
   for (const Row& row : su.rows)
     for (std::size_t s = row.first; s < row.first + row.count; ++s)
-      r.positions.values[s] = grids.positions.values[s] +
-                              (at(fin, s).cast<double>() - start_at(s).cast<double>());
+      r.positions.values[s] =
+          grids.positions.values[s] + (at(fin, s).cast<double>() - start_at(s).cast<double>());
   sync(plan, r.positions);
   exchange(plan, r.positions, false, Eigen::Vector3d(nan, nan, nan));
   const auto [mean, most] = moves(su, [&](std::size_t s) {

@@ -78,4 +78,26 @@ inline void position_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n
   }
 }
 
+//! One window offset of the mid-normal update: with the height over the chord's mid-normal
+//! h = ½ (n + n_q) · (q − p) (0 for any two points of a sphere, of a plane, and for a point of a
+//! crease and a neighbour on one of its faces when n is that face's normal),
+//! w = W_c(t) W_s(h) W_n(|n − n_q|): sw += w, swh += w h.
+inline void plane_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n, std::ptrdiff_t off,
+                       float ac, float as, float an, float* __restrict sw,
+                       float* __restrict swh) {
+  const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;
+  const float *nx = nrm.x + s, *ny = nrm.y + s, *nz = nrm.z + s;
+  const float *qx = px + off, *qy = py + off, *qz = pz + off;
+  const float *mx = nx + off, *my = ny + off, *mz = nz + off;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float dx = qx[i] - px[i], dy = qy[i] - py[i], dz = qz[i] - pz[i];
+    const float ex = mx[i] - nx[i], ey = my[i] - ny[i], ez = mz[i] - nz[i];
+    const float h = 0.5F * ((mx[i] + nx[i]) * dx + (my[i] + ny[i]) * dy + (mz[i] + nz[i]) * dz);
+    const float w = exp_neg((dx * dx + dy * dy + dz * dz) * ac + h * h * as +
+                            (ex * ex + ey * ey + ez * ez) * an);
+    sw[i] += w;
+    swh[i] += w * h;
+  }
+}
+
 }  // namespace rectatlas::pde::detail

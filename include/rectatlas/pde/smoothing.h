@@ -8,24 +8,36 @@
 //! One iteration, every sample p of normal n (docs/pde.md, "Smoothing"):
 //!   1. n from the grid: central differences across the halo (one-sided at the mesh boundary);
 //!   2. normal_iterations times: n ← normalize(Σ_q W_c(|p − q|) W_n(|n − n_q|) n_q);
-//!   3. p ← p + n · Σ_q W_c(t) W_s(h) h / Σ_q W_c(t) W_s(h),  t = |p − q|, h = n · (q − p),
-//! q over the (2r + 1)² window of p (r = kernel_radius, the halo of the neighbouring charts),
-//! W_x(d) = exp(−d² / 2σ_x²). Then sync() and exchange(): the copies of a shared sample stay
+//!   3. p ← p + d n, q over the window of p, t = |q − p|, W_x(d) = exp(−d² / 2σ_x²):
+//!      kFleishman:     d = Σ_q W_c(t) W_s(h) h / Σ_q W_c(t) W_s(h),  h = n · (q − p);
+//!      kMidNormal:  d = Σ_q w h / Σ_q w,  h = ½ (n + n_q) · (q − p),
+//!                   w = W_c(t) W_s(h) W_n(|n − n_q|): the height over the chord's mid-normal
+//!                   is 0 between two points of a sphere or a plane (no shrinking), and between
+//!                   a point of a crease and a neighbour on a face whose normal it has.
+//! The window is the (2r + 1)² samples around p (r = kernel_radius; the halo holds the
+//! neighbouring charts'). Then sync() and exchange(): the copies of a shared sample stay
 //! bit-identical. At an interior extraordinary sample (valence ≠ 4) the window is the paper's
 //! n-gon, its n side and n diagonal neighbours, and its normal the sum of its n cells' normals.
 //! Samples on the mesh boundary stay where they are. The arithmetic is float; exp() is a
-//! polynomial of 2^f with relative error below 2·10⁻⁴ (a weight, not a position).
+//! polynomial of 2^f with relative error below 4·10⁻⁵ (a weight, not a position).
 
 #include <rectatlas/pde/chart_grids.h>
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <functional>
 #include <vector>
 
 namespace rectatlas::pde {
 
+enum class SmoothingMethod : std::uint8_t {
+  kMidNormal,  //!< heights over the chords' mid-normals: no shrinking, creases kept
+  kFleishman,  //!< Fleishman et al. 2003: the neighbours' heights over p's tangent plane
+};
+
 struct SmoothingOptions {
+  SmoothingMethod method = SmoothingMethod::kMidNormal;
   //! Iterations; 0: 10.
   int iterations = 0;
   //! σ_c in surface units; 0: kernel_radius / 2 mean sample spacings (the window reaches 2σ_c,
@@ -53,7 +65,7 @@ struct SmoothingResult {
     double mean_move = 0.0, max_move = 0.0;
   };
   std::vector<Iteration> per_iteration;
-  int iterations = 0;   //!< iterations done
+  int iterations = 0;    //!< iterations done
   bool stopped = false;  //!< progress() returned false
   //! Widths used, surface units, and the mean sample spacing √(area / samples) they came from.
   double sigma_spatial = 0.0, sigma_range = 0.0, sigma_normal = 0.0, spacing = 0.0;
