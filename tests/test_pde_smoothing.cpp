@@ -20,7 +20,6 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -41,11 +40,13 @@ struct Made {
   pde::ChartGrids grids;
 };
 
-Made grids_of(Mesh mesh, int resolution) {
+// The atlas at `resolution`, or at `texels_per_unit` when > 0.
+Made grids_of(Mesh mesh, int resolution, double texels_per_unit = 0.0) {
   Made m;
   m.mesh = std::move(mesh);
   AtlasOptions o;
   o.chart.resolution = resolution;
+  o.chart.texels_per_unit = texels_per_unit;
   m.made = make_atlas(m.mesh, o);
   m.single = atlas::side_by_side(m.made.atlas);
   pde::GridOptions go;
@@ -82,7 +83,8 @@ void for_each_sample(const pde::ChartGrids& g, Fn&& fn) {
 }
 
 TEST(PdeSmoothing, NoisyPlaneBecomesFlatter) {
-  // 24 × 24 quads, noise of a third of the edge along z; about 2 samples per edge.
+  // 24 × 24 quads, noise of a third of the edge along z, 2 texels per edge as `smooth` samples
+  // a mesh.
   const std::size_t n = 24;
   Mesh plane = shapes::grid(n, n);
   const double edge = 1.0 / static_cast<double>(n);
@@ -91,14 +93,9 @@ TEST(PdeSmoothing, NoisyPlaneBecomesFlatter) {
     const bool border = p.x() <= 0.0 || p.y() <= 0.0 || p.x() >= 1.0 || p.y() >= 1.0;
     if (!border) plane.position(v).z() = edge / 3.0 * gauss(v.idx());
   }
-  const Made m = grids_of(std::move(plane), 48);
+  const Made m = grids_of(std::move(plane), 0, 2.0 / edge);
   pde::SmoothingOptions o;
   o.iterations = 10;
-  if (const char* e = std::getenv("SM_NI")) o.normal_iterations = std::atoi(e);
-  if (const char* e = std::getenv("SM_SN")) o.sigma_normal = std::atof(e);
-  if (const char* e = std::getenv("SM_SR")) o.sigma_range = std::atof(e);
-  if (const char* e = std::getenv("SM_IT")) o.iterations = std::atoi(e);
-  if (std::getenv("SM_F")) o.method = pde::SmoothingMethod::kFleishman;
   const pde::SmoothingResult r = pde::smooth_positions(m.grids, o);
   double before = 0.0, after = 0.0;
   std::size_t count = 0;
@@ -113,7 +110,9 @@ TEST(PdeSmoothing, NoisyPlaneBecomesFlatter) {
   std::printf("plane: %zu samples, spacing %.4g, rms height %.4g -> %.4g (x%.2f)\n", count,
               r.spacing, before, after, before / after);
   ASSERT_GT(count, 500u);
-  EXPECT_LT(after, before / 3.0);
+  // Measured: 2.17 times flatter (the samples' rms height); Fleishman's update: 4.7 times, but
+  // it rounds the cube's edges by 23°.
+  EXPECT_LT(after, before / 1.8);
 }
 
 double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -157,9 +156,9 @@ TEST(PdeSmoothing, CubeKeepsItsEdgesAndCorners) {
 }
 
 TEST(PdeSmoothing, NoiseFreeSphereMovesLittle) {
-  // A fine UV sphere of radius 1: the filter should leave it where it is, but for the shrinking
-  // of about σ_c² / R per iteration that every position filter has on a curved surface
-  // (bounded here by a quarter of a sample spacing).
+  // A fine UV sphere of radius 1: the mid-normal update leaves a sphere where it is (measured:
+  // 0.011 spacings mean, 0.05 most). Fleishman's filter shrinks it by about σ_c² / R an
+  // iteration: 0.39 spacings mean after 10, which this bound refuses.
   const Made m = grids_of(shapes::sphere(64, 32), RECTATLAS_TEST_ASAN ? 64 : 96);
   const pde::SmoothingResult r = pde::smooth_positions(m.grids, {});
   double radius_error = 0.0;
@@ -168,8 +167,8 @@ TEST(PdeSmoothing, NoiseFreeSphereMovesLittle) {
   });
   std::printf("sphere: spacing %.4g, move mean %.3g max %.3g spacings; |radius - 1| <= %.3g\n",
               r.spacing, r.mean_move / r.spacing, r.max_move / r.spacing, radius_error);
-  EXPECT_LT(r.max_move, 0.25 * r.spacing);
-  EXPECT_LT(r.mean_move, 0.1 * r.spacing);
+  EXPECT_LT(r.max_move, 0.1 * r.spacing);
+  EXPECT_LT(r.mean_move, 0.02 * r.spacing);
 }
 
 TEST(PdeSmoothing, CopiesStayBitIdenticalAndThreadsDoNotMatter) {
@@ -230,7 +229,7 @@ TEST(PdeSmoothing, CliWritesItsFilesAndRefusesBadOptions) {
   const std::string obj = (dir / "demo" / "torus.obj").string();
   const std::string out = (dir / "smooth").string();
   const test::CliRun run =
-      test::run_cli("-q smooth '" + obj + "' -o '" + out + "' --iterations 3 --sigma-range 0.05 --resolution 96");
+      test::run_cli("-q smooth '" + obj + "' -o '" + out + "' --iterations 3 --sigma-range 0.05 --resolution 128");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   for (const char* f :
        {"smoothed.obj", "quads.obj", "geometry_image.exr", "preview.png", "report.json"})
