@@ -110,7 +110,7 @@ TEST(PdeSmoothing, NoisyPlaneBecomesFlatter) {
   std::printf("plane: %zu samples, spacing %.4g, rms height %.4g -> %.4g (x%.2f)\n", count,
               r.spacing, before, after, before / after);
   ASSERT_GT(count, 500u);
-  // Measured: 2.17 times flatter (the samples' rms height); Fleishman's update: 4.7 times, but
+  // Measured: 2.17 times flatter (the samples' rms height); Fleishman's update: 3.4 times, but
   // it rounds the cube's edges by 23°.
   EXPECT_LT(after, before / 1.8);
 }

@@ -69,6 +69,9 @@ struct Setup {
   std::vector<std::uint8_t> valid;     // per slot: a surface sample is there (core or halo)
   std::vector<std::uint8_t> is_owner;  // per slot: the owner copy of its sample
   std::vector<Star> stars;
+  std::vector<std::uint8_t> is_centre;  // per slot: the owner slot of an interior star
+  // Core slots with a side neighbour beyond the mesh boundary, and their rows' strides.
+  std::vector<std::size_t> edge_slots, edge_stride;
   std::vector<std::array<int, 2>> window;  // (di, dj)
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
 };
@@ -135,6 +138,15 @@ Setup make_setup(const ChartGrids& g, int radius) {
   }
   if (lo.allFinite() && hi.allFinite()) su.centre = 0.5 * (lo + hi);
   su.stars = interior_stars(g);
+  su.is_centre.assign(l.size(), 0);
+  for (const Star& star : su.stars) su.is_centre[star.centre] = 1;
+  for (const Row& row : su.rows)
+    for (std::size_t s = row.first; s < row.first + row.count; ++s) {
+      const auto st = static_cast<std::size_t>(row.stride);
+      if (su.valid[s + 1] && su.valid[s - 1] && su.valid[s + st] && su.valid[s - st]) continue;
+      su.edge_slots.push_back(s);
+      su.edge_stride.push_back(st);
+    }
   for (int dj = -radius; dj <= radius; ++dj)
     for (int di = -radius; di <= radius; ++di) su.window.push_back({di, dj});
   return su;
@@ -151,16 +163,18 @@ Eigen::Vector3f unit(const Eigen::Vector3f& v) {
   return n > 0.0F ? Eigen::Vector3f(v / n) : Eigen::Vector3f::Zero();
 }
 
-// Step 1: central differences across the halo, one-sided where it is beyond the mesh boundary.
+// Step 1: central differences across the halo, vectorized along the rows; then the samples
+// next to the mesh boundary again, one-sided where a neighbour is beyond it.
 void grid_normals(const Setup& su, ConstXyz p, Xyz n) {
   mesh::parallel_for(su.rows.size(), std::size_t{8}, [&](std::size_t r) {
     const Row& row = su.rows[r];
-    for (std::size_t i = 0; i < row.count; ++i) {
-      const std::size_t s = row.first + i, st = static_cast<std::size_t>(row.stride);
-      const std::size_t e = su.valid[s + 1] ? s + 1 : s, w = su.valid[s - 1] ? s - 1 : s;
-      const std::size_t nn = su.valid[s + st] ? s + st : s, ss = su.valid[s - st] ? s - st : s;
-      put(n, s, unit((at(p, e) - at(p, w)).cross(at(p, nn) - at(p, ss))));
-    }
+    detail::central_normals(p, row.first, row.count, row.stride, n);
+  });
+  mesh::parallel_for(su.edge_slots.size(), std::size_t{256}, [&](std::size_t k) {
+    const std::size_t s = su.edge_slots[k], st = su.edge_stride[k];
+    const std::size_t e = su.valid[s + 1] ? s + 1 : s, w = su.valid[s - 1] ? s - 1 : s;
+    const std::size_t nn = su.valid[s + st] ? s + st : s, ss = su.valid[s - st] ? s - st : s;
+    put(n, s, unit((at(p, e) - at(p, w)).cross(at(p, nn) - at(p, ss))));
   });
   for (const Star& star : su.stars) {
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
@@ -205,7 +219,11 @@ void filter_normals(const Setup& su, const Widths& wd, ConstXyz p, ConstXyz n, X
 
 // Step 3: every movable sample moved along its normal, p → q: by the bilateral mean of its
 // neighbours' heights over its tangent plane (Fleishman et al.), or over their chords' mid-normals.
-void move_samples(const Setup& su, const Widths& wd, bool planes, ConstXyz p, ConstXyz n, Xyz q) {
+// Returns the mean and largest step |d| of a surface sample (per row, then the rows in order).
+SmoothingResult::Iteration move_samples(const Setup& su, const Widths& wd, bool planes, ConstXyz p,
+                                        ConstXyz n, Xyz q) {
+  std::vector<double> sum(su.rows.size(), 0.0), most(su.rows.size(), 0.0);
+  std::vector<std::size_t> count(su.rows.size(), 0);
   mesh::parallel_for_chunks(std::size_t{0}, su.rows.size(), 8, [&](std::size_t b, std::size_t e) {
     std::vector<float> sw, swh;
     for (std::size_t r = b; r < e; ++r) {
@@ -228,8 +246,17 @@ void move_samples(const Setup& su, const Widths& wd, bool planes, ConstXyz p, Co
         q.y[s + i] = p.y[s + i] + d * n.y[s + i];
         q.z[s + i] = p.z[s + i] + d * n.z[s + i];
       }
+      for (std::size_t i = 0; i < row.count; ++i)
+        if (su.is_owner[s + i] != 0 && su.is_centre[s + i] == 0) {
+          const double d = std::abs(static_cast<double>(su.movable[s + i] * swh[i] / sw[i]));
+          sum[r] += d;
+          most[r] = std::max(most[r], d);
+          ++count[r];
+        }
     }
   });
+  double total = 0.0, top = 0.0;
+  std::size_t samples = 0;
   for (const Star& star : su.stars) {
     const Eigen::Vector3f pc = at(p, star.centre), nc = at(n, star.centre);
     float sw = 1.0F, swh = 0.0F;
@@ -248,8 +275,18 @@ void move_samples(const Setup& su, const Widths& wd, bool planes, ConstXyz p, Co
         swh += w * h;
       }
     }
-    put(q, star.centre, pc + su.movable[star.centre] * (swh / sw) * nc);
+    const float d = su.movable[star.centre] * (swh / sw);
+    put(q, star.centre, pc + d * nc);
+    total += std::abs(d);
+    top = std::max(top, static_cast<double>(std::abs(d)));
+    ++samples;
   }
+  for (std::size_t r = 0; r < su.rows.size(); ++r) {
+    total += sum[r];
+    top = std::max(top, most[r]);
+    samples += count[r];
+  }
+  return {samples > 0 ? total / static_cast<double>(samples) : 0.0, top};
 }
 
 // The mean and largest |a − b| over the owner slots; per row, then the rows in order.
@@ -332,14 +369,10 @@ SmoothingResult smooth_positions(const ChartGrids& grids, const SmoothingOptions
       exchange3(plan, m, 0.0F);
       std::swap(n, m);
     }
-    move_samples(su, wd, o.method == SmoothingMethod::kMidNormal, p.cptr(), n.cptr(),
-                 q.ptr());
+    r.per_iteration.push_back(move_samples(su, wd, o.method == SmoothingMethod::kMidNormal,
+                                           p.cptr(), n.cptr(), q.ptr()));
     sync3(plan, q);
     exchange3(plan, q, kFar);
-    const ConstXyz a = p.cptr(), b = q.cptr();
-    const auto [mean, most] =
-        moves(su, [&](std::size_t s) { return static_cast<double>((at(b, s) - at(a, s)).norm()); });
-    r.per_iteration.push_back({mean, most});
     std::swap(p, q);
     ++r.iterations;
     if (o.progress && !o.progress(r.iterations, iterations)) {

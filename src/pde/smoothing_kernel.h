@@ -11,15 +11,17 @@
 
 namespace rectatlas::pde::detail {
 
-//! e^{−x} for x ≥ 0 (+∞ included), 0 from 80 on: 2^y = 2^i · 2^f with i = trunc(y), f ∈ (−1, 0],
-//! 2^f by its Taylor polynomial of degree 6 (relative error below 4·10⁻⁵), i added to the
-//! exponent bits. Branch free, so that a row loop of it vectorizes; a weight, never a position.
+//! e^{−x} for x ≥ 0 (+∞ included), 0 from 80 on: 2^y = 2^i · 2^f with i = round(y) (the
+//! float trick of adding 1.5 · 2^23, no conversion), f ∈ [−½, ½], 2^f by its Taylor polynomial
+//! of degree 5 (relative error below 4·10⁻⁶), i added to the exponent bits. Branch free, so
+//! that a row loop of it vectorizes; a weight, never a position.
 inline float exp_neg(float x) {
+  constexpr float kRound = 12582912.0F;  // 1.5 · 2^23
   const float y = std::min(x, 80.0F) * -1.44269504F;
-  const auto i = static_cast<std::int32_t>(y);
-  const float f = y - static_cast<float>(i);
-  float p = 1.5403530e-4F;
-  p = p * f + 1.3333558e-3F;
+  const float t = y + kRound;
+  const std::int32_t i = std::bit_cast<std::int32_t>(t) - std::bit_cast<std::int32_t>(kRound);
+  const float f = y - (t - kRound);
+  float p = 1.3333558e-3F;
   p = p * f + 9.6181291e-3F;
   p = p * f + 5.5504109e-2F;
   p = p * f + 2.4022651e-1F;
@@ -28,6 +30,15 @@ inline float exp_neg(float x) {
   const float r = std::bit_cast<float>(std::bit_cast<std::int32_t>(p) + i * (1 << 23));
   return x < 80.0F ? r : 0.0F;
 }
+
+// The row passes are compiled for AVX-512, AVX2 and the baseline, picked at load time (GCC's
+// function multiversioning on x86-64). Floating-point contraction is off (ISO C++ mode) and the
+// operations are IEEE's on every width, so every version gives the same bits.
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__linux__)
+#define RECTATLAS_ROW_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define RECTATLAS_ROW_CLONES
+#endif
 
 //! Three float arrays: x, y and z of one slot each.
 struct Xyz {
@@ -41,9 +52,29 @@ struct ConstXyz {
   const float* z = nullptr;
 };
 
+//! The unit normals (p_{i+1} − p_{i−1}) × (p_{+stride} − p_{−stride}) of n slots from s (0 where
+//! the cross product is).
+RECTATLAS_ROW_CLONES inline void central_normals(ConstXyz p, std::size_t s, std::size_t n,
+                                                 std::ptrdiff_t stride, Xyz out) {
+  const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;
+  float *ox = out.x + s, *oy = out.y + s, *oz = out.z + s;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto e = static_cast<std::ptrdiff_t>(i) + 1, w = e - 2;
+    const auto u = static_cast<std::ptrdiff_t>(i) + stride, d = static_cast<std::ptrdiff_t>(i) - stride;
+    const float ax = px[e] - px[w], ay = py[e] - py[w], az = pz[e] - pz[w];
+    const float bx = px[u] - px[d], by = py[u] - py[d], bz = pz[u] - pz[d];
+    const float cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
+    const float len = std::sqrt(cx * cx + cy * cy + cz * cz);
+    const float inv = len > 0.0F ? 1.0F / len : 0.0F;
+    ox[i] = cx * inv;
+    oy[i] = cy * inv;
+    oz[i] = cz * inv;
+  }
+}
+
 //! One window offset `off` (in slots) of the normal filter over n slots from s:
 //! acc += W_c(|p − q|) W_n(|n − n_q|) n_q, ac = 1 / 2σ_c², an = 1 / 2σ_n².
-inline void normal_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n, std::ptrdiff_t off,
+RECTATLAS_ROW_CLONES inline void normal_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n, std::ptrdiff_t off,
                         float ac, float an, float* __restrict ax, float* __restrict ay,
                         float* __restrict az) {
   const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;
@@ -63,7 +94,7 @@ inline void normal_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n, 
 
 //! One window offset of the position filter: with t = |q − p| and h = n · (q − p),
 //! sw += W_c(t) W_s(h), swh += W_c(t) W_s(h) h; as = 1 / 2σ_s².
-inline void position_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n,
+RECTATLAS_ROW_CLONES inline void position_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n,
                           std::ptrdiff_t off, float ac, float as, float* __restrict sw,
                           float* __restrict swh) {
   const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;
@@ -82,7 +113,7 @@ inline void position_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n
 //! h = ½ (n + n_q) · (q − p) (0 for any two points of a sphere, of a plane, and for a point of a
 //! crease and a neighbour on one of its faces when n is that face's normal),
 //! w = W_c(t) W_s(h) W_n(|n − n_q|): sw += w, swh += w h.
-inline void plane_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n, std::ptrdiff_t off,
+RECTATLAS_ROW_CLONES inline void plane_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n, std::ptrdiff_t off,
                        float ac, float as, float an, float* __restrict sw,
                        float* __restrict swh) {
   const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;

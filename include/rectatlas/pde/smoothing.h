@@ -19,7 +19,7 @@
 //! bit-identical. At an interior extraordinary sample (valence ≠ 4) the window is the paper's
 //! n-gon, its n side and n diagonal neighbours, and its normal the sum of its n cells' normals.
 //! Samples on the mesh boundary stay where they are. The arithmetic is float; exp() is a
-//! polynomial of 2^f with relative error below 4·10⁻⁵ (a weight, not a position).
+//! polynomial of 2^f with relative error below 4·10⁻⁶ (a weight, not a position).
 
 #include <rectatlas/pde/chart_grids.h>
 
@@ -60,7 +60,7 @@ struct SmoothingOptions {
 struct SmoothingResult {
   //! The smoothed surface positions, exchanged (NaN beyond the mesh boundary, as grids.positions).
   ChartField<Eigen::Vector3d> positions;
-  //! Per iteration: the mean and largest move of a surface sample in it (surface units).
+  //! Per iteration: the mean and largest step |d| of a surface sample in it (surface units).
   struct Iteration {
     double mean_move = 0.0, max_move = 0.0;
   };
