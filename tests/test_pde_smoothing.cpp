@@ -240,7 +240,6 @@ TEST(PdeSmoothing, CliWritesItsFilesAndRefusesBadOptions) {
   EXPECT_EQ(report["options"]["sigma_range"], 0.05);
   EXPECT_EQ(report["per_iteration"].size(), 3u);
   EXPECT_GT(report["moved"]["mean"].get<double>(), 0.0);
-  EXPECT_EQ(report["smoothed_obj_vertex_order"], "file");
   EXPECT_GT(report["quad_mesh"]["faces"].get<std::size_t>(), 1000u);
   // smoothed.obj has the input's vertices and faces, in its order.
   const auto count = [](const std::filesystem::path& file, const std::string& prefix) {

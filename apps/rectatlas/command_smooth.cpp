@@ -4,9 +4,12 @@
 
 #include <rectatlas/atlas/atlas.h>
 #include <rectatlas/atlas/texture.h>
+#include <rectatlas/io/read.h>
 #include <rectatlas/io/write.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/parallel.h>
+#include <rectatlas/mesh/polygon_mesh.h>
+#include <rectatlas/mesh/soup.h>
 #include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/pde/chart_grids.h>
 #include <rectatlas/pde/quad_mesh.h>
@@ -58,6 +61,36 @@ Mesh moved_input(const PdeInput& in, const pde::ChartGrids& grids,
   Mesh out = in.input_mesh;
   for (Vertex v : out.vertices())
     if (at[v.idx()].allFinite()) out.position(v) = at[v.idx()];
+  return out;
+}
+
+// smoothed.obj: the input file's vertices and faces in its order (its polygons as they are),
+// each vertex where its repaired copy went; a vertex on no face (repair drops it) or merged
+// into another by --weld stays where it was. From an atlas folder: its mesh.obj's.
+PolygonMesh in_file_order(const PdeInput& in, const Mesh& moved, const std::string& path) {
+  PolygonMesh out;
+  if (in.report.value("kind", "") != "mesh") {
+    out.positions = moved.positions();
+    for (Face f : moved.faces()) {
+      const auto v = moved.vertices(f);
+      const std::array<std::uint32_t, 3> corners = {static_cast<std::uint32_t>(v[0].idx()),
+                                                    static_cast<std::uint32_t>(v[1].idx()),
+                                                    static_cast<std::uint32_t>(v[2].idx())};
+      out.add_face(corners);
+    }
+    return out;
+  }
+  const PolygonSoup soup = io::read_soup(path);
+  out.positions = soup.positions;
+  out.face_start = soup.face_start;
+  out.face_vertices = soup.face_vertices;
+  std::vector<std::uint8_t> placed(out.positions.size(), 0);
+  for (std::size_t v = 0; v < in.file_vertex.size() && v < moved.num_vertices(); ++v) {
+    const auto f = static_cast<std::size_t>(in.file_vertex[v]);
+    if (f >= out.positions.size() || placed[f] != 0) continue;
+    out.positions[f] = moved.positions()[v];
+    placed[f] = 1;
+  }
   return out;
 }
 
@@ -130,9 +163,8 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
   }
   io::write_exr((dir / "geometry_image.exr").string(),
                 float_atlas_image<float>(single.width, single.height, {&xyz[0], &xyz[1], &xyz[2]}));
-  io::ObjWriteOptions wo;
-  wo.header_comment = "rectatlas smooth: the input's faces, its vertices on the smoothed surface";
-  io::write_obj((dir / "smoothed.obj").string(), smoothed, wo);
+  io::write_obj((dir / "smoothed.obj").string(), in_file_order(in, smoothed, opt.input.path),
+                "rectatlas smooth: the input's faces, its vertices on the smoothed surface");
   if (quad_error.empty())
     io::write_obj((dir / "quads.obj").string(), quads.mesh,
                   "rectatlas smooth: the smoothed quad mesh (paper §7), the paper's n-gons at "
@@ -142,9 +174,6 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
                  quad_error.c_str());
   render::write_png((dir / "preview.png").string(), before_after(in.input_mesh, smoothed));
   const double seconds_writing = lap.lap();
-  bool file_order = in.file_vertices == in.input_mesh.num_vertices();
-  for (std::size_t v = 0; file_order && v < in.file_vertex.size(); ++v)
-    file_order = in.file_vertex[v] == static_cast<Index>(v);
   const std::size_t samples = grids.topology.num_samples();
   const auto spacings = [&](double d) { return r.spacing > 0.0 ? d / r.spacing : 0.0; };
   nlohmann::json per_iteration = nlohmann::json::array();
@@ -177,7 +206,6 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
         {"mean_spacings", spacings(r.mean_move)},
         {"max_spacings", spacings(r.max_move)}}},
       {"per_iteration", per_iteration},
-      {"smoothed_obj_vertex_order", file_order ? "file" : "repaired"},
       {"input", in.report}};
   report["seconds"] = {{"input", in.seconds},        {"grids", seconds_grids},
                        {"setup", r.seconds_setup},   {"iterations", r.seconds_iterations},
@@ -186,11 +214,6 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
   write_text_file((dir / "report.json").string(), report.dump(2) + "\n");
   out.finish();
   progress.done();
-  if (!file_order && !global.quiet)
-    std::fprintf(stderr,
-                 "rectatlas: note: %s: repair changed the vertices, so smoothed.obj lists them "
-                 "in the repaired order\n",
-                 opt.input.path.c_str());
   std::printf(
       "smoothed %zu samples: %d iterations in %.2f s, moved %.3g mean, %.3g max (%.2f, %.2f "
       "sample spacings)\nwrote %s/smoothed.obj, quads.obj, geometry_image.exr, preview.png, "
