@@ -1,11 +1,18 @@
 // Denoising quality, side by side: fandisk and the bunny with seeded Gaussian noise along the
 // vertex normals (σ = 0.2 and 0.3 × the mean edge), then the bilateral smoothing of the
-// geometry image (ours: atlas at 2 texels per mean edge, the input's vertices moved by the
-// displacement read under them), CGAL's smooth_shape and angle_and_area_smoothing, and Taubin's
-// λ|μ smoothing (λ = 0.5, μ = −0.53, uniform weights, 10 pairs of steps). Per method: the mean
-// angle between each face's normal and the clean mesh's (degrees), the mean distance of each
-// vertex to its clean position (÷ the mean edge), seconds. Prints markdown tables.
-//   build/release/bench/bench_denoise [iterations [normal_iterations]]
+// geometry image (ours, as `rectatlas smooth` at its defaults: an atlas at 2 texels per mean
+// edge, 10 iterations, the smoothed samples read at the input's vertices), CGAL's smooth_shape
+// (10 iterations, time steps 0.01, 0.1 and 1 × the mean edge squared) and
+// angle_and_area_smoothing (10 iterations; without Ceres it moves vertices along the surface
+// only), and Taubin's λ|μ smoothing (λ = 0.5, μ = −0.53, uniform weights, 10 pairs of steps).
+// Per method: the mean angle between each face's normal and the clean mesh's (degrees), the
+// mean distance of each vertex to its own clean position (÷ the mean edge), the mean change of
+// the dihedral angle at the creases (edges of the clean mesh whose faces are > 30° apart: fandisk
+// has them, the bunny a few), seconds (ours with
+// the atlas, which is most of it).
+//   build/release/bench/bench_denoise [iterations [normal_iterations [texels_per_edge
+//       [sigma_range [sigma_normal [sigma_spatial [fleishman]]]]]]]   (sigmas in spacings;
+//       0: the defaults)   DENOISE_ONLY=stanford-bunny0.2 runs one case.
 
 #include <rectatlas/io/read.h>
 #include <rectatlas/mesh/stopwatch.h>
@@ -14,17 +21,20 @@
 #include <rectatlas/pipeline/make_atlas.h>
 
 #include <CGAL/Polygon_mesh_processing/angle_and_area_smoothing.h>
-#include <fmt/format.h>
 #include <CGAL/Polygon_mesh_processing/smooth_shape.h>
+#include <fmt/format.h>
 #include <Eigen/Geometry>
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <map>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cgal_geodesics.h"
@@ -69,15 +79,46 @@ Positions vertex_normals(const Mesh& m) {
 }
 
 struct Error {
-  double degrees = 0.0, distance = 0.0;
+  double degrees = 0.0, distance = 0.0, crease = 0.0;
 };
+
+double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
+}
+
+// The interior edges as their two faces.
+std::vector<std::array<Face, 2>> edge_faces(const Mesh& m) {
+  std::map<std::pair<Index, Index>, std::vector<Face>> edges;
+  for (Face f : m.faces()) {
+    const auto v = m.vertices(f);
+    for (int e = 0; e < 3; ++e) {
+      const Index a = v[e].idx(), b = v[(e + 1) % 3].idx();
+      edges[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  }
+  std::vector<std::array<Face, 2>> out;
+  for (const auto& [e, faces] : edges)
+    if (faces.size() == 2) out.push_back({faces[0], faces[1]});
+  return out;
+}
 
 Error error(const Mesh& clean, const Positions& p, double edge) {
   Error e;
+  // The creases: edges whose faces' normals are more than 30° apart on the clean mesh; their
+  // mean change of that angle.
+  std::size_t creases = 0;
+  for (const auto& [f, g] : edge_faces(clean)) {
+    const double before =
+        angle(face_normal(clean, clean.positions(), f), face_normal(clean, clean.positions(), g));
+    if (before <= 30.0) continue;
+    e.crease += std::abs(angle(face_normal(clean, p, f), face_normal(clean, p, g)) - before);
+    ++creases;
+  }
+  e.crease = creases > 0 ? e.crease / static_cast<double>(creases) : 0.0;
   for (Face f : clean.faces()) {
     const Eigen::Vector3d a = face_normal(clean, clean.positions(), f),
                           b = face_normal(clean, p, f);
-    e.degrees += std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / std::numbers::pi;
+    e.degrees += angle(a, b);
   }
   e.degrees /= static_cast<double>(clean.num_faces());
   for (std::size_t v = 0; v < p.size(); ++v) e.distance += (p[v] - clean.positions()[v]).norm();
@@ -86,7 +127,7 @@ Error error(const Mesh& clean, const Positions& p, double edge) {
 }
 
 struct OursOptions {
-  int iterations = 0, normal_iterations = 2;
+  int iterations = 0, normal_iterations = 4;
   double texels_per_edge = 2.0;
   double sigma_range_spacings = 0.0, sigma_normal = 0.0, sigma_spatial_spacings = 0.0;
   bool fleishman = false;
@@ -105,21 +146,15 @@ Positions ours(const Mesh& noisy, double edge, const OursOptions& oo, double& at
   pde::SmoothingOptions so;
   so.iterations = oo.iterations;
   so.normal_iterations = oo.normal_iterations;
-  const double spacing = std::sqrt(g.operators.area / static_cast<double>(g.topology.num_samples()));
+  const double spacing =
+      std::sqrt(g.operators.area / static_cast<double>(g.topology.num_samples()));
   so.sigma_range = oo.sigma_range_spacings * spacing;
   so.sigma_spatial = oo.sigma_spatial_spacings * spacing;
   so.sigma_normal = oo.sigma_normal;
   if (oo.fleishman) so.method = pde::SmoothingMethod::kFleishman;
   const pde::SmoothingResult r = pde::smooth_positions(g, so);
-  pde::ChartField<Eigen::Vector3d> d = r.positions;
-  if (std::getenv("DENOISE_READ") != nullptr)
-    return pde::read_at_vertices(g, made.charts, d, noisy.num_vertices());
-  for (std::size_t s = 0; s < d.values.size(); ++s) d.values[s] -= g.positions.values[s];
-  const Positions move = pde::read_at_vertices(g, made.charts, d, noisy.num_vertices());
-  Positions p = noisy.positions();
-  for (std::size_t v = 0; v < p.size(); ++v)
-    if (move[v].allFinite()) p[v] += move[v];
-  return p;
+  // As `rectatlas smooth` writes smoothed.obj: the smoothed samples read at each vertex.
+  return pde::read_at_vertices(g, made.charts, r.positions, noisy.num_vertices());
 }
 
 Positions from_cgal(const test::CgalMesh& m) {
@@ -162,7 +197,7 @@ int main(int argc, char** argv) {
   OursOptions oo;
   const auto arg = [&](int i, double fallback) { return argc > i ? std::atof(argv[i]) : fallback; };
   oo.iterations = static_cast<int>(arg(1, 0));
-  oo.normal_iterations = static_cast<int>(arg(2, 2));
+  oo.normal_iterations = static_cast<int>(arg(2, 4));
   oo.texels_per_edge = arg(3, 2.0);
   oo.sigma_range_spacings = arg(4, 0.0);
   oo.sigma_normal = arg(5, 0.0);
@@ -177,19 +212,22 @@ int main(int argc, char** argv) {
     const double edge = mean_edge(clean);
     const Positions normal = vertex_normals(clean);
     for (double sigma : {0.2, 0.3}) {
-      if (only != nullptr && std::string(only).find(std::to_string(sigma).substr(0, 3)) == std::string::npos)
+      if (only != nullptr &&
+          std::string(only).find(std::to_string(sigma).substr(0, 3)) == std::string::npos)
         continue;
       Mesh noisy = clean;
       for (Vertex v : noisy.vertices())
         noisy.position(v) += sigma * edge * gauss(v.idx()) * normal[v.idx()];
       std::printf("\n%s, %zu vertices, noise sigma = %.1f x mean edge (%.4g)\n\n", name,
                   clean.num_vertices(), sigma, edge);
-      std::printf("| method | normal error (deg) | vertex distance / mean edge | seconds |\n");
-      std::printf("|---|---:|---:|---:|\n");
+      std::printf(
+          "| method | normal error (deg) | vertex distance / mean edge | crease angle change "
+          "(deg) | seconds |\n");
+      std::printf("|---|---:|---:|---:|---:|\n");
       const auto row = [&](const std::string& method, const Positions& p, double seconds) {
         const Error e = error(clean, p, edge);
-        std::printf("| %s | %.2f | %.3f | %.3f |\n", method.c_str(), e.degrees, e.distance,
-                    seconds);
+        std::printf("| %s | %.2f | %.3f | %.1f | %.3f |\n", method.c_str(), e.degrees, e.distance,
+                    e.crease, seconds);
       };
       row("noisy", noisy.positions(), 0.0);
       {
@@ -197,7 +235,7 @@ int main(int argc, char** argv) {
         double atlas_s = 0.0;
         const Positions p = ours(noisy, edge, oo, atlas_s);
         row("ours (bilateral on the chart grids)", p, t.seconds());
-        std::printf("|   of which atlas and grids | | | %.3f |\n", atlas_s);
+        std::printf("|   of which atlas and grids | | | | %.3f |\n", atlas_s);
       }
       // The time step is an area (the flow moves by about t × the mean curvature): three
       // steps a decade apart, each row its own.

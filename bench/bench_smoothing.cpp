@@ -1,5 +1,5 @@
 // Bilateral smoothing iterations on the dragon's chart grids at about 1.4 M samples
-// (--resolution 1320), 5 × 5 window, halo exchanged every iteration, at 1 and 2 threads (one
+// (--resolution 1350), 5 × 5 window, halo exchanged every iteration, at 1 and 2 threads (one
 // task arena for the run): the plain filter of Fleishman et al. (normal_iterations 0, the
 // paper's target of 7 it/s on its GPU) and the default with two passes of the normal filter.
 //   build/release/bench/bench_smoothing [--benchmark_filter=...]
@@ -22,7 +22,7 @@ const pde::ChartGrids& dragon() {
   static const pde::ChartGrids grids = [] {
     const Mesh mesh = io::read_mesh(std::string(RECTATLAS_SHARED_MESHES) + "/dragon.obj").mesh;
     AtlasOptions o;
-    o.chart.resolution = 1320;
+    o.chart.resolution = 1350;
     const AtlasResult made = make_atlas(mesh, o);
     pde::GridOptions go;
     go.halo = 2;

@@ -11,8 +11,8 @@
 #include <rectatlas/pde/smoothing.h>
 #include <rectatlas/pipeline/make_atlas.h>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -110,7 +110,7 @@ TEST(PdeSmoothing, NoisyPlaneBecomesFlatter) {
   std::printf("plane: %zu samples, spacing %.4g, rms height %.4g -> %.4g (x%.2f)\n", count,
               r.spacing, before, after, before / after);
   ASSERT_GT(count, 500u);
-  // Measured: 2.17 times flatter (the samples' rms height); Fleishman's update: 3.4 times, but
+  // Measured: 2.31 times flatter (the samples' rms height); Fleishman's update: 3.4 times, but
   // it rounds the cube's edges by 23°.
   EXPECT_LT(after, before / 1.8);
 }
@@ -157,7 +157,7 @@ TEST(PdeSmoothing, CubeKeepsItsEdgesAndCorners) {
 
 TEST(PdeSmoothing, NoiseFreeSphereMovesLittle) {
   // A fine UV sphere of radius 1: the mid-normal update leaves a sphere where it is (measured:
-  // 0.011 spacings mean, 0.05 most). Fleishman's filter shrinks it by about σ_c² / R an
+  // 0.012 spacings mean, 0.06 most). Fleishman's filter shrinks it by about σ_c² / R an
   // iteration: 0.39 spacings mean after 10, which this bound refuses.
   const Made m = grids_of(shapes::sphere(64, 32), RECTATLAS_TEST_ASAN ? 64 : 96);
   const pde::SmoothingResult r = pde::smooth_positions(m.grids, {});
@@ -228,8 +228,8 @@ TEST(PdeSmoothing, CliWritesItsFilesAndRefusesBadOptions) {
             0);
   const std::string obj = (dir / "demo" / "torus.obj").string();
   const std::string out = (dir / "smooth").string();
-  const test::CliRun run =
-      test::run_cli("-q smooth '" + obj + "' -o '" + out + "' --iterations 3 --sigma-range 0.05 --resolution 128");
+  const test::CliRun run = test::run_cli("-q smooth '" + obj + "' -o '" + out +
+                                         "' --iterations 3 --sigma-range 0.05 --resolution 128");
   ASSERT_EQ(run.exit_code, 0) << run.output;
   for (const char* f :
        {"smoothed.obj", "quads.obj", "geometry_image.exr", "preview.png", "report.json"})

@@ -194,11 +194,9 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
       {"samples", samples},
       {"mean_sample_spacing", r.spacing},
       {"extraordinary_vertices", grids.topology.extraordinary},
-      {"quad_mesh",
-       quad_error.empty()
-           ? nlohmann::json{{"vertices", quads.mesh.num_vertices()},
-                            {"faces", quads.mesh.num_faces()}}
-           : nlohmann::json{{"error", quad_error}}},
+      {"quad_mesh", quad_error.empty() ? nlohmann::json{{"vertices", quads.mesh.num_vertices()},
+                                                        {"faces", quads.mesh.num_faces()}}
+                                       : nlohmann::json{{"error", quad_error}}},
       {"atlas", {{"width", single.width}, {"height", single.height}}},
       {"moved",
        {{"mean", r.mean_move},
@@ -247,7 +245,7 @@ std::function<int()> add_smooth_command(CLI::App& app, const GlobalOptions& glob
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--sigma-normal", s.sigma_normal,
-                  "Width of the normal filter on |n - n_q|, 0 for 0.35 (about 20 degrees)")
+                  "Width of the normal filter on |n - n_q|, 0 for 0.2 (about 11.5 degrees)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   cmd->add_option("--normal-iterations", s.normal_iterations,

@@ -32,10 +32,9 @@ bool is_output_name(const std::string& name) {
   for (const char* n : kNames)
     if (name == n) return true;
   // The pde commands: `reaction-diffusion`, `geodesics`, `smooth`, and the report.json of each.
-  static constexpr const char* kPde[] = {"pattern.png",  "pattern.exr",  "distance.ply",
-                                         "distance.exr", "isolines.png", "path.obj",
-                                         "smoothed.obj", "quads.obj",    "geometry_image.exr",
-                                         "report.json"};
+  static constexpr const char* kPde[] = {
+      "pattern.png", "pattern.exr",  "distance.ply", "distance.exr",       "isolines.png",
+      "path.obj",    "smoothed.obj", "quads.obj",    "geometry_image.exr", "report.json"};
   for (const char* n : kPde)
     if (name == n) return true;
   // `demo` writes its built-in shape as SHAPE.obj.

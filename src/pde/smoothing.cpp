@@ -341,7 +341,7 @@ SmoothingResult smooth_positions(const ChartGrids& grids, const SmoothingOptions
                   : 0.0;
   r.sigma_spatial = o.sigma_spatial > 0.0 ? o.sigma_spatial : 0.5 * o.kernel_radius * r.spacing;
   r.sigma_range = o.sigma_range > 0.0 ? o.sigma_range : r.spacing;
-  r.sigma_normal = o.sigma_normal > 0.0 ? o.sigma_normal : 0.35;
+  r.sigma_normal = o.sigma_normal > 0.0 ? o.sigma_normal : 0.2;
   const int iterations = o.iterations > 0 ? o.iterations : 10;
   const auto inv2 = [](double s) { return s > 0.0 ? static_cast<float>(0.5 / (s * s)) : 0.0F; };
   const Widths wd{inv2(r.sigma_spatial), inv2(r.sigma_range), inv2(r.sigma_normal)};
@@ -369,8 +369,8 @@ SmoothingResult smooth_positions(const ChartGrids& grids, const SmoothingOptions
       exchange3(plan, m, 0.0F);
       std::swap(n, m);
     }
-    r.per_iteration.push_back(move_samples(su, wd, o.method == SmoothingMethod::kMidNormal,
-                                           p.cptr(), n.cptr(), q.ptr()));
+    r.per_iteration.push_back(
+        move_samples(su, wd, o.method == SmoothingMethod::kMidNormal, p.cptr(), n.cptr(), q.ptr()));
     sync3(plan, q);
     exchange3(plan, q, kFar);
     std::swap(p, q);

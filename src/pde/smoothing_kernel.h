@@ -60,7 +60,8 @@ RECTATLAS_ROW_CLONES inline void central_normals(ConstXyz p, std::size_t s, std:
   float *ox = out.x + s, *oy = out.y + s, *oz = out.z + s;
   for (std::size_t i = 0; i < n; ++i) {
     const auto e = static_cast<std::ptrdiff_t>(i) + 1, w = e - 2;
-    const auto u = static_cast<std::ptrdiff_t>(i) + stride, d = static_cast<std::ptrdiff_t>(i) - stride;
+    const auto u = static_cast<std::ptrdiff_t>(i) + stride,
+               d = static_cast<std::ptrdiff_t>(i) - stride;
     const float ax = px[e] - px[w], ay = py[e] - py[w], az = pz[e] - pz[w];
     const float bx = px[u] - px[d], by = py[u] - py[d], bz = pz[u] - pz[d];
     const float cx = ay * bz - az * by, cy = az * bx - ax * bz, cz = ax * by - ay * bx;
@@ -74,9 +75,10 @@ RECTATLAS_ROW_CLONES inline void central_normals(ConstXyz p, std::size_t s, std:
 
 //! One window offset `off` (in slots) of the normal filter over n slots from s:
 //! acc += W_c(|p − q|) W_n(|n − n_q|) n_q, ac = 1 / 2σ_c², an = 1 / 2σ_n².
-RECTATLAS_ROW_CLONES inline void normal_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n, std::ptrdiff_t off,
-                        float ac, float an, float* __restrict ax, float* __restrict ay,
-                        float* __restrict az) {
+RECTATLAS_ROW_CLONES inline void normal_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n,
+                                             std::ptrdiff_t off, float ac, float an,
+                                             float* __restrict ax, float* __restrict ay,
+                                             float* __restrict az) {
   const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;
   const float *nx = nrm.x + s, *ny = nrm.y + s, *nz = nrm.z + s;
   const float *qx = px + off, *qy = py + off, *qz = pz + off;
@@ -94,9 +96,10 @@ RECTATLAS_ROW_CLONES inline void normal_pass(ConstXyz p, ConstXyz nrm, std::size
 
 //! One window offset of the position filter: with t = |q − p| and h = n · (q − p),
 //! sw += W_c(t) W_s(h), swh += W_c(t) W_s(h) h; as = 1 / 2σ_s².
-RECTATLAS_ROW_CLONES inline void position_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n,
-                          std::ptrdiff_t off, float ac, float as, float* __restrict sw,
-                          float* __restrict swh) {
+RECTATLAS_ROW_CLONES inline void position_pass(ConstXyz p, ConstXyz nrm, std::size_t s,
+                                               std::size_t n, std::ptrdiff_t off, float ac,
+                                               float as, float* __restrict sw,
+                                               float* __restrict swh) {
   const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;
   const float *nx = nrm.x + s, *ny = nrm.y + s, *nz = nrm.z + s;
   const float *qx = px + off, *qy = py + off, *qz = pz + off;
@@ -113,9 +116,9 @@ RECTATLAS_ROW_CLONES inline void position_pass(ConstXyz p, ConstXyz nrm, std::si
 //! h = ½ (n + n_q) · (q − p) (0 for any two points of a sphere, of a plane, and for a point of a
 //! crease and a neighbour on one of its faces when n is that face's normal),
 //! w = W_c(t) W_s(h) W_n(|n − n_q|): sw += w, swh += w h.
-RECTATLAS_ROW_CLONES inline void plane_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n, std::ptrdiff_t off,
-                       float ac, float as, float an, float* __restrict sw,
-                       float* __restrict swh) {
+RECTATLAS_ROW_CLONES inline void plane_pass(ConstXyz p, ConstXyz nrm, std::size_t s, std::size_t n,
+                                            std::ptrdiff_t off, float ac, float as, float an,
+                                            float* __restrict sw, float* __restrict swh) {
   const float *px = p.x + s, *py = p.y + s, *pz = p.z + s;
   const float *nx = nrm.x + s, *ny = nrm.y + s, *nz = nrm.z + s;
   const float *qx = px + off, *qy = py + off, *qz = pz + off;

@@ -46,11 +46,11 @@ struct SmoothingOptions {
   //! σ_s in surface units (offsets along the normal much larger than this are features, kept);
   //! 0: one mean sample spacing.
   double sigma_range = 0.0;
-  //! σ_n of the normal filter, on |n − n_q| (2 sin(θ/2) for normals θ apart); 0: 0.35 (about 20°).
+  //! σ_n of the normal filter, on |n − n_q| (2 sin(θ/2) for normals θ apart); 0: 0.2 (about 11.5°).
   double sigma_normal = 0.0;
   //! Passes of the normal filter per iteration; 0 moves along the grid normals (Fleishman's
   //! filter as published).
-  int normal_iterations = 2;
+  int normal_iterations = 4;
   //! r: the window is (2r + 1)² samples, 1 … the grids' halo (2: 5 × 5).
   int kernel_radius = 2;
   //! Called after each iteration with (iterations done, iterations): false stops there.
