@@ -1,7 +1,7 @@
 // Bilateral smoothing iterations on the dragon's chart grids at about 1.4 M samples
 // (--resolution 1350), 5 × 5 window, halo exchanged every iteration, at 1 and 2 threads (one
 // task arena for the run): the plain filter of Fleishman et al. (normal_iterations 0, the
-// paper's target of 7 it/s on its GPU) and the default with two passes of the normal filter.
+// paper's target of 7 it/s on its GPU) and the default with four passes of the normal filter.
 //   build/release/bench/bench_smoothing [--benchmark_filter=...]
 
 #include <rectatlas/io/read.h>
@@ -57,7 +57,7 @@ void BM_SmoothingIteration(benchmark::State& state) {
 BENCHMARK(BM_SmoothingIteration)
     ->Args({1, 0})
     ->Args({2, 0})
-    ->Args({2, 2})
+    ->Args({2, 4})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(2);
