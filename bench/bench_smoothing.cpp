@@ -1,7 +1,8 @@
 // Bilateral smoothing iterations on the dragon's chart grids at about 1.4 M samples
 // (--resolution 1350), 5 × 5 window, halo exchanged every iteration, at 1 and 2 threads (one
-// task arena for the run): the plain filter of Fleishman et al. (normal_iterations 0, the
-// paper's target of 7 it/s on its GPU) and the default with four passes of the normal filter.
+// task arena for the run): the plain filter of Fleishman et al. (grid normals, the paper's 7 it/s
+// on its GPU), the mid-normal update on grid normals, and the default (the mid-normal update
+// after four passes of the normal filter).
 //   build/release/bench/bench_smoothing [--benchmark_filter=...]
 
 #include <rectatlas/io/read.h>
@@ -32,12 +33,15 @@ const pde::ChartGrids& dragon() {
   return grids;
 }
 
-// range(0): threads; range(1): normal filter passes. Timed: the iterations alone, 10 a run.
+// range(0): threads; range(1): normal filter passes; range(2): 1 for Fleishman's update, 0 for
+// the mid-normal one. Timed: the iterations alone, 10 a run.
 void BM_SmoothingIteration(benchmark::State& state) {
   const pde::ChartGrids& g = dragon();
   pde::SmoothingOptions o;
   o.iterations = 10;
   o.normal_iterations = static_cast<int>(state.range(1));
+  o.method =
+      state.range(2) != 0 ? pde::SmoothingMethod::kFleishman : pde::SmoothingMethod::kMidNormal;
   tbb::task_arena arena(static_cast<int>(state.range(0)));
   arena.execute([&] {
     for (auto _ : state) {
@@ -55,9 +59,11 @@ void BM_SmoothingIteration(benchmark::State& state) {
                          benchmark::Counter::kIsIterationInvariantRate);
 }
 BENCHMARK(BM_SmoothingIteration)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({2, 4})
+    ->Args({1, 0, 1})
+    ->Args({2, 0, 1})
+    ->Args({1, 0, 0})
+    ->Args({2, 0, 0})
+    ->Args({2, 4, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseManualTime()
     ->Iterations(2);
