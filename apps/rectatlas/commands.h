@@ -95,6 +95,8 @@ std::function<int()> add_reaction_diffusion_command(CLI::App& app, const GlobalO
 std::function<int()> add_geodesics_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `quad-mesh` (the atlas's quad mesh and its Catmull–Clark refinement, paper §7).
 std::function<int()> add_quad_mesh_command(CLI::App& app, const GlobalOptions& global);
+//! Adds `smooth` (bilateral smoothing of the geometry image, paper §7).
+std::function<int()> add_smooth_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 
