@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <span>
 #include <unordered_map>
 
 namespace rectatlas::pde {
@@ -47,6 +48,17 @@ Faces cell_faces(const TexelTopology& t, std::span<const int> stride,
         for (std::int64_t j = j0; j < j1; ++j) visit(i1, j);
         for (std::int64_t i = i1; i > i0; --i) visit(i, j1);
         for (std::int64_t j = j1; j > j0; --j) visit(i0, j);
+        // A chart corner whose two sides are glued to each other (a cone of one quadrant, on
+        // coarse atlases) folds its cell onto itself: no polygon mesh has that cell.
+        const auto cell = std::span(faces.corners).subspan(faces.start.back());
+        for (std::size_t a = 0; a < cell.size(); ++a)
+          for (std::size_t b = a + 1; b < cell.size(); ++b)
+            if (cell[a] == cell[b])
+              throw MethodError(fmt::format(
+                  "quad mesh: chart {}'s cell ({}, {}) holds surface sample {} twice (a corner "
+                  "whose two sides are glued: a cone of one quadrant; a higher resolution may "
+                  "avoid it)",
+                  k, i0, j0, cell[a]));
         faces.start.push_back(static_cast<std::uint32_t>(faces.corners.size()));
         faces.chart.push_back(k);
       }

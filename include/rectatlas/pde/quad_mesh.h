@@ -65,8 +65,9 @@ struct QuadMeshResult {
 
 //! The quad mesh of the chart grids with these core positions (grids.positions, or a smoothed
 //! copy of them: the same layout).
-//! \throws UsageError for invalid options or a field of another layout; MethodError at an
-//! interior corner star of valence 1 (a cone of one quadrant: no polygon exists there).
+//! \throws UsageError for invalid options or a field of another layout; MethodError at a
+//! cell that holds a sample twice (a chart corner whose two sides are glued to each other, a
+//! cone of one quadrant, which coarse atlases can have: no polygon mesh has that cell).
 QuadMeshResult quad_mesh(const ChartGrids& grids, const ChartField<Eigen::Vector3d>& positions,
                          const QuadMeshOptions& options = {});
 
