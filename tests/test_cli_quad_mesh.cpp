@@ -21,10 +21,7 @@ namespace fs = std::filesystem;
 
 const std::string kSpot = std::string(RECTATLAS_SHARED_MESHES) + "/spot.obj";
 
-// The reader triangulates polygons by ear clipping, which on a few of the n-gons (where a chart
-// corner lies on another chart's side, three of the ring's samples are nearly collinear) makes
-// zero-area triangles and drops them: the n-gon mesh read back keeps its vertices, genus and
-// manifoldness; the all-quad mesh keeps everything, boundary loops included.
+// The n-gons and the all-quad mesh, read back through the reader's triangulation and repair.
 class CliQuadMesh : public testing::TestWithParam<const char*> {};
 
 TEST_P(CliQuadMesh, WritesTheOutputContract) {
@@ -49,14 +46,11 @@ TEST_P(CliQuadMesh, WritesTheOutputContract) {
     EXPECT_EQ(back.report.vertices_welded, 0u) << f;
     EXPECT_EQ(back.report.input.nonmanifold_edges, 0u) << f;
     EXPECT_EQ(back.report.input.polygons, q["faces"].get<std::size_t>()) << f;
-    const bool all_quads = std::string(GetParam()).find("triangulate") != std::string::npos;
-    EXPECT_LE(back.report.faces_removed, all_quads ? 0u : 4u) << f;
+    EXPECT_EQ(back.report.faces_removed, 0u) << f;
     EXPECT_EQ(back.mesh.num_vertices(), q["vertices"].get<std::size_t>()) << f;
     const mesh::Topology t = mesh::topology(back.mesh);
     EXPECT_EQ(t.genus, 0) << f;
-    if (all_quads) {
-      EXPECT_EQ(t.boundary_loops, 0u) << f;
-    }
+    EXPECT_EQ(t.boundary_loops, 0u) << f;
   }
 }
 

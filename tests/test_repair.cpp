@@ -49,6 +49,25 @@ TEST(Repair, PolygonsAreTriangulatedKeepingAreaAndOrientation) {
   for (Face f : r.mesh.faces()) EXPECT_GT(mesh::face_normal(r.mesh, f).z(), 0.99);
 }
 
+TEST(Repair, PolygonsWithStraightCornersGetNoFlatTriangles) {
+  // An n-gon of spot's quad mesh at 256 texels (the ring around a sample of valence 3): its
+  // corner 4 is straight, three samples along a texel row of one flat triangle. Ear clipping
+  // alone ended with a flat triangle, which repair dropped, leaving a hole.
+  const auto soup = make_soup({{0.18424530914487083, -0.62289270875906322, 0.65843487650645594},
+                               {0.17800982954969199, -0.63215936025290953, 0.66217447174728927},
+                               {0.16972002921142482, -0.62343946759837832, 0.6624182448402417},
+                               {0.16765751006108826, -0.61190997121866664, 0.66022621834386719},
+                               {0.17620601243761541, -0.61144178348954625, 0.65800281500123903},
+                               {0.18475451481414257, -0.61097359576042587, 0.65577941165861087}},
+                              {{0, 1, 2, 3, 4, 5}});
+  const auto r = mesh::repair(soup);
+  EXPECT_EQ(r.report.input.zero_area_faces, 0U);
+  EXPECT_EQ(r.mesh.num_faces(), 4U);
+  const mesh::Topology t = mesh::topology(r.mesh);
+  EXPECT_EQ(t.boundary_loops, 1U);
+  EXPECT_EQ(t.boundary_edges, 6U);
+}
+
 TEST(Repair, DegenerateRepeatedAndDuplicateFacesAreRemovedAndCounted) {
   auto p = kSquare;
   p.push_back({0.5, 0, 0});  // on edge 0-1: triangle (0, 4, 1) has zero area

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -14,6 +15,48 @@ bool inside_triangle(const Eigen::Vector2d& p, const Eigen::Vector2d& a, const E
                      const Eigen::Vector2d& c) {
   return mesh::orient2(a, b, p) >= 0.0 && mesh::orient2(b, c, p) >= 0.0 &&
          mesh::orient2(c, a, p) >= 0.0;
+}
+
+// Ear clipping never cuts an ear at a straight corner, but what remains may end as three
+// collinear corners (a polygon with points along a straight row, as the n-gons of a quad mesh):
+// such a triangle's long edge is flipped with the triangle across it, where both new triangles
+// turn the polygon's way.
+void flip_flat_triangles(std::span<const Eigen::Vector3d> points, const Eigen::Vector3d& normal,
+                         std::vector<std::array<Index, 3>>& out, std::size_t first) {
+  const auto turns = [&](Index a, Index b, Index c) {
+    return (points[b] - points[a]).cross(points[c] - points[a]).dot(normal);
+  };
+  for (std::size_t pass = 0; pass < out.size() - first; ++pass) {
+    bool flipped = false;
+    for (std::size_t t = first; t < out.size(); ++t) {
+      auto tri = out[t];
+      double longest = 0.0;
+      int at = 0;  // the corner opposite the longest edge goes in the middle
+      for (int k = 0; k < 3; ++k) {
+        const double l = (points[tri[(k + 2) % 3]] - points[tri[k]]).squaredNorm();
+        if (l > longest) {
+          longest = l;
+          at = (k + 1) % 3;
+        }
+      }
+      std::rotate(tri.begin(), tri.begin() + (at + 2) % 3, tri.end());
+      const auto [a, b, c] = tri;
+      if ((points[b] - points[a]).cross(points[c] - points[a]).norm() > 1e-12 * longest) continue;
+      for (std::size_t u = first; u < out.size(); ++u) {
+        const auto& o = out[u];
+        int k = 0;
+        while (k < 3 && !(o[k] == a && o[(k + 1) % 3] == c)) ++k;
+        if (u == t || k == 3) continue;
+        const Index x = o[(k + 2) % 3];
+        if (turns(a, b, x) <= 0.0 || turns(b, c, x) <= 0.0) break;
+        out[t] = {a, b, x};
+        out[u] = {b, c, x};
+        flipped = true;
+        break;
+      }
+    }
+    if (!flipped) return;
+  }
 }
 
 }  // namespace
@@ -67,6 +110,7 @@ bool triangulate_polygon(std::span<const Eigen::Vector3d> points,
   }
   if (ring.size() == 3) {
     out.push_back({ring[0], ring[1], ring[2]});
+    flip_flat_triangles(points, normal, out, first_out);
     return true;
   }
   out.resize(first_out);
