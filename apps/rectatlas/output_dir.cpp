@@ -31,10 +31,12 @@ bool is_output_name(const std::string& name) {
       "stretch.png",  "preview.png",   "mesh.glb",   "positions.exr", "normals.exr"};
   for (const char* n : kNames)
     if (name == n) return true;
-  // The pde commands: `reaction-diffusion`, `geodesics`, `smooth`, and the report.json of each.
+  // The pde commands: `reaction-diffusion`, `geodesics`, `smooth`, `quad-mesh`, and the
+  // report.json of each.
   static constexpr const char* kPde[] = {
-      "pattern.png", "pattern.exr",  "distance.ply", "distance.exr",       "isolines.png",
-      "path.obj",    "smoothed.obj", "quads.obj",    "geometry_image.exr", "report.json"};
+      "pattern.png",    "pattern.exr",        "distance.ply", "distance.exr", "isolines.png",
+      "path.obj",       "smoothed.obj",       "quads.obj",    "quads.ply",    "subdivided.obj",
+      "subdivided.png", "geometry_image.exr", "report.json"};
   for (const char* n : kPde)
     if (name == n) return true;
   // `demo` writes its built-in shape as SHAPE.obj.
