@@ -38,23 +38,14 @@
 #include <vector>
 
 #include "cgal_geodesics.h"
+#include "normal_noise.h"
 
 namespace {
 
 using namespace rectatlas;
 using Positions = std::vector<Eigen::Vector3d>;
 
-double gauss(std::uint64_t index) {
-  const auto uniform = [](std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    z ^= z >> 31;
-    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
-  };
-  const double u = uniform(2 * index * 0x9E3779B97F4A7C15ULL + 1);
-  const double v = uniform((2 * index + 1) * 0x9E3779B97F4A7C15ULL + 7);
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
-}
+using test::gauss;
 
 double mean_edge(const Mesh& m) {
   double sum = 0.0;

@@ -29,6 +29,7 @@
 
 #include "cli_runner.h"
 #include "helpers.h"
+#include "normal_noise.h"
 
 namespace rectatlas {
 namespace {
@@ -55,19 +56,7 @@ Made grids_of(Mesh mesh, int resolution, double texels_per_unit = 0.0) {
   return m;
 }
 
-// A standard normal number from a seed and an index (splitmix64, Box–Muller): the same on
-// every platform, unlike std::normal_distribution.
-double gauss(std::uint64_t index) {
-  const auto uniform = [](std::uint64_t z) {
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    z ^= z >> 31;
-    return (static_cast<double>(z >> 11) + 0.5) * 0x1.0p-53;
-  };
-  const double u = uniform(2 * index * 0x9E3779B97F4A7C15ULL + 1);
-  const double v = uniform((2 * index + 1) * 0x9E3779B97F4A7C15ULL + 7);
-  return std::sqrt(-2.0 * std::log(u)) * std::cos(2.0 * std::numbers::pi * v);
-}
+using test::gauss;
 
 bool same_bits(const pde::ChartField<Eigen::Vector3d>& a,
                const pde::ChartField<Eigen::Vector3d>& b) {

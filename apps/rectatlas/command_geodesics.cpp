@@ -246,12 +246,11 @@ int run_geodesics(GeodesicsOptions& opt, const GlobalOptions& global) {
 
 std::function<int()> add_geodesics_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<GeodesicsOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "geodesics",
+  CLI::App* cmd = add_pde_command(
+      app, "geodesics",
       "Geodesic distance by fast marching on the chart grids (paper §7): DIR/distance.ply, "
-      "distance.exr, isolines.png, path.obj, report.json");
-  add_pde_input_options(*cmd, opt->input);
-  cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
+      "distance.exr, isolines.png, path.obj, report.json",
+      opt->input, opt->out_dir);
   cmd->add_option("--source", opt->sources,
                   "Source vertices, 0-based indices in the input file's order (V[,V...])")
       ->required()

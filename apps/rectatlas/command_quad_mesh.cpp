@@ -254,12 +254,11 @@ int run_quad_mesh(QuadMeshCliOptions& opt, const GlobalOptions& global) {
 
 std::function<int()> add_quad_mesh_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<QuadMeshCliOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "quad-mesh",
+  CLI::App* cmd = add_pde_command(
+      app, "quad-mesh",
       "The quad mesh the atlas encodes (paper §7): DIR/quads.obj, quads.ply, preview.png, "
-      "report.json; with --subdivide, Catmull–Clark: subdivided.obj, subdivided.png");
-  add_pde_input_options(*cmd, opt->input);
-  cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
+      "report.json; with --subdivide, Catmull–Clark: subdivided.obj, subdivided.png",
+      opt->input, opt->out_dir);
   cmd->add_option("--stride", opt->stride,
                   "Keep every S-th sample of each chart whose sizes are multiples of S")
       ->check(CLI::Range(1, 1024))

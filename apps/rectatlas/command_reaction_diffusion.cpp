@@ -184,12 +184,11 @@ int run_rd(RdCommandOptions& opt, const GlobalOptions& global) {
 
 std::function<int()> add_reaction_diffusion_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<RdCommandOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "reaction-diffusion",
+  CLI::App* cmd = add_pde_command(
+      app, "reaction-diffusion",
       "Grow a Turing or Gray-Scott pattern on the surface (paper §7): DIR/pattern.png, "
-      "pattern.exr, preview.png, mesh.glb, report.json");
-  add_pde_input_options(*cmd, opt->input);
-  cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
+      "pattern.exr, preview.png, mesh.glb, report.json",
+      opt->input, opt->out_dir);
   cmd->add_option("--model", opt->model, "turing (Turk 1991 spots) or gray-scott (stripes)")
       ->check(CLI::IsMember({"turing", "gray-scott"}))
       ->capture_default_str();

@@ -225,12 +225,11 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
 
 std::function<int()> add_smooth_command(CLI::App& app, const GlobalOptions& global) {
   auto opt = std::make_shared<SmoothCommandOptions>();
-  CLI::App* cmd = app.add_subcommand(
-      "smooth",
-      "Feature-preserving bilateral smoothing of the geometry image (paper §7): "
-      "DIR/smoothed.obj, quads.obj, geometry_image.exr, preview.png, report.json");
-  add_pde_input_options(*cmd, opt->input);
-  cmd->add_option("-o,--out", opt->out_dir, "Output folder")->required();
+  CLI::App* cmd =
+      add_pde_command(app, "smooth",
+                      "Feature-preserving bilateral smoothing of the geometry image (paper §7): "
+                      "DIR/smoothed.obj, quads.obj, geometry_image.exr, preview.png, report.json",
+                      opt->input, opt->out_dir);
   pde::SmoothingOptions& s = opt->smoothing;
   cmd->add_option("--iterations", s.iterations, "Iterations, 0 for the default (10)")
       ->check(CLI::Range(0, 1000000))

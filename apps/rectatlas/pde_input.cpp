@@ -38,6 +38,14 @@ void add_pde_input_options(CLI::App& cmd, PdeInputOptions& o) {
   add_repair_options(cmd, o.repair);
 }
 
+CLI::App* add_pde_command(CLI::App& app, const std::string& name, const std::string& description,
+                          PdeInputOptions& input, std::string& out_dir) {
+  CLI::App* cmd = app.add_subcommand(name, description);
+  add_pde_input_options(*cmd, input);
+  cmd->add_option("-o,--out", out_dir, "Output folder")->required();
+  return cmd;
+}
+
 PdeInput load_pde_input(const PdeInputOptions& o, Progress& progress) {
   const mesh::Stopwatch start;
   PdeInput in;

@@ -33,6 +33,10 @@ struct PdeInputOptions {
 //! Adds the MESH|ATLAS_DIR positional, the atlas options and the repair options.
 void add_pde_input_options(CLI::App& cmd, PdeInputOptions& options);
 
+//! Adds the pde subcommand `name`: the input options above and the required -o,--out DIR.
+CLI::App* add_pde_command(CLI::App& app, const std::string& name, const std::string& description,
+                          PdeInputOptions& input, std::string& out_dir);
+
 // NOLINTNEXTLINE(bugprone-exception-escape): nlohmann::json's noexcept move checks an invariant
 struct PdeInput {
   chart::ChartSet charts;

@@ -116,8 +116,8 @@ PolygonMesh refine_once(const PolygonMesh& m) {
       edges += x[m.face_vertices[a.next_corner[c]]];
       if (a.opposite[c] == kNone) leaving = c;
       // The corner before c in its face arrives at v.
-      std::uint32_t before = c;
-      while (a.next_corner[before] != c) before = a.next_corner[before];
+      const std::uint32_t f = a.face_of_corner[c];
+      const std::uint32_t before = c == m.face_start[f] ? m.face_start[f + 1] - 1 : c - 1;
       if (a.opposite[before] == kNone) arriving = before;
     }
     if (leaving != kNone && arriving != kNone) {
