@@ -3,7 +3,6 @@
 
 #include <rectatlas/atlas/atlas.h>
 #include <rectatlas/atlas/pictures.h>
-#include <rectatlas/atlas/texture.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/parallel.h>
 #include <rectatlas/mesh/stopwatch.h>
@@ -94,16 +93,11 @@ int run_rd(RdCommandOptions& opt, const GlobalOptions& global) {
   const mesh::Stopwatch start;
   OutputDir out(opt.out_dir, opt.input.path, opt.overwrite);
   Progress progress(global.quiet);
-  PdeInputOptions input = opt.input;
-  const int threads = usable_threads(input.atlas.chart.threads);
-  input.atlas.chart.threads = input.atlas.cluster.threads = threads;
-  const PdeInput in = load_pde_input(input, progress);
+  // load_pde_input() runs Phase I and II on the same usable threads.
+  const int threads = usable_threads(opt.input.atlas.chart.threads);
+  const PdeInput in = load_pde_input(opt.input, progress);
   const atlas::Atlas& single = in.atlas;
-  if (std::max(single.width, single.height) > atlas::kMaxTextureSide)
-    throw UsageError(
-        fmt::format("{}: the atlas is {}x{}, above the {} pixels a side the pattern "
-                    "images take; lower --resolution",
-                    opt.input.path, single.width, single.height, atlas::kMaxTextureSide));
+  require_atlas_image_fits(in, opt.input.path, "the pattern images take");
   pde::ReactionDiffusionOptions rd = opt.rd;
   rd.model = opt.model == "turing" ? pde::ReactionModel::kTuring : pde::ReactionModel::kGrayScott;
   rd.steps_kind = opt.implicit ? pde::StepKind::kImplicit : pde::StepKind::kExplicit;

@@ -3,7 +3,6 @@
 // image, the input mesh with its vertices moved onto the smoothed surface, a preview and a report.
 
 #include <rectatlas/atlas/atlas.h>
-#include <rectatlas/atlas/texture.h>
 #include <rectatlas/io/read.h>
 #include <rectatlas/io/write.h>
 #include <rectatlas/mesh/error.h>
@@ -111,16 +110,11 @@ int run_smooth(SmoothCommandOptions& opt, const GlobalOptions& global) {
   const mesh::Stopwatch start;
   OutputDir out(opt.out_dir, opt.input.path, opt.overwrite);
   Progress progress(global.quiet);
-  PdeInputOptions input = opt.input;
-  const int threads = usable_threads(input.atlas.chart.threads);
-  input.atlas.chart.threads = input.atlas.cluster.threads = threads;
-  const PdeInput in = load_pde_input(input, progress);
+  // load_pde_input() runs Phase I and II on the same usable threads.
+  const int threads = usable_threads(opt.input.atlas.chart.threads);
+  const PdeInput in = load_pde_input(opt.input, progress);
   const atlas::Atlas& single = in.atlas;
-  if (std::max(single.width, single.height) > atlas::kMaxTextureSide)
-    throw UsageError(fmt::format(
-        "{}: the atlas is {}x{}, above the {} pixels a side the geometry image takes; lower "
-        "--resolution",
-        opt.input.path, single.width, single.height, atlas::kMaxTextureSide));
+  require_atlas_image_fits(in, opt.input.path, "the geometry image takes");
   pde::SmoothingOptions so = opt.smoothing;
   so.progress = [&](int done, int total) {
     progress.fraction(static_cast<double>(done) / std::max(1, total));

@@ -1,9 +1,13 @@
 #include "pde_input.h"
 
+#include <rectatlas/atlas/texture.h>
 #include <rectatlas/mesh/error.h>
 #include <rectatlas/mesh/stopwatch.h>
 #include <rectatlas/pipeline/make_atlas.h>
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <filesystem>
 #include <numeric>
 
@@ -96,6 +100,14 @@ PdeInput load_pde_input(const PdeInputOptions& o, Progress& progress) {
   }
   in.seconds = start.seconds();
   return in;
+}
+
+void require_atlas_image_fits(const PdeInput& in, const std::string& path, const char* what) {
+  if (std::max(in.atlas.width, in.atlas.height) > atlas::kMaxTextureSide)
+    throw UsageError(
+        fmt::format("{}: the atlas is {}x{}, above the {} pixels a side {}; lower "
+                    "--resolution",
+                    path, in.atlas.width, in.atlas.height, atlas::kMaxTextureSide, what));
 }
 
 }  // namespace rectatlas::cli

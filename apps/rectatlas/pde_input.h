@@ -57,6 +57,11 @@ struct PdeInput {
   double seconds = 0.0;  //!< reading and making the atlas
 };
 
+//! \throws UsageError "PATH: the atlas is WxH, above the N pixels a side WHAT; lower
+//! --resolution" when the single atlas is larger than an atlas image may be
+//! (atlas::kMaxTextureSide).
+void require_atlas_image_fits(const PdeInput& in, const std::string& path, const char* what);
+
 //! \throws InputError (exit 3) for an unreadable mesh or a bad atlas folder; MethodError when
 //! making the atlas fails.
 PdeInput load_pde_input(const PdeInputOptions& options, Progress& progress);
