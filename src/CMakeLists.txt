@@ -140,11 +140,14 @@ rectatlas_layer(pde
     pde/catmull_clark_refine.cpp
     pde/chart_grids.cpp
     pde/differential.cpp
+    pde/fluid.cpp
+    pde/fluid_cells.cpp
     pde/grid.cpp
     pde/geodesic_path.cpp
     pde/geodesics.cpp
     pde/halo.cpp
     pde/operators.cpp
+    pde/poisson.cpp
     pde/quad_mesh.cpp
     pde/reaction_diffusion.cpp
     pde/smoothing.cpp

@@ -14,6 +14,8 @@
 #include <cstdint>
 #include <limits>
 
+#include "pde/cell_element.h"
+
 namespace rectatlas::pde {
 namespace {
 
@@ -23,26 +25,14 @@ using Eigen::Vector3d;
 // in L2; 0.01, the Delaunay diagonal alone, is 25% worse at 128 texels; the plain mean fails).
 constexpr double kTau = 1.0;
 
-// A texel cell's stiffness and lumped mass over its corners 00, 10, 01, 11, from its two
-// splittings into triangles, each triangle's linear element exact for its own metric g = JᵀJ
-// (J from its two edges along the texel axes). Linear elements reproduce linear functions on any
-// planar cell (the patch test), which the bilinear element with a one-point metric does not on a
-// non-parallelogram cell. Where the cell is close to a rectangle the two splittings are averaged,
-// so that its matrix favours neither diagonal; where it is not, the Delaunay splitting (the
-// diagonal whose opposite angles have the larger cotangent sum) takes over, because the other one
-// holds a triangle with an angle near 180° whose cotangent weights grow without bound; a
-// splitting whose two triangles face opposite ways (a non-convex cell) is never used. Such cells
-// appear where the parametrization is sheared hard near chart corners, and with them the
-// plain mean gave errors that grew as the texels shrank.
-struct Cell {
-  double k[4][4] = {};
-  double mass[4] = {};
-  bool degenerate = false;
-};
+}  // namespace
+
+namespace detail {
+namespace {
 
 // Adds the linear element of the texel triangle with corners c[0..2] (indices into the cell),
 // gradients grad[n] of their hat functions in texel units, and texel Jacobian columns xu, xv.
-void add_triangle(Cell& cell, const std::array<int, 3>& c,
+void add_triangle(CellElement& cell, const std::array<int, 3>& c,
                   const std::array<std::array<double, 2>, 3>& grad, const Vector3d& xu,
                   const Vector3d& xv) {
   const double g11 = xu.squaredNorm(), g12 = xu.dot(xv), g22 = xv.squaredNorm();
@@ -66,8 +56,22 @@ void add_triangle(Cell& cell, const std::array<int, 3>& c,
 
 double cot(const Vector3d& a, const Vector3d& b) { return a.dot(b) / a.cross(b).norm(); }
 
-Cell cell(const Vector3d& x00, const Vector3d& x10, const Vector3d& x01, const Vector3d& x11) {
-  Cell a, b;
+}  // namespace
+
+// A texel cell's stiffness and lumped mass over its corners 00, 10, 01, 11, from its two
+// splittings into triangles, each triangle's linear element exact for its own metric g = JᵀJ
+// (J from its two edges along the texel axes). Linear elements reproduce linear functions on any
+// planar cell (the patch test), which the bilinear element with a one-point metric does not on a
+// non-parallelogram cell. Where the cell is close to a rectangle the two splittings are averaged,
+// so that its matrix favours neither diagonal; where it is not, the Delaunay splitting (the
+// diagonal whose opposite angles have the larger cotangent sum) takes over, because the other one
+// holds a triangle with an angle near 180° whose cotangent weights grow without bound; a
+// splitting whose two triangles face opposite ways (a non-convex cell) is never used. Such cells
+// appear where the parametrization is sheared hard near chart corners, and with them the
+// plain mean gave errors that grew as the texels shrank.
+CellElement cell_element(const Vector3d& x00, const Vector3d& x10, const Vector3d& x01,
+                         const Vector3d& x11) {
+  CellElement a, b;
   // Split along 00–11: (00, 10, 11) and (00, 11, 01).
   add_triangle(a, {0, 1, 3}, {{{-1, 0}, {1, -1}, {0, 1}}}, x10 - x00, x11 - x10);
   add_triangle(a, {0, 3, 2}, {{{0, -1}, {1, 0}, {-1, 1}}}, x11 - x01, x01 - x00);
@@ -84,7 +88,7 @@ Cell cell(const Vector3d& x00, const Vector3d& x10, const Vector3d& x01, const V
   if (b_folds && !a_folds) wa = 1.0;
   if (a.degenerate) wa = 0.0;
   if (b.degenerate) wa = a.degenerate ? 0.5 : 1.0;
-  Cell e;
+  CellElement e;
   e.degenerate = (a.degenerate && b.degenerate) || (a_folds && b_folds);
   for (int p = 0; p < 4; ++p) {
     e.mass[p] = wa * a.mass[p] + (1 - wa) * b.mass[p];
@@ -92,6 +96,10 @@ Cell cell(const Vector3d& x00, const Vector3d& x10, const Vector3d& x01, const V
   }
   return e;
 }
+
+}  // namespace detail
+
+namespace {
 
 // K's rows: per sample, the samples of the 3 × 3 texel windows around its copies (the corners
 // of the cells at it), sorted; rows of samples one chart holds need no merging.
@@ -180,8 +188,9 @@ SurfaceOperators surface_operators(const TexelTopology& t,
     const std::int64_t w = l.width[k], h = l.height[k];
     for (std::int64_t j = 0; j < h; ++j)
       for (std::int64_t i = 0; i < w; ++i) {
-        const Cell e = cell(positions.at(k, i, j), positions.at(k, i + 1, j),
-                            positions.at(k, i, j + 1), positions.at(k, i + 1, j + 1));
+        const detail::CellElement e =
+            detail::cell_element(positions.at(k, i, j), positions.at(k, i + 1, j),
+                                 positions.at(k, i, j + 1), positions.at(k, i + 1, j + 1));
         if (e.degenerate) {
           ++degenerate[k];
           continue;
