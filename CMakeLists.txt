@@ -26,6 +26,9 @@ find_package(TBB REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(stb REQUIRED IMPORTED_TARGET stb)
+# libwebp has no CMake config on Debian: the animation encoder (mux), its decoder (demux, for the
+# tests) and the codec.
+pkg_check_modules(webp REQUIRED IMPORTED_TARGET libwebpmux libwebpdemux libwebp)
 # OpenSubdiv's CMake config is broken on Debian bookworm: its CPU library and headers directly.
 find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
 find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)

@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libfmt-dev nlohmann-json3-dev libcli11-dev libstb-dev libtinyobjloader-dev
   libtbb-dev libpng-dev libtinygltf-dev libtinyexr-dev libgtest-dev libgmock-dev libbenchmark-dev
   libosd-dev                 # OpenSubdiv: Catmull–Clark refinement of the quad meshes
+  libwebp-dev                # animated WebP of the fluid command's dye frames
   libcgal-dev libgmp-dev libmpfr-dev   # references of the geodesics and smoothing tests and benchmarks only
   clang libclang-rt-14-dev   # ASan+UBSan test build and libFuzzer
   clang-format clang-tidy    # scripts/lint.sh

@@ -163,8 +163,9 @@ rectatlas_layer(writers
   SOURCES
     writers/write_exr.cpp
     writers/write_glb.cpp
+    writers/write_webp.cpp
   DEPENDS mesh io param render cluster chart atlas
-  PRIVATE_LIBS fmt::fmt TBB::tbb tinyexr::tinyexr TinyGLTF::TinyGLTF)
+  PRIVATE_LIBS fmt::fmt TBB::tbb tinyexr::tinyexr TinyGLTF::TinyGLTF PkgConfig::webp)
 rectatlas_layer(pipeline
   SOURCES
     pipeline/canonical_frame.cpp

@@ -60,17 +60,21 @@ add_executable(rectatlas_tests
   test_pde_geodesics.cpp
   test_cli_geodesics.cpp
   test_cli_quad_mesh.cpp
+  test_writers_webp.cpp
+  test_dye_picture.cpp
   atlas_checker.cpp
   # The atlas folder reader is the CLI's; its tests call it directly.
   ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder.cpp
   ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder_json.cpp
   ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder_mesh.cpp
   ${PROJECT_SOURCE_DIR}/apps/rectatlas/atlas_folder_borders.cpp
+  # The fluid command's dye texture, likewise.
+  ${PROJECT_SOURCE_DIR}/apps/rectatlas/dye_picture.cpp
 )
 find_package(tinyexr REQUIRED)
 find_package(TinyGLTF REQUIRED)
 target_link_libraries(rectatlas_tests PRIVATE rectatlas GTest::gtest_main nlohmann_json::nlohmann_json
-                      fmt::fmt tinyexr::tinyexr TinyGLTF::TinyGLTF rectatlas_build_flags)
+                      fmt::fmt tinyexr::tinyexr TinyGLTF::TinyGLTF PkgConfig::webp rectatlas_build_flags)
 target_include_directories(rectatlas_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}
                            ${PROJECT_SOURCE_DIR}/apps/rectatlas)
 # Tests read shared meshes from ../shared/meshes beside the checkout and run the CLI binary.

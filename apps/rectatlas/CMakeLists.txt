@@ -18,6 +18,7 @@ add_executable(rectatlas_cli
   command_geodesics.cpp
   command_quad_mesh.cpp
   command_smooth.cpp
+  dye_picture.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)
 target_link_libraries(rectatlas_cli PRIVATE rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json
