@@ -18,6 +18,8 @@ add_executable(rectatlas_cli
   command_geodesics.cpp
   command_quad_mesh.cpp
   command_smooth.cpp
+  command_fluid.cpp
+  fluid_forces.cpp
   dye_picture.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)

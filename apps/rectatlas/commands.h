@@ -97,6 +97,8 @@ std::function<int()> add_geodesics_command(CLI::App& app, const GlobalOptions& g
 std::function<int()> add_quad_mesh_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `smooth` (bilateral smoothing of the geometry image, paper §7).
 std::function<int()> add_smooth_command(CLI::App& app, const GlobalOptions& global);
+//! `rectatlas fluid`: stable fluids on the surface (command_fluid.cpp).
+std::function<int()> add_fluid_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 

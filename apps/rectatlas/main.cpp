@@ -46,6 +46,7 @@ int run(int argc, char** argv) {
       {"geodesics", cli::add_geodesics_command(app, global)},
       {"quad-mesh", cli::add_quad_mesh_command(app, global)},
       {"smooth", cli::add_smooth_command(app, global)},
+      {"fluid", cli::add_fluid_command(app, global)},
   };
   // Also after the command's name: `rectatlas atlas m.obj -o d -q` as well as `rectatlas -q atlas`.
   for (CLI::App* sub : app.get_subcommands({}))

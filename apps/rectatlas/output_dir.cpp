@@ -34,11 +34,16 @@ bool is_output_name(const std::string& name) {
   // The pde commands: `reaction-diffusion`, `geodesics`, `smooth`, `quad-mesh`, and the
   // report.json of each.
   static constexpr const char* kPde[] = {
-      "pattern.png",    "pattern.exr",        "distance.ply", "distance.exr", "isolines.png",
-      "path.obj",       "smoothed.obj",       "quads.obj",    "quads.ply",    "subdivided.obj",
-      "subdivided.png", "geometry_image.exr", "report.json"};
+      "pattern.png",    "pattern.exr",    "distance.ply",   "distance.exr",
+      "isolines.png",   "path.obj",       "smoothed.obj",   "quads.obj",
+      "quads.ply",      "subdivided.obj", "subdivided.png", "geometry_image.exr",
+      "animation.webp", "dye.exr",        "velocity.exr",   "report.json"};
   for (const char* n : kPde)
     if (name == n) return true;
+  // `fluid` writes frame_000.png, frame_001.png, …
+  if (name.size() == 13 && name.starts_with("frame_") && name.ends_with(".png") &&
+      std::all_of(name.begin() + 6, name.begin() + 9, [](char c) { return c >= '0' && c <= '9'; }))
+    return true;
   // `demo` writes its built-in shape as SHAPE.obj.
   return name.ends_with(".obj") && shapes::shape_from_name(name.substr(0, name.size() - 4));
 }
