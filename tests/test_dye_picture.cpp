@@ -33,6 +33,7 @@ TEST(DyePicture, OneDyeRampAndRowFlip) {
   ASSERT_EQ(t.height, 2);
   const DyeColours c;
   EXPECT_EQ(t.at(0, 1), render::opaque_srgb8(c.background));  // atlas row 0 at the bottom
+  EXPECT_EQ(t.at(0, 1), (std::array<std::uint8_t, 4>{33, 33, 39, 255}));
   EXPECT_EQ(t.at(2, 1), render::opaque_srgb8(c.dye[0]));
   EXPECT_EQ(t.at(1, 1), expected({0.5f}));
   EXPECT_EQ(t.at(0, 0), render::opaque_srgb8(c.no_chart));

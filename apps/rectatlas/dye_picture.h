@@ -19,7 +19,9 @@ struct DyeColours {
   std::array<Eigen::Vector3f, 3> dye = {Eigen::Vector3f(1.0f, 0.35f, 0.02f),
                                         Eigen::Vector3f(0.02f, 0.6f, 1.0f),
                                         Eigen::Vector3f(0.85f, 0.03f, 0.6f)};
-  Eigen::Vector3f background{0.006f, 0.006f, 0.01f};  //!< a chart texel free of dye, near-black
+  //! A chart texel free of dye: near-black (sRGB 33, 33, 39), light enough that the shading
+  //! shows the shape where no dye is.
+  Eigen::Vector3f background{0.015f, 0.015f, 0.02f};
   Eigen::Vector3f no_chart{0.2f, 0.2f, 0.2f};  //!< mid grey (sRGB 124), as the pattern textures
 };
 

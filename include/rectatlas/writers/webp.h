@@ -17,7 +17,7 @@ namespace rectatlas::io {
 
 struct WebpOptions {
   int frame_ms = 80;      //!< display time per frame in milliseconds, 1 .. 2²⁴ − 1
-  bool lossless = false;  //!< lossy by default (dye pictures compress 10× better)
+  bool lossless = false;  //!< lossy by default: dye previews come out about 9× smaller
   float quality = 80.0f;  //!< lossy quality 0 .. 100; lossless: effort, 100 the smallest file
   int loop_count = 0;     //!< the loops a player shows, 0 .. 65535; 0: loop forever
 };
