@@ -19,7 +19,7 @@ namespace {
 using Eigen::Vector3d;
 
 // Defaults of a jet given without them, in D units.
-constexpr double kStrength = 2.0, kRadius = 0.08;
+constexpr double kStrength = 8.0, kRadius = 0.07;
 
 Vector3d vertex_position(long long n, std::span<const Vector3d> vertices, const std::string& who) {
   if (n < 0 || static_cast<std::size_t>(n) >= vertices.size())

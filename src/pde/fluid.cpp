@@ -196,8 +196,7 @@ FluidStepStats FluidSolver::step() {
     traces += n;
   };
 
-  fluid::reconstruct(s, s.u);
-  fluid::trace_velocity(s);
+  fluid::reconstruct(s, s.u, &s.v);
   s.seconds.reconstruct += lap.lap();
 
   // Dye: each owner sample's back-trace, the dyes bilinear at its foot; the copies follow.
@@ -293,11 +292,10 @@ FluidStepStats FluidSolver::step() {
   }
   s.seconds.forces += lap.lap();
 
-  stats = [&] {
-    FluidStepStats p = project();
-    p.viscosity_iterations = stats.viscosity_iterations;
-    return p;
-  }();
+  fluid::weak_divergence(s, s.rhs);
+  stats.divergence_before = fluid::divergence_norm(g.operators, s.rhs);
+  stats.poisson = s.poisson->solve(s.rhs, s.pressure);
+  fluid::subtract_gradient(s, s.pressure);
   s.seconds.projection += lap.lap();
   s.counts = {traces.load(), side.load(), corner.load(), vertex.load(), boundary.load()};
   s.time += dt;
@@ -402,8 +400,7 @@ Vector3d FluidSolver::position(const ChartPoint& p) const {
 
 ChartPoint FluidSolver::back_trace(const ChartPoint& from, double dt) const {
   State& s = *s_;
-  fluid::reconstruct(s, s.u);
-  fluid::trace_velocity(s);
+  fluid::reconstruct(s, s.u, &s.v);
   fluid::Counters c;
   const ChartPoint out = fluid::back_trace(s, from, dt, c);
   s.counts.traces += 1;

@@ -16,12 +16,20 @@ namespace rectatlas::pde::fluid {
 namespace {
 
 using Eigen::Vector3d;
-using Eigen::Vector4d;
+
+// Each shared sample's owner slot gets the sum over its copies, in the halo plan's order, and
+// every copy the owner's total: the same sums on any thread count.
+template <class T>
+void add_copies(const FluidSolver::State& s, ChartField<T>& out) {
+  const HaloPlan& plan = s.grids->halo;
+  for (std::size_t n = 0; n < plan.sync_dst.size(); ++n)
+    out.values[plan.sync_src[n]] += out.values[plan.sync_dst[n]];
+  sync(plan, out);
+}
 
 // out(slot) = Σ of contribution(cell, corner) over the cells around each core slot in its chart
-// (corner 0 … 3: the slot is the cell's 00, 10, 01 or 11), then over the copies of each shared
-// sample in the halo plan's order, the owner's total copied to every copy: the same sums on any
-// thread count.
+// (corner 0 … 3: the slot is the cell's 00, 10, 01 or 11), then, `across_charts`, over the copies
+// of each shared sample (add_copies).
 template <class T, class Fn>
 void gather(const FluidSolver::State& s, ChartField<T>& out, Fn&& contribution,
             bool across_charts = true) {
@@ -39,11 +47,7 @@ void gather(const FluidSolver::State& s, ChartField<T>& out, Fn&& contribution,
       row[i] = sum;
     }
   });
-  if (!across_charts) return;
-  const HaloPlan& plan = s.grids->halo;
-  for (std::size_t n = 0; n < plan.sync_dst.size(); ++n)
-    out.values[plan.sync_src[n]] += out.values[plan.sync_dst[n]];
-  sync(plan, out);
+  if (across_charts) add_copies(s, out);
 }
 
 // Q d for every cell, into s.cell_scratch.
@@ -106,58 +110,48 @@ void set_up_cells(FluidSolver::State& s) {
     }
   });
   s.v = ChartField<Eigen::Vector2f>(g.layout);
-  s.slot_scratch = ChartField<Vector4d>(g.layout);
+  s.slot_scratch = ChartField<Vector6d>(g.layout);
   s.scalar_scratch = ChartField<double>(g.layout);
 }
 
-void reconstruct(const FluidSolver::State& s, ChartField<Vector3d>& out) {
+void reconstruct(const FluidSolver::State& s, ChartField<Vector3d>& out,
+                 ChartField<Eigen::Vector2f>* texel) {
   cell_products(s);
-  // A_c U_c = J E^T Q d (E^T Q d / A are the cell's texel components).
-  mesh::parallel_for(s.d.size(), 4096, [&](std::size_t c) {
-    const Vector3d& qd = s.cell_scratch[c];
-    const auto& j = s.jacobian[c];
-    const double a = qd[0] + qd[2], b = qd[1] + qd[2];
-    s.cell_scratch[c] = {j[0] * a + j[3] * b, j[1] * a + j[4] * b, j[2] * a + j[5] * b};
-  });
-  gather(s, s.slot_scratch, [&](std::size_t c, int) {
-    const Vector3d& v = s.cell_scratch[c];
-    return Vector4d(v[0], v[1], v[2], s.area[c]);
-  });
-  const GridLayout& l = *s.grids->layout;
-  mesh::parallel_for(s.slot_rows.size(), 4, [&](std::size_t r) {
-    const auto k = static_cast<Index>(s.slot_rows[r][0]);
-    const std::int64_t j = s.slot_rows[r][1];
-    const std::size_t first = l.index(k, 0, j);
-    for (std::int64_t i = 0; i <= l.width[k]; ++i) {
-      const Vector4d& v = s.slot_scratch.values[first + static_cast<std::size_t>(i)];
-      out.values[first + static_cast<std::size_t>(i)] =
-          v[3] > 0.0 ? Vector3d(v.head<3>() / v[3]) : Vector3d::Zero();
-    }
-  });
-}
-
-void trace_velocity(FluidSolver::State& s) {
-  // Per slot, the area-weighted mean of its own chart's cells' texel components E^T Q d / A: one-
-  // sided on a chart's sides, so that a trace follows each chart's own frame up to its border
-  // (3-D averages across a crease would shorten the vector in both frames).
-  cell_products(s);
+  // Per cell (E^T Q d, A): its texel components times its area. Per slot their sums over its own
+  // chart's cells give the trace velocity (one-sided on a chart's sides, so a trace follows each
+  // chart's own frame up to its border; 3-D means across a crease would shorten the vector in
+  // both frames); the 3-D velocity J E^T Q d / A summed over every chart's cells at a sample
+  // gives u.
   gather(
       s, s.slot_scratch,
       [&](std::size_t c, int) {
         const Vector3d& qd = s.cell_scratch[c];
-        return Vector4d(qd[0] + qd[2], qd[1] + qd[2], 0.0, s.area[c]);
+        const auto& j = s.jacobian[c];
+        const double a = qd[0] + qd[2], b = qd[1] + qd[2];
+        Vector6d v;
+        v << j[0] * a + j[3] * b, j[1] * a + j[4] * b, j[2] * a + j[5] * b, a, b, s.area[c];
+        return v;
       },
       false);
   const GridLayout& l = *s.grids->layout;
-  mesh::parallel_for(s.slot_rows.size(), 4, [&](std::size_t r) {
-    const auto k = static_cast<Index>(s.slot_rows[r][0]);
-    const std::size_t first = l.index(k, 0, s.slot_rows[r][1]);
-    for (std::size_t n = first; n <= first + static_cast<std::size_t>(l.width[k]); ++n) {
-      const Vector4d& v = s.slot_scratch.values[n];
-      s.v.values[n] = v[3] > 0.0 ? Eigen::Vector2f(static_cast<float>(v[0] / v[3]),
-                                                   static_cast<float>(v[1] / v[3]))
-                                 : Eigen::Vector2f::Zero();
-    }
+  const auto rows = [&](auto&& fn) {
+    mesh::parallel_for(s.slot_rows.size(), 4, [&](std::size_t r) {
+      const auto k = static_cast<Index>(s.slot_rows[r][0]);
+      const std::size_t first = l.index(k, 0, s.slot_rows[r][1]);
+      for (std::size_t n = first; n <= first + static_cast<std::size_t>(l.width[k]); ++n) fn(n);
+    });
+  };
+  if (texel != nullptr)
+    rows([&](std::size_t n) {
+      const Vector6d& v = s.slot_scratch.values[n];
+      texel->values[n] = v[5] > 0.0 ? Eigen::Vector2f(static_cast<float>(v[3] / v[5]),
+                                                      static_cast<float>(v[4] / v[5]))
+                                    : Eigen::Vector2f::Zero();
+    });
+  add_copies(s, s.slot_scratch);
+  rows([&](std::size_t n) {
+    const Vector6d& v = s.slot_scratch.values[n];
+    out.values[n] = v[5] > 0.0 ? Vector3d(v.head<3>() / v[5]) : Vector3d::Zero();
   });
 }
 

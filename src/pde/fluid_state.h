@@ -39,7 +39,7 @@ struct FluidSolver::State {
   std::array<ChartField<double>, kMaxDyes> dye, dye_next;
   // Scratch of the cell → sample transfers.
   mutable std::vector<Eigen::Vector3d> cell_scratch;
-  mutable ChartField<Eigen::Vector4d> slot_scratch;
+  mutable ChartField<Eigen::Matrix<double, 6, 1>> slot_scratch;
   mutable ChartField<double> scalar_scratch;
   //! Rows of core slots (chart, j) and of cells, the units of the parallel loops.
   std::vector<std::array<std::int64_t, 2>> slot_rows, cell_rows;
@@ -77,12 +77,13 @@ struct Counters {
 
 // The cells' geometry and the trace's corner rules, once.
 void set_up_cells(FluidSolver::State& s);
-// The velocity at the samples from the cells' d (copies equal; halo untouched).
-void reconstruct(const FluidSolver::State& s, ChartField<Eigen::Vector3d>& out);
+using Vector6d = Eigen::Matrix<double, 6, 1>;
+// The velocity at the samples from the cells' d (copies equal; halo untouched), and when
+// `texel` is given the trace velocity there in each chart's texel frame.
+void reconstruct(const FluidSolver::State& s, ChartField<Eigen::Vector3d>& out,
+                 ChartField<Eigen::Vector2f>* texel = nullptr);
 // B d per surface sample (the weak divergence, K's sign: B D = K) into s.rhs.
 void weak_divergence(const FluidSolver::State& s, std::vector<double>& out);
-// s.v from s.u.
-void trace_velocity(FluidSolver::State& s);
 // d −= D p.
 void subtract_gradient(FluidSolver::State& s, const std::vector<double>& p);
 // √(Σ b² / M) over the samples with mass.

@@ -41,8 +41,8 @@ inline const SideRun* run_at(const FluidSolver::State& s, Index k, int side, dou
   return nullptr;
 }
 
-inline ChartPoint locate(const FluidSolver::State& s, Index k, Vector2d p, Vector2d move,
-                         int& turns, Counters& c) {
+inline ChartPoint locate_across(const FluidSolver::State& s, Index k, Vector2d p, Vector2d move,
+                                int& turns, Counters& c) {
   const GridLayout& l = *s.grids->layout;
   // The segment from a (in chart k) to b, unfolded chart by chart: where it leaves a chart it
   // goes on in the neighbour across the run there, so a trace past a chart corner goes round it
@@ -93,6 +93,19 @@ inline ChartPoint locate(const FluidSolver::State& s, Index k, Vector2d p, Vecto
   }
 }
 
+// The common case, a point that stays in its chart, without the loop.
+inline ChartPoint locate(const FluidSolver::State& s, Index k, const Vector2d& p,
+                         const Vector2d& move, int& turns, Counters& c) {
+  const Vector2d b = p + move;
+  const GridLayout& l = *s.grids->layout;
+  if (b[0] >= 0.0 && b[1] >= 0.0 && b[0] <= static_cast<double>(l.width[k]) &&
+      b[1] <= static_cast<double>(l.height[k])) {
+    turns = 0;
+    return {k, b};
+  }
+  return locate_across(s, k, p, move, turns, c);
+}
+
 inline std::size_t cell_at(const FluidSolver::State& s, const ChartPoint& p) {
   const GridLayout& l = *s.grids->layout;
   const std::int64_t w = l.width[p.chart], h = l.height[p.chart];
@@ -141,7 +154,7 @@ inline Vector2d texel_velocity(const FluidSolver::State& s, const ChartPoint& p)
 }
 
 // Substeps of at most this many texels, so that each midpoint step sees a nearly linear field.
-inline constexpr double kSubstep = 2.0;
+inline constexpr double kSubstep = 3.0;
 inline constexpr int kMaxSubsteps = 8;
 
 inline ChartPoint back_trace(const FluidSolver::State& s, const ChartPoint& from, double dt,

@@ -93,7 +93,9 @@ struct ChartPoint {
 
 struct FluidStepStats {
   double divergence_before = 0.0;  //!< area-weighted L2 norm of the divergence before projection
-  double divergence_after = 0.0;   //!< … and after it
+  //! … and after it: measured by project(); step() leaves it −1 (divergence() measures it, at
+  //! the cost of a pass over the cells).
+  double divergence_after = -1.0;
   PoissonStats poisson{};
   int viscosity_iterations = 0;
 };
