@@ -64,3 +64,9 @@ if(CGAL_FOUND)
   target_compile_definitions(bench_denoise PRIVATE
     RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 endif()
+
+# Stable fluids on the bunny's chart grids at 0.2M, 0.8M and 3.2M samples (a CLI timer).
+add_executable(bench_fluid bench_fluid.cpp)
+target_link_libraries(bench_fluid PRIVATE rectatlas rectatlas_build_flags)
+target_compile_definitions(bench_fluid PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

@@ -148,6 +148,7 @@ rectatlas_layer(pde
     pde/halo.cpp
     pde/operators.cpp
     pde/poisson.cpp
+    pde/poisson_levels.cpp
     pde/quad_mesh.cpp
     pde/reaction_diffusion.cpp
     pde/smoothing.cpp

@@ -39,6 +39,7 @@ TEST(CliFluid, WritesTheOutputContract) {
   EXPECT_EQ(r["steps"], 30);
   EXPECT_GT(r["steps_per_second"].get<double>(), 0.0);
   EXPECT_GT(r["divergence_before"].get<double>(), 0.0);
+  EXPECT_GE(r["divergence_after"].get<double>(), 0.0);
   EXPECT_LE(r["divergence_after"].get<double>(), 1e-2 * r["divergence_before"].get<double>());
   ASSERT_EQ(r["kinetic_energy"].size(), 5u);
   EXPECT_GT(r["kinetic_energy"][4].get<double>(), 0.0);  // the default jets move the fluid

@@ -166,6 +166,8 @@ int run_fluid(FluidCommandOptions& opt, const GlobalOptions& global) {
         seconds_frames += frame_time.seconds();
       }
     }
+    // The divergence the last projection left (step() does not measure it).
+    last.divergence_after = f.divergence();
     counts = f.trace_counts();
     stage = f.seconds();
     velocity = f.velocity();

@@ -72,18 +72,18 @@ Vector3d edge_integrals(const ChartGrids& g, Index k, std::int64_t i, std::int64
 void conserve(const ChartGrids& g, const ChartField<double>& before, ChartField<double>& after) {
   const SurfaceOperators& ops = g.operators;
   const std::vector<std::size_t>& owner = g.halo.owner_slot;
-  double lost = 0.0, weight = 0.0;
-  for (std::size_t p = 0; p < owner.size(); ++p) {
-    const double a = before.values[owner[p]], b = after.values[owner[p]];
-    lost += ops.mass[p] * (a - b);
-    weight += ops.mass[p] * std::abs(b - a);
-  }
+  const double lost = fluid::sum(owner.size(), [&](std::size_t p) {
+    return ops.mass[p] * (before.values[owner[p]] - after.values[owner[p]]);
+  });
+  const double weight = fluid::sum(owner.size(), [&](std::size_t p) {
+    return ops.mass[p] * std::abs(after.values[owner[p]] - before.values[owner[p]]);
+  });
   if (!(weight > 0.0)) return;
   const double scale = lost / weight;
-  for (std::size_t p = 0; p < owner.size(); ++p) {
+  mesh::parallel_for(owner.size(), 4096, [&](std::size_t p) {
     double& b = after.values[owner[p]];
     b += scale * std::abs(b - before.values[owner[p]]);
-  }
+  });
 }
 
 }  // namespace
@@ -213,8 +213,9 @@ FluidStepStats FluidSolver::step() {
             const ChartPoint foot = fluid::back_trace(
                 s, {k, Vector2d(static_cast<double>(i), static_cast<double>(j))}, dt, c);
             ++n;
+            const fluid::Cell at = fluid::cell_of(s, foot);
             for (int d = 0; d < s.options.dyes; ++d)
-              s.dye_next[d].values[slot] = fluid::bilinear(s, s.dye[d], foot);
+              s.dye_next[d].values[slot] = fluid::bilinear_at(s.dye[d], at);
           }
         }
         tally(c, n);
@@ -265,9 +266,9 @@ FluidStepStats FluidSolver::step() {
                 s, {k, Vector2d(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5)}, dt,
                 c);
             ++n;
-            const Vector3d u =
-                rotated(fluid::bilinear(s, carried, foot),
-                        as_vector(s.normal[fluid::cell_at(s, foot)]), as_vector(s.normal[cell]));
+            const fluid::Cell at = fluid::cell_of(s, foot);
+            const Vector3d u = rotated(fluid::bilinear_at(carried, at),
+                                       as_vector(s.normal[at.cell]), as_vector(s.normal[cell]));
             s.d[cell] = edge_integrals(g, k, i, j, u);
           }
         }
@@ -346,14 +347,12 @@ int FluidSolver::steps() const { return s_->steps; }
 
 double FluidSolver::kinetic_energy() const {
   const State& s = *s_;
-  double e = 0.0;
-  for (std::size_t c = 0; c < s.d.size(); ++c) {
-    const auto& q = s.q[c];
-    const Vector3d& d = s.d[c];
-    e += q[0] * d[0] * d[0] + q[3] * d[1] * d[1] + q[5] * d[2] * d[2] +
-         2.0 * (q[1] * d[0] * d[1] + q[2] * d[0] * d[2] + q[4] * d[1] * d[2]);
-  }
-  return 0.5 * e;
+  return 0.5 * fluid::sum(s.d.size(), [&](std::size_t c) {
+           const auto& q = s.q[c];
+           const Vector3d& d = s.d[c];
+           return q[0] * d[0] * d[0] + q[3] * d[1] * d[1] + q[5] * d[2] * d[2] +
+                  2.0 * (q[1] * d[0] * d[1] + q[2] * d[0] * d[2] + q[4] * d[1] * d[2]);
+         });
 }
 
 double FluidSolver::total_dye(int d) const {
@@ -361,10 +360,9 @@ double FluidSolver::total_dye(int d) const {
   if (d < 0 || d >= s.options.dyes)
     throw UsageError(fmt::format("fluid: dye {} does not exist ({} dyes)", d, s.options.dyes));
   const SurfaceOperators& ops = s.grids->operators;
-  double sum = 0.0;
-  for (std::size_t p = 0; p < ops.num_samples(); ++p)
-    sum += ops.mass[p] * s.dye[d].values[s.grids->halo.owner_slot[p]];
-  return sum;
+  const std::vector<std::size_t>& owner = s.grids->halo.owner_slot;
+  return fluid::sum(ops.num_samples(),
+                    [&](std::size_t p) { return ops.mass[p] * s.dye[d].values[owner[p]]; });
 }
 
 double FluidSolver::divergence() const {

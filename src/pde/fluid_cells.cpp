@@ -71,6 +71,15 @@ void set_up_cells(FluidSolver::State& s) {
   for (std::size_t k = 0; k < l.num_charts(); ++k)
     s.cell_first[k + 1] = s.cell_first[k] + static_cast<std::size_t>(l.width[k] * l.height[k]);
   const std::size_t cells = s.cell_first.back();
+  s.info.resize(l.num_charts());
+  for (std::size_t k = 0; k < l.num_charts(); ++k)
+    s.info[k] = {static_cast<double>(l.width[k]),
+                 static_cast<double>(l.height[k]),
+                 l.width[k],
+                 l.height[k],
+                 l.index(static_cast<Index>(k), 0, 0),
+                 l.stride[k],
+                 s.cell_first[k]};
   s.q.assign(cells, {});
   s.area.assign(cells, 0.0);
   s.jacobian.assign(cells, {});
@@ -184,10 +193,9 @@ void subtract_gradient(FluidSolver::State& s, const std::vector<double>& p) {
 }
 
 double divergence_norm(const SurfaceOperators& ops, const std::vector<double>& b) {
-  double sum = 0.0;
-  for (std::size_t p = 0; p < b.size(); ++p)
-    if (ops.mass[p] > 0.0) sum += b[p] * b[p] / ops.mass[p];
-  return std::sqrt(sum);
+  return std::sqrt(sum(b.size(), [&](std::size_t p) {
+    return ops.mass[p] > 0.0 ? b[p] * b[p] / ops.mass[p] : 0.0;
+  }));
 }
 
 }  // namespace rectatlas::pde::fluid

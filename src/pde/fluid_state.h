@@ -3,7 +3,10 @@
 // step (fluid.cpp), the cell–sample transfers (fluid_cells.cpp) and the back-traces
 // (fluid_trace.cpp).
 
+#include <rectatlas/mesh/parallel.h>
 #include <rectatlas/pde/fluid.h>
+
+#include <algorithm>
 
 #include <array>
 #include <atomic>
@@ -21,6 +24,14 @@ struct FluidSolver::State {
 
   // Cells, chart by chart, row by row: chart k's cell (i, j) is cell_first[k] + j·w + i.
   std::vector<std::size_t> cell_first;
+  //! What the back-traces read of a chart, in one place: its size, the slot of its sample
+  //! (0, 0), its row stride and its first cell.
+  struct ChartInfo {
+    double w = 0.0, h = 0.0;
+    std::int64_t wi = 0, hi = 0;
+    std::size_t core = 0, stride = 0, cells = 0;
+  };
+  std::vector<ChartInfo> info;
   //! Q, the cell's stiffness block over corners 10, 01, 11: (q₁₁, q₁₂, q₁₃, q₂₂, q₂₃, q₃₃).
   std::vector<std::array<double, 6>> q;
   std::vector<double> area;  //!< Σ of the cell's lumped mass; 0 for a degenerate cell
@@ -86,6 +97,21 @@ void reconstruct(const FluidSolver::State& s, ChartField<Eigen::Vector3d>& out,
 void weak_divergence(const FluidSolver::State& s, std::vector<double>& out);
 // d −= D p.
 void subtract_gradient(FluidSolver::State& s, const std::vector<double>& p);
+// Σ_i fn(i) over [0, n) in fixed blocks summed in order: the same bits on any thread count.
+template <class Fn>
+double sum(std::size_t n, Fn&& fn) {
+  constexpr std::size_t kBlock = 8192;
+  std::vector<double> part((n + kBlock - 1) / kBlock, 0.0);
+  mesh::parallel_for(part.size(), 1, [&](std::size_t b) {
+    double acc = 0.0;
+    for (std::size_t i = b * kBlock; i < std::min(n, (b + 1) * kBlock); ++i) acc += fn(i);
+    part[b] = acc;
+  });
+  double total = 0.0;
+  for (double x : part) total += x;
+  return total;
+}
+
 // √(Σ b² / M) over the samples with mass.
 double divergence_norm(const SurfaceOperators& ops, const std::vector<double>& b);
 

@@ -97,36 +97,32 @@ inline ChartPoint locate_across(const FluidSolver::State& s, Index k, Vector2d p
 inline ChartPoint locate(const FluidSolver::State& s, Index k, const Vector2d& p,
                          const Vector2d& move, int& turns, Counters& c) {
   const Vector2d b = p + move;
-  const GridLayout& l = *s.grids->layout;
-  if (b[0] >= 0.0 && b[1] >= 0.0 && b[0] <= static_cast<double>(l.width[k]) &&
-      b[1] <= static_cast<double>(l.height[k])) {
+  const FluidSolver::State::ChartInfo& c0 = s.info[k];
+  if (b[0] >= 0.0 && b[1] >= 0.0 && b[0] <= c0.w && b[1] <= c0.h) {
     turns = 0;
     return {k, b};
   }
   return locate_across(s, k, p, move, turns, c);
 }
 
-inline std::size_t cell_at(const FluidSolver::State& s, const ChartPoint& p) {
-  const GridLayout& l = *s.grids->layout;
-  const std::int64_t w = l.width[p.chart], h = l.height[p.chart];
-  const std::int64_t i = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.at[0]), 0, w - 1);
-  const std::int64_t j = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.at[1]), 0, h - 1);
-  return s.cell(p.chart, i, j);
-}
-
-// The slot of the cell's corner 00 and the bilinear weights' fractions.
+// The texel cell that holds a chart point: its index, the slot of its corner 00, the chart's row
+// stride and the bilinear weights' fractions.
 struct Cell {
-  std::size_t slot = 0, stride = 0;
+  std::size_t cell = 0, slot = 0, stride = 0;
   double fx = 0.0, fy = 0.0;
 };
 
 inline Cell cell_of(const FluidSolver::State& s, const ChartPoint& p) {
-  const GridLayout& l = *s.grids->layout;
-  const std::int64_t w = l.width[p.chart], h = l.height[p.chart];
-  const std::int64_t i = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.at[0]), 0, w - 1);
-  const std::int64_t j = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.at[1]), 0, h - 1);
-  return {l.index(p.chart, i, j), l.stride[p.chart], p.at[0] - static_cast<double>(i),
-          p.at[1] - static_cast<double>(j)};
+  const FluidSolver::State::ChartInfo& c = s.info[p.chart];
+  const std::int64_t i = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.at[0]), 0, c.wi - 1);
+  const std::int64_t j = std::clamp<std::int64_t>(static_cast<std::int64_t>(p.at[1]), 0, c.hi - 1);
+  return {c.cells + static_cast<std::size_t>(j * c.wi + i),
+          c.core + static_cast<std::size_t>(j) * c.stride + static_cast<std::size_t>(i), c.stride,
+          p.at[0] - static_cast<double>(i), p.at[1] - static_cast<double>(j)};
+}
+
+inline std::size_t cell_at(const FluidSolver::State& s, const ChartPoint& p) {
+  return cell_of(s, p).cell;
 }
 
 template <class T>
