@@ -145,6 +145,8 @@ rectatlas_layer(pde
     pde/geodesics.cpp
     pde/halo.cpp
     pde/operators.cpp
+    pde/poisson.cpp
+    pde/poisson_levels.cpp
     pde/quad_mesh.cpp
     pde/reaction_diffusion.cpp
     pde/smoothing.cpp

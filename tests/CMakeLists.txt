@@ -53,6 +53,7 @@ add_executable(rectatlas_tests
   test_pde_grids.cpp
   test_pde_catmull_clark.cpp
   test_pde_operators.cpp
+  test_pde_poisson.cpp
   test_pde_quad_mesh.cpp
   test_pde_reaction_diffusion.cpp
   test_pde_smoothing.cpp
