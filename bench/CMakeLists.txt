@@ -64,3 +64,8 @@ if(CGAL_FOUND)
   target_compile_definitions(bench_denoise PRIVATE
     RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 endif()
+
+add_executable(bench_poisson bench_poisson.cpp)
+target_link_libraries(bench_poisson PRIVATE rectatlas benchmark::benchmark rectatlas_build_flags)
+target_compile_definitions(bench_poisson PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")

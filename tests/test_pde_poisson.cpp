@@ -233,8 +233,7 @@ TEST(PdePoisson, IterationsIndependentOfResolution) {
   }
   EXPECT_GT(samples[1], 3 * samples[0]);
   EXPECT_LE(iterations[0], 25);
-  EXPECT_LE(iterations[1], iterations[0] + 3)
-      << samples[0] << " and " << samples[1] << " samples";
+  EXPECT_LE(iterations[1], iterations[0] + 3) << samples[0] << " and " << samples[1] << " samples";
 }
 
 TEST(PdePoisson, WarmStartAtSolutionStops) {
@@ -285,10 +284,10 @@ TEST(PdePoisson, WrongSizes) {
   const pde::PoissonSolver solver(g.topology, g.operators);
   const std::size_t n = g.topology.num_samples();
   std::vector<double> b(n + 1, 1.0), x(n, 0.0);
-  test::expect_usage_error([&] { solver.solve(b, x); },
-                           "poisson: b has " + std::to_string(n + 1) + " entries and x " +
-                               std::to_string(n) + ", the solver has " + std::to_string(n) +
-                               " samples");
+  test::expect_usage_error([&] { solver.solve(b, x); }, "poisson: b has " + std::to_string(n + 1) +
+                                                            " entries and x " + std::to_string(n) +
+                                                            ", the solver has " +
+                                                            std::to_string(n) + " samples");
   pde::PoissonOptions o;
   o.mass_weight = -1.0;
   test::expect_usage_error([&] { pde::PoissonSolver(g.topology, g.operators, o); },

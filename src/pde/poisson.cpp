@@ -38,9 +38,8 @@ void for_chunks(std::size_t n, Fn&& body) {
     if (n > 0) body(std::size_t{0}, n);
     return;
   }
-  mesh::parallel_for<std::size_t>(chunks, 1, [&body, n](std::size_t c) {
-    body(c * kChunk, std::min(n, (c + 1) * kChunk));
-  });
+  mesh::parallel_for<std::size_t>(
+      chunks, 1, [&body, n](std::size_t c) { body(c * kChunk, std::min(n, (c + 1) * kChunk)); });
 }
 
 // N sums over [0, n): body(begin, end) returns a chunk's; they are added in chunk order.
@@ -50,7 +49,8 @@ std::array<double, N> sum_chunks(std::size_t n, std::vector<double>& partial, Fn
   partial.assign(chunks * N, 0.0);
   for_chunks(n, [&](std::size_t begin, std::size_t end) {
     const std::array<double, N> s = body(begin, end);
-    std::copy(s.begin(), s.end(), partial.begin() + static_cast<std::ptrdiff_t>(begin / kChunk * N));
+    std::copy(s.begin(), s.end(),
+              partial.begin() + static_cast<std::ptrdiff_t>(begin / kChunk * N));
   });
   std::array<double, N> total{};
   for (std::size_t c = 0; c < chunks; ++c)
@@ -188,7 +188,8 @@ void PoissonSolver::Impl::cycle(Workspace& w, std::size_t l) const {
     for (std::size_t p = 0; p < n; ++p) w.coarse_rhs[static_cast<Eigen::Index>(p)] = s.b[p];
     for (const std::uint32_t p : hierarchy.coarse_pinned) w.coarse_rhs[p] = 0.0;
     const Eigen::VectorXd x = hierarchy.coarse->solve(w.coarse_rhs);
-    for (std::size_t p = 0; p < n; ++p) s.x[p] = static_cast<float>(x[static_cast<Eigen::Index>(p)]);
+    for (std::size_t p = 0; p < n; ++p)
+      s.x[p] = static_cast<float>(x[static_cast<Eigen::Index>(p)]);
     return;
   }
   smooth(level, s, true);
@@ -198,7 +199,8 @@ void PoissonSolver::Impl::cycle(Workspace& w, std::size_t l) const {
   });
   cycle(w, l + 1);
   for_chunks(level.prolongation.rows(), [&](std::size_t begin, std::size_t end) {
-    for (std::size_t p = begin; p < end; ++p) s.x[p] += row_times(level.prolongation, p, c.x.data());
+    for (std::size_t p = begin; p < end; ++p)
+      s.x[p] += row_times(level.prolongation, p, c.x.data());
   });
   smooth(level, s, false);
 }
@@ -230,11 +232,12 @@ PoissonStats PoissonSolver::Impl::solve(Workspace& w, std::span<const double> b,
   remove_component_means(w, w.b);
   for (std::size_t p = 0; p < n; ++p)
     if (hierarchy.component[p] == kNoComponent) x[p] = 0.0;
-  const double b_norm = std::sqrt(sum_chunks<1>(n, w.partial, [&](std::size_t begin, std::size_t end) {
-    double s = 0.0;
-    for (std::size_t p = begin; p < end; ++p) s += w.b[p] * w.b[p];
-    return std::array<double, 1>{s};
-  })[0]);
+  const double b_norm =
+      std::sqrt(sum_chunks<1>(n, w.partial, [&](std::size_t begin, std::size_t end) {
+        double s = 0.0;
+        for (std::size_t p = begin; p < end; ++p) s += w.b[p] * w.b[p];
+        return std::array<double, 1>{s};
+      })[0]);
   PoissonStats stats;
   if (b_norm == 0.0) {
     std::fill(x.begin(), x.end(), 0.0);
@@ -303,13 +306,12 @@ PoissonSolver::PoissonSolver(const TexelTopology& topology, const SurfaceOperato
     throw UsageError(fmt::format("poisson: the topology has {} samples, the operators {}",
                                  topology.num_samples(), ops.num_samples()));
   if (!std::isfinite(options.mass_weight) || options.mass_weight < 0.0)
-    throw UsageError(fmt::format("poisson: mass_weight {} is not a finite α >= 0",
-                                 options.mass_weight));
+    throw UsageError(
+        fmt::format("poisson: mass_weight {} is not a finite α >= 0", options.mass_weight));
   if (!(options.tolerance > 0.0) || options.max_iterations < 0)
     throw UsageError(fmt::format("poisson: tolerance {} must be > 0 and max_iterations {} >= 0",
                                  options.tolerance, options.max_iterations));
-  if (options.smoothing_degree < 1 || !(options.smoothing_range > 1.0) ||
-      options.max_levels < 1)
+  if (options.smoothing_degree < 1 || !(options.smoothing_range > 1.0) || options.max_levels < 1)
     throw UsageError(fmt::format(
         "poisson: smoothing_degree {} must be >= 1, smoothing_range {} > 1, max_levels {} >= 1",
         options.smoothing_degree, options.smoothing_range, options.max_levels));
@@ -339,8 +341,8 @@ PoissonSolver& PoissonSolver::operator=(PoissonSolver&&) noexcept = default;
 PoissonStats PoissonSolver::solve(std::span<const double> b, std::span<double> x) const {
   const std::size_t n = impl_->size();
   if (b.size() != n || x.size() != n)
-    throw UsageError(fmt::format(
-        "poisson: b has {} entries and x {}, the solver has {} samples", b.size(), x.size(), n));
+    throw UsageError(fmt::format("poisson: b has {} entries and x {}, the solver has {} samples",
+                                 b.size(), x.size(), n));
   std::unique_lock lock(impl_->mutex, std::try_to_lock);
   if (lock.owns_lock()) return impl_->solve(impl_->cached, b, x);
   Workspace own;

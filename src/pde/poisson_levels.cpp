@@ -50,7 +50,7 @@ struct Coarsened {
 // coarse level keeps them then, so that no chart's grid loses its even positions). A coarse node
 // injects; any other interpolates bilinearly from the even neighbours in the chart of its first
 // copy, renormalized where a neighbour is beyond the chart's last row or column.
-Coarsened coarsen(const ChartNodes& fine) {
+Coarsened coarsen(const ChartNodes& fine, const RowMatrix& a, double threshold) {
   const std::size_t n = fine.num_nodes;
   std::vector<std::uint32_t> coarse_id(n, kNone);
   std::vector<std::size_t> first_copy(n, fine.node.size());
@@ -70,6 +70,21 @@ Coarsened coarsen(const ChartNodes& fine) {
         if (i % 2 == 0 && j % 2 == 0) coarse[v] = 1;
       }
   }
+  // Nodes that no grid holds any more (kept below) stay; so do nodes coupled to one neighbour
+  // far more strongly than to the rest (a sliver of stretched texels): no point smoother damps
+  // their error across the weak direction, and bilinear interpolation does not represent it.
+  for (std::size_t v = 0; v < n; ++v) {
+    if (first_copy[v] == fine.node.size()) coarse[v] = 1;
+    if (coarse[v] || !(threshold > 0.0)) continue;
+    double diag = 0.0, strongest = 0.0;
+    for (RowMatrix::InnerIterator it(a, static_cast<Eigen::Index>(v)); it; ++it) {
+      if (it.col() == static_cast<Eigen::Index>(v))
+        diag = it.value();
+      else
+        strongest = std::max(strongest, std::abs(it.value()));
+    }
+    if (strongest > threshold * diag) coarse[v] = 1;
+  }
   Coarsened c;
   std::uint32_t count = 0;
   for (std::size_t v = 0; v < n; ++v)
@@ -82,8 +97,8 @@ Coarsened coarsen(const ChartNodes& fine) {
     c.grids.height.push_back(hc);
     for (std::int64_t b = 0; b <= hc; ++b)
       for (std::int64_t a = 0; a <= wc; ++a)
-        c.grids.node.push_back(
-            coarse_id[fine.node[fine.first[k] + static_cast<std::size_t>(2 * b * (w + 1) + 2 * a)]]);
+        c.grids.node.push_back(coarse_id[fine.node[fine.first[k] + static_cast<std::size_t>(
+                                                                       2 * b * (w + 1) + 2 * a)]]);
     c.grids.first.push_back(c.grids.node.size());
   }
   std::vector<Eigen::Triplet<double, int>> entries;
@@ -106,12 +121,13 @@ Coarsened coarsen(const ChartNodes& fine) {
       return e;
     };
     const auto xs = even(i, w), ys = even(j, h);
-    const double weight = 1.0 / (static_cast<double>(xs[1] >= 0 ? 2 : 1) *
-                                 static_cast<double>(ys[1] >= 0 ? 2 : 1));
+    const double weight =
+        1.0 / (static_cast<double>(xs[1] >= 0 ? 2 : 1) * static_cast<double>(ys[1] >= 0 ? 2 : 1));
     for (const std::int64_t y : ys)
       for (const std::int64_t x : xs) {
         if (x < 0 || y < 0) continue;
-        const std::uint32_t u = fine.node[fine.first[k] + static_cast<std::size_t>(y * (w + 1) + x)];
+        const std::uint32_t u =
+            fine.node[fine.first[k] + static_cast<std::size_t>(y * (w + 1) + x)];
         entries.emplace_back(row, static_cast<int>(coarse_id[u]), weight);
       }
   }
@@ -181,7 +197,8 @@ std::vector<std::uint32_t> components(const RowMatrix& a, std::size_t& count) {
 // 1.1 × the largest eigenvalue of D⁻¹A by power iteration (the Rayleigh quotient of
 // D^{-1/2} A D^{-1/2}, which is below the eigenvalue: hence the margin), from a fixed
 // pseudo-random start so that the bound never depends on anything but A.
-double largest_eigenvalue(const RowMatrix& a, const Eigen::VectorXd& inverse_diagonal) {
+double largest_eigenvalue(const RowMatrix& a, const Eigen::VectorXd& d,
+                          const Eigen::VectorXd& inverse_diagonal) {
   const Eigen::Index n = a.rows();
   Eigen::VectorXd v(n);
   for (Eigen::Index p = 0; p < n; ++p) {
@@ -191,7 +208,7 @@ double largest_eigenvalue(const RowMatrix& a, const Eigen::VectorXd& inverse_dia
   double lambda = 0.0;
   for (int it = 0; it < 20; ++it) {
     const Eigen::VectorXd av = a * v;
-    const double vav = v.dot(av), vdv = v.cwiseProduct(v).dot(inverse_diagonal.cwiseInverse());
+    const double vav = v.dot(av), vdv = v.cwiseProduct(v).dot(d);
     if (!(vdv > 0.0)) break;
     lambda = vav / vdv;
     v = inverse_diagonal.cwiseProduct(av);
@@ -215,8 +232,8 @@ void factor_coarsest(const RowMatrix& a, double alpha, Hierarchy& h) {
     std::vector<std::size_t> best(count, n);
     for (std::size_t p = 0; p < n; ++p)
       if (comp[p] != kNoComponent &&
-          (best[comp[p]] == n || d[static_cast<Eigen::Index>(p)] >
-                                     d[static_cast<Eigen::Index>(best[comp[p]])]))
+          (best[comp[p]] == n ||
+           d[static_cast<Eigen::Index>(p)] > d[static_cast<Eigen::Index>(best[comp[p]])]))
         best[comp[p]] = p;
     for (const std::size_t p : best) pinned[p] = 1;
   }
@@ -238,8 +255,7 @@ void factor_coarsest(const RowMatrix& a, double alpha, Hierarchy& h) {
   h.coarse = std::make_unique<Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>>(m);
   if (h.coarse->info() != Eigen::Success || (n > 0 && !(h.coarse->vectorD().minCoeff() > 0.0)))
     throw MethodError(fmt::format(
-        "poisson: the coarsest level ({} nodes) could not be factored (not positive definite)",
-        n));
+        "poisson: the coarsest level ({} nodes) could not be factored (not positive definite)", n));
 }
 
 }  // namespace
@@ -263,13 +279,13 @@ Hierarchy build_hierarchy(const TexelTopology& topology, const SurfaceOperators&
     Coarsened next;
     // A level that keeps most of its nodes (charts already a texel or two across) costs more
     // than its factorization would save.
-    if (!last) next = coarsen(grids);
+    if (!last) next = coarsen(grids, a, options.anisotropy_threshold);
     if (last || 4 * next.grids.num_nodes > 3 * grids.num_nodes) {
       factor_coarsest(a, options.mass_weight, h);
       h.levels.push_back(std::move(level));
       break;
     }
-    level.upper = largest_eigenvalue(a, inverse);
+    level.upper = largest_eigenvalue(a, d, inverse);
     level.lower = level.upper / options.smoothing_range;
     RowMatrix coarse = RowMatrix(next.prolongation.transpose()) * RowMatrix(a * next.prolongation);
     coarse = 0.5 * (coarse + RowMatrix(coarse.transpose()));

@@ -36,6 +36,10 @@ struct PoissonOptions {
   //! Coarsening stops at a level with at most this many nodes, which is factored (sparse LDLᵀ).
   std::size_t coarsest_size = 2000;
   int max_levels = 20;  //!< levels at most, the samples' level included
+  //! A node whose strongest coupling |A_pq| exceeds this × A_pp stays on the next level (a
+  //! sliver of stretched texels, where smoothing and bilinear interpolation both fail); the
+  //! isotropic 9-point stencil has 0.125, a fully one-directional one 0.5. 0: none kept.
+  double anisotropy_threshold = 0.35;
 };
 
 struct PoissonStats {
