@@ -292,7 +292,7 @@ Hierarchy build_hierarchy(const TexelTopology& topology, const SurfaceOperators&
     level.prolongation = to_float(next.prolongation);
     level.restriction = to_float(RowMatrix(next.prolongation.transpose()));
     h.levels.push_back(std::move(level));
-    a = std::move(coarse);
+    a.swap(coarse);
     grids = std::move(next.grids);
   }
   return h;
