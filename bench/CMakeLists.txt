@@ -65,6 +65,11 @@ if(CGAL_FOUND)
     RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
 endif()
 
+add_executable(bench_poisson bench_poisson.cpp)
+target_link_libraries(bench_poisson PRIVATE rectatlas benchmark::benchmark rectatlas_build_flags)
+target_compile_definitions(bench_poisson PRIVATE
+  RECTATLAS_SHARED_MESHES="${PROJECT_SOURCE_DIR}/../shared/meshes")
+
 # Stable fluids on the bunny's chart grids at 0.2M, 0.8M and 3.2M samples (a CLI timer).
 add_executable(bench_fluid bench_fluid.cpp)
 target_link_libraries(bench_fluid PRIVATE rectatlas rectatlas_build_flags)
