@@ -181,6 +181,7 @@ FluidSolver& FluidSolver::operator=(FluidSolver&&) noexcept = default;
 
 FluidStepStats FluidSolver::step() {
   State& s = *s_;
+  ++s.changes;
   const ChartGrids& g = *s.grids;
   const GridLayout& l = *g.layout;
   const HaloPlan& plan = g.halo;
@@ -295,6 +296,17 @@ FluidStepStats FluidSolver::step() {
 
   fluid::weak_divergence(s, s.rhs);
   stats.divergence_before = fluid::divergence_norm(g.operators, s.rhs);
+  // Warm start: the pressure extrapolated from the last two steps.
+  if (s.steps >= 2) {
+    s.scratch.resize(s.pressure.size());
+    mesh::parallel_for(s.pressure.size(), 4096, [&](std::size_t p) {
+      const double now = s.pressure[p];
+      s.pressure[p] = 2.0 * now - s.scratch[p];
+      s.scratch[p] = now;
+    });
+  } else {
+    s.scratch = s.pressure;
+  }
   stats.poisson = s.poisson->solve(s.rhs, s.pressure);
   fluid::subtract_gradient(s, s.pressure);
   s.seconds.projection += lap.lap();
@@ -306,6 +318,7 @@ FluidStepStats FluidSolver::step() {
 
 FluidStepStats FluidSolver::project() {
   State& s = *s_;
+  ++s.changes;
   FluidStepStats stats;
   fluid::weak_divergence(s, s.rhs);
   stats.divergence_before = fluid::divergence_norm(s.grids->operators, s.rhs);
@@ -319,6 +332,7 @@ FluidStepStats FluidSolver::project() {
 void FluidSolver::set_velocity(
     const std::function<Vector3d(const Vector3d& x, const Vector3d& n)>& u) {
   State& s = *s_;
+  ++s.changes;
   const GridLayout& l = *s.grids->layout;
   for (std::size_t k = 0; k < l.num_charts(); ++k)
     for (std::int64_t j = 0; j < l.height[k]; ++j)
@@ -398,7 +412,10 @@ Vector3d FluidSolver::position(const ChartPoint& p) const {
 
 ChartPoint FluidSolver::back_trace(const ChartPoint& from, double dt) const {
   State& s = *s_;
-  fluid::reconstruct(s, s.u, &s.v);
+  if (s.traced_steps != s.changes) {
+    fluid::reconstruct(s, s.u, &s.v);
+    s.traced_steps = s.changes;
+  }
   fluid::Counters c;
   const ChartPoint out = fluid::back_trace(s, from, dt, c);
   s.counts.traces += 1;
