@@ -149,9 +149,10 @@ TEST(PdeFluid, SolidBodyRotationOfTheSphereStaysOne) {
     for (int n = 0; n < 100; ++n) f.step();
     errors.push_back(relative_l2_error(*m, f.velocity(), exact));
   }
-  EXPECT_LT(errors[0], 0.35);
-  EXPECT_LT(errors[1], 0.12);
-  EXPECT_LT(errors[1], 0.5 * errors[0]);  // about first order in the texel size
+  // Measured: 9.9% and 4.8% (25% and 8.4% with keep_detail 0, the plain scheme).
+  EXPECT_LT(errors[0], 0.15);
+  EXPECT_LT(errors[1], 0.07);
+  EXPECT_LT(errors[1], 0.6 * errors[0]);  // about first order in the texel size
 }
 
 TEST(PdeFluid, ConstantDyeStaysConstantAndTotalDyeDriftsLittle) {

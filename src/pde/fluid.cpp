@@ -250,6 +250,7 @@ FluidStepStats FluidSolver::step() {
   // Velocity: each cell's centre traced back, the carried velocity there turned into the cell's
   // tangent plane and integrated along its edges.
   const ChartField<Vector3d>& carried = s.viscous ? s.u_carried : s.u;
+  const double keep = s.options.keep_detail;
   mesh::parallel_for_chunks(
       std::size_t{0}, s.cell_rows.size(), 2, [&](std::size_t a, std::size_t b) {
         fluid::Counters c;
@@ -268,8 +269,23 @@ FluidStepStats FluidSolver::step() {
                 c);
             ++n;
             const fluid::Cell at = fluid::cell_of(s, foot);
-            const Vector3d u = rotated(fluid::bilinear_at(carried, at),
-                                       as_vector(s.normal[at.cell]), as_vector(s.normal[cell]));
+            Vector3d u = rotated(fluid::bilinear_at(carried, at), as_vector(s.normal[at.cell]),
+                                 as_vector(s.normal[cell]));
+            if (keep > 0.0) {
+              // The cell's own velocity less the interpolated one at its centre: what the
+              // bilinear lookup smooths away, carried along instead.
+              const Vector3d& qd = s.cell_scratch[cell];
+              const auto& jc = s.jacobian[cell];
+              const double a = qd[0] + qd[2], b2 = qd[1] + qd[2];
+              const Vector3d own = Vector3d(jc[0] * a + jc[3] * b2, jc[1] * a + jc[4] * b2,
+                                            jc[2] * a + jc[5] * b2) /
+                                   s.area[cell];
+              const std::size_t c00 = l.index(k, i, j), up = l.stride[k];
+              const Vector3d centre =
+                  0.25 * (carried.values[c00] + carried.values[c00 + 1] +
+                          carried.values[c00 + up] + carried.values[c00 + up + 1]);
+              u += keep * (own - centre);
+            }
             s.d[cell] = edge_integrals(g, k, i, j, u);
           }
         }

@@ -70,8 +70,14 @@ struct FluidOptions {
   PoissonOptions poisson{};
   //! Put back, after each advection, the dye the semi-Lagrangian step lost or gained, where the
   //! step changed it (docs/pde.md): ∫ dye changes only by the jets' sources. Off: the plain
-  //! scheme (on the sphere at 64 texels it drifts by 4.4% in 1000 steps).
+  //! scheme (a smooth dye on the sphere at 64 texels drifts by 0.8% in 1000 steps).
   bool conserve_dye = true;
+  //! The share of each cell's own velocity, less the interpolated one at its centre, that its
+  //! advection carries along (0: plain semi-Lagrangian, whose bilinear lookup of the cells'
+  //! averages at the samples smooths the flow every step, even at dt → 0; towards 1 the scheme
+  //! keeps that detail, as FLIP does, and above about 0.85 it is no longer stable: a solid-body
+  //! rotation on the sphere at 128 texels gains energy at 0.9). docs/pde.md has the figures.
+  double keep_detail = 0.7;
   //! The viscous solve's relative residual.
   double viscosity_tolerance = 1e-6;
 };
