@@ -189,38 +189,39 @@ FluidStepStats FluidSolver::step() {
   FluidStepStats stats;
   mesh::Stopwatch lap;
   std::atomic<std::size_t> side{0}, corner{0}, vertex{0}, boundary{0}, traces{0};
-  const auto tally = [&](const fluid::Counters& c, std::size_t n) {
-    side += c.side;
-    corner += c.corner;
-    vertex += c.vertex;
-    boundary += c.boundary;
-    traces += n;
+  // body(k, j, counters) traces row j of chart k and returns its traces; rows in parallel, the
+  // counters summed (integers: the same on any thread count).
+  const auto trace_rows = [&](const std::vector<std::array<std::int64_t, 2>>& rows, auto&& body) {
+    mesh::parallel_for_chunks(std::size_t{0}, rows.size(), 2, [&](std::size_t a, std::size_t b) {
+      fluid::Counters c;
+      std::size_t n = 0;
+      for (std::size_t r = a; r < b; ++r) n += body(static_cast<Index>(rows[r][0]), rows[r][1], c);
+      side += c.side;
+      corner += c.corner;
+      vertex += c.vertex;
+      boundary += c.boundary;
+      traces += n;
+    });
   };
 
   fluid::reconstruct(s, s.u, &s.v);
   s.seconds.reconstruct += lap.lap();
 
   // Dye: each owner sample's back-trace, the dyes bilinear at its foot; the copies follow.
-  mesh::parallel_for_chunks(
-      std::size_t{0}, s.slot_rows.size(), 2, [&](std::size_t a, std::size_t b) {
-        fluid::Counters c;
-        std::size_t n = 0;
-        for (std::size_t r = a; r < b; ++r) {
-          const auto k = static_cast<Index>(s.slot_rows[r][0]);
-          const std::int64_t j = s.slot_rows[r][1];
-          for (std::int64_t i = 0; i <= l.width[k]; ++i) {
-            const std::size_t slot = l.index(k, i, j);
-            if (plan.owner_slot[plan.sample_of_slot[slot]] != slot) continue;
-            const ChartPoint foot = fluid::back_trace(
-                s, {k, Vector2d(static_cast<double>(i), static_cast<double>(j))}, dt, c);
-            ++n;
-            const fluid::Cell at = fluid::cell_of(s, foot);
-            for (int d = 0; d < s.options.dyes; ++d)
-              s.dye_next[d].values[slot] = fluid::bilinear_at(s.dye[d], at);
-          }
-        }
-        tally(c, n);
-      });
+  trace_rows(s.slot_rows, [&](Index k, std::int64_t j, fluid::Counters& c) {
+    std::size_t n = 0;
+    for (std::int64_t i = 0; i <= l.width[k]; ++i) {
+      const std::size_t slot = l.index(k, i, j);
+      if (plan.owner_slot[plan.sample_of_slot[slot]] != slot) continue;
+      const ChartPoint foot = fluid::back_trace(
+          s, {k, Vector2d(static_cast<double>(i), static_cast<double>(j))}, dt, c);
+      ++n;
+      const fluid::Cell at = fluid::cell_of(s, foot);
+      for (int d = 0; d < s.options.dyes; ++d)
+        s.dye_next[d].values[slot] = fluid::bilinear_at(s.dye[d], at);
+    }
+    return n;
+  });
   for (int d = 0; d < s.options.dyes; ++d) {
     if (s.options.conserve_dye) conserve(g, s.dye[d], s.dye_next[d]);
     std::swap(s.dye[d], s.dye_next[d]);
@@ -251,46 +252,39 @@ FluidStepStats FluidSolver::step() {
   // tangent plane and integrated along its edges.
   const ChartField<Vector3d>& carried = s.viscous ? s.u_carried : s.u;
   const double keep = s.options.keep_detail;
-  mesh::parallel_for_chunks(
-      std::size_t{0}, s.cell_rows.size(), 2, [&](std::size_t a, std::size_t b) {
-        fluid::Counters c;
-        std::size_t n = 0;
-        for (std::size_t r = a; r < b; ++r) {
-          const auto k = static_cast<Index>(s.cell_rows[r][0]);
-          const std::int64_t j = s.cell_rows[r][1];
-          for (std::int64_t i = 0; i < l.width[k]; ++i) {
-            const std::size_t cell = s.cell(k, i, j);
-            if (!(s.area[cell] > 0.0)) {
-              s.d[cell].setZero();
-              continue;
-            }
-            const ChartPoint foot = fluid::back_trace(
-                s, {k, Vector2d(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5)}, dt,
-                c);
-            ++n;
-            const fluid::Cell at = fluid::cell_of(s, foot);
-            Vector3d u = rotated(fluid::bilinear_at(carried, at), as_vector(s.normal[at.cell]),
-                                 as_vector(s.normal[cell]));
-            if (keep > 0.0) {
-              // The cell's own velocity less the interpolated one at its centre: what the
-              // bilinear lookup smooths away, carried along instead.
-              const Vector3d& qd = s.cell_scratch[cell];
-              const auto& jc = s.jacobian[cell];
-              const double a = qd[0] + qd[2], b2 = qd[1] + qd[2];
-              const Vector3d own = Vector3d(jc[0] * a + jc[3] * b2, jc[1] * a + jc[4] * b2,
-                                            jc[2] * a + jc[5] * b2) /
-                                   s.area[cell];
-              const std::size_t c00 = l.index(k, i, j), up = l.stride[k];
-              const Vector3d centre =
-                  0.25 * (carried.values[c00] + carried.values[c00 + 1] +
-                          carried.values[c00 + up] + carried.values[c00 + up + 1]);
-              u += keep * (own - centre);
-            }
-            s.d[cell] = edge_integrals(g, k, i, j, u);
-          }
-        }
-        tally(c, n);
-      });
+  trace_rows(s.cell_rows, [&](Index k, std::int64_t j, fluid::Counters& c) {
+    std::size_t n = 0;
+    for (std::int64_t i = 0; i < l.width[k]; ++i) {
+      const std::size_t cell = s.cell(k, i, j);
+      if (!(s.area[cell] > 0.0)) {
+        s.d[cell].setZero();
+        continue;
+      }
+      const ChartPoint foot = fluid::back_trace(
+          s, {k, Vector2d(static_cast<double>(i) + 0.5, static_cast<double>(j) + 0.5)}, dt, c);
+      ++n;
+      const fluid::Cell at = fluid::cell_of(s, foot);
+      Vector3d u = rotated(fluid::bilinear_at(carried, at), as_vector(s.normal[at.cell]),
+                           as_vector(s.normal[cell]));
+      if (keep > 0.0) {
+        // The cell's own velocity less the one interpolated at its centre, the detail that the
+        // bilinear lookup smooths away, carried along instead.
+        const Vector3d& qd = s.cell_scratch[cell];
+        const auto& jc = s.jacobian[cell];
+        const double a = qd[0] + qd[2], b2 = qd[1] + qd[2];
+        const Vector3d own =
+            Vector3d(jc[0] * a + jc[3] * b2, jc[1] * a + jc[4] * b2, jc[2] * a + jc[5] * b2) /
+            s.area[cell];
+        const std::size_t c00 = l.index(k, i, j), up = l.stride[k];
+        // (u, not the viscous step's result: the difference would undo the viscosity.)
+        const Vector3d centre = 0.25 * (s.u.values[c00] + s.u.values[c00 + 1] +
+                                        s.u.values[c00 + up] + s.u.values[c00 + up + 1]);
+        u += keep * (own - centre);
+      }
+      s.d[cell] = edge_integrals(g, k, i, j, u);
+    }
+    return n;
+  });
   s.seconds.advect_velocity += lap.lap();
 
   // Forces and dye sources of the jets active now.
