@@ -166,7 +166,7 @@ FluidForces default_forces(std::span<const Vector3d> surface, double diagonal, d
       }
     pde::Jet j;
     j.position = best;
-    const Vector3d axis = out[(k + 1) % 3];
+    const Vector3d& axis = out[(k + 1) % 3];
     j.direction = axis.cross(best - centre);
     if (!(j.direction.norm() > 0.0)) j.direction = out[(k + 2) % 3];
     j.strength = kStrength;

@@ -411,7 +411,7 @@ const ChartField<double>& FluidSolver::dye(int d) const {
 ChartPoint FluidSolver::locate(Index k, const Vector2d& p, const Vector2d& move, int* turns) const {
   fluid::Counters c;
   int t = 0;
-  const ChartPoint out = fluid::locate(*s_, k, p, move, t, c);
+  ChartPoint out = fluid::locate(*s_, k, p, move, t, c);
   if (turns != nullptr) *turns = t;
   return out;
 }
@@ -422,12 +422,12 @@ Vector3d FluidSolver::position(const ChartPoint& p) const {
 
 ChartPoint FluidSolver::back_trace(const ChartPoint& from, double dt) const {
   State& s = *s_;
-  if (s.traced_steps != s.changes) {
+  if (s.traced != s.changes) {
     fluid::reconstruct(s, s.u, &s.v);
-    s.traced_steps = s.changes;
+    s.traced = s.changes;
   }
   fluid::Counters c;
-  const ChartPoint out = fluid::back_trace(s, from, dt, c);
+  ChartPoint out = fluid::back_trace(s, from, dt, c);
   s.counts.traces += 1;
   s.counts.side_crossings += c.side;
   s.counts.corner_crossings += c.corner;

@@ -22,7 +22,7 @@ struct FluidSolver::State {
   double time = 0.0;
   int steps = 0;
   //! Counts the changes of d; back_trace() reconstructs u and v when it has moved on.
-  std::uint64_t changes = 1, traced_steps = 0;
+  std::uint64_t changes = 1, traced = 0;
 
   // Cells, chart by chart, row by row: chart k's cell (i, j) is cell_first[k] + j·w + i.
   std::vector<std::size_t> cell_first;
