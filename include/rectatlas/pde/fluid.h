@@ -12,7 +12,8 @@
 //! cell's block of the stiffness K that SurfaceOperators sums (cell_element), so the weak
 //! divergence B d at the samples and the gradient D p of a pressure (its differences along the
 //! same edges) satisfy B D = K exactly: the projection d ← d − D p with K p = B d leaves B d equal
-//! to the Poisson solve's residual, and the kinetic energy ½ Σ dᵀ Q d can only fall. Dye is one
+//! to the Poisson solve's residual, and the projection can only lower the kinetic energy
+//! ½ Σ dᵀ Q d. Dye is one
 //! value per surface sample. A step: reconstruct the velocity at the samples (3-D, area-weighted
 //! over the cells around them), advect the dye along it, diffuse it (viscosity, backward Euler),
 //! advect it into the cells (its value at each cell centre's foot, carried to the cell's tangent
@@ -25,7 +26,7 @@
 //! no rule of their own: a segment past a corner crosses the sides it meets in the order it meets
 //! them. A segment that meets the mesh boundary stops on it (no flow through it; the projection's
 //! natural boundary condition makes the normal flux vanish).
-//!
+
 #include <rectatlas/pde/chart_grids.h>
 #include <rectatlas/pde/poisson.h>
 
@@ -85,9 +86,10 @@ struct FluidOptions {
 //! Back-trace counters of the last step, and of the back_trace() calls since (tests, the report).
 struct TraceCounts {
   std::size_t traces = 0;
-  std::size_t side_crossings = 0;       //!< across a side run into a neighbour (itself on a seam)
-  std::size_t corner_crossings = 0;     //!< past a regular chart corner (two sides in one hop)
-  std::size_t stopped_at_vertex = 0;    //!< ended at an extraordinary vertex
+  std::size_t side_crossings = 0;    //!< across a side run into a neighbour (itself on a seam)
+  std::size_t corner_crossings = 0;  //!< across a side run at a chart corner
+  //! Ended after 32 chart-to-chart hops (a segment straight through a vertex, or a very long one).
+  std::size_t stopped_at_vertex = 0;
   std::size_t stopped_at_boundary = 0;  //!< ended on the mesh boundary
 };
 
@@ -110,7 +112,8 @@ class FluidSolver {
  public:
   //! \pre grids built by make_chart_grids() of the chart set and atlas it is used with.
   //! \throws UsageError for invalid options (dt ≤ 0 or not finite, negative viscosity, dyes
-  //! outside 1 … kMaxDyes, a jet with a negative radius or a dye it does not have).
+  //! outside 1 … kMaxDyes, a negative initial speed, a jet whose radius is not positive, with a
+  //! value that is not finite, or with a dye the options do not have).
   FluidSolver(const ChartGrids& grids, const FluidOptions& options);
   ~FluidSolver();
   FluidSolver(FluidSolver&&) noexcept;
@@ -138,7 +141,7 @@ class FluidSolver {
 
   //! The velocity at every sample: 3-D (mesh units / s), copies equal, halo exchanged.
   ChartField<Eigen::Vector3d> velocity() const;
-  //! Dye d at every sample, copies equal, halo exchanged.
+  //! Dye d at every sample, copies equal (the halo is not filled).
   const ChartField<double>& dye(int d) const;
 
   //! Where a point of chart k at texel coordinates p is after moving by the texel displacement
