@@ -190,8 +190,9 @@ int run_fluid(FluidCommandOptions& opt, const GlobalOptions& global) {
                   float_atlas_image<float>(
                       single.width, single.height,
                       {&dye[0], fo.dyes > 1 ? &dye[1] : nullptr, fo.dyes > 2 ? &dye[2] : nullptr}));
-    const std::vector<Vector3d> v = pde::to_atlas_image(
-        grids, single, velocity, Vector3d(Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())));
+    const std::vector<Vector3d> v =
+        pde::to_atlas_image(grids, single, velocity,
+                            Vector3d(Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())));
     std::array<std::vector<float>, 3> xyz;
     for (int a = 0; a < 3; ++a) {
       xyz[a].resize(pixels);
