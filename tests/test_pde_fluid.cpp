@@ -301,6 +301,19 @@ TEST(PdeFluid, OneAndTwoThreadsAgreeBitwise) {
   EXPECT_GT(most, 0.1);  // the jet released its dye
 }
 
+TEST(PdeFluid, AHugeVelocityNeitherHangsNorOverflows) {
+  // Traces of thousands of texels a step: each stops after its hop limit, no cast overflows
+  // (the ASan+UBSan build checks), and the step ends with a finite state.
+  const auto m = grids_of(shapes::sphere(24, 12), 48);
+  pde::FluidSolver f(m->grids, {});
+  f.set_velocity([](const Vector3d& x, const Vector3d&) {
+    return Vector3d(1e6 * Vector3d::UnitZ().cross(x));
+  });
+  f.step();
+  EXPECT_GT(f.trace_counts().stopped_at_vertex, 0u);
+  EXPECT_TRUE(std::isfinite(f.kinetic_energy()));
+}
+
 TEST(PdeFluid, BadOptionsAreRefused) {
   const auto m = grids_of(shapes::sphere(24, 12), 48);
   const auto refused = [&](const pde::FluidOptions& o, const std::string& what) {

@@ -56,6 +56,8 @@ inline ChartPoint locate_across(const FluidSolver::State& s, Index k, Vector2d p
     };
     if (b[0] >= -kInside && b[0] <= w + kInside && b[1] >= -kInside && b[1] <= h + kInside)
       return {k, clamped(b)};
+    // A velocity that is not finite goes nowhere.
+    if (!b.allFinite()) return {k, clamped(a)};
     if (hop == kMaxHops) {
       ++c.vertex;
       return {k, clamped(a)};
@@ -158,7 +160,11 @@ inline ChartPoint back_trace(const FluidSolver::State& s, const ChartPoint& from
   // The midpoint rule per substep: x − h·v(x − ½h·v(x)), the midpoint's velocity turned back
   // into the substep's starting chart's frame.
   const Vector2d v0 = texel_velocity(s, from);
-  const int n = std::clamp(static_cast<int>(std::ceil(dt * v0.norm() / kSubstep)), 1, kMaxSubsteps);
+  // (Compared before the cast: a huge or NaN speed must not overflow it.)
+  const double want = dt * v0.norm() / kSubstep;
+  const int n = want > kMaxSubsteps - 1 ? kMaxSubsteps
+                : want > 0.0            ? static_cast<int>(std::ceil(want))
+                                        : 1;
   const double h = dt / n;
   Counters ignored;
   ChartPoint at = from;
