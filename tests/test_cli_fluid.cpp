@@ -78,9 +78,18 @@ TEST(CliFluid, JetsFromTheCommandLineAndAFile) {
 
 TEST(CliFluid, BadForcesAreRefused) {
   const fs::path dir = test::scratch_dir("cli_fluid_bad");
+  // A cube of 12 triangles: the errors come after the atlas is made (a vertex's range needs the
+  // mesh), so a small one keeps the test quick under ASan.
+  const fs::path cube = dir.parent_path() / "cli_fluid_cube.obj";
+  {
+    std::ofstream f(cube);
+    f << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+         "f 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\n"
+         "f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n";
+  }
   const auto run = [&](const std::string& extra) {
-    return test::run_cli("fluid '" + kSpot + "' -o '" + dir.string() +
-                         "' --overwrite --resolution 48 --steps 2 -q " + extra);
+    return test::run_cli("fluid '" + cube.string() + "' -o '" + dir.string() +
+                         "' --overwrite --resolution 32 --steps 2 -q " + extra);
   };
   const test::CliRun jet = run("--frames 1 --jet '1,2,3'");
   EXPECT_EQ(jet.exit_code, 2) << jet.output;

@@ -64,7 +64,7 @@ double relative_l2_error(const Made& m, const pde::ChartField<Vector3d>& v,
 }
 
 TEST(PdeFluid, ProjectionRemovesTheDivergence) {
-  const int res = RECTATLAS_TEST_ASAN ? 64 : 128;
+  const int res = RECTATLAS_TEST_ASAN ? 48 : 128;
   const std::vector<std::pair<const char*, Mesh>> shapes{
       {"sphere", shapes::sphere(48, 24)},
       {"torus", shapes::torus(48, 24, 1.0, 0.4)},
@@ -139,6 +139,7 @@ TEST(PdeFluid, SolidBodyRotationOfTheSphereStaysOne) {
   const auto exact = [&](const Vector3d& x) { return Vector3d(omega.cross(x)); };
   std::vector<double> errors;
   for (int res : {64, 128}) {
+    if (RECTATLAS_TEST_ASAN && res > 64) break;
     const auto m = grids_of(shapes::sphere(96, 48), res);
     pde::FluidOptions o;
     o.dt = 0.05;
@@ -151,6 +152,7 @@ TEST(PdeFluid, SolidBodyRotationOfTheSphereStaysOne) {
   }
   // Measured: 9.9% and 4.8% (25% and 8.4% with keep_detail 0, the plain scheme).
   EXPECT_LT(errors[0], 0.15);
+  if (errors.size() < 2) return;
   EXPECT_LT(errors[1], 0.07);
   EXPECT_LT(errors[1], 0.6 * errors[0]);  // about first order in the texel size
 }
