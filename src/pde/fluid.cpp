@@ -86,6 +86,24 @@ void conserve(const ChartGrids& g, const ChartField<double>& before, ChartField<
   });
 }
 
+// K p = B d, warm-started from the last pressure (in a run of steps, extrapolated from the last
+// two), and d −= D p.
+void project_pressure(FluidSolver::State& s, FluidStepStats& stats, bool extrapolate) {
+  fluid::weak_divergence(s, s.rhs);
+  stats.divergence_before = fluid::divergence_norm(s.grids->operators, s.rhs);
+  if (extrapolate && s.steps >= 2) {
+    mesh::parallel_for(s.pressure.size(), 4096, [&](std::size_t p) {
+      const double now = s.pressure[p];
+      s.pressure[p] = 2.0 * now - s.previous_pressure[p];
+      s.previous_pressure[p] = now;
+    });
+  } else if (extrapolate) {
+    s.previous_pressure = s.pressure;
+  }
+  stats.poisson = s.poisson->solve(s.rhs, s.pressure);
+  fluid::subtract_gradient(s, s.pressure);
+}
+
 }  // namespace
 
 FluidSolver::FluidSolver(const ChartGrids& grids, const FluidOptions& options)
@@ -234,7 +252,9 @@ FluidStepStats FluidSolver::step() {
     const SurfaceOperators& ops = g.operators;
     const double alpha = 1.0 / (s.options.viscosity * dt);
     const std::size_t n = ops.num_samples();
-    std::vector<double> x(n), rhs(n);
+    std::vector<double>&x = s.component, &rhs = s.component_rhs;
+    x.resize(n);
+    rhs.resize(n);
     s.u_carried = s.u;
     for (int a = 0; a < 3; ++a) {
       for (std::size_t p = 0; p < n; ++p) {
@@ -269,12 +289,7 @@ FluidStepStats FluidSolver::step() {
       if (keep > 0.0) {
         // The cell's own velocity less the one interpolated at its centre, the detail that the
         // bilinear lookup smooths away, carried along instead.
-        const Vector3d& qd = s.cell_scratch[cell];
-        const auto& jc = s.jacobian[cell];
-        const double a = qd[0] + qd[2], b2 = qd[1] + qd[2];
-        const Vector3d own =
-            Vector3d(jc[0] * a + jc[3] * b2, jc[1] * a + jc[4] * b2, jc[2] * a + jc[5] * b2) /
-            s.area[cell];
+        const Vector3d own = fluid::area_velocity(s, cell) / s.area[cell];
         const std::size_t c00 = l.index(k, i, j), up = l.stride[k];
         // (u, not the viscous step's result: the difference would undo the viscosity.)
         const Vector3d centre = 0.25 * (s.u.values[c00] + s.u.values[c00 + 1] +
@@ -304,21 +319,7 @@ FluidStepStats FluidSolver::step() {
   }
   s.seconds.forces += lap.lap();
 
-  fluid::weak_divergence(s, s.rhs);
-  stats.divergence_before = fluid::divergence_norm(g.operators, s.rhs);
-  // Warm start: the pressure extrapolated from the last two steps.
-  if (s.steps >= 2) {
-    s.scratch.resize(s.pressure.size());
-    mesh::parallel_for(s.pressure.size(), 4096, [&](std::size_t p) {
-      const double now = s.pressure[p];
-      s.pressure[p] = 2.0 * now - s.scratch[p];
-      s.scratch[p] = now;
-    });
-  } else {
-    s.scratch = s.pressure;
-  }
-  stats.poisson = s.poisson->solve(s.rhs, s.pressure);
-  fluid::subtract_gradient(s, s.pressure);
+  project_pressure(s, stats, true);
   s.seconds.projection += lap.lap();
   s.counts = {traces.load(), side.load(), corner.load(), vertex.load(), boundary.load()};
   s.time += dt;
@@ -330,10 +331,7 @@ FluidStepStats FluidSolver::project() {
   State& s = *s_;
   ++s.changes;
   FluidStepStats stats;
-  fluid::weak_divergence(s, s.rhs);
-  stats.divergence_before = fluid::divergence_norm(s.grids->operators, s.rhs);
-  stats.poisson = s.poisson->solve(s.rhs, s.pressure);
-  fluid::subtract_gradient(s, s.pressure);
+  project_pressure(s, stats, false);
   fluid::weak_divergence(s, s.rhs);
   stats.divergence_after = fluid::divergence_norm(s.grids->operators, s.rhs);
   return stats;

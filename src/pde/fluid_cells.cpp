@@ -134,11 +134,8 @@ void reconstruct(const FluidSolver::State& s, ChartField<Vector3d>& out,
   gather(
       s, s.slot_scratch,
       [&](std::size_t c, int) {
-        const Vector3d& qd = s.cell_scratch[c];
-        const auto& j = s.jacobian[c];
-        const double a = qd[0] + qd[2], b = qd[1] + qd[2];
         Vector6d v;
-        v << j[0] * a + j[3] * b, j[1] * a + j[4] * b, j[2] * a + j[5] * b, a, b, s.area[c];
+        v << area_velocity(s, c), area_texel_velocity(s, c), s.area[c];
         return v;
       },
       false);

@@ -57,7 +57,9 @@ struct FluidSolver::State {
   //! Rows of core slots (chart, j) and of cells, the units of the parallel loops.
   std::vector<std::array<std::int64_t, 2>> slot_rows, cell_rows;
 
-  std::vector<double> pressure, rhs, scratch;
+  std::vector<double> pressure, previous_pressure, rhs;
+  //! One 3-D component of u and its right-hand side in the viscous solve.
+  std::vector<double> component, component_rhs;
   std::unique_ptr<PoissonSolver> poisson, viscous;
 
   // Jets: the cells and owner slots each one touches, with their Gaussian weights.
@@ -87,6 +89,18 @@ namespace fluid {
 struct Counters {
   std::size_t side = 0, corner = 0, vertex = 0, boundary = 0;
 };
+
+// Cell c's texel components E^T Q d times its area, from Q d (s.cell_scratch after the cell
+// products), and the same as a 3-D vector through the cell's mean Jacobian.
+inline Eigen::Vector2d area_texel_velocity(const FluidSolver::State& s, std::size_t c) {
+  const Eigen::Vector3d& qd = s.cell_scratch[c];
+  return {qd[0] + qd[2], qd[1] + qd[2]};
+}
+inline Eigen::Vector3d area_velocity(const FluidSolver::State& s, std::size_t c) {
+  const Eigen::Vector2d t = area_texel_velocity(s, c);
+  const auto& j = s.jacobian[c];
+  return {j[0] * t[0] + j[3] * t[1], j[1] * t[0] + j[4] * t[1], j[2] * t[0] + j[5] * t[1]};
+}
 
 // The cells' geometry and the trace's corner rules, once.
 void set_up_cells(FluidSolver::State& s);

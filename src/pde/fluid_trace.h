@@ -18,19 +18,6 @@ inline constexpr double kInside = 1e-9;
 // Chart-to-chart hops of one trace at most (a long trace over thin charts), then it stops.
 inline constexpr int kMaxHops = 32;
 
-inline Vector2d turned(const Vector2d& v, int turns) {
-  switch (turns & 3) {
-    case 1:
-      return {-v[1], v[0]};
-    case 2:
-      return {-v[0], -v[1]};
-    case 3:
-      return {v[1], -v[0]};
-    default:
-      return v;
-  }
-}
-
 inline const SideRun* run_at(const FluidSolver::State& s, Index k, int side, double along) {
   for (const SideRun& sr : s.grids->topology.runs[k]) {
     const chart::BorderRun& r = sr.run;
@@ -88,8 +75,8 @@ inline ChartPoint locate_across(const FluidSolver::State& s, Index k, Vector2d p
     ++(along < kInside || along > length - kInside ? c.corner : c.side);
     const FrameChange& f = sr->to_neighbour;
     const Vector2d offset(static_cast<double>(f.offset[0]), static_cast<double>(f.offset[1]));
-    a = turned(e, f.turns) + offset;
-    b = turned(b, f.turns) + offset;
+    a = rotate(e, f.turns) + offset;
+    b = rotate(b, f.turns) + offset;
     turns = (turns + f.turns) & 3;
     k = sr->run.neighbour;
   }
@@ -173,7 +160,7 @@ inline ChartPoint back_trace(const FluidSolver::State& s, const ChartPoint& from
     if (m > 0) v1 = texel_velocity(s, at);
     int turns = 0;
     const ChartPoint mid = locate(s, at.chart, at.at, -0.5 * h * v1, turns, ignored);
-    const Vector2d v2 = turned(texel_velocity(s, mid), 4 - turns);
+    const Vector2d v2 = rotate(texel_velocity(s, mid), 4 - turns);
     at = locate(s, at.chart, at.at, -h * v2, turns, c);
   }
   return at;

@@ -10,7 +10,10 @@
 
 namespace rectatlas::pde {
 
-inline Texel rotate(const Texel& p, int turns) {
+//! p turned by `turns` quarter turns counter-clockwise: a Texel, or a real 2-vector (a point or a
+//! tangent vector's texel-frame components).
+template <class V>
+V rotate(const V& p, int turns) {
   switch (turns & 3) {
     case 1:
       return {-p[1], p[0]};
