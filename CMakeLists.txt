@@ -8,6 +8,8 @@ option(RECTATLAS_BUILD_BENCH "Build the benchmarks under bench/" ON)
 option(RECTATLAS_BUILD_FUZZ "Build libFuzzer targets (clang only)" OFF)
 option(RECTATLAS_SANITIZE "Build everything with ASan and UBSan" OFF)
 option(RECTATLAS_WERROR "Treat warnings as errors" OFF)
+option(RECTATLAS_BUILD_PYTHON
+       "Build the Python module (pybind11) where Python and pybind11 are found" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -33,6 +35,21 @@ pkg_check_modules(webp REQUIRED IMPORTED_TARGET libwebpmux libwebpdemux libwebp)
 find_library(OSD_CPU_LIBRARY osdCPU REQUIRED)
 find_path(OSD_INCLUDE_DIR opensubdiv/far/topologyRefiner.h REQUIRED)
 
+# The Python module links the static libraries into a shared object: they are then built
+# position-independent, which must be decided before any target exists.
+if(RECTATLAS_BUILD_PYTHON)
+  find_package(Python 3.9 COMPONENTS Interpreter Development.Module)
+  if(Python_FOUND)
+    find_package(pybind11 2.6 CONFIG)
+  endif()
+  if(Python_FOUND AND pybind11_FOUND)
+    set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  else()
+    message(STATUS "rectatlas: Python ${Python_VERSION} or pybind11 not found: no Python module")
+    set(RECTATLAS_BUILD_PYTHON OFF)
+  endif()
+endif()
+
 # Warnings and sanitizers go on an interface target that every project target links privately,
 # so nothing leaks into the exported package or into dependants.
 add_library(rectatlas_build_flags INTERFACE)
@@ -53,6 +70,9 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps/rectatlas)
+if(RECTATLAS_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(RECTATLAS_BUILD_TESTS)
   enable_testing()

@@ -1,13 +1,18 @@
+# atlas.json's and the mesh report's JSON, shared by the CLI and the Python module so that
+# both report the same fields.
+add_library(rectatlas_reports STATIC atlas_report.cpp mesh_report.cpp)
+target_include_directories(rectatlas_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(rectatlas_reports PUBLIC rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json
+                      PRIVATE fmt::fmt rectatlas_build_flags)
+
 add_executable(rectatlas_cli
   main.cpp
   command_info.cpp
   command_demo.cpp
   command_cluster.cpp
   command_atlas.cpp
-  atlas_report.cpp
   output_dir.cpp
   folder_lock.cpp
-  mesh_report.cpp
   progress.cpp
   pde_input.cpp
   command_reaction_diffusion.cpp
@@ -23,5 +28,5 @@ add_executable(rectatlas_cli
   dye_picture.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)
-target_link_libraries(rectatlas_cli PRIVATE rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(rectatlas_cli PRIVATE rectatlas rectatlas_reports CLI11::CLI11 nlohmann_json::nlohmann_json
                       fmt::fmt TBB::tbb rectatlas_build_flags)
