@@ -12,6 +12,9 @@ packages=(
   libcgal-dev libgmp-dev libmpfr-dev   # references of the geodesics and smoothing tests and benchmarks only
   clang libclang-rt-14-dev   # ASan+UBSan test build and libFuzzer
   clang-format clang-tidy    # scripts/lint.sh
+  # the Python package (python/, setup.py), its tests and the Dask batch driver
+  python3-dev python3-venv python3-pip python3-setuptools python3-wheel pybind11-dev
+  python3-pybind11 python3-numpy python3-pytest python3-dask python3-distributed
 )
 
 missing=()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Quick start, part 2: install what is missing, then build and run the whole test suite twice
-# (Release, then clang ASan+UBSan), check formatting and lint (scripts/lint.sh) and run each fuzz
-# target for a short bounded time.
+# (Release, then clang ASan+UBSan), install the Python package into a venv and run its pytest
+# tests, check formatting and lint (scripts/lint.sh) and run each fuzz target for a short
+# bounded time.
 #   FUZZ_SECONDS=N   seconds per fuzz target (default 15; 0 skips fuzzing)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -14,6 +15,15 @@ ctest --test-dir build/release --output-on-failure -j"$jobs"
 
 echo "== formatting and lint"
 scripts/lint.sh build/release
+
+echo "== Python package: pip install into a venv, then pytest"
+python=$(scripts/python.sh)
+rm -rf build/venv
+"$python" -m venv --system-site-packages build/venv
+# The module and CLI of build/release, brought up to date, not a second build of everything.
+RECTATLAS_BUILD_DIR=build/release build/venv/bin/python -m pip install --quiet \
+  --no-build-isolation --no-index .
+build/venv/bin/python -m pytest -q python/tests
 
 echo "== install, then find_package(rectatlas) from another project"
 rm -rf build/install-check
