@@ -1,7 +1,8 @@
 # The Python module rectatlas._rectatlas, and beside it the pure-Python files, so that
 # build/<config>/python is an importable package (the tests' and setup.py's source).
 find_package(tinyexr REQUIRED)
-pybind11_add_module(rectatlas_python MODULE
+# NO_EXTRAS: no link-time optimization, whose flags clang-tidy (scripts/lint.sh) rejects.
+pybind11_add_module(rectatlas_python MODULE NO_EXTRAS
   src/module.cpp
   src/convert.cpp
   src/errors.cpp

@@ -17,7 +17,7 @@ done
 
 # Tracked files and new ones not yet added (but not the ignored build folders).
 cxx_files() { git ls-files --cached --others --exclude-standard '*.cpp' '*.h' | grep -E "^($1)/" | sort -u; }
-mapfile -t all < <(cxx_files 'src|include|apps|tests|bench')
+mapfile -t all < <(cxx_files 'src|include|apps|tests|bench|python')
 failed=0
 
 echo "== clang-format over ${#all[@]} files"
@@ -28,7 +28,7 @@ if ! report=$(clang-format --dry-run -Werror "${all[@]}" 2>&1); then
   failed=1
 fi
 
-mapfile -t sources < <(cxx_files 'src|apps' | grep '\.cpp$')
+mapfile -t sources < <(cxx_files 'src|apps|python' | grep '\.cpp$')
 if [[ "${LINT_ALL:-0}" != 1 ]]; then
   base=$(cat .ci/lint-base 2>/dev/null || true)
   if [[ -z "$base" ]] || ! git cat-file -e "$base^{commit}" 2>/dev/null; then
@@ -64,7 +64,7 @@ if [[ "${LINT_ALL:-0}" != 1 ]]; then
       done
     done
     mapfile -t sources < <(printf '%s\n' "${changed[@]}" "${includers[@]}" |
-                           grep -E '^(src|apps)/.*\.cpp$' | sort -u || true)
+                           grep -E '^(src|apps|python)/.*\.cpp$' | sort -u || true)
   fi
 fi
 

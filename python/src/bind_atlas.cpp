@@ -198,14 +198,14 @@ void bind_atlas(py::module_& m) {
         py::arg("refine") = "auto", py::arg("weld") = py::none(), py::arg("strict") = false,
         py::arg("threads") = 0, py::arg("progress") = py::none(), doc);
   };
-  args("make_atlas", keywords([](std::shared_ptr<AtlasData> a) { return a; }),
+  args("make_atlas", keywords([](const std::shared_ptr<AtlasData>& a) { return a; }),
        "Cuts the mesh into rectangular charts, parameterizes them with texel-exact borders and "
        "packs them (`rectatlas atlas`, with its options and defaults). vertices: (n, 3) float32 "
        "or float64; faces: (m, 3) integer, C-contiguous. The mesh is repaired as the CLI "
        "repairs a file. progress(stage, fraction) is called between stages; raising from it, "
        "or Ctrl-C, stops the call there. Raises UsageError, InputError or MethodError.",
        m);
-  args("parametrize", keywords([](std::shared_ptr<AtlasData> a) { return parametrize(*a); }),
+  args("parametrize", keywords([](const std::shared_ptr<AtlasData>& a) { return parametrize(*a); }),
        "xatlas's parametrize(): returns (vmapping, indices, uvs): vmapping (k,) uint32, the input "
        "vertex of each output vertex; indices (m', 3) uint32 into the output vertices; uvs "
        "(k, 2) float32 in [0, 1]. A vertex is split where charts meet. Unlike xatlas, rectatlas "

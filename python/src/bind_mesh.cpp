@@ -12,6 +12,8 @@
 namespace rectatlas::python {
 namespace {
 
+// clang-tidy sees nlohmann::json's noexcept move constructor call its invariant assertion.
+// NOLINTNEXTLINE(bugprone-exception-escape)
 struct MeshData {
   mesh::RepairResult repaired;
   std::vector<std::array<Index, 3>> faces;

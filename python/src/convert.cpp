@@ -55,8 +55,10 @@ void read_indices(const py::array& a, std::size_t vertices, PolygonSoup& soup) {
   soup.face_start.resize(m + 1);
   for (std::size_t f = 0; f < m; ++f) {
     for (std::size_t k = 0; k < 3; ++k) {
-      const T index = data[3 * f + k];
-      const bool negative = std::numeric_limits<T>::is_signed && index < T(0);
+      // Widened first, sign-extended on purpose: a negative int8 index stays negative.
+      // NOLINTNEXTLINE(bugprone-signed-char-misuse)
+      const auto index = static_cast<std::int64_t>(data[3 * f + k]);
+      const bool negative = index < 0;
       if (negative || static_cast<std::uint64_t>(index) >= vertices)
         throw InputError("", 0, fmt::format("face {}", f),
                          fmt::format("corner {}: vertex index {} is out of range ({} vertices)", k,

@@ -11,6 +11,8 @@ void register_errors(py::module_& m) {
   m.attr("UsageError") = errors.attr("UsageError");
   m.attr("InputError") = errors.attr("InputError");
   m.attr("MethodError") = errors.attr("MethodError");
+  // pybind11's translator type takes the exception_ptr by value.
+  // NOLINTNEXTLINE(performance-unnecessary-value-param)
   py::register_exception_translator([](std::exception_ptr failure) {
     if (!failure) return;
     const auto raise = [](const char* name, const char* what) {
