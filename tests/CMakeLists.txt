@@ -57,6 +57,7 @@ add_executable(rectatlas_tests
   test_pde_quad_mesh.cpp
   test_pde_fluid.cpp
   test_cli_fluid.cpp
+  test_cli_batch.cpp
   test_pde_reaction_diffusion.cpp
   test_pde_smoothing.cpp
   test_cli_atlas_folder.cpp

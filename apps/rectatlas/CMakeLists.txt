@@ -21,6 +21,10 @@ add_executable(rectatlas_cli
   command_fluid.cpp
   fluid_forces.cpp
   dye_picture.cpp
+  command_batch.cpp
+  batch_inputs.cpp
+  batch_manifest.cpp
+  batch_pool.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)
 target_link_libraries(rectatlas_cli PRIVATE rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json

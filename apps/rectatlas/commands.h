@@ -99,6 +99,9 @@ std::function<int()> add_quad_mesh_command(CLI::App& app, const GlobalOptions& g
 std::function<int()> add_smooth_command(CLI::App& app, const GlobalOptions& global);
 //! `rectatlas fluid`: stable fluids on the surface (command_fluid.cpp).
 std::function<int()> add_fluid_command(CLI::App& app, const GlobalOptions& global);
+//! `rectatlas batch`: `atlas` over many meshes in child processes, with a resumable manifest
+//! (command_batch.cpp).
+std::function<int()> add_batch_command(CLI::App& app, const GlobalOptions& global);
 //! Adds `demo`.
 std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global);
 

@@ -47,6 +47,7 @@ int run(int argc, char** argv) {
       {"quad-mesh", cli::add_quad_mesh_command(app, global)},
       {"smooth", cli::add_smooth_command(app, global)},
       {"fluid", cli::add_fluid_command(app, global)},
+      {"batch", cli::add_batch_command(app, global)},
   };
   // Also after the command's name: `rectatlas atlas m.obj -o d -q` as well as `rectatlas -q atlas`.
   for (CLI::App* sub : app.get_subcommands({}))

@@ -28,6 +28,13 @@ void Progress::fraction(double done) {
   std::fflush(stderr);
 }
 
+void Progress::show(const std::string& text) {
+  if (!enabled_) return;
+  name_ = text;
+  std::fprintf(stderr, "\r\033[K%s", text.c_str());
+  std::fflush(stderr);
+}
+
 double Progress::done() {
   const double seconds = stage_time_.lap();
   if (enabled_ && !name_.empty()) {

@@ -17,6 +17,9 @@ class Progress {
   double stage(const std::string& name);
   //! Shows how far the current stage is (0 … 1) and the time it has left at its rate so far.
   void fraction(double done);
+  //! Shows `text` as the whole line, for a command that counts its own progress (`batch`); the
+  //! next call or done() replaces it.
+  void show(const std::string& text);
   //! Ends the current stage, clears the line; returns its seconds.
   double done();
 
