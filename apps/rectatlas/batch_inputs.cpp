@@ -110,7 +110,8 @@ std::vector<fs::path> collect_inputs(const std::vector<std::string>& args) {
 
 std::vector<std::string> output_names(const std::vector<fs::path>& paths) {
   std::vector<std::string> names;
-  std::set<std::string> taken;
+  // The batch's own files beside the folders.
+  std::set<std::string> taken = {"manifest.jsonl", "summary.json", ".parts"};
   for (const fs::path& p : paths) {
     const std::string stem = p.stem().string();
     std::string name = stem;

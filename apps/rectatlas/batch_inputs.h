@@ -29,7 +29,8 @@ bool is_mesh_file(const std::filesystem::path& path);
 std::vector<std::filesystem::path> collect_inputs(const std::vector<std::string>& args);
 
 //! The output folder names for `paths`, in order: each file's stem, the second and later with
-//! that name (or a name already taken) getting `-2`, `-3`, … in input order.
+//! that name (or a name already taken, or one of the batch's own files: manifest.jsonl,
+//! summary.json, .parts) getting `-2`, `-3`, … in input order.
 std::vector<std::string> output_names(const std::vector<std::filesystem::path>& paths);
 
 //! "fnv1a64:" and 16 hex digits of FNV-1a (64 bits) of the file's bytes, and its size; it tells a

@@ -147,6 +147,8 @@ bool run_children(const std::string& binary, const std::vector<std::vector<std::
         throw Error(fmt::format("poll failed: {}", std::strerror(errno)));
       bool ended = false;
       for (auto it = running.begin(); it != running.end();) {
+        // A Ctrl-C reaches the children too: one it killed is not a crash but undone work.
+        if (stop()) break;
         drain(*it);
         int status = 0;
         const pid_t w = waitpid(it->pid, &status, WNOHANG);
@@ -174,6 +176,7 @@ bool run_children(const std::string& binary, const std::vector<std::vector<std::
         const ChildResult result = result_of(*it, status);
         const std::size_t job = it->job;
         it = running.erase(it);
+        if (result.signal == SIGINT && stop()) continue;
         ended = true;
         if (callbacks.done) callbacks.done(job, result);
       }
