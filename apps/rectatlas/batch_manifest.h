@@ -17,6 +17,7 @@
 namespace rectatlas::cli {
 
 //! One input's line of the manifest (its fields in this order).
+// NOLINTNEXTLINE(bugprone-exception-escape): nlohmann::json's noexcept move checks an invariant
 struct BatchRecord {
   std::string input;               //!< the absolute path
   std::string output;              //!< the folder's name under the batch's output folder
