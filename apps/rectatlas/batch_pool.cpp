@@ -39,7 +39,6 @@ struct Running {
 // async-signal-safe calls.
 pid_t spawn(const std::string& binary, const std::vector<std::string>& args, int& read_fd) {
   std::vector<char*> argv;
-  argv.push_back(const_cast<char*>(binary.c_str()));
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   int fds[2];

@@ -27,7 +27,7 @@ struct PoolCallbacks {
   std::function<void()> tick;
 };
 
-//! Runs `binary` once per entry of `jobs` (the arguments after argv[0]), at most `parallel` at
+//! Runs `binary` once per entry of `jobs` (its whole argv, argv[0] included), at most `parallel` at
 //! once, with stdout on /dev/null and stderr read through a pipe. A child running past
 //! `timeout_seconds` (> 0) is killed. On Linux each child is killed when this process dies.
 //! Stops launching once `*interrupted` is set (a SIGINT handler's flag), kills the children

@@ -160,13 +160,22 @@ int run_batch(const BatchOptions& opt, const GlobalOptions& global) {
   const unsigned hardware = std::max(1U, std::thread::hardware_concurrency());
   const int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(hardware);
   const std::vector<std::string> extra = passed_through(opt);
+  // Executed through /proc/self/exe (this very binary even if its file is replaced meanwhile),
+  // named by its path for ps and the children's messages.
+  std::error_code link_error;
+  const fs::path self = fs::read_symlink("/proc/self/exe", link_error);
+  const std::string argv0 = link_error ? std::string("rectatlas") : self.string();
   std::vector<std::vector<std::string>> argvs;
   std::vector<std::size_t> job_input;
   for (std::size_t k = 0; k < n; ++k) {
     if (plan.skip[k]) continue;
-    std::vector<std::string> args = {"atlas",       plan.inputs[k].path.string(),
-                                     "-o",          (out_dir / plan.inputs[k].output).string(),
-                                     "--overwrite", "-q"};
+    std::vector<std::string> args = {argv0,
+                                     "atlas",
+                                     plan.inputs[k].path.string(),
+                                     "-o",
+                                     (out_dir / plan.inputs[k].output).string(),
+                                     "--overwrite",
+                                     "-q"};
     if (opt.threads->count() == 0) {
       args.emplace_back("--threads");
       args.push_back(std::to_string(std::max(1, static_cast<int>(hardware) / jobs)));
