@@ -38,9 +38,8 @@ struct Running {
 // Everything the child needs is made before fork(): between fork() and exec() only
 // async-signal-safe calls.
 pid_t spawn(const std::string& binary, const std::vector<std::string>& args, int& read_fd) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
+  std::vector<char*> argv(args.size() + 1, nullptr);
+  for (std::size_t k = 0; k < args.size(); ++k) argv[k] = const_cast<char*>(args[k].c_str());
   int fds[2];
   // Close-on-exec: the other children must not hold this pipe open.
   if (pipe2(fds, O_CLOEXEC) != 0)
