@@ -177,7 +177,11 @@ def summary_text(s: Dict[str, Any]) -> str:
     """The summary's lines on stdout, as ``rectatlas batch`` prints them."""
     c = s["counts"]
     text = "{} inputs in {:.1f} s{}: {} ok, {} skipped (done before)".format(
-        s["inputs"], s["seconds"], " (interrupted)" if s["interrupted"] else "", c["ok"], c["skipped"]
+        s["inputs"],
+        s["seconds"],
+        " (interrupted)" if s["interrupted"] else "",
+        c["ok"],
+        c["skipped"],
     )
     for status, n in c.items():
         if status not in ("ok", "skipped") and n > 0:
@@ -195,7 +199,9 @@ def summary_text(s: Dict[str, Any]) -> str:
     return text
 
 
-def _plan(cli: str, inputs: Sequence[str], out: str, options: Sequence[str]) -> List[Dict[str, Any]]:
+def _plan(
+    cli: str, inputs: Sequence[str], out: str, options: Sequence[str]
+) -> List[Dict[str, Any]]:
     """``rectatlas batch --plan``'s lines: input, output, size, hash, skip."""
     proc = subprocess.run(
         [cli, "batch", *inputs, "-o", out, "--plan", *options],
@@ -237,7 +243,7 @@ def run_item(
         "hash": item["hash"],
         "status": "internal",
         "exit": proc.returncode,
-        "message": lines[-1] if lines else f"rectatlas batch exited {proc.returncode} with no record",
+        "message": lines[-1] if lines else f"rectatlas batch exited {proc.returncode}, no record",
         "seconds": time.monotonic() - start,
         "metrics": None,
     }
@@ -296,7 +302,8 @@ def run(
         shutil.rmtree(parts, ignore_errors=True)
     result = summary([r for r, _ in kept], [s for _, s in kept], time.monotonic() - start,
                      interrupted)
-    _write_synced(out_path / "summary.json", json.dumps(result, indent=2, ensure_ascii=False) + "\n")
+    text = json.dumps(result, indent=2, ensure_ascii=False) + "\n"
+    _write_synced(out_path / "summary.json", text)
     return result
 
 
