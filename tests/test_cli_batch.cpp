@@ -28,13 +28,23 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Small generated meshes: the ASan build runs these tests too.
-void write_shape(const fs::path& path, shapes::Shape shape, std::size_t triangles = 1000) {
-  io::write_obj(path.string(), shapes::make_shape(shape, triangles));
-}
-
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream(path, std::ios::binary) << text;
+}
+
+// A box of 12 triangles, `depth` deep: the ASan build runs these tests too, and a box's atlas
+// takes it about a second (a generated shape of a thousand triangles, five).
+void write_box(const fs::path& path, int depth = 1) {
+  const std::string z = std::to_string(depth);
+  write_text(path, "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 " + z + "\nv 1 0 " + z + "\nv 1 1 " +
+                       z + "\nv 0 1 " + z +
+                       "\nf 1 3 2\nf 1 4 3\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 2 3 7\nf 2 7 6\n"
+                       "f 3 4 8\nf 3 8 7\nf 4 1 5\nf 4 5 8\n");
+}
+
+// A generated shape of a thousand triangles (slower than a box).
+void write_shape(const fs::path& path, shapes::Shape shape) {
+  io::write_obj(path.string(), shapes::make_shape(shape, 1000));
 }
 
 // A face naming a vertex that does not exist.
@@ -67,8 +77,8 @@ TEST(CliBatch, GoodAndBadInputsInOneRun) {
   const fs::path dir = test::scratch_dir("cli_batch_mixed");
   const fs::path in = dir / "in";
   fs::create_directories(in / "sub");
-  write_shape(in / "a.obj", shapes::Shape::kTorus);
-  write_shape(in / "sub" / "b.OBJ", shapes::Shape::kCreature);
+  write_box(in / "a.obj");
+  write_box(in / "sub" / "b.OBJ", 2);
   write_bad_obj(in / "bad.obj");
   write_cut_ply(in / "cut.ply");
   write_text(in / "notes.md", "not a mesh\n");
@@ -112,7 +122,8 @@ TEST(CliBatch, GoodAndBadInputsInOneRun) {
           "max_stretch", "charts", "width", "height", "faces", "vertices"})
       EXPECT_TRUE(r["metrics"].contains(m)) << m;
     EXPECT_GT(r["metrics"]["texture_efficiency"].get<double>(), 0.3);
-    EXPECT_GT(r["metrics"]["faces"].get<int>(), 900);
+    EXPECT_EQ(r["metrics"]["faces"], 12);
+    EXPECT_EQ(r["metrics"]["charts"], 6);
     EXPECT_TRUE(fs::exists(dir / "out" / r["output"].get<std::string>() / "atlas.json"));
   }
   EXPECT_EQ(records[1]["status"], "bad_input");
@@ -138,15 +149,16 @@ TEST(CliBatch, ResumesAfterAKillWithoutRedoingFinishedMeshes) {
   const fs::path dir = test::scratch_dir("cli_batch_resume");
   const fs::path in = dir / "in";
   fs::create_directories(in);
-  write_shape(in / "a.obj", shapes::Shape::kTorus);
-  write_shape(in / "b.obj", shapes::Shape::kCreature);
-  write_shape(in / "c.obj", shapes::Shape::kTerrain, 20000);
-  write_shape(in / "d.obj", shapes::Shape::kTorus, 20000);
+  // The second is slower, so that the kill after the first record finds it running.
+  write_box(in / "a.obj");
+  write_shape(in / "b.obj", shapes::Shape::kTorus);
+  write_box(in / "c.obj", 2);
+  write_box(in / "d.obj", 3);
   const fs::path out = dir / "out";
   const fs::path manifest = out / "manifest.jsonl";
   std::size_t finished = 0;
   {
-    test::CliProcess run({"batch", in.string(), "-o", out.string(), "--resolution", "256", "-q"});
+    test::CliProcess run({"batch", in.string(), "-o", out.string(), "--resolution", "64", "-q"});
     // Killed as soon as the first record is there, while the next child runs.
     const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     while (run.running() && std::chrono::steady_clock::now() < until &&
@@ -165,7 +177,7 @@ TEST(CliBatch, ResumesAfterAKillWithoutRedoingFinishedMeshes) {
   // A torn last line, as a kill inside a write would leave it.
   std::ofstream(manifest, std::ios::app) << R"({"input": "/x.obj", "output": "x", "si)";
 
-  const test::CliRun again = batch(q(in) + " -o " + q(out) + " --resolution 256");
+  const test::CliRun again = batch(q(in) + " -o " + q(out) + " --resolution 64");
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_NE(again.output.find(std::to_string(4 - finished) + " ok, " + std::to_string(finished) +
                               " skipped (done before)"),
@@ -188,8 +200,8 @@ TEST(CliBatch, PlanAndAChangedInput) {
   const fs::path dir = test::scratch_dir("cli_batch_changed");
   const fs::path in = dir / "in";
   fs::create_directories(in);
-  write_shape(in / "a.obj", shapes::Shape::kTorus);
-  write_shape(in / "b.obj", shapes::Shape::kCreature);
+  write_box(in / "a.obj");
+  write_box(in / "b.obj", 2);
   const fs::path out = dir / "out";
   const auto plan = [&] {
     const test::CliRun p =
@@ -215,7 +227,7 @@ TEST(CliBatch, PlanAndAChangedInput) {
   EXPECT_TRUE(second[0]["skip"].get<bool>());
   EXPECT_TRUE(second[1]["skip"].get<bool>());
 
-  write_shape(in / "b.obj", shapes::Shape::kTerrain, 2000);
+  write_box(in / "b.obj", 5);
   std::vector<json> third = plan();
   EXPECT_TRUE(third[0]["skip"].get<bool>());
   EXPECT_FALSE(third[1]["skip"].get<bool>());
@@ -230,7 +242,7 @@ TEST(CliBatch, PlanAndAChangedInput) {
   const std::vector<json> redone = read_manifest(out / "manifest.jsonl");
   ASSERT_EQ(redone.size(), 2u);
   EXPECT_EQ(redone[1]["hash"], third[1]["hash"]);
-  EXPECT_NE(redone[1]["metrics"]["faces"], done[1]["metrics"]["faces"]);
+  EXPECT_NE(redone[1]["metrics"], done[1]["metrics"]);
   const test::CliRun third_run = batch(q(in) + " -o " + q(out) + " --resolution 128");
   EXPECT_NE(third_run.output.find("0 ok, 2 skipped"), std::string::npos) << third_run.output;
 }
@@ -239,8 +251,8 @@ TEST(CliBatch, ListsNamesAndPassedOptions) {
   const fs::path dir = test::scratch_dir("cli_batch_list");
   fs::create_directories(dir / "x");
   fs::create_directories(dir / "y");
-  write_shape(dir / "x" / "m.obj", shapes::Shape::kTorus);
-  write_shape(dir / "y" / "m.obj", shapes::Shape::kCreature);
+  write_box(dir / "x" / "m.obj");
+  write_box(dir / "y" / "m.obj", 2);
   write_text(dir / "list.lst",
              "# two meshes of one name, one named twice\n\nx/m.obj\n  y/m.obj\n"
              "x/../x/m.obj\n");
@@ -315,9 +327,9 @@ TEST(CliBatch, TheSameRecordsWhateverTheJobs) {
   const fs::path dir = test::scratch_dir("cli_batch_jobs");
   const fs::path in = dir / "in";
   fs::create_directories(in);
-  write_shape(in / "a.obj", shapes::Shape::kTorus);
-  write_shape(in / "b.obj", shapes::Shape::kCreature);
-  write_shape(in / "c.obj", shapes::Shape::kTerrain);
+  write_box(in / "a.obj");
+  write_box(in / "b.obj", 2);
+  write_box(in / "c.obj", 3);
   write_bad_obj(in / "d.obj");
   std::vector<std::vector<json>> runs;
   for (const char* jobs : {"1", "2"}) {

@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <set>
 #include <thread>
 
 #include "batch_inputs.h"
