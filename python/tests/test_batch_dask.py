@@ -4,7 +4,6 @@ and a rerun that does nothing again but the failed mesh."""
 from __future__ import annotations
 
 import json
-import os
 import shutil
 import subprocess
 import sys
@@ -13,19 +12,7 @@ from typing import Any, Dict, List
 
 import pytest
 
-PYTHON_DIR = Path(__file__).resolve().parents[1]
-MESHES = Path(__file__).resolve().parents[2].parent / "shared" / "meshes"
-
-
-def _cli() -> str:
-    env = os.environ.get("RECTATLAS_CLI")
-    if env and os.access(env, os.X_OK):
-        return env
-    bundled = PYTHON_DIR / "rectatlas" / "bin" / "rectatlas"
-    if os.access(bundled, os.X_OK):
-        return str(bundled)
-    pytest.skip("no rectatlas CLI (set RECTATLAS_CLI)")
-    raise AssertionError  # unreachable
+from conftest import SHARED_MESHES as MESHES
 
 
 def _records(path: Path) -> List[Dict[str, Any]]:
@@ -56,25 +43,17 @@ def inputs(tmp_path: Path) -> Path:
 
 
 def test_import_needs_no_dask() -> None:
-    env = dict(os.environ, PYTHONPATH=str(PYTHON_DIR))
-    code = ("import sys, rectatlas.batch; "
+    code = ("import sys, rectatlas, rectatlas.batch; "
             "assert 'dask' not in sys.modules and 'distributed' not in sys.modules")
-    subprocess.run([sys.executable, "-c", code], env=env, check=True)
+    subprocess.run([sys.executable, "-c", code], check=True)
 
 
-def test_dask_driver_writes_the_local_records(
-    inputs: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_dask_driver_writes_the_local_records(inputs: Path, tmp_path: Path, cli: Path) -> None:
     pytest.importorskip("dask")
     pytest.importorskip("distributed")
-    cli = _cli()
-    # The LocalCluster's worker processes import rectatlas.batch for the tasks.
-    monkeypatch.setenv(
-        "PYTHONPATH", os.pathsep.join(filter(None, [str(PYTHON_DIR), os.environ.get("PYTHONPATH")]))
-    )
-    if str(PYTHON_DIR) not in sys.path:
-        monkeypatch.syspath_prepend(str(PYTHON_DIR))
     from rectatlas import batch
+
+    cli = str(cli)
 
     options = ["--resolution", "128"]
     local_out = tmp_path / "local"
