@@ -8,14 +8,16 @@
 # CLI (or env RECTATLAS_CLI) defaults to build/release/apps/rectatlas/rectatlas, MESHES_DIR (or
 # env MESHES) to ../shared/meshes beside the checkout. COUNT=40 for a quick run; WORK names the
 # scratch folder (default: a new one under the temp folder, removed at the end unless KEEP=1);
-# PYTHON is the Python with dask and distributed for the Dask run (default python3; it is left
-# out when that Python has no distributed); OPTIONS adds atlas options to every run.
+# PYTHON is the Python with the rectatlas package, dask and distributed for the Dask run
+# (default build/venv/bin/python, which scripts/test.sh makes, else python3; the run is left out
+# when that Python has no distributed); OPTIONS adds atlas options to every run.
 set -euo pipefail
 repo=$(cd "$(dirname "$0")/.." && pwd)
 cli=${1:-${RECTATLAS_CLI:-$repo/build/release/apps/rectatlas/rectatlas}}
 meshes=${2:-${MESHES:-$repo/../shared/meshes}}
 count=${COUNT:-200}
 python=${PYTHON:-python3}
+[[ -z ${PYTHON:-} && -x $repo/build/venv/bin/python ]] && python=$repo/build/venv/bin/python
 read -r -a options <<<"${OPTIONS:-}"
 [[ -x $cli ]] || { echo "bench_batch: no rectatlas binary at $cli (build it or pass its path)" >&2; exit 2; }
 cli=$(cd "$(dirname "$cli")" && pwd)/$(basename "$cli")
@@ -62,9 +64,9 @@ measure "batch --jobs 1 (--threads 1)" "$cli" batch "$work/in" -o "$work/out-j1"
 measure "batch --jobs 1 --threads 2" "$cli" batch "$work/in" -o "$work/out-j1t2" -q --jobs 1 \
   --threads 2 "${options[@]}"
 measure "batch --jobs 2" "$cli" batch "$work/in" -o "$work/out-j2" -q --jobs 2 "${options[@]}"
-if "$python" -c 'import distributed' 2>/dev/null; then
-  measure "dask driver, 2 local workers" env PYTHONPATH="$repo/python${PYTHONPATH:+:$PYTHONPATH}" \
-    "$python" -m rectatlas.batch "$work/in" -o "$work/out-dask" -q --workers 2 --rectatlas "$cli" \
+if "$python" -c 'import distributed, rectatlas.batch' 2>/dev/null; then
+  measure "dask driver, 2 local workers" "$python" -m rectatlas.batch "$work/in" \
+    -o "$work/out-dask" -q --workers 2 --rectatlas "$cli" \
     "${options[@]}"
 else
   echo "dask driver: left out ($python has no distributed; set PYTHON)"

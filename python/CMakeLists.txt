@@ -10,6 +10,7 @@ pybind11_add_module(rectatlas_python MODULE NO_EXTRAS
   src/bind_atlas.cpp
   src/atlas_object.cpp
   src/bind_pde.cpp
+  src/bind_surface.cpp
   src/bind_exr.cpp
 )
 set(package_dir ${PROJECT_BINARY_DIR}/python/rectatlas)

@@ -46,6 +46,33 @@ class Field:
     image_b: Optional[npt.NDArray[np.float32]]
     info: dict
 
+class Polygons:
+    """A polygon mesh as compressed rows: face f is face_vertices[face_start[f]:face_start[f+1]]."""
+
+    @property
+    def vertices(self) -> npt.NDArray[np.float64]: ...
+    @property
+    def face_start(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def face_vertices(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def quads(self) -> npt.NDArray[np.uint32]: ...
+    @property
+    def face_chart(self) -> npt.NDArray[np.int64]: ...
+    @property
+    def corner_texel(self) -> npt.NDArray[np.int32]: ...
+    @property
+    def normals(self) -> Optional[npt.NDArray[np.float64]]: ...
+    @property
+    def info(self) -> dict: ...
+
+class Smoothed:
+    @property
+    def vertices(self) -> npt.NDArray[np.float64]: ...
+    def image(self) -> npt.NDArray[np.float32]: ...
+    @property
+    def info(self) -> dict: ...
+
 class Atlas:
     @property
     def vertices(self) -> npt.NDArray[np.float64]: ...
@@ -108,6 +135,27 @@ class Atlas:
         seed: int = 1,
         progress: Optional[Progress] = None,
     ) -> Field: ...
+    def smooth(
+        self,
+        *,
+        method: Literal["mid-normal", "fleishman"] = "mid-normal",
+        iterations: int = 0,
+        sigma_spatial: float = 0.0,
+        sigma_range: float = 0.0,
+        sigma_normal: float = 0.0,
+        normal_iterations: int = 4,
+        kernel_radius: int = 2,
+        progress: Optional[Progress] = None,
+    ) -> Smoothed: ...
+    def quad_mesh(
+        self,
+        *,
+        stride: int = 1,
+        split_ngons: bool = False,
+        subdivide: int = 0,
+        limit: bool = False,
+        smoothed: Optional[Smoothed] = None,
+    ) -> Polygons: ...
 
 def read_mesh(path: str, *, weld: Optional[float] = None, strict: bool = False) -> Mesh: ...
 def make_atlas(

@@ -228,9 +228,14 @@ def run_item(
             "--manifest", part, "-q"]
     if not _own_thread_option(options):
         args += ["--threads", str(threads)]
+    # Dask's nanny starts its workers with MALLOC_TRIM_THRESHOLD_=65536, which the child would
+    # inherit: glibc then returns memory to the system at every free, and the atlas takes 1.4x
+    # as long (bunny, 1.72 s against 2.42 s). The child gets the environment it has elsewhere.
+    env = {k: v for k, v in os.environ.items() if k != "MALLOC_TRIM_THRESHOLD_"}
     start = time.monotonic()
     proc = subprocess.run(
-        [*args, *options], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True, check=False
+        [*args, *options], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
+        check=False, env=env,
     )
     record = read_manifest(Path(part)).get(item["input"])
     if record is not None:

@@ -86,15 +86,21 @@ const Provenance& provenance(AtlasData& data) {
   return *data.provenance;
 }
 
-const pde::ChartGrids& chart_grids(AtlasData& data) {
+const pde::ChartGrids& chart_grids(AtlasData& data, int halo, pde::Boundary boundary) {
   const std::lock_guard lock(data.grids_mutex);
-  if (!data.grids) {
+  const std::pair<int, int> key{halo, static_cast<int>(boundary)};
+  auto it = data.grids.find(key);
+  if (it == data.grids.end()) {
     pde::GridOptions go;
+    go.halo = halo;
+    go.boundary = boundary;
     go.threads = data.options.chart.threads;
+    pde::ChartGrids made;
     mesh::in_arena(go.threads,
-                   [&] { data.grids = pde::make_chart_grids(data.made.charts, data.single, go); });
+                   [&] { made = pde::make_chart_grids(data.made.charts, data.single, go); });
+    it = data.grids.emplace(key, std::move(made)).first;
   }
-  return *data.grids;
+  return it->second;
 }
 
 namespace {

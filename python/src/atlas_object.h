@@ -13,8 +13,10 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <mutex>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "errors.h"
@@ -41,8 +43,9 @@ struct AtlasData {
   nlohmann::json report;                           //!< atlas.json's content, less timings
   double seconds_make_atlas = 0.0, seconds_total = 0.0;
   std::optional<Provenance> provenance;
-  //! Made by the first PDE call, which may run without the GIL: under grids_mutex.
-  std::optional<pde::ChartGrids> grids;
+  //! Made by the first PDE call that needs them (per halo and boundary), which may run without
+  //! the GIL: under grids_mutex. A map's elements stay where they are as others are added.
+  std::map<std::pair<int, int>, pde::ChartGrids> grids;
   std::mutex grids_mutex;
 };
 
@@ -53,8 +56,10 @@ void make_atlas_data(AtlasData& data, const mesh::RepairOptions& repair,
 
 //! Computed once, then kept (callers hold the GIL, which serializes them).
 const Provenance& provenance(AtlasData& data);
-//! The chart grids of the PDE methods over `single`, made once; callable without the GIL.
-const pde::ChartGrids& chart_grids(AtlasData& data);
+//! The chart grids over `single` with this halo and boundary (the threads are the atlas's),
+//! made once; callable without the GIL.
+const pde::ChartGrids& chart_grids(AtlasData& data, int halo = 1,
+                                   pde::Boundary boundary = pde::Boundary::kMirror);
 
 //! Adds the class rectatlas.Atlas.
 void bind_atlas_class(py::module_& m);

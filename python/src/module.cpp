@@ -14,5 +14,6 @@ PYBIND11_MODULE(_rectatlas, m) {
   bind_mesh(m);
   bind_atlas(m);
   bind_pde(m);
+  bind_surface(m);
   bind_exr(m);
 }
