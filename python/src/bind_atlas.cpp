@@ -5,8 +5,7 @@
 
 #include <fmt/format.h>
 
-#include <map>
-#include <tuple>
+#include <limits>
 
 #include "atlas_object.h"
 #include "bindings.h"
@@ -108,29 +107,37 @@ std::shared_ptr<AtlasData> atlas_of(const py::handle& vertices, const py::handle
 // xatlas's parametrize(): one output vertex per (vertex, UV) pair, UVs per vertex.
 py::tuple parametrize(AtlasData& d) {
   const Provenance& p = provenance(d);
-  std::map<std::tuple<Index, double, double>, std::uint32_t> index;
+  // Per mesh vertex, the chain of output vertices made of it so far (few: one per chart that
+  // holds it), searched for the corner's exact UV.
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  std::vector<std::uint32_t> first(d.made.charts.mesh.num_vertices(), kNone), next;
   std::vector<std::uint32_t> vmapping, indices;
   std::vector<float> uvs;
+  std::vector<Eigen::Vector2d> exact;
   indices.reserve(3 * d.faces.size());
   for (std::size_t f = 0; f < d.faces.size(); ++f)
     for (std::size_t k = 0; k < 3; ++k) {
       const Index v = d.faces[f][k];
       const Eigen::Vector2d& uv = d.uv[f][k];
-      const auto [it, added] =
-          index.try_emplace({v, uv.x(), uv.y()}, static_cast<std::uint32_t>(vmapping.size()));
-      if (added) {
+      std::uint32_t found = first[v];
+      while (found != kNone && exact[found] != uv) found = next[found];
+      if (found == kNone) {
+        found = static_cast<std::uint32_t>(vmapping.size());
+        next.push_back(first[v]);
+        first[v] = found;
+        exact.push_back(uv);
         std::int64_t source = p.vertex_source[v];
         // An inserted vertex maps to the input corner it is nearest to in weight.
         if (source < 0) {
           Eigen::Index corner = 0;
           p.vertex_barycentric[v].maxCoeff(&corner);
-          const std::size_t first = d.input.face_start[static_cast<std::size_t>(p.vertex_face[v])];
-          source = d.input.face_vertices[first + static_cast<std::size_t>(corner)];
+          const std::size_t start = d.input.face_start[static_cast<std::size_t>(p.vertex_face[v])];
+          source = d.input.face_vertices[start + static_cast<std::size_t>(corner)];
         }
         vmapping.push_back(static_cast<std::uint32_t>(source));
         uvs.insert(uvs.end(), {static_cast<float>(uv.x()), static_cast<float>(uv.y())});
       }
-      indices.push_back(it->second);
+      indices.push_back(found);
     }
   const auto k = static_cast<py::ssize_t>(vmapping.size());
   return py::make_tuple(copy_array(vmapping, {k}),
