@@ -111,18 +111,6 @@ struct GeometryImageData {
   std::int64_t width = 0, height = 0;
 };
 
-py::array flipped_rows(const atlas::GeometryImage& g, const std::vector<Eigen::Vector3d>& v) {
-  py::array_t<float> out(
-      {static_cast<py::ssize_t>(g.height), static_cast<py::ssize_t>(g.width), py::ssize_t{3}});
-  float* dst = out.mutable_data();
-  for (std::int64_t y = 0; y < g.height; ++y)
-    for (std::int64_t x = 0; x < g.width; ++x)
-      for (int c = 0; c < 3; ++c)
-        dst[3 * g.index(x, g.height - 1 - y) + static_cast<std::size_t>(c)] =
-            static_cast<float>(v[g.index(x, y)][c]);
-  return out;
-}
-
 GeometryImageData geometry_image(AtlasData& data, bool normals) {
   atlas::GeometryImage g;
   {
@@ -135,8 +123,8 @@ GeometryImageData geometry_image(AtlasData& data, bool normals) {
   GeometryImageData out;
   out.width = g.width;
   out.height = g.height;
-  out.positions = flipped_rows(g, g.positions);
-  if (normals) out.normals = flipped_rows(g, g.normals);
+  out.positions = top_first(g.positions, g.width, g.height);
+  if (normals) out.normals = top_first(g.normals, g.width, g.height);
   py::array_t<bool> mask({static_cast<py::ssize_t>(g.height), static_cast<py::ssize_t>(g.width)});
   bool* m = mask.mutable_data();
   for (std::int64_t y = 0; y < g.height; ++y)
@@ -144,15 +132,6 @@ GeometryImageData geometry_image(AtlasData& data, bool normals) {
       m[g.index(x, g.height - 1 - y)] = g.mask[g.index(x, y)] != 0;
   out.mask = std::move(mask);
   return out;
-}
-
-template <class Get>
-auto vector_view(Get get) {
-  return [get](const py::object& self) {
-    AtlasData& d = self.cast<AtlasData&>();
-    const auto& v = get(d);
-    return view(v.data(), {static_cast<py::ssize_t>(v.size())}, self);
-  };
 }
 
 }  // namespace
@@ -195,20 +174,21 @@ void bind_atlas_class(py::module_& m) {
           },
           "(m, 3, 2) float64: per face corner, its texel coordinates in its chart's "
           "rectangle [0, w] x [0, h], before the placement")
-      .def_property_readonly("chart_of_face", vector_view([](Data & d) -> const auto& {
+      .def_property_readonly("chart_of_face", vector_property<Data>([](Data & d) -> const auto& {
                                return d.made.charts.clustering.face_cluster;
                              }),
                              "(m,) uint32: per output face, its chart")
-      .def_property_readonly("source_face", vector_view([](Data & d) -> const auto& {
+      .def_property_readonly("source_face", vector_property<Data>([](Data & d) -> const auto& {
                                return provenance(d).source_face;
                              }),
                              "(m,) int64: per output face, the input face it lies in")
       .def_property_readonly(
-          "vertex_source",
-          vector_view([](Data & d) -> const auto& { return provenance(d).vertex_source; }),
+          "vertex_source", vector_property<Data>([](Data & d) -> const auto& {
+            return provenance(d).vertex_source;
+          }),
           "(k,) int64: per output vertex, the input vertex it is, or -1 for a vertex inserted "
           "on an input edge (or inside a face, after the bisection of long edges)")
-      .def_property_readonly("vertex_face", vector_view([](Data & d) -> const auto& {
+      .def_property_readonly("vertex_face", vector_property<Data>([](Data & d) -> const auto& {
                                return provenance(d).vertex_face;
                              }),
                              "(k,) int64: per output vertex, an input face that holds it")

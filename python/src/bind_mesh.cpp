@@ -55,19 +55,15 @@ void bind_mesh(py::module_& m) {
           },
           "(m, 3) uint32, read-only, no copy; counter-clockwise seen from outside")
       .def_property_readonly(
-          "source_vertex",
-          [](const py::object& self) {
-            const auto& s = self.cast<const MeshData&>().repaired.source_vertex;
-            return view(s.data(), {static_cast<py::ssize_t>(s.size())}, self);
-          },
+          "source_vertex", vector_property<MeshData>([](const MeshData& d) -> const auto& {
+            return d.repaired.source_vertex;
+          }),
           "(n,) uint32: per vertex, the file's vertex it is (copies made by splitting a "
           "non-manifold vertex share one)")
       .def_property_readonly(
-          "source_face",
-          [](const py::object& self) {
-            const auto& s = self.cast<const MeshData&>().repaired.source_face;
-            return view(s.data(), {static_cast<py::ssize_t>(s.size())}, self);
-          },
+          "source_face", vector_property<MeshData>([](const MeshData& d) -> const auto& {
+            return d.repaired.source_face;
+          }),
           "(m,) uint32: per triangle, the file's face it comes from (polygons are "
           "triangulated)")
       .def_property_readonly(

@@ -25,17 +25,6 @@ struct FieldData {
   py::dict info;
 };
 
-// An atlas image (bottom row first) as (H, W) float32, top row first.
-template <class T>
-py::array image_array(const std::vector<T>& image, std::int64_t w, std::int64_t h) {
-  py::array_t<float> out({static_cast<py::ssize_t>(h), static_cast<py::ssize_t>(w)});
-  float* dst = out.mutable_data();
-  for (std::int64_t y = 0; y < h; ++y)
-    for (std::int64_t x = 0; x < w; ++x)
-      dst[(h - 1 - y) * w + x] = static_cast<float>(image[static_cast<std::size_t>(y * w + x)]);
-  return out;
-}
-
 std::vector<pde::GeodesicSource> geodesic_sources(AtlasData& d, const py::object& vertices,
                                                   const py::object& points) {
   std::vector<pde::GeodesicSource> sources;
@@ -101,7 +90,7 @@ FieldData geodesic_distance(AtlasData& d, const py::object& vertices, const py::
   }
   FieldData out;
   out.vertices = copy_array(at_vertices, {static_cast<py::ssize_t>(at_vertices.size())});
-  out.image = image_array(image, d.single.width, d.single.height);
+  out.image = top_first(image, d.single.width, d.single.height);
   out.image_b = py::none();
   out.info["max_distance"] = r.max_value;
   out.info["reached"] = r.reached;
@@ -148,8 +137,8 @@ FieldData reaction_diffusion(AtlasData& d, const std::string& model, int steps, 
   FieldData out;
   const std::vector<double> values(at_vertices.begin(), at_vertices.end());
   out.vertices = copy_array(values, {static_cast<py::ssize_t>(values.size())});
-  out.image = image_array(a, d.single.width, d.single.height);
-  out.image_b = image_array(b, d.single.width, d.single.height);
+  out.image = top_first(a, d.single.width, d.single.height);
+  out.image_b = top_first(b, d.single.width, d.single.height);
   out.info["steps"] = r.steps;
   out.info["dt"] = r.dt;
   out.info["stable_dt"] = r.stable_dt;

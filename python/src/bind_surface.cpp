@@ -93,16 +93,7 @@ py::array smoothed_image(const SmoothedData& s) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
     image = pde::to_atlas_image(grids, d.single, s.positions, Eigen::Vector3d(nan, nan, nan));
   }
-  const std::int64_t w = d.single.width, h = d.single.height;
-  py::array_t<float> out(
-      {static_cast<py::ssize_t>(h), static_cast<py::ssize_t>(w), py::ssize_t{3}});
-  float* dst = out.mutable_data();
-  for (std::int64_t y = 0; y < h; ++y)
-    for (std::int64_t x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c)
-        dst[3 * ((h - 1 - y) * w + x) + c] =
-            static_cast<float>(image[static_cast<std::size_t>(y * w + x)][c]);
-  return out;
+  return top_first(image, d.single.width, d.single.height);
 }
 
 std::shared_ptr<PolygonsData> quad_mesh(const std::shared_ptr<AtlasData>& d, int stride,
@@ -161,19 +152,13 @@ void bind_surface(py::module_& m) {
             return view_rows(self.cast<const PolygonsData&>().mesh.positions, self);
           },
           "(q, 3) float64, no copy")
+      .def_property_readonly("face_start", vector_property<PolygonsData>([
+                             ](const PolygonsData& p) -> const auto& { return p.mesh.face_start; }),
+                             "(f + 1,) uint32, no copy")
       .def_property_readonly(
-          "face_start",
-          [](const py::object& self) {
-            const auto& v = self.cast<const PolygonsData&>().mesh.face_start;
-            return view(v.data(), {static_cast<py::ssize_t>(v.size())}, self);
-          },
-          "(f + 1,) uint32, no copy")
-      .def_property_readonly(
-          "face_vertices",
-          [](const py::object& self) {
-            const auto& v = self.cast<const PolygonsData&>().mesh.face_vertices;
-            return view(v.data(), {static_cast<py::ssize_t>(v.size())}, self);
-          },
+          "face_vertices", vector_property<PolygonsData>([](const PolygonsData& p) -> const auto& {
+            return p.mesh.face_vertices;
+          }),
           "(corners,) uint32, no copy")
       .def_property_readonly(
           "quads",
@@ -191,11 +176,9 @@ void bind_surface(py::module_& m) {
           },
           "(f, 4) uint32 when every face is a quad (no copy); else UsageError")
       .def_property_readonly(
-          "face_chart",
-          [](const py::object& self) {
-            const auto& v = self.cast<const PolygonsData&>().face_chart;
-            return view(v.data(), {static_cast<py::ssize_t>(v.size())}, self);
-          },
+          "face_chart", vector_property<PolygonsData>([](const PolygonsData& p) -> const auto& {
+            return p.face_chart;
+          }),
           "(f,) int64: per face, the chart whose texel cell it is, -1 for an n-gon (empty after "
           "subdivision)")
       .def_property_readonly(

@@ -11,7 +11,9 @@
 #include <nlohmann/json.hpp>
 
 #include <cstddef>
+#include <cstdint>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace rectatlas::python {
@@ -45,6 +47,37 @@ py::array view_corners(const std::vector<std::array<Eigen::Vector2d, 3>>& corner
                        const py::handle& owner);
 py::array view_triangles(const std::vector<std::array<Index, 3>>& triangles,
                          const py::handle& owner);
+
+//! A property getter: the read-only 1-D view of the vector get(data) returns, `self` its owner.
+template <class Data, class Get>
+auto vector_property(Get get) {
+  return [get](const py::object& self) {
+    const auto& v = get(self.cast<Data&>());
+    return view(v.data(), {static_cast<py::ssize_t>(v.size())}, self);
+  };
+}
+
+//! An atlas image (pixel (x, y) at y·W + x, y = 0 the bottom row) as a new float32 array of
+//! (H, W) scalars or (H, W, 3) 3-vectors, row 0 the top as in the image files.
+template <class T>
+py::array top_first(const std::vector<T>& image, std::int64_t w, std::int64_t h) {
+  constexpr bool scalar = std::is_arithmetic_v<T>;
+  constexpr py::ssize_t channels = scalar ? 1 : 3;
+  std::vector<py::ssize_t> shape = {static_cast<py::ssize_t>(h), static_cast<py::ssize_t>(w)};
+  if (!scalar) shape.push_back(channels);
+  py::array_t<float> out(shape);
+  float* dst = out.mutable_data();
+  for (std::int64_t y = 0; y < h; ++y)
+    for (std::int64_t x = 0; x < w; ++x) {
+      const T& value = image[static_cast<std::size_t>(y * w + x)];
+      float* to = dst + channels * ((h - 1 - y) * w + x);
+      if constexpr (scalar)
+        *to = static_cast<float>(value);
+      else
+        for (int c = 0; c < 3; ++c) to[c] = static_cast<float>(value[c]);
+    }
+  return out;
+}
 
 //! A new numpy array that owns a copy of `values` (for results computed on each call).
 template <class T>
