@@ -125,12 +125,7 @@ GeometryImageData geometry_image(AtlasData& data, bool normals) {
   out.height = g.height;
   out.positions = top_first(g.positions, g.width, g.height);
   if (normals) out.normals = top_first(g.normals, g.width, g.height);
-  py::array_t<bool> mask({static_cast<py::ssize_t>(g.height), static_cast<py::ssize_t>(g.width)});
-  bool* m = mask.mutable_data();
-  for (std::int64_t y = 0; y < g.height; ++y)
-    for (std::int64_t x = 0; x < g.width; ++x)
-      m[g.index(x, g.height - 1 - y)] = g.mask[g.index(x, y)] != 0;
-  out.mask = std::move(mask);
+  out.mask = top_first<bool>(g.mask, g.width, g.height);
   return out;
 }
 

@@ -57,24 +57,24 @@ auto vector_property(Get get) {
   };
 }
 
-//! An atlas image (pixel (x, y) at y·W + x, y = 0 the bottom row) as a new float32 array of
-//! (H, W) scalars or (H, W, 3) 3-vectors, row 0 the top as in the image files.
-template <class T>
+//! An atlas image (pixel (x, y) at y·W + x, y = 0 the bottom row) as a new array of Out (float32
+//! by default) of (H, W) scalars or (H, W, 3) 3-vectors, row 0 the top as in the image files.
+template <class Out = float, class T>
 py::array top_first(const std::vector<T>& image, std::int64_t w, std::int64_t h) {
   constexpr bool scalar = std::is_arithmetic_v<T>;
   constexpr py::ssize_t channels = scalar ? 1 : 3;
   std::vector<py::ssize_t> shape = {static_cast<py::ssize_t>(h), static_cast<py::ssize_t>(w)};
   if (!scalar) shape.push_back(channels);
-  py::array_t<float> out(shape);
-  float* dst = out.mutable_data();
+  py::array_t<Out> out(shape);
+  Out* dst = out.mutable_data();
   for (std::int64_t y = 0; y < h; ++y)
     for (std::int64_t x = 0; x < w; ++x) {
       const T& value = image[static_cast<std::size_t>(y * w + x)];
-      float* to = dst + channels * ((h - 1 - y) * w + x);
+      Out* to = dst + channels * ((h - 1 - y) * w + x);
       if constexpr (scalar)
-        *to = static_cast<float>(value);
+        *to = static_cast<Out>(value);
       else
-        for (int c = 0; c < 3; ++c) to[c] = static_cast<float>(value[c]);
+        for (int c = 0; c < 3; ++c) to[c] = static_cast<Out>(value[c]);
     }
   return out;
 }
