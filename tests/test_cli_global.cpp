@@ -1,5 +1,9 @@
 // The CLI's global options and figures: -q anywhere on the line, nothing on stderr for a
-// --threads beyond the cores, and atlas.json's peak memory taking in the whole run.
+// --threads beyond the cores, atlas.json's peak memory taking in the whole run, and the demo's
+// subdivision.
+
+#include <rectatlas/io/read.h>
+#include <rectatlas/mesh/geometry.h>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -60,6 +64,18 @@ TEST_F(CliGlobal, QuietAfterTheCommand) {
   EXPECT_EQ(run.exit_code, 0) << run.output;
   run = run_cli("-q cluster " + shell_quote(*mesh_) + " -o " + shell_quote(out("before")));
   EXPECT_EQ(run.exit_code, 0) << run.output;
+}
+
+// --subdivide gives the same surface with 4^K times the faces (the mesh the demo writes).
+TEST_F(CliGlobal, DemoSubdivides) {
+  const CliRun run = run_cli("-q demo --shape torus --triangles 1000 --subdivide 1 -o " +
+                             shell_quote(out("subdivided")));
+  ASSERT_EQ(run.exit_code, 0) << run.output;
+  const Mesh coarse = io::read_mesh(mesh_->string()).mesh;
+  const Mesh fine = io::read_mesh((out("subdivided") / "torus.obj").string()).mesh;
+  EXPECT_EQ(fine.num_faces(), 4 * coarse.num_faces());
+  EXPECT_NEAR(mesh::total_area(fine), mesh::total_area(coarse), 1e-6 * mesh::total_area(coarse));
+  EXPECT_EQ(run_cli("-q demo --subdivide 4 -o " + shell_quote(out("bad"))).exit_code, 2);
 }
 
 // oneTBB warns on stderr when asked for more threads than it runs; the CLI never asks it to.

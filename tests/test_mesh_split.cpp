@@ -194,5 +194,38 @@ TEST(MeshRefine, TheSameRefinementAtAnyScale) {
   }
 }
 
+TEST(MeshSubdivide, MidpointSubdivisionKeepsTheSurface) {
+  const Mesh torus = shapes::make_shape(shapes::Shape::kTorus, 1000);
+  const Mesh terrain = shapes::make_shape(shapes::Shape::kTerrain, 1000);
+  for (const Mesh* m : {&torus, &terrain}) {
+    const Mesh s = mesh::subdivide_midpoint(*m);
+    ASSERT_EQ(s.num_faces(), 4 * m->num_faces());
+    ASSERT_EQ(s.num_vertices(), m->num_vertices() + m->num_edges());
+    EXPECT_NEAR(mesh::total_area(s), mesh::total_area(*m), 1e-12 * mesh::total_area(*m));
+    const mesh::Topology a = mesh::topology(*m), b = mesh::topology(s);
+    ASSERT_EQ(b.components.size(), a.components.size());
+    EXPECT_EQ(b.components[0].euler_characteristic, a.components[0].euler_characteristic);
+    EXPECT_EQ(b.components[0].boundary_loops, a.components[0].boundary_loops);
+    for (Face f : m->faces()) {
+      // The four faces of f lie in its plane, with its orientation, and share its area.
+      double area = 0.0;
+      for (Index i = 0; i < 4; ++i) {
+        const Face g(4 * f.idx() + i);
+        area += mesh::face_area(s, g);
+        EXPECT_NEAR((mesh::face_normal(s, g) - mesh::face_normal(*m, f)).norm(), 0.0, 1e-9);
+      }
+      EXPECT_NEAR(area, mesh::face_area(*m, f), 1e-12);
+      EXPECT_EQ(s.vertices(Face(4 * f.idx()))[0], m->vertices(f)[0]);
+    }
+    for (Vertex v : m->vertices()) EXPECT_EQ(s.position(v), m->position(v));
+    for (Edge e : m->edges()) {
+      const Halfedge h = m->halfedge(e, 0);
+      const Eigen::Vector3d mid =
+          0.5 * (m->position(m->from_vertex(h)) + m->position(m->to_vertex(h)));
+      EXPECT_EQ(s.position(Vertex(static_cast<Index>(m->num_vertices() + e.idx()))), mid);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace rectatlas

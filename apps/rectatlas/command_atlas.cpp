@@ -97,6 +97,7 @@ int run_atlas(AtlasCommandOptions& opt, const GlobalOptions& global) {
   // Before any computing: a folder that cannot be written is a usage error found at once.
   OutputDir out(opt.out_dir, opt.file, opt.overwrite);
   Progress progress(global.quiet);
+  plan_atlas_progress(progress, {{"reading", 6.0}}, false);
   opt.atlas.chart.threads = opt.atlas.cluster.threads = usable_threads(opt.atlas.chart.threads);
   LoadedInput in = load_input(opt.file, opt.repair, progress);
   const AtlasResult made = made_atlas(in.repaired.mesh, opt.atlas, opt.file, progress, nullptr);
@@ -278,6 +279,25 @@ void write_atlas(const AtlasResult& made, const AtlasOptions& options,
 }
 
 }  // namespace
+
+void plan_atlas_progress(Progress& progress, std::vector<PlannedStage> before,
+                         bool clusters_written) {
+  // Seconds of `rectatlas demo --triangles 1000000` (BENCHMARKS.md, "Scaling"), rounded.
+  before.push_back({"clustering", 55.0});
+  if (clusters_written) before.push_back({"writing", 3.0});
+  for (PlannedStage s : std::initializer_list<PlannedStage>{{"fairing borders", 1.0},
+                                                            {"placing corners", 2.0},
+                                                            {"embedding charts", 14.0},
+                                                            {"optimizing stretch", 8.0},
+                                                            {"packing", 1.0},
+                                                            {"writing", 6.0},
+                                                            {"drawing", 3.0},
+                                                            {"sampling", 2.0},
+                                                            {"drawing", 2.0},
+                                                            {"writing", 1.0}})
+    before.push_back(s);
+  progress.plan(std::move(before));
+}
 
 void atlas_and_write(const Mesh& mesh, const AtlasOptions& options,
                      const nlohmann::json& input_report, const std::string& name, OutputDir& out,

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -220,6 +221,9 @@ std::function<bool(int, std::size_t, double)> clustering_progress(Progress& prog
   return [&progress](int it, std::size_t clusters, double unassigned) {
     progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
                                clusters, 100.0 * unassigned));
+    // The iterations take about 40% of the clustering and mostly stop by the fifth; the border
+    // edits after them the rest (issue 27's profile).
+    progress.fraction(0.4 * (1.0 - std::pow(0.6, it + 1)));
     return true;
   };
 }
@@ -261,10 +265,11 @@ cluster::Clustering cluster_and_write(const Mesh& mesh, const cluster::ClusterOp
   nlohmann::json report = cluster_json(result, options);
   report["input"] = input_report;
   const cluster::ClusterStats& s = result.stats;
-  report["seconds"] = {{"seeding", s.seconds_seeding},    {"growth", s.seconds_growth},
-                       {"realign", s.seconds_realign},    {"field", s.seconds_field},
-                       {"final_growth", s.seconds_final}, {"clustering", s.seconds_total},
-                       {"total", start.seconds()}};
+  report["seconds"] = {{"seeding", s.seconds_seeding},     {"growth", s.seconds_growth},
+                       {"realign", s.seconds_realign},     {"field", s.seconds_field},
+                       {"final_growth", s.seconds_final},  {"straighten", s.seconds_straighten},
+                       {"junctions", s.seconds_junctions}, {"merge", s.seconds_merge},
+                       {"clustering", s.seconds_total},    {"total", start.seconds()}};
   report["memory"] = {{"peak_rss_mb", peak_rss_mb()}};
   write_text_file((dir / "clusters.json").string(), report.dump(2) + "\n");
   progress.done();

@@ -1,5 +1,6 @@
 #include <rectatlas/io/write.h>
 #include <rectatlas/mesh/error.h>
+#include <rectatlas/mesh/refine.h>
 #include <rectatlas/mesh/shapes.h>
 
 #include <fmt/format.h>
@@ -19,6 +20,7 @@ namespace {
 struct DemoOptions {
   std::string shape = "creature";
   std::size_t triangles = 50000;
+  int subdivide = 0;
   std::string out_dir = "out/demo";
   AtlasOptions atlas;
   bool overwrite = false;
@@ -34,9 +36,11 @@ int run_demo(DemoOptions& opt, const GlobalOptions& global) {
   }
   OutputDir out(opt.out_dir, "", opt.overwrite);
   Progress progress(global.quiet);
+  plan_atlas_progress(progress, {{"building", 2.0}, {"measuring", 1.0}, {"writing", 3.0}}, true);
   opt.atlas.chart.threads = opt.atlas.cluster.threads = usable_threads(opt.atlas.chart.threads);
   progress.stage("building " + opt.shape);
-  const Mesh mesh = shapes::make_shape(*shape, opt.triangles);
+  Mesh mesh = shapes::make_shape(*shape, opt.triangles);
+  for (int i = 0; i < opt.subdivide; ++i) mesh = mesh::subdivide_midpoint(mesh);
   nlohmann::json seconds;
   seconds["build"] = progress.stage("measuring");
   nlohmann::json report = mesh_report(mesh, nullptr);
@@ -45,8 +49,11 @@ int run_demo(DemoOptions& opt, const GlobalOptions& global) {
   // Written into the working folder, named as it will be once the run is done.
   const std::string obj = (out.folder() / (opt.shape + ".obj")).string();
   io::ObjWriteOptions write;
-  write.header_comment =
-      fmt::format("rectatlas built-in shape '{}', {} triangles", opt.shape, mesh.num_faces());
+  write.header_comment = fmt::format(
+      "rectatlas built-in shape '{}', {} triangles{}", opt.shape, mesh.num_faces(),
+      opt.subdivide > 0
+          ? fmt::format(" ({} midpoint subdivisions of {})", opt.subdivide, opt.triangles)
+          : "");
   io::write_obj((out.path() / (opt.shape + ".obj")).string(), mesh, write);
   seconds["write"] = progress.done();
   report["file"] = obj;
@@ -71,6 +78,11 @@ std::function<int()> add_demo_command(CLI::App& app, const GlobalOptions& global
       ->capture_default_str();
   cmd->add_option("--triangles", opt->triangles, "About this many triangles (1000 to 2000000)")
       ->check(CLI::Range(std::size_t{1000}, std::size_t{2000000}))
+      ->capture_default_str();
+  cmd->add_option("--subdivide", opt->subdivide,
+                  "Then split every triangle in four at its edge midpoints this many times (the "
+                  "same surface, 4^K times the triangles)")
+      ->check(CLI::Range(0, 3))
       ->capture_default_str();
   cmd->add_option("-o,--out", opt->out_dir, "Output folder")->capture_default_str();
   add_atlas_options(*cmd, opt->atlas);

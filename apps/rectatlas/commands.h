@@ -17,11 +17,13 @@
 
 #include <functional>
 #include <string>
+#include <vector>
+
+#include "progress.h"
 
 namespace rectatlas::cli {
 
 class OutputDir;
-class Progress;
 
 struct GlobalOptions {
   bool quiet = false;
@@ -80,6 +82,12 @@ void add_atlas_options(CLI::App& cmd, AtlasOptions& options);
 void atlas_and_write(const Mesh& mesh, const AtlasOptions& options,
                      const nlohmann::json& input_report, const std::string& name, OutputDir& out,
                      Progress& progress, const cluster::Clustering* clustered = nullptr);
+//! Plans the progress bar of a run that ends in atlas_and_write(): `before`, its stages up to the
+//! clustering, then the clustering (written on its own by cluster_and_write() when
+//! `clusters_written`) and the atlas's stages, with their shares of the time as the 1M-triangle
+//! creature took them.
+void plan_atlas_progress(Progress& progress, std::vector<PlannedStage> before,
+                         bool clusters_written);
 //! Adds `atlas` (Phase I, Phase II, packing and the output contract of docs/atlas.md).
 std::function<int()> add_atlas_command(CLI::App& app, const GlobalOptions& global);
 //! Runs Phase I on a mesh and writes DIR/clusters.obj, charts.png and, last, clusters.json (with

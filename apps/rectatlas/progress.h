@@ -4,8 +4,16 @@
 #include <rectatlas/mesh/stopwatch.h>
 
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace rectatlas::cli {
+
+//! A stage of a planned run and its share of the run's time.
+struct PlannedStage {
+  std::string_view prefix;  //!< stage names starting with this are this stage
+  double share = 0.0;
+};
 
 class Progress {
  public:
@@ -15,8 +23,14 @@ class Progress {
   ~Progress();
   //! Starts a stage; returns the seconds the previous stage took.
   double stage(const std::string& name);
-  //! Shows how far the current stage is (0 … 1) and the time it has left at its rate so far.
+  //! Shows how far the current stage is (0 … 1) and the time it has left at its rate so far
+  //! (with a plan: the whole run's bar, percentage and time left).
   void fraction(double done);
+  //! Plans the run: the stages in the order they come, with their shares of its time (any
+  //! scale). A stage whose name starts with the next planned prefixes' moves the run's bar to
+  //! that stage; other names show where the bar is. The line then reads
+  //! `[████░░░░] 40% embedding charts (12 s, about 18 s left)`.
+  void plan(std::vector<PlannedStage> stages);
   //! Shows `text` as the whole line, for a command that counts its own progress (`batch`); the
   //! next call or done() replaces it.
   void show(const std::string& text);
@@ -24,9 +38,15 @@ class Progress {
   double done();
 
  private:
+  void draw(double within);
+
   bool enabled_;
   std::string name_;
   mesh::Stopwatch stage_time_;
+  std::vector<PlannedStage> plan_;
+  std::vector<double> start_;  // per planned stage, the run's fraction where it starts
+  std::size_t at_ = 0;         // the planned stage the run is in (plan_.size(): none yet)
+  mesh::Stopwatch run_time_;
 };
 
 }  // namespace rectatlas::cli

@@ -347,11 +347,13 @@ void Driver::edit_borders() {
   // Re-flattened faces may stretch more than the criteria allow, as final-growth faces do;
   // three times the bound keeps the borders that would swap a jagged edge for a squashed cap.
   const double max_distortion = 3.0 * options_.criteria.stretch_bound;
+  mesh::Stopwatch t;
   if (o.straighten_borders) {
     const auto straightened = detail::straighten_borders(state(), max_distortion);
     stats_.borders_straightened = straightened.borders;
     stats_.faces_straightened = straightened.faces;
   }
+  stats_.seconds_straighten = t.lap();
   for (int pass = 0; pass < o.junction_passes; ++pass) {
     // The moves are judged by each cluster's box in its frame: bring the frames up to date.
     realign(0);
@@ -360,6 +362,7 @@ void Driver::edit_borders() {
     stats_.faces_moved_at_junctions += moved.faces;
     if (moved.junctions == 0) break;
   }
+  stats_.seconds_junctions = t.lap();
   if (o.merge_below > 0.0) {
     // A chart of a few faces gets a rectangle of a few texels and stretches badly; the border
     // edits above leave fewer pinches, so most such clusters can now join a neighbour.
@@ -368,6 +371,7 @@ void Driver::edit_borders() {
     if (stats_.clusters_merged > 0) drop_empty_clusters();
   }
   stats_.faces_smoothed = detail::smooth_borders(state());
+  stats_.seconds_merge = t.lap();
 }
 
 Clustering Driver::result() const {

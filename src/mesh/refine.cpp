@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <numbers>
@@ -136,6 +137,33 @@ class Refiner {
 };
 
 }  // namespace
+
+Mesh subdivide_midpoint(const Mesh& mesh) {
+  const std::size_t nv = mesh.num_vertices();
+  std::vector<Eigen::Vector3d> points(nv + mesh.num_edges());
+  for (Vertex v : mesh.vertices()) points[v.idx()] = mesh.position(v);
+  for (Edge e : mesh.edges()) {
+    const Halfedge h = mesh.halfedge(e, 0);
+    points[nv + e.idx()] =
+        0.5 * (mesh.position(mesh.from_vertex(h)) + mesh.position(mesh.to_vertex(h)));
+  }
+  std::vector<std::array<Index, 3>> triangles;
+  triangles.reserve(4 * mesh.num_faces());
+  for (Face f : mesh.faces()) {
+    const auto h = mesh.halfedges(f);
+    // Corner i sits between the midpoints of the edges arriving at and leaving vertex i.
+    std::array<Index, 3> v{}, m{};
+    for (int i = 0; i < 3; ++i) {
+      v[i] = mesh.from_vertex(h[i]).idx();
+      m[i] = static_cast<Index>(nv + mesh.edge(h[i]).idx());
+    }
+    triangles.push_back({v[0], m[0], m[2]});
+    triangles.push_back({v[1], m[1], m[0]});
+    triangles.push_back({v[2], m[2], m[1]});
+    triangles.push_back({m[0], m[1], m[2]});
+  }
+  return Mesh::from_triangles(std::move(points), triangles);
+}
 
 std::size_t refine_face_budget(std::size_t faces) {
   return std::max(kRefineGrowth * faces, kRefineFloor);

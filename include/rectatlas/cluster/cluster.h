@@ -167,7 +167,11 @@ struct ClusterStats {
   double seconds_seeding = 0.0;
   double seconds_growth = 0.0;
   double seconds_realign = 0.0;
+  //! The final growth and everything after it; of which the border edits alone:
   double seconds_final = 0.0;
+  double seconds_straighten = 0.0;
+  double seconds_junctions = 0.0;
+  double seconds_merge = 0.0;  //!< the merging and the smoothing
   double seconds_total = 0.0;
 };
 

@@ -40,6 +40,13 @@ struct RefineResult {
 //! mesh's face count.
 RefineResult bisect_long_edges(Mesh& mesh, const RefineOptions& options);
 
+//! The same surface with every triangle split in four at its edges' midpoints (the "midpoint
+//! subdivision"): the input's vertices keep their indices, edge e's midpoint is vertex
+//! num_vertices() + e, and face f becomes faces 4f .. 4f+3 (its corner triangles at vertices 0,
+//! 1, 2, then the middle one). Attributes are not carried. Used to ask whether a result depends
+//! on the tessellation rather than the surface.
+Mesh subdivide_midpoint(const Mesh& mesh);
+
 //! The largest face count a coarse mesh of `faces` faces is refined to by the pipeline
 //! (rectatlas::make_atlas, `--refine`): kRefineGrowth × faces, at least kRefineFloor.
 std::size_t refine_face_budget(std::size_t faces);
