@@ -28,7 +28,7 @@ a = json.load(open(out + "/demo/atlas.json"))
 m, s, p = a["metrics"], a["seconds"], a["parameterization"]
 faces = a["input"]["faces"]
 name = f"demo --triangles {triangles}" + (f" --subdivide {k}" if k else "")
-charts = len({seg["chart"] for seg in a["segments"]} | {seg["other_chart"] for seg in a["segments"]})
+charts = len(a["charts"])
 print(f"| `{name}` | {faces} | {charts} | {m['stretch_efficiency']:.3f} | "
       f"{m['packing_efficiency']:.3f} | {m['texture_efficiency']:.3f} | {float(wall):.1f} | "
       f"{s['cluster']:.1f} | {s['parameterize']:.1f} | {s['parameterize_embedding']:.1f} | "

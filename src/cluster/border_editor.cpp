@@ -263,12 +263,10 @@ std::size_t BorderEditor::check_sides(Index emptied) {
 
 bool BorderEditor::flatten(Redrawn& out) {
   for (int i = 0; i < group_.size(); ++i) {
-    // Around the joiners first, then in wider bands, the whole cluster when those flip. The
-    // rings are counted in faces, so on a finer mesh the same band of surface takes more of them;
-    // going straight from 2 rings to the whole cluster made the 1M-face creature spend 4.3 s of
-    // its 4.6 s of border straightening in whole-cluster solves (issue 27).
+    // Around the joiners first, the whole cluster when that flips (wider bands in between were
+    // 3x faster on the 1M creature's straightening but split one of its charts: docs/scaling.md).
     bool ok = false;
-    for (int rings : {2, 6, 18, 54, -1}) {
+    for (int rings : {2, -1}) {
       out.faces[i].clear();
       if ((ok = flatten_side(group_[i], rings, out.faces[i], out.uv[i]))) break;
     }
