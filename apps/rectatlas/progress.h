@@ -27,8 +27,8 @@ class Progress {
   //! (with a plan: the whole run's bar, percentage and time left).
   void fraction(double done);
   //! Plans the run: the stages in the order they come, with their shares of its time (any
-  //! scale). A stage whose name starts with the next planned prefixes' moves the run's bar to
-  //! that stage; other names show where the bar is. The line then reads
+  //! scale). A stage whose name starts with a planned prefix (the first from the current stage
+  //! on) moves the run's bar to that stage; other names show where the bar is. The line reads
   //! `[████░░░░] 40% embedding charts (12 s, about 18 s left)`.
   void plan(std::vector<PlannedStage> stages);
   //! Shows `text` as the whole line, for a command that counts its own progress (`batch`); the
