@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 #include <unistd.h>
@@ -64,7 +65,7 @@ void Progress::draw(double within) {
   const double run =
       at_ < plan_.size() ? std::min(1.0, start_[at_] + within * plan_[at_].share) : 0.0;
   constexpr int kWidth = 24;
-  const int full = static_cast<int>(run * kWidth + 0.5);
+  const long full = std::lround(run * kWidth);
   std::string bar;
   for (int i = 0; i < kWidth; ++i) bar += i < full ? "\u2588" : "\u2591";
   const double elapsed = run_time_.seconds();
