@@ -12,6 +12,7 @@ pybind11_add_module(rectatlas_python MODULE NO_EXTRAS
   src/bind_pde.cpp
   src/bind_surface.cpp
   src/bind_exr.cpp
+  src/bind_batch.cpp
 )
 set(package_dir ${PROJECT_BINARY_DIR}/python/rectatlas)
 set_target_properties(rectatlas_python PROPERTIES OUTPUT_NAME _rectatlas

@@ -1,6 +1,6 @@
-# atlas.json's and the mesh report's JSON, shared by the CLI and the Python module so that
-# both report the same fields.
-add_library(rectatlas_reports STATIC atlas_report.cpp mesh_report.cpp)
+# atlas.json's and the mesh report's JSON, and the batch manifest and summary, shared by the CLI
+# and the Python module (its Dask driver) so that both write the same fields.
+add_library(rectatlas_reports STATIC atlas_report.cpp mesh_report.cpp batch_manifest.cpp)
 target_include_directories(rectatlas_reports PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(rectatlas_reports PUBLIC rectatlas CLI11::CLI11 nlohmann_json::nlohmann_json
                       PRIVATE fmt::fmt rectatlas_build_flags)
@@ -28,7 +28,6 @@ add_executable(rectatlas_cli
   dye_picture.cpp
   command_batch.cpp
   batch_inputs.cpp
-  batch_manifest.cpp
   batch_pool.cpp
 )
 set_target_properties(rectatlas_cli PROPERTIES OUTPUT_NAME rectatlas)

@@ -284,6 +284,16 @@ nlohmann::ordered_json batch_summary(const std::vector<BatchRecord>& records,
   return s;
 }
 
+nlohmann::ordered_json finish_batch(const fs::path& manifest, const fs::path& out_dir,
+                                    const std::vector<BatchRecord>& records,
+                                    const std::vector<bool>& skipped, double seconds,
+                                    bool interrupted) {
+  rewrite_manifest(manifest, records);
+  nlohmann::ordered_json summary = batch_summary(records, skipped, seconds, interrupted);
+  write_synced(out_dir / "summary.json", summary.dump(2) + "\n");
+  return summary;
+}
+
 std::string summary_text(const nlohmann::ordered_json& s) {
   const nlohmann::ordered_json& c = s.at("counts");
   std::string text = fmt::format("{} inputs in {:.1f} s{}: {} ok, {} skipped (done before)",
@@ -306,6 +316,16 @@ std::string summary_text(const nlohmann::ordered_json& s) {
   line("slowest:", s.at("slowest"), "seconds", "{}{} {:.2f} s");
   line("lowest TE:", s.at("lowest_texture_efficiency"), "texture_efficiency", "{}{} {:.3f}");
   return text;
+}
+
+std::string batch_progress_line(std::size_t ok, std::size_t failed, std::size_t remaining,
+                                std::size_t finished_now, double seconds) {
+  const double per_minute = seconds > 0.0 ? 60.0 * static_cast<double>(finished_now) / seconds : 0;
+  const std::string eta =
+      per_minute > 0.0 ? fmt::format("{:.0f} s", 60.0 * static_cast<double>(remaining) / per_minute)
+                       : std::string("?");
+  return fmt::format("done {} / failed {} / remaining {}, {:.1f} meshes/min, ETA {}", ok, failed,
+                     remaining, per_minute, eta);
 }
 
 }  // namespace rectatlas::cli

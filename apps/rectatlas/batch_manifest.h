@@ -69,7 +69,19 @@ nlohmann::ordered_json atlas_metrics(const nlohmann::json& atlas);
 nlohmann::ordered_json batch_summary(const std::vector<BatchRecord>& records,
                                      const std::vector<bool>& skipped, double seconds,
                                      bool interrupted);
+//! The end of a run: the manifest rewritten with `records` (input order) and the summary
+//! written to out_dir/summary.json; returns the summary. \throws Error when a file cannot be
+//! written.
+nlohmann::ordered_json finish_batch(const std::filesystem::path& manifest,
+                                    const std::filesystem::path& out_dir,
+                                    const std::vector<BatchRecord>& records,
+                                    const std::vector<bool>& skipped, double seconds,
+                                    bool interrupted);
 //! The summary as lines for stdout.
 std::string summary_text(const nlohmann::ordered_json& summary);
+//! The progress line of a run: the meshes ok, failed and remaining, and the rate and time left
+//! from the `finished_now` meshes made in `seconds`.
+std::string batch_progress_line(std::size_t ok, std::size_t failed, std::size_t remaining,
+                                std::size_t finished_now, double seconds);
 
 }  // namespace rectatlas::cli

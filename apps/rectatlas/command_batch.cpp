@@ -111,7 +111,7 @@ Plan make_plan(const BatchOptions& opt, const fs::path& out_dir, const fs::path&
   return plan;
 }
 
-int print_plan(const Plan& plan) {
+int print_plan(const Plan& plan, const std::vector<std::string>& options) {
   for (std::size_t k = 0; k < plan.inputs.size(); ++k) {
     const BatchInput& in = plan.inputs[k];
     nlohmann::ordered_json j;
@@ -120,19 +120,10 @@ int print_plan(const Plan& plan) {
     j["size"] = in.size;
     j["hash"] = in.hash;
     j["skip"] = static_cast<bool>(plan.skip[k]);
+    j["options"] = options;
     std::printf("%s\n", j.dump().c_str());
   }
   return 0;
-}
-
-std::string progress_line(std::size_t ok, std::size_t failed, std::size_t remaining,
-                          std::size_t finished_now, double seconds) {
-  const double per_minute = seconds > 0.0 ? 60.0 * static_cast<double>(finished_now) / seconds : 0;
-  const std::string eta =
-      per_minute > 0.0 ? fmt::format("{:.0f} s", 60.0 * static_cast<double>(remaining) / per_minute)
-                       : std::string("?");
-  return fmt::format("done {} / failed {} / remaining {}, {:.1f} meshes/min, ETA {}", ok, failed,
-                     remaining, per_minute, eta);
 }
 
 int run_batch(const BatchOptions& opt, const GlobalOptions& global) {
@@ -142,7 +133,7 @@ int run_batch(const BatchOptions& opt, const GlobalOptions& global) {
   const fs::path manifest = opt.manifest.empty() ? out_dir / "manifest.jsonl"
                                                  : fs::absolute(opt.manifest).lexically_normal();
   Plan plan = make_plan(opt, out_dir, manifest);
-  if (opt.plan) return print_plan(plan);
+  if (opt.plan) return print_plan(plan, passed_through(opt));
 
   std::error_code ec;
   for (const fs::path& dir : {out_dir, manifest.parent_path()})
@@ -191,7 +182,8 @@ int run_batch(const BatchOptions& opt, const GlobalOptions& global) {
   std::size_t finished_now = 0;
   const mesh::Stopwatch run_time;
   const auto show = [&] {
-    progress.show(progress_line(ok, failed, n - ok - failed, finished_now, run_time.seconds()));
+    progress.show(
+        batch_progress_line(ok, failed, n - ok - failed, finished_now, run_time.seconds()));
   };
   PoolCallbacks callbacks;
   callbacks.done = [&](std::size_t job, const ChildResult& child) {
@@ -219,9 +211,8 @@ int run_batch(const BatchOptions& opt, const GlobalOptions& global) {
     all.push_back(*records[k]);
     skipped.push_back(plan.skip[k]);
   }
-  rewrite_manifest(manifest, all);
-  const nlohmann::ordered_json summary = batch_summary(all, skipped, start.seconds(), interrupted);
-  write_synced(out_dir / "summary.json", summary.dump(2) + "\n");
+  const nlohmann::ordered_json summary =
+      finish_batch(manifest, out_dir, all, skipped, start.seconds(), interrupted);
   std::fputs(summary_text(summary).c_str(), stdout);
   if (interrupted) return 130;
   return failed > 0 ? 4 : 0;

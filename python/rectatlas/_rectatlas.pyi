@@ -1,7 +1,7 @@
 """Type stubs of the compiled module (python/src). Defaults are those of the C++ options;
 python/tests/test_stubs.py checks that they agree with the module."""
 
-from typing import Callable, Iterator, Literal, Optional, Sequence, Tuple, Union
+from typing import Callable, Dict, Iterator, Literal, Optional, Sequence, Tuple, Union
 
 import numpy as np
 import numpy.typing as npt
@@ -215,3 +215,20 @@ def parametrize(
     progress: Optional[Progress] = None,
 ) -> Tuple[npt.NDArray[np.uint32], npt.NDArray[np.uint32], npt.NDArray[np.float32]]: ...
 def read_exr(path: str) -> npt.NDArray[np.float32]: ...
+
+# The batch manifest and summary, for rectatlas.batch (records as manifest JSON lines).
+def _batch_read_manifest(path: str) -> Dict[str, str]: ...
+def _batch_append_record(path: str, record: str) -> None: ...
+def _batch_rewrite_manifest(path: str, records: Sequence[str]) -> None: ...
+def _batch_finish(
+    manifest: str,
+    out_dir: str,
+    records: Sequence[str],
+    skipped: Sequence[bool],
+    seconds: float,
+    interrupted: bool,
+) -> str: ...
+def _batch_summary_text(summary: str) -> str: ...
+def _batch_progress_line(
+    ok: int, failed: int, remaining: int, finished_now: int, seconds: float
+) -> str: ...

@@ -16,6 +16,7 @@ void bind_atlas(py::module_& m);
 void bind_pde(py::module_& m);
 void bind_surface(py::module_& m);
 void bind_exr(py::module_& m);
+void bind_batch(py::module_& m);
 
 //! The repair options of read_mesh() and make_atlas(): weld None or a tolerance in [0, 1].
 //! \throws UsageError for a tolerance out of range.

@@ -16,4 +16,5 @@ PYBIND11_MODULE(_rectatlas, m) {
   bind_pde(m);
   bind_surface(m);
   bind_exr(m);
+  bind_batch(m);
 }
