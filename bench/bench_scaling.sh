@@ -25,7 +25,7 @@ import json, sys
 out, triangles, k = sys.argv[1], sys.argv[2], int(sys.argv[3])
 wall, rss_kb = open(out + "/time").read().split()
 a = json.load(open(out + "/demo/atlas.json"))
-m, s, p = a["metrics"], a["seconds"], a["parameterization"]
+m, s = a["metrics"], a["seconds"]
 faces = a["input"]["faces"]
 name = f"demo --triangles {triangles}" + (f" --subdivide {k}" if k else "")
 charts = len(a["charts"])

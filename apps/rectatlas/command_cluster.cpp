@@ -219,11 +219,11 @@ void add_repair_options(CLI::App& cmd, mesh::RepairOptions& repair) {
 
 std::function<bool(int, std::size_t, double)> clustering_progress(Progress& progress) {
   return [&progress](int it, std::size_t clusters, double unassigned) {
-    progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
-                               clusters, 100.0 * unassigned));
     // The iterations take about 40% of the clustering and mostly stop by the fifth; the border
     // edits after them the rest (issue 27's profile).
-    progress.fraction(0.4 * (1.0 - std::pow(0.6, it + 1)));
+    progress.stage(fmt::format("clustering: iteration {}, {} clusters, {:.1f}% unassigned", it + 1,
+                               clusters, 100.0 * unassigned),
+                   0.4 * (1.0 - std::pow(0.6, it + 1)));
     return true;
   };
 }

@@ -29,7 +29,7 @@ void Progress::plan(std::vector<PlannedStage> stages) {
   run_time_ = mesh::Stopwatch();
 }
 
-double Progress::stage(const std::string& name) {
+double Progress::stage(const std::string& name, double within) {
   const double seconds = done();
   name_ = name;
   // The first planned stage from the current one on that the name starts with: a name that
@@ -44,7 +44,7 @@ double Progress::stage(const std::string& name) {
     std::fprintf(stderr, "\r\033[K%s ...", name_.c_str());
     std::fflush(stderr);
   } else {
-    draw(0.0);
+    draw(std::clamp(within, 0.0, 1.0));
   }
   return seconds;
 }

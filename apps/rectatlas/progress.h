@@ -21,8 +21,9 @@ class Progress {
   Progress(const Progress&) = delete;
   Progress& operator=(const Progress&) = delete;
   ~Progress();
-  //! Starts a stage; returns the seconds the previous stage took.
-  double stage(const std::string& name);
+  //! Starts a stage (`within` of it done already, with a plan); returns the seconds the previous
+  //! stage took.
+  double stage(const std::string& name, double within = 0.0);
   //! Shows how far the current stage is (0 … 1) and the time it has left at its rate so far
   //! (with a plan: the whole run's bar, percentage and time left).
   void fraction(double done);
